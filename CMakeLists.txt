@@ -1,0 +1,29 @@
+cmake_minimum_required(VERSION 3.25)
+project(navmc VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Monte Carlo campaign engine for integrated GPS/INS navigation")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(NAVMC_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(NAVMC_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(NAVMC_BUILD_BENCH "Build the Google Benchmark programs in tools/bench" ON)
+set(NAVMC_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Reference data (shared/data); tests that need it skip when it is absent")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(NavmcOptions)
+include(NavmcDependencies)
+include(NavmcVersion)
+
+add_subdirectory(models)
+add_subdirectory(tools)
+
+if(NAVMC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

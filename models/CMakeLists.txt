@@ -1,0 +1,29 @@
+# One library target per model layer. Includes are relative to models/:
+#   #include "core/attitude.hpp", "earth/earth.hpp", "nav/strapdown.hpp", ...
+
+add_library(navmc_core
+  core/time.cpp
+  core/attitude.cpp)
+target_include_directories(navmc_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(navmc_core PUBLIC Eigen3::Eigen)
+navmc_target_options(navmc_core)
+
+add_library(navmc_earth
+  earth/earth.cpp)
+target_link_libraries(navmc_earth PUBLIC navmc_core)
+navmc_target_options(navmc_earth)
+
+add_library(navmc_nav
+  nav/strapdown.cpp)
+target_link_libraries(navmc_nav PUBLIC navmc_earth)
+navmc_target_options(navmc_nav)
+
+add_library(navmc_imu
+  imu/inverse_ins.cpp)
+target_link_libraries(navmc_imu PUBLIC navmc_nav)
+navmc_target_options(navmc_imu)
+
+add_library(navmc_aircraft
+  aircraft/kinematic_trajectory.cpp)
+target_link_libraries(navmc_aircraft PUBLIC navmc_earth)
+navmc_target_options(navmc_aircraft)

@@ -1,0 +1,53 @@
+#include "imu/inverse_ins.hpp"
+
+#include "core/attitude.hpp"
+
+namespace navmc::imu {
+
+InverseIns::InverseIns(const nav::StrapdownConfig& cfg, const earth::Pva& initial)
+    : coning_sculling_(cfg.coning_sculling), mirror_(nav::make_strapdown_state(initial)) {}
+
+nav::ImuIncrement InverseIns::step(const earth::Pva& next_in, double dt) {
+  earth::Pva next = next_in;
+  next.q_b_n.normalize();
+  const nav::StrapdownState& s = mirror_;
+  const nav::ImuIncrement& prev = s.prev_increment;
+  const nav::EpochTerms e1 = nav::epoch_terms(next);
+  nav::ImuIncrement inc;
+
+  // Attitude: exp(φ) = q(k)^-1 ⊗ exp(ζ) ⊗ q(k+1).
+  const Vec3 zeta = 0.5 * (s.now.omega_in_n + e1.omega_in_n) * dt;
+  const Vec3 phi = att::rotvec_from_quat(s.pva.q_b_n.conjugate() * att::quat_from_rotvec(zeta) * next.q_b_n);
+  if (coning_sculling_) {
+    inc.dtheta_ib_b = (Mat3::Identity() + att::skew(prev.dtheta_ib_b) / 12.0).partialPivLu().solve(phi);
+  } else {
+    inc.dtheta_ib_b = phi;
+  }
+
+  // Velocity: Δv_sf_n, back to b(k), then undo rotation compensation and sculling.
+  const Vec3 zeta_v = nav::detail::velocity_frame_rotation(s, dt);
+  const Vec3 dv_sf_n = next.v_eb_n - s.pva.v_eb_n - nav::detail::gravity_coriolis_mid(s) * dt;
+  const Vec3 dv_sf_n0 = (Mat3::Identity() - 0.5 * att::skew(zeta_v)).partialPivLu().solve(dv_sf_n);
+  Vec3 rhs = s.pva.q_b_n.conjugate() * dv_sf_n0;
+  Mat3 A = Mat3::Identity() + 0.5 * att::skew(inc.dtheta_ib_b);
+  if (coning_sculling_) {
+    A += att::skew(prev.dtheta_ib_b) / 12.0;
+    rhs -= prev.dv_ib_b.cross(inc.dtheta_ib_b) / 12.0;
+  }
+  inc.dv_ib_b = A.partialPivLu().solve(rhs);
+
+  nav::advance_history(mirror_, next, e1, inc);
+  return inc;
+}
+
+std::vector<nav::ImuIncrement> inverse_ins(const nav::StrapdownConfig& cfg,
+                                           const std::vector<earth::Pva>& truth, double dt) {
+  std::vector<nav::ImuIncrement> out;
+  if (truth.size() < 2) return out;
+  out.reserve(truth.size() - 1);
+  InverseIns inv(cfg, truth.front());
+  for (std::size_t k = 1; k < truth.size(); ++k) out.push_back(inv.step(truth[k], dt));
+  return out;
+}
+
+}  // namespace navmc::imu

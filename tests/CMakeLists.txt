@@ -1,0 +1,20 @@
+include(GoogleTest)
+
+# One test executable per model layer; ctest discovers every TEST within.
+function(navmc_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    NAVMC_SHARED_DATA_DIR="${NAVMC_SHARED_DATA_DIR}")
+  navmc_target_options(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+navmc_add_test(core_test SOURCES attitude_test.cpp time_test.cpp LIBS navmc_core)
+navmc_add_test(earth_test SOURCES earth_test.cpp LIBS navmc_earth GeographicLib::GeographicLib)
+navmc_add_test(nav_test SOURCES strapdown_test.cpp LIBS navmc_imu navmc_aircraft)
+navmc_add_test(aircraft_test SOURCES kinematic_trajectory_test.cpp LIBS navmc_aircraft navmc_imu)
+
+add_test(NAME cli_smoke COMMAND navmc --version)
+set_tests_properties(cli_smoke PROPERTIES PASS_REGULAR_EXPRESSION "navmc [0-9]+\\.[0-9]+\\.[0-9]+")

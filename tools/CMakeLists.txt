@@ -1,0 +1,8 @@
+add_executable(navmc navmc/main.cpp)
+target_include_directories(navmc PRIVATE "${CMAKE_BINARY_DIR}/generated")
+target_link_libraries(navmc PRIVATE navmc_imu navmc_aircraft CLI11::CLI11)
+navmc_target_options(navmc)
+
+if(NAVMC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
