@@ -15,6 +15,15 @@ option(NAVMC_BUILD_BENCH "Build the Google Benchmark programs in tools/bench" ON
 set(NAVMC_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Reference data (shared/data); tests that need it skip when it is absent")
 
+# Link-time optimization in optimized builds: the hot paths cross library boundaries
+# (strapdown -> gravity -> attitude). It does not change floating-point semantics.
+include(CheckIPOSupported)
+check_ipo_supported(RESULT NAVMC_IPO_SUPPORTED OUTPUT _navmc_ipo_msg LANGUAGES CXX)
+if(NAVMC_IPO_SUPPORTED)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE ON)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO ON)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(NavmcOptions)
 include(NavmcDependencies)

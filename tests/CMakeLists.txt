@@ -18,3 +18,13 @@ navmc_add_test(aircraft_test SOURCES kinematic_trajectory_test.cpp LIBS navmc_ai
 
 add_test(NAME cli_smoke COMMAND navmc --version)
 set_tests_properties(cli_smoke PROPERTIES PASS_REGULAR_EXPRESSION "navmc [0-9]+\\.[0-9]+\\.[0-9]+")
+
+# The command-line program: version, the demo's figures, and exit code 2 on bad input.
+add_test(NAME cli_demo_json COMMAND navmc demo --json)
+set_tests_properties(cli_demo_json PROPERTIES PASS_REGULAR_EXPRESSION "\"closure\": \\{\"final_pos_m\": ")
+add_test(NAME cli_bad_preset_exits_2
+         COMMAND sh -c "\"$0\" demo --preset no_such_preset; test $? -eq 2" $<TARGET_FILE:navmc>)
+add_test(NAME cli_bad_rate_exits_2
+         COMMAND sh -c "\"$0\" demo --rate-hz 3; test $? -eq 2" $<TARGET_FILE:navmc>)
+add_test(NAME cli_unknown_option_exits_2
+         COMMAND sh -c "\"$0\" demo --no-such-option; test $? -eq 2" $<TARGET_FILE:navmc>)

@@ -146,9 +146,8 @@ TEST(InverseIns, IncrementsAreIntegralsOfTrueRateAndSpecificForce) {
   for (std::size_t k = 0; k + kSub < fine.size(); k += kSub) {
     // WHEN the inverse INS gives the increments over [k, k + 10 ms]
     const nav::ImuIncrement inc = inv.step(fine[k + kSub].pva, dt);
-    // Simpson: ∫ x dt ≈ h/3 (x0 + 4x1 + 2x2 + ... + xN), in the body frame at the start of
-    // the interval (to first order the frame rotation over 10 ms changes Δv by ½Δθ×Δv,
-    // which is compensated here the same way the mechanization does).
+    // Simpson: ∫ x dt ≈ h/3 (x0 + 4x1 + 2x2 + ... + xN), with ω_ib_b and f_ib_b in the
+    // body axes of each instant — exactly what integrating gyros and accelerometers deliver.
     Vec3 iw = Vec3::Zero(), iv = Vec3::Zero();
     for (int j = 0; j <= kSub; ++j) {
       Vec3 w, f;
@@ -164,11 +163,12 @@ TEST(InverseIns, IncrementsAreIntegralsOfTrueRateAndSpecificForce) {
   }
   std::printf("inverse INS vs integrated truth rates: max |dtheta err| %.3e rad, max |dv err| %.3e m/s\n",
               max_dtheta_err, max_dv_err);
-  // THEN they agree to the algorithms' second-order terms over one interval:
-  // |Δθ|^2/2 ~ (0.1 rad/s * 0.01 s)^2 / 2 = 5e-7 rad relative to ∫ω dt; likewise for Δv
-  // the body rotation within the interval ~ |Δθ| |Δv| / 2 ~ 1e-3 * 0.2 / 2.
-  constexpr double kTolDtheta_rad = 1e-7;
-  constexpr double kTolDv_mps = 1.5e-4;
+  // THEN they agree to the truncation error of the two-sample coning and sculling
+  // algorithms the increments were solved through (third order in the increments:
+  // |Δθ|^2 |Δθ| ~ (0.1 rad/s · 0.01 s)^3 = 1e-9 rad; |Δθ| |Δθ_dot| dt |Δv| ~ 1e-5 m/s at 2 g),
+  // with Simpson's own error (h^4 ~ 1e-12) far below. Measured: 3.4e-11 rad, 1.1e-6 m/s.
+  constexpr double kTolDtheta_rad = 1e-9;
+  constexpr double kTolDv_mps = 1e-5;
   EXPECT_LT(max_dtheta_err, kTolDtheta_rad);
   EXPECT_LT(max_dv_err, kTolDv_mps);
 }

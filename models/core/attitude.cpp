@@ -17,9 +17,10 @@ Quat quat_from_rotvec(const Vec3& phi) {
   const double a2 = phi.squaredNorm();
   const double a = std::sqrt(a2);
   double w, k;  // q = [cos(a/2), k * phi], k = sin(a/2)/a
-  if (a < kSmallAngle_rad) {
-    w = 1.0 - a2 / 8.0 + a2 * a2 / 384.0;
-    k = 0.5 - a2 / 48.0 + a2 * a2 / 3840.0;
+  if (a < kExpSeriesAngle_rad) {
+    const double x = 0.25 * a2;  // (a/2)^2; next terms x^5/10! and x^5/11! < 3e-20
+    w = 1.0 - x * (1.0 / 2.0 - x * (1.0 / 24.0 - x * (1.0 / 720.0 - x * (1.0 / 40320.0))));
+    k = 0.5 * (1.0 - x * (1.0 / 6.0 - x * (1.0 / 120.0 - x * (1.0 / 5040.0 - x * (1.0 / 362880.0)))));
   } else {
     w = std::cos(0.5 * a);
     k = std::sin(0.5 * a) / a;
@@ -49,9 +50,10 @@ Mat3 dcm_from_rotvec(const Vec3& phi) {
   const double a2 = phi.squaredNorm();
   const double a = std::sqrt(a2);
   double s, c;  // C = I + s [phi x] + c [phi x]^2, s = sin(a)/a, c = (1 - cos a)/a^2
-  if (a < kSmallAngle_rad) {
-    s = 1.0 - a2 / 6.0 + a2 * a2 / 120.0;
-    c = 0.5 - a2 / 24.0 + a2 * a2 / 720.0;
+  if (a < kExpSeriesAngle_rad) {
+    // next terms a^10/11! and a^10/12! < 3e-18 at a = 0.1
+    s = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0))));
+    c = 0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0 - a2 * (1.0 / 3628800.0))));
   } else {
     s = std::sin(a) / a;
     c = (1.0 - std::cos(a)) / a2;
@@ -123,16 +125,21 @@ Euler321 euler_from_dcm(const Mat3& C) {
   Euler321 e;
   const double horiz = std::hypot(C(0, 0), C(1, 0));  // |cos(pitch)|
   e.pitch = std::atan2(-C(2, 0), horiz);
-  // At gimbal lock (cos(pitch) ~ 0) roll and yaw are not separable: set roll = 0 and
-  // give the rotation about the vertical to yaw. 1e-12 keeps the branch's own rounding
-  // (O(1e-16) in C) far below the 1e-12 rad the round trip allows.
-  if (horiz < 1e-12) {
+  // At gimbal lock (cos(pitch) = 0) roll and yaw are not separable: roll = 0 and the
+  // rotation about the vertical goes to yaw, from C e_y = R_z(yaw) e_y. Below 1e-15 the
+  // convention costs < 1e-15 rad.
+  if (horiz < 1e-15) {
     e.roll = 0.0;
     e.yaw = std::atan2(-C(0, 1), C(1, 1));
-  } else {
-    e.roll = std::atan2(C(2, 1), C(2, 2));
-    e.yaw = std::atan2(C(1, 0), C(0, 0));
+    return e;
   }
+  // Yaw from the first column. Near gimbal lock those elements are tiny and yaw is
+  // ill conditioned, so roll is not taken from the (equally tiny) third row but from
+  // R_z(yaw)^T C = R_y(pitch) R_x(roll), whose middle row is [0, cos roll, −sin roll] at
+  // full magnitude: roll then absorbs any error in yaw and the pair reproduces C.
+  e.yaw = std::atan2(C(1, 0), C(0, 0));
+  const double cy = std::cos(e.yaw), sy = std::sin(e.yaw);
+  e.roll = std::atan2(sy * C(0, 2) - cy * C(1, 2), cy * C(1, 1) - sy * C(0, 1));
   return e;
 }
 

@@ -21,8 +21,11 @@
 
 namespace navmc::att {
 
-/// Below this angle exp/log use Taylor series (their truncation error is < 1e-17 there).
+/// Below this angle log uses a Taylor series (truncation error < 1e-17 there).
 inline constexpr double kSmallAngle_rad = 1e-4;
+/// Below this angle exp uses Taylor series through the 8th power of the angle (truncation
+/// error < 1e-19): cheaper than sin/cos for the per-step increments of an IMU.
+inline constexpr double kExpSeriesAngle_rad = 0.1;
 
 /// 3-2-1 Euler angles [rad]: roll about x, pitch about y, yaw about z.
 struct Euler321 {

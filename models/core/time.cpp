@@ -10,6 +10,7 @@ Ticks period_from_rate_hz(double rate_hz, const std::string& field) {
   require(std::isfinite(rate_hz) && rate_hz > 0.0, field, rate_hz, "must be a positive rate in Hz");
   const double period_ns = 1e9 / rate_hz;
   const double rounded = std::round(period_ns);
+  require(rounded < 9.2e18, field, rate_hz, "gives a period beyond the 64-bit nanosecond clock (~292 years)");
   require(rounded >= 1.0 && std::abs(period_ns - rounded) < 1e-6, field, rate_hz,
           "must divide one second into a whole number of nanoseconds");
   return static_cast<Ticks>(rounded);
@@ -20,6 +21,7 @@ Ticks ticks_from_seconds(double seconds, const std::string& field) {
           "must be a finite, non-negative time in seconds");
   const double ns = seconds * 1e9;
   const double rounded = std::round(ns);
+  require(rounded < 9.2e18, field, seconds, "is beyond the 64-bit nanosecond clock (~292 years)");
   require(std::abs(ns - rounded) <= 1.0, field, seconds, "must be a whole number of nanoseconds");
   return static_cast<Ticks>(rounded);
 }

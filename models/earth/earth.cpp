@@ -55,27 +55,27 @@ Vec3 gravity_n(double sL, double cL, double h) {
   const double x = (RE + h) * cL;
   const double z = (RE * (1.0 - wgs84::kE2) + h) * sL;
   const double r2 = x * x + z * z;
-  const double r = std::sqrt(r2);
-  const double t = z / r, t2 = t * t;
-  const double ar2 = wgs84::kA_m * wgs84::kA_m / r2;  // (a/r)^2
-  // Legendre polynomials P2n(t) and their derivatives.
+  const double inv_r = 1.0 / std::sqrt(r2);
+  const double t = z * inv_r, t2 = t * t;
+  const double ar2 = wgs84::kA_m * wgs84::kA_m * inv_r * inv_r;  // (a/r)^2
+  // Legendre polynomials P2n(t) and their derivatives dP2n/dt.
   const double P2 = 0.5 * (3.0 * t2 - 1.0);
-  const double P4 = (35.0 * t2 * t2 - 30.0 * t2 + 3.0) / 8.0;
-  const double P6 = (((231.0 * t2 - 315.0) * t2 + 105.0) * t2 - 5.0) / 16.0;
-  const double P8 = ((((6435.0 * t2 - 12012.0) * t2 + 6930.0) * t2 - 1260.0) * t2 + 35.0) / 128.0;
+  const double P4 = (35.0 * t2 * t2 - 30.0 * t2 + 3.0) * (1.0 / 8.0);
+  const double P6 = (((231.0 * t2 - 315.0) * t2 + 105.0) * t2 - 5.0) * (1.0 / 16.0);
+  const double P8 = ((((6435.0 * t2 - 12012.0) * t2 + 6930.0) * t2 - 1260.0) * t2 + 35.0) * (1.0 / 128.0);
   const double dP2 = 3.0 * t;
-  const double dP4 = (140.0 * t2 - 60.0) * t / 8.0;
-  const double dP6 = ((1386.0 * t2 - 1260.0) * t2 + 210.0) * t / 16.0;
-  const double dP8 = (((51480.0 * t2 - 72072.0) * t2 + 27720.0) * t2 - 2520.0) * t / 128.0;
-  const double k1 = J[0] * ar2, k2 = J[1] * ar2 * ar2, k3 = J[2] * ar2 * ar2 * ar2,
-               k4 = J[3] * ar2 * ar2 * ar2 * ar2;
-  const double GMr = wgs84::kGM_m3ps2 / r;
-  const double dV_dr = -GMr / r * (1.0 - 3.0 * k1 * P2 - 5.0 * k2 * P4 - 7.0 * k3 * P6 - 9.0 * k4 * P8);
-  const double dV_dt = -GMr * (k1 * dP2 + k2 * dP4 + k3 * dP6 + k4 * dP8);
+  const double dP4 = (140.0 * t2 - 60.0) * t * (1.0 / 8.0);
+  const double dP6 = ((1386.0 * t2 - 1260.0) * t2 + 210.0) * t * (1.0 / 16.0);
+  const double dP8 = (((51480.0 * t2 - 72072.0) * t2 + 27720.0) * t2 - 2520.0) * t * (1.0 / 128.0);
+  const double ar4 = ar2 * ar2;
+  const double k1 = J[0] * ar2, k2 = J[1] * ar4, k3 = J[2] * ar4 * ar2, k4 = J[3] * ar4 * ar4;
+  const double GMr = wgs84::kGM_m3ps2 * inv_r;
+  const double dV_dr = -GMr * inv_r * (1.0 - 3.0 * k1 * P2 - 5.0 * k2 * P4 - 7.0 * k3 * P6 - 9.0 * k4 * P8);
+  const double dV_dt_r = -GMr * inv_r * (k1 * dP2 + k2 * dP4 + k3 * dP6 + k4 * dP8);  // (dV/dt) / r
   const double w2 = wgs84::kOmegaIE_rps * wgs84::kOmegaIE_rps;
   // grad V = dV/dr * r_hat + dV/dt * (z_hat - t r_hat) / r, plus the centrifugal w^2 (x, y, 0).
-  const double gx = (dV_dr - dV_dt * t / r) * (x / r) + w2 * x;
-  const double gz = dV_dr * t + dV_dt * (1.0 - t2) / r;
+  const double gx = (dV_dr - dV_dt_r * t) * (x * inv_r) + w2 * x;
+  const double gz = dV_dr * t + dV_dt_r * (1.0 - t2);
   return Vec3(-sL * gx + cL * gz, 0.0, -cL * gx - sL * gz);
 }
 
@@ -99,7 +99,7 @@ Vec3 ecef_from_lla(const Lla& p) {
 Lla lla_from_ecef(const Vec3& r) {
   constexpr double a2 = wgs84::kA_m * wgs84::kA_m;
   constexpr double e2 = wgs84::kE2, e4 = e2 * e2;
-  if (!(r.squaredNorm() > 50e3 * 50e3)) {
+  if (!r.allFinite() || !(r.squaredNorm() > 50e3 * 50e3)) {
     throw std::domain_error("earth::lla_from_ecef: point within 50 km of the Earth's centre (or not finite)");
   }
   const double rho2 = r.x() * r.x() + r.y() * r.y();

@@ -22,13 +22,16 @@ EpochTerms terms_from(const earth::Pva& pva, double sL, double cL, const earth::
   EpochTerms e;
   e.sin_lat = sL;
   e.cos_lat = cL;
+  e.rn = R.meridian + pva.pos.h;
+  e.re = R.transverse + pva.pos.h;
   const Vec3& v = pva.v_eb_n;
-  const double rn = R.meridian + pva.pos.h, re = R.transverse + pva.pos.h;
+  const double inv_rn = 1.0 / e.rn;
+  const double ve_re = v.y() / e.re;
   const Vec3 w_ie(wgs84::kOmegaIE_rps * cL, 0.0, -wgs84::kOmegaIE_rps * sL);
-  const Vec3 w_en(v.y() / re, -v.x() / rn, -v.y() * sL / (cL * re));  // Groves eq. 5.44
+  const Vec3 w_en(ve_re, -v.x() * inv_rn, -ve_re * sL / cL);  // Groves eq. 5.44
   e.omega_in_n = w_ie + w_en;
   e.a_gc_n = earth::gravity_n(sL, cL, pva.pos.h) - (w_en + 2.0 * w_ie).cross(v);
-  e.pos_rate = Vec3(v.x() / rn, v.y() / (re * cL), -v.z());
+  e.pos_rate = Vec3(v.x() * inv_rn, ve_re / cL, -v.z());
   return e;
 }
 
@@ -57,27 +60,6 @@ void advance_history(StrapdownState& s, const earth::Pva& next, const EpochTerms
   s.has_prev = true;
 }
 
-namespace detail {
-
-Vec3 body_rotation(bool coning, const Vec3& dtheta, const Vec3& prev_dtheta) {
-  return coning ? Vec3(dtheta + prev_dtheta.cross(dtheta) / 12.0) : dtheta;
-}
-
-Vec3 specific_force_increment(bool sculling, const ImuIncrement& inc, const ImuIncrement& prev) {
-  Vec3 dv = inc.dv_ib_b + 0.5 * inc.dtheta_ib_b.cross(inc.dv_ib_b);
-  if (sculling) {
-    dv += (prev.dtheta_ib_b.cross(inc.dv_ib_b) + prev.dv_ib_b.cross(inc.dtheta_ib_b)) / 12.0;
-  }
-  return dv;
-}
-
-Vec3 velocity_frame_rotation(const StrapdownState& s, double dt) {
-  return (1.5 * s.now.omega_in_n - 0.5 * s.prev.omega_in_n) * dt;
-}
-
-Vec3 gravity_coriolis_mid(const StrapdownState& s) { return 1.5 * s.now.a_gc_n - 0.5 * s.prev.a_gc_n; }
-
-}  // namespace detail
 
 void strapdown_step(const StrapdownConfig& cfg, StrapdownState& s, const ImuIncrement& inc,
                     double dt, double h_ref_m) {
@@ -117,22 +99,36 @@ void strapdown_step(const StrapdownConfig& cfg, StrapdownState& s, const ImuIncr
   next.pos.h = p.pos.h + dt * (c_new * hdot1 + c_now * r0.z() + c_old * rm.z());
   if (damped) next.pos.h -= 3.0 / cfg.vertical_time_constant_s * h_err * dt;
 
-  // Latitude: R_N at the latitude predicted by second-order extrapolation; sin(lat) of
-  // the prediction by its Taylor series about lat_k (|δ| < 1e-5 rad, error < 1e-16).
+  // Latitude: R_N at the latitude predicted by second-order extrapolation, by its Taylor
+  // series about lat_k: dR_N/dlat = 3 R_N e^2 sinL cosL / (1 − e^2 sin^2 L) (for |δ| < 1e-5
+  // rad the neglected δ^2 term is < 1e-11 of R_N).
   const double dlat_pred = dt * (s.has_prev ? 1.5 * r0.x() - 0.5 * rm.x() : r0.x());
-  const double sin_pred = s.now.sin_lat + s.now.cos_lat * dlat_pred -
-                          0.5 * s.now.sin_lat * dlat_pred * dlat_pred;
-  const earth::Radii Rp = earth::radii_from_sin(sin_pred);
-  const double latdot1 = next.v_eb_n.x() / (Rp.meridian + next.pos.h);
+  const double sL0 = s.now.sin_lat, cL0 = s.now.cos_lat;
+  const double RN0 = s.now.rn - p.pos.h;
+  const double RN_pred = RN0 * (1.0 + 3.0 * wgs84::kE2 * sL0 * cL0 * dlat_pred / (1.0 - wgs84::kE2 * sL0 * sL0));
+  const double latdot1 = next.v_eb_n.x() / (RN_pred + next.pos.h);
   next.pos.lat = p.pos.lat + dt * (c_new * latdot1 + c_now * r0.x() + c_old * rm.x());
 
-  const double sL1 = std::sin(next.pos.lat), cL1 = std::cos(next.pos.lat);
-  const earth::Radii R1 = earth::radii_from_sin(sL1);
-  const double londot1 = next.v_eb_n.y() / ((R1.transverse + next.pos.h) * cL1);
-  next.pos.lon = p.pos.lon + dt * (c_new * londot1 + c_now * r0.y() + c_old * rm.y());
-
-  // Epoch k+1 terms (the attitude step needs ω_in_n at k+1).
-  const EpochTerms e1 = terms_from(next, sL1, cL1, R1);
+  // Epoch k+1 terms (longitude rate for the position step, ω_in_n for the attitude step).
+  // sin and cos of the new latitude by angle addition from epoch k: the step δ is tiny
+  // (|δ| = |v_N| dt / R < 1e-4 rad for any aircraft at dt <= 1 s), so sin δ and 1 − cos δ
+  // are exact to double precision with two series terms (next terms < δ^5/120 ~ 1e-22).
+  // The rounding this accumulates is a random walk of ~1e-16 per step (1e-13 after 1e6
+  // steps, i.e. < 1e-14 m/s^2 in gravity); larger steps use sin/cos directly.
+  double sL1, cL1;
+  const double dlat = next.pos.lat - p.pos.lat;
+  if (std::abs(dlat) < 1e-4) {
+    const double d2 = dlat * dlat;
+    const double sin_d = dlat * (1.0 - d2 * (1.0 / 6.0));
+    const double omc_d = 0.5 * d2 * (1.0 - d2 * (1.0 / 12.0));  // 1 − cos δ
+    sL1 = s.now.sin_lat + (s.now.cos_lat * sin_d - s.now.sin_lat * omc_d);
+    cL1 = s.now.cos_lat - (s.now.sin_lat * sin_d + s.now.cos_lat * omc_d);
+  } else {
+    sL1 = std::sin(next.pos.lat);
+    cL1 = std::cos(next.pos.lat);
+  }
+  const EpochTerms e1 = terms_from(next, sL1, cL1, earth::radii_from_sin(sL1));
+  next.pos.lon = p.pos.lon + dt * (c_new * e1.pos_rate.y() + c_now * r0.y() + c_old * rm.y());
 
   // Step 5: attitude.
   const Vec3 zeta = 0.5 * (s.now.omega_in_n + e1.omega_in_n) * dt;

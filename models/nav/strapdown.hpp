@@ -65,6 +65,8 @@ struct StrapdownConfig {
 /// inverse so both use bit-identical terms.
 struct EpochTerms {
   double sin_lat = 0.0, cos_lat = 1.0;
+  double rn = 0.0;                 ///< [m] R_N + h
+  double re = 0.0;                 ///< [m] R_E + h
   Vec3 omega_in_n = Vec3::Zero();  ///< [rad/s] ω_ie_n + ω_en_n
   Vec3 a_gc_n = Vec3::Zero();      ///< [m/s^2] g_n − (ω_en_n + 2ω_ie_n) × v_eb_n
   Vec3 pos_rate = Vec3::Zero();    ///< [rad/s, rad/s, m/s] (dlat/dt, dlon/dt, dh/dt)
@@ -95,16 +97,26 @@ void advance_history(StrapdownState& s, const earth::Pva& next, const EpochTerms
 void strapdown_step(const StrapdownConfig& cfg, StrapdownState& s, const ImuIncrement& inc,
                     double dt, double h_ref_m = 0.0);
 
-/// The parts of one step that are shared with the inverse (see strapdown.cpp).
+/// The parts of one step that are shared with the inverse (inline: they sit in the hot path).
 namespace detail {
 /// Body rotation vector φ from Δθ (step 1).
-Vec3 body_rotation(bool coning, const Vec3& dtheta, const Vec3& prev_dtheta);
+inline Vec3 body_rotation(bool coning, const Vec3& dtheta, const Vec3& prev_dtheta) {
+  return coning ? Vec3(dtheta + prev_dtheta.cross(dtheta) * (1.0 / 12.0)) : dtheta;
+}
 /// Δv_sf_b from Δv (step 2).
-Vec3 specific_force_increment(bool sculling, const ImuIncrement& inc, const ImuIncrement& prev);
+inline Vec3 specific_force_increment(bool sculling, const ImuIncrement& inc, const ImuIncrement& prev) {
+  Vec3 dv = inc.dv_ib_b + 0.5 * inc.dtheta_ib_b.cross(inc.dv_ib_b);
+  if (sculling) {
+    dv += (prev.dtheta_ib_b.cross(inc.dv_ib_b) + prev.dv_ib_b.cross(inc.dtheta_ib_b)) * (1.0 / 12.0);
+  }
+  return dv;
+}
 /// ζ_v for the velocity step (step 3).
-Vec3 velocity_frame_rotation(const StrapdownState& s, double dt);
+inline Vec3 velocity_frame_rotation(const StrapdownState& s, double dt) {
+  return (1.5 * s.now.omega_in_n - 0.5 * s.prev.omega_in_n) * dt;
+}
 /// a_gc at mid-interval (step 3).
-Vec3 gravity_coriolis_mid(const StrapdownState& s);
+inline Vec3 gravity_coriolis_mid(const StrapdownState& s) { return 1.5 * s.now.a_gc_n - 0.5 * s.prev.a_gc_n; }
 }  // namespace detail
 
 }  // namespace navmc::nav
