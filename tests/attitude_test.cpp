@@ -285,25 +285,24 @@ TEST(AttitudeRoundTrip, GimbalLock) {
   report.expect_all_below(kRoundTripTol_rad, "GimbalLock");
 }
 
-// BUG (reported): euler_from_dcm loses ~6e-16/cos(pitch) rad near gimbal lock when the DCM's
-// entries carry absolute (not relative) rounding, as every DCM from a quaternion or an
-// integrator does: yaw = atan2(C10, C00) and roll = atan2(C21, C22) are taken from entries
-// of size cos(pitch). Measured: 6e-12 rad at pi/2 - 1e-4, 8e-6 at pi/2 - 1e-10, 6e-4 at
-// pi/2 - 1e-12. And the gimbal branch (horiz < 1e-12, roll := 0) itself costs up to
-// ~2 cos(pitch) rad, i.e. 1.8e-12 at pi/2 - 9e-13. Left failing for the lead.
+// Regression: euler_from_dcm once took yaw and roll from entries of size cos(pitch) and lost
+// ~6e-16/cos(pitch) rad for DCMs with absolute rounding (any DCM from a quaternion or an
+// integrator): 6e-12 rad at pi/2 - 1e-4, 8e-6 at pi/2 - 1e-10, 6e-4 at pi/2 - 1e-12; and its
+// gimbal branch (roll := 0 below cos(pitch) = 1e-12) cost ~2 cos(pitch), 1.8e-12 rad at
+// pi/2 - 9e-13. Both regimes are sampled here.
 TEST(AttitudeRoundTrip, NearGimbalLock) {
-  // GIVEN pitch = +-(pi/2 - d), d = 5e-13 ... 1e-3, on both sides of the switch to the
-  // gimbal-lock branch in euler_from_dcm (|cos(pitch)| < 1e-12), with roll and yaw random
+  // GIVEN pitch = +-(pi/2 - d), d = 1e-16 ... 1e-3, on both sides of euler_from_dcm's switch
+  // to its gimbal-lock branch (cos(pitch) below ~1e-15; formerly 1e-12), roll and yaw random
   std::mt19937_64 rng(kSeedEdgeAxes);
   std::uniform_real_distribution<double> ang(-kPi, kPi);
   RoundTripReport report;
-  for (double d : {5e-13, 9e-13, 1e-12, 2e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5,
-                   1e-4, 1e-3}) {
+  for (double d : {1e-16, 6e-16, 1e-15, 2e-15, 1e-14, 5e-13, 9e-13, 1e-12, 2e-12, 1e-11, 1e-10,
+                   1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3}) {
     for (double sign : {1.0, -1.0}) {
       const double pitch = sign * (kHalfPi - d);
       for (int i = 0; i < 20; ++i) {
         const double roll = ang(rng), yaw = ang(rng);
-        report.run(from_euler(fmt("pitch = %+g*(pi/2 - %.0e), roll %.3f", sign, d, roll),
+        report.run(from_euler(fmt("pitch = %+g*(pi/2 - %.1g), roll %.3f", sign, d, roll),
                               roll, pitch, yaw));
       }
     }

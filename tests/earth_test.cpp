@@ -198,8 +198,8 @@ TEST(LlaFromEcef, ThrowsForCentreAndNaN) {
 }
 
 TEST(LlaFromEcef, ThrowsForInfiniteInput) {
-  // BUG (reported): the guard `!(|r|^2 > 50 km^2)` lets +-inf through, and the result is
-  // NaN instead of the std::domain_error its own message ("... or not finite") promises.
+  // Regression: the guard `!(|r|^2 > 50 km^2)` once let +-inf through and returned NaN
+  // instead of the std::domain_error its message ("... or not finite") promises.
   const double inf = std::numeric_limits<double>::infinity();
   for (const Vec3& r : {Vec3(inf, 0.0, 0.0), Vec3(0.0, 0.0, -inf), Vec3(wgs84::kA_m, inf, 0.0)}) {
     try {

@@ -122,8 +122,8 @@ TEST(PeriodFromRate, ZeroNegativeAndNaNRejectedWithTheValue) {
 }
 
 TEST(PeriodFromRate, PeriodBeyondTickRangeIsRejected) {
-  // BUG (reported): period_from_rate_hz casts 1e9/rate to int64 without a range check;
-  // for rate < ~1.1e-10 Hz the cast overflows (undefined behaviour; INT64_MIN on x86-64).
+  // Regression: period_from_rate_hz once cast 1e9/rate to int64 unchecked; below ~1.1e-10 Hz
+  // the cast overflowed (undefined behaviour; INT64_MIN on x86-64).
   // GIVEN a rate so low that its period (1e21 ns) does not fit in a Ticks (int64, max
   // ~9.2e18 ns = 292 years)
   // WHEN converted  THEN a ConfigError naming the field, not an overflowed integer
@@ -172,8 +172,8 @@ TEST(TicksFromSeconds, NegativeAndNonFiniteRejectedWithTheValue) {
 }
 
 TEST(TicksFromSeconds, BeyondTickRangeIsRejected) {
-  // BUG (reported): ticks_from_seconds casts seconds*1e9 to int64 without a range check;
-  // for seconds >= ~9.22e9 the cast overflows (undefined behaviour; INT64_MIN on x86-64).
+  // Regression: ticks_from_seconds once cast seconds*1e9 to int64 unchecked; from ~9.22e9 s
+  // the cast overflowed (undefined behaviour; INT64_MIN on x86-64).
   // GIVEN 1e10 s = 1e19 ns, more than a Ticks (int64, max ~9.2e18 ns) can hold
   // WHEN converted  THEN a ConfigError naming the field, not an overflowed integer
   try {
@@ -196,6 +196,22 @@ TEST(ToSeconds, ConvertsNanoseconds) {
   EXPECT_EQ(navmc::to_seconds(0), 0.0);
   EXPECT_EQ(navmc::to_seconds(navmc::kTicksPerSecond), 1.0);
   EXPECT_DOUBLE_EQ(navmc::to_seconds(10'000'000), 0.01);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(TicksFromSeconds, FractionalNanosecondsAreRejected) {
+  // 1.5 ns and 0.3 ns are not on the clock: silently rounding them would shift events.
+  for (double s : {1.5e-9, 0.3e-9, 0.1 + 0.5e-9}) {
+    try {
+      (void)navmc::ticks_from_seconds(s, "scenario.duration_s");
+      ADD_FAILURE() << s << " s was accepted";
+    } catch (const navmc::ConfigError& e) {
+      EXPECT_EQ(e.field(), "scenario.duration_s");
+    }
+  }
 }
 
 }  // namespace

@@ -15,13 +15,13 @@ Mat3 skew(const Vec3& v) {
 
 Quat quat_from_rotvec(const Vec3& phi) {
   const double a2 = phi.squaredNorm();
-  const double a = std::sqrt(a2);
   double w, k;  // q = [cos(a/2), k * phi], k = sin(a/2)/a
-  if (a < kExpSeriesAngle_rad) {
+  if (a2 < kExpSeriesAngle_rad * kExpSeriesAngle_rad) {
     const double x = 0.25 * a2;  // (a/2)^2; next terms x^5/10! and x^5/11! < 3e-20
     w = 1.0 - x * (1.0 / 2.0 - x * (1.0 / 24.0 - x * (1.0 / 720.0 - x * (1.0 / 40320.0))));
     k = 0.5 * (1.0 - x * (1.0 / 6.0 - x * (1.0 / 120.0 - x * (1.0 / 5040.0 - x * (1.0 / 362880.0)))));
   } else {
+    const double a = std::sqrt(a2);
     w = std::cos(0.5 * a);
     k = std::sin(0.5 * a) / a;
   }
@@ -48,13 +48,13 @@ Vec3 rotvec_from_quat(const Quat& q_in) {
 
 Mat3 dcm_from_rotvec(const Vec3& phi) {
   const double a2 = phi.squaredNorm();
-  const double a = std::sqrt(a2);
   double s, c;  // C = I + s [phi x] + c [phi x]^2, s = sin(a)/a, c = (1 - cos a)/a^2
-  if (a < kExpSeriesAngle_rad) {
+  if (a2 < kExpSeriesAngle_rad * kExpSeriesAngle_rad) {
     // next terms a^10/11! and a^10/12! < 3e-18 at a = 0.1
     s = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0))));
     c = 0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0 - a2 * (1.0 / 3628800.0))));
   } else {
+    const double a = std::sqrt(a2);
     s = std::sin(a) / a;
     c = (1.0 - std::cos(a)) / a2;
   }

@@ -1,5 +1,6 @@
 #include "core/time.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -22,7 +23,9 @@ Ticks ticks_from_seconds(double seconds, const std::string& field) {
   const double ns = seconds * 1e9;
   const double rounded = std::round(ns);
   require(rounded < 9.2e18, field, seconds, "is beyond the 64-bit nanosecond clock (~292 years)");
-  require(std::abs(ns - rounded) <= 1.0, field, seconds, "must be a whole number of nanoseconds");
+  // Whole nanoseconds, allowing for the rounding of seconds * 1e9 (a few ulp of ns).
+  const double tol = std::max(1e-3, 4.0 * (std::nextafter(std::abs(ns), INFINITY) - std::abs(ns)));
+  require(std::abs(ns - rounded) <= tol, field, seconds, "must be a whole number of nanoseconds");
   return static_cast<Ticks>(rounded);
 }
 

@@ -38,19 +38,21 @@ const NormalField& normal_field() {
 Radii radii(double lat) { return radii_from_sin(std::sin(lat)); }
 
 Radii radii_from_sin(double s) {
-  const double d2 = 1.0 - wgs84::kE2 * s * s;
-  const double d = std::sqrt(d2);
+  const double inv_d = 1.0 / std::sqrt(1.0 - wgs84::kE2 * s * s);
   Radii r;
-  r.transverse = wgs84::kA_m / d;
-  r.meridian = wgs84::kA_m * (1.0 - wgs84::kE2) / (d2 * d);
+  r.transverse = wgs84::kA_m * inv_d;
+  r.meridian = wgs84::kA_m * (1.0 - wgs84::kE2) * (inv_d * inv_d * inv_d);
   return r;
 }
 
 Vec3 gravity_n(double lat, double h) { return gravity_n(std::sin(lat), std::cos(lat), h); }
 
 Vec3 gravity_n(double sL, double cL, double h) {
+  return gravity_n(sL, cL, h, wgs84::kA_m / std::sqrt(1.0 - wgs84::kE2 * sL * sL));
+}
+
+Vec3 gravity_n(double sL, double cL, double h, double RE) {
   const double* J = normal_field().J;
-  const double RE = wgs84::kA_m / std::sqrt(1.0 - wgs84::kE2 * sL * sL);
   // ECEF position in the meridian plane (longitude does not matter: the field is zonal).
   const double x = (RE + h) * cL;
   const double z = (RE * (1.0 - wgs84::kE2) + h) * sL;

@@ -43,6 +43,9 @@ Radii radii_from_sin(double sin_lat);
 Vec3 gravity_n(double lat, double h);
 /// The same from sin(lat) and cos(lat), for callers that already hold them.
 Vec3 gravity_n(double sin_lat, double cos_lat, double h);
+/// The same with the transverse radius R_E at the latitude too (the mechanization's hot
+/// path holds all three).
+Vec3 gravity_n(double sin_lat, double cos_lat, double h, double transverse_radius);
 
 /// Earth rotation rate in NED, omega_ie_n = w_ie [cos L, 0, -sin L] [rad/s].
 Vec3 omega_ie_n(double lat);

@@ -27,11 +27,12 @@ EpochTerms terms_from(const earth::Pva& pva, double sL, double cL, const earth::
   const Vec3& v = pva.v_eb_n;
   const double inv_rn = 1.0 / e.rn;
   const double ve_re = v.y() / e.re;
+  const double ve_re_cL = ve_re / cL;  // dlon/dt
   const Vec3 w_ie(wgs84::kOmegaIE_rps * cL, 0.0, -wgs84::kOmegaIE_rps * sL);
-  const Vec3 w_en(ve_re, -v.x() * inv_rn, -ve_re * sL / cL);  // Groves eq. 5.44
+  const Vec3 w_en(ve_re, -v.x() * inv_rn, -ve_re_cL * sL);  // Groves eq. 5.44
   e.omega_in_n = w_ie + w_en;
-  e.a_gc_n = earth::gravity_n(sL, cL, pva.pos.h) - (w_en + 2.0 * w_ie).cross(v);
-  e.pos_rate = Vec3(v.x() * inv_rn, ve_re / cL, -v.z());
+  e.a_gc_n = earth::gravity_n(sL, cL, pva.pos.h, R.transverse) - (w_en + 2.0 * w_ie).cross(v);
+  e.pos_rate = Vec3(v.x() * inv_rn, ve_re_cL, -v.z());
   return e;
 }
 
@@ -71,6 +72,9 @@ void strapdown_step(const StrapdownConfig& cfg, StrapdownState& s, const ImuIncr
   const Vec3 dv_sf_b = detail::specific_force_increment(cs, inc, s.prev_increment);
   const Vec3 zeta_v = detail::velocity_frame_rotation(s, dt);
   const Vec3 dv_sf_n0 = p.q_b_n * dv_sf_b;
+  // The body-frame half of step 5 does not depend on the new position: form it first so
+  // that only the nav-frame rotation waits for epoch k+1.
+  const Quat q_body = p.q_b_n * att::quat_from_rotvec(phi_b);
   const Vec3 dv_sf_n = dv_sf_n0 - 0.5 * zeta_v.cross(dv_sf_n0);
 
   earth::Pva next;
@@ -132,8 +136,10 @@ void strapdown_step(const StrapdownConfig& cfg, StrapdownState& s, const ImuIncr
 
   // Step 5: attitude.
   const Vec3 zeta = 0.5 * (s.now.omega_in_n + e1.omega_in_n) * dt;
-  next.q_b_n = att::quat_from_rotvec(-zeta) * p.q_b_n * att::quat_from_rotvec(phi_b);
-  next.q_b_n.normalize();
+  next.q_b_n = att::quat_from_rotvec(-zeta) * q_body;
+  // Renormalize with one Newton step for 1/|q| (|q|^2 − 1 is O(1e-16) per step, so the
+  // step leaves O(1e-32)): q <- q (3 − |q|^2) / 2.
+  next.q_b_n.coeffs() *= 0.5 * (3.0 - next.q_b_n.squaredNorm());
 
   advance_history(s, next, e1, inc);
 }
