@@ -1,6 +1,7 @@
 add_executable(navmc navmc/main.cpp)
 target_include_directories(navmc PRIVATE "${CMAKE_BINARY_DIR}/generated")
 target_link_libraries(navmc PRIVATE navmc_imu navmc_aircraft CLI11::CLI11)
+add_dependencies(navmc navmc_version)
 navmc_target_options(navmc)
 
 if(NAVMC_BUILD_BENCH)
