@@ -30,6 +30,8 @@ include(NavmcDependencies)
 include(NavmcVersion)
 
 add_subdirectory(models)
+add_subdirectory(analysis)
+add_subdirectory(engine)
 add_subdirectory(tools)
 
 if(NAVMC_BUILD_TESTS)

@@ -3,9 +3,10 @@
 
 add_library(navmc_core
   core/time.cpp
-  core/attitude.cpp)
+  core/attitude.cpp
+  core/random.cpp)
 target_include_directories(navmc_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(navmc_core PUBLIC Eigen3::Eigen)
+target_link_libraries(navmc_core PUBLIC Eigen3::Eigen Random123::Random123)
 navmc_target_options(navmc_core)
 
 add_library(navmc_earth
@@ -19,7 +20,9 @@ target_link_libraries(navmc_nav PUBLIC navmc_earth)
 navmc_target_options(navmc_nav)
 
 add_library(navmc_imu
-  imu/inverse_ins.cpp)
+  imu/inverse_ins.cpp
+  imu/error_model.cpp
+  imu/grades.cpp)
 target_link_libraries(navmc_imu PUBLIC navmc_nav)
 navmc_target_options(navmc_imu)
 

@@ -11,9 +11,12 @@ function(navmc_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-navmc_add_test(core_test SOURCES attitude_test.cpp time_test.cpp LIBS navmc_core)
+navmc_add_test(core_test SOURCES attitude_test.cpp time_test.cpp random_test.cpp LIBS navmc_core Boost::headers)
 navmc_add_test(earth_test SOURCES earth_test.cpp LIBS navmc_earth GeographicLib::GeographicLib)
 navmc_add_test(nav_test SOURCES strapdown_test.cpp LIBS navmc_imu navmc_aircraft)
+navmc_add_test(imu_test SOURCES imu_error_test.cpp LIBS navmc_imu navmc_analysis)
+navmc_add_test(analysis_test SOURCES allan_test.cpp LIBS navmc_analysis Boost::headers)
+navmc_add_test(io_test SOURCES hdf5_test.cpp LIBS navmc_io)
 navmc_add_test(aircraft_test SOURCES kinematic_trajectory_test.cpp LIBS navmc_aircraft navmc_imu)
 
 add_test(NAME cli_smoke COMMAND navmc --version)

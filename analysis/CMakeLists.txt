@@ -1,0 +1,6 @@
+# Statistics and reductions over simulated data. Includes: #include "analysis/allan.hpp"
+add_library(navmc_analysis
+  allan.cpp)
+target_include_directories(navmc_analysis PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(navmc_analysis PUBLIC navmc_core)
+navmc_target_options(navmc_analysis)

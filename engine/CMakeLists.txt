@@ -1,0 +1,6 @@
+# What runs campaigns, and the only layer that touches files. Includes: #include "engine/io/hdf5.hpp"
+add_library(navmc_io
+  io/hdf5.cpp)
+target_include_directories(navmc_io PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(navmc_io PUBLIC HDF5::HDF5)
+navmc_target_options(navmc_io)

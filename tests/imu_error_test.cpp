@@ -1,0 +1,283 @@
+// IMU error model (paper eq. 18–20) and grade presets.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "core/attitude.hpp"
+#include "core/error.hpp"
+#include "imu/error_model.hpp"
+#include "imu/grades.hpp"
+
+namespace navmc::imu {
+namespace {
+
+constexpr Ticks k100Hz = 10'000'000;
+constexpr double kDt = 0.01;
+
+nav::ImuIncrement constant_motion() {
+  // A constant rotation rate and specific force, as in a steady manoeuvre.
+  nav::ImuIncrement in;
+  in.dtheta_ib_b = Vec3(0.3, -0.2, 0.5) * kDt;      // [rad/s]·dt
+  in.dv_ib_b = Vec3(1.5, -0.7, -9.81) * kDt;        // [m/s²]·dt
+  return in;
+}
+
+/// eq. 19 written out independently of the library: q = [cos ½θ, θ/|θ| sin ½θ] → DCM.
+Mat3 eq19_dcm(const Vec3& theta) {
+  const double a = theta.norm();
+  const Vec3 u = theta / a;
+  const double w = std::cos(0.5 * a), s = std::sin(0.5 * a);
+  const double x = u.x() * s, y = u.y() * s, z = u.z() * s;
+  Mat3 C;
+  C << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+       2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+       2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
+  return C;
+}
+
+TEST(ImuErrorModel, MisalignmentAndScaleFactorFollowEq18To20) {
+  // GIVEN a triad pair with only misalignment and scale factor (no noise, no bias)
+  ImuErrorConfig cfg;
+  cfg.gyro.misalignment_rad = 1e-3;
+  cfg.gyro.scale_factor = 500e-6;
+  cfg.accel.misalignment_rad = 2e-3;
+  cfg.accel.scale_factor = 300e-6;
+  ImuErrorModel m(cfg, 7, 3, 1, k100Hz);
+  const TurnOnErrors& t = m.turn_on();
+  ASSERT_GT(t.misalignment_g_rad.norm(), 0.0);
+  ASSERT_GT(t.scale_factor_a.norm(), 0.0);
+  // WHEN a constant rate and specific force pass through it
+  const nav::ImuIncrement in = constant_motion();
+  const nav::ImuIncrement out = m.apply(in);
+  // THEN the output is exactly C_m C_s x (eq. 18 without noise terms)
+  const Vec3 want_g = eq19_dcm(t.misalignment_g_rad) *
+                      (Mat3::Identity() + Mat3(t.scale_factor_g.asDiagonal())) * in.dtheta_ib_b;
+  const Vec3 want_a = eq19_dcm(t.misalignment_a_rad) *
+                      (Mat3::Identity() + Mat3(t.scale_factor_a.asDiagonal())) * in.dv_ib_b;
+  constexpr double kRelTol = 1e-12;  // the acceptance bound; rounding is ~1e-16
+  EXPECT_LT((out.dtheta_ib_b - want_g).norm(), kRelTol * in.dtheta_ib_b.norm());
+  EXPECT_LT((out.dv_ib_b - want_a).norm(), kRelTol * in.dv_ib_b.norm());
+  // AND the errors have the size of what was configured
+  EXPECT_LT(t.misalignment_g_rad.norm(), 6e-3);
+  EXPECT_LT(t.scale_factor_g.cwiseAbs().maxCoeff(), 6 * 500e-6);
+}
+
+TEST(ImuErrorModel, ZeroConfigIsTransparent) {
+  ImuErrorModel m(ImuErrorConfig{}, 1, 0, 0, k100Hz);
+  const nav::ImuIncrement in = constant_motion();
+  for (int k = 0; k < 10; ++k) {
+    const nav::ImuIncrement out = m.apply(in);
+    EXPECT_EQ(out.dtheta_ib_b, in.dtheta_ib_b);
+    EXPECT_EQ(out.dv_ib_b, in.dv_ib_b);
+  }
+}
+
+TEST(ImuErrorModel, TurnOnBiasIsConstantWithinARunAndHasItsSigmaAcrossRuns) {
+  // GIVEN only a bias repeatability of σ = 1 deg/h
+  ImuErrorConfig cfg;
+  const double sigma = 1.0 * std::numbers::pi / 180.0 / 3600.0;
+  cfg.gyro.bias_repeatability = sigma;
+  const nav::ImuIncrement in = constant_motion();
+  // WHEN 2000 runs are drawn
+  constexpr int kRuns = 2000;
+  double sum2 = 0.0;
+  for (int r = 0; r < kRuns; ++r) {
+    ImuErrorModel m(cfg, 11, r, 0, k100Hz);
+    const Vec3 e0 = (m.apply(in).dtheta_ib_b - in.dtheta_ib_b) / kDt;
+    const Vec3 e1 = (m.apply(in).dtheta_ib_b - in.dtheta_ib_b) / kDt;
+    ASSERT_LT((e0 - e1).norm(), 1e-15);  // constant within the run
+    ASSERT_LT((e0 - m.turn_on().bias_repeatability_g).norm(), 1e-15);
+    sum2 += e0.squaredNorm();
+  }
+  // THEN the sample variance over 3·2000 values matches σ² within its 99.9 % band
+  // (χ²/n with n = 6000 has relative σ sqrt(2/n) = 1.8 %; 3.3σ = 6 %).
+  const double var = sum2 / (3.0 * kRuns);
+  EXPECT_NEAR(var / (sigma * sigma), 1.0, 0.06);
+}
+
+TEST(ImuErrorModel, WhiteNoisePerSampleSigmaIsDensityTimesRootDt) {
+  // GIVEN ARW 0.15 deg/sqrt(h) and VRW 0.06 m/s/sqrt(h) (STIM300 class)
+  ImuErrorConfig cfg;
+  cfg.gyro.noise_density = 0.15 * std::numbers::pi / 180.0 / 60.0;
+  cfg.accel.noise_density = 0.06 / 60.0;
+  ImuErrorModel m(cfg, 5, 0, 0, k100Hz);
+  const nav::ImuIncrement in = constant_motion();
+  constexpr int kN = 200'000;
+  Vec3 s2g = Vec3::Zero(), s2a = Vec3::Zero();
+  for (int k = 0; k < kN; ++k) {
+    const nav::ImuIncrement out = m.apply(in);
+    s2g += (out.dtheta_ib_b - in.dtheta_ib_b).cwiseAbs2();
+    s2a += (out.dv_ib_b - in.dv_ib_b).cwiseAbs2();
+  }
+  // THEN σ per increment = N·sqrt(dt): variance within 5 standard errors (sqrt(2/N) = 0.32 %)
+  const double tol = 5.0 * std::sqrt(2.0 / kN);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(s2g[i] / kN / (cfg.gyro.noise_density * cfg.gyro.noise_density * kDt), 1.0, tol) << i;
+    EXPECT_NEAR(s2a[i] / kN / (cfg.accel.noise_density * cfg.accel.noise_density * kDt), 1.0, tol) << i;
+  }
+}
+
+TEST(ImuErrorModel, SameSeedIsBitIdenticalAndInstancesDiffer) {
+  const ImuErrorConfig cfg = grade_preset("consumer").config;
+  ImuErrorModel a(cfg, 42, 9, 1, k100Hz), b(cfg, 42, 9, 1, k100Hz), c(cfg, 42, 9, 2, k100Hz);
+  const nav::ImuIncrement in = constant_motion();
+  bool differs = false;
+  for (int k = 0; k < 1000; ++k) {
+    const nav::ImuIncrement oa = a.apply(in), ob = b.apply(in), oc = c.apply(in);
+    ASSERT_EQ(oa.dtheta_ib_b, ob.dtheta_ib_b) << k;
+    ASSERT_EQ(oa.dv_ib_b, ob.dv_ib_b) << k;
+    differs = differs || oa.dtheta_ib_b != oc.dtheta_ib_b;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(ImuErrorModel, NoiseSourcesAreUncorrelated) {
+  // GIVEN gyro and accelerometer white noise of one IMU, 10^6 samples
+  ImuErrorConfig cfg;
+  cfg.gyro.noise_density = 1e-4;
+  cfg.accel.noise_density = 1e-3;
+  ImuErrorModel m(cfg, 3, 1, 0, k100Hz);
+  const nav::ImuIncrement in = constant_motion();
+  constexpr int kN = 1'000'000;
+  double sg = 0, sa = 0, sgg = 0, saa = 0, sga = 0;
+  for (int k = 0; k < kN; ++k) {
+    const nav::ImuIncrement o = m.apply(in);
+    const double g = o.dtheta_ib_b.x() - in.dtheta_ib_b.x();
+    const double a = o.dv_ib_b.x() - in.dv_ib_b.x();
+    sg += g; sa += a; sgg += g * g; saa += a * a; sga += g * a;
+  }
+  const double cov = sga / kN - (sg / kN) * (sa / kN);
+  const double rho = cov / std::sqrt((sgg / kN - sg * sg / kN / kN) * (saa / kN - sa * sa / kN / kN));
+  // THEN |ρ| < 0.01 (the acceptance bound; 1σ of ρ is 1e-3 at N = 10^6)
+  EXPECT_LT(std::abs(rho), 0.01);
+}
+
+TEST(ImuErrorModel, QuantizationKeepsTheResidual) {
+  // A 2e-3 rad/s LSB at 100 Hz: each output is a whole number of LSBs, and the sum of the
+  // outputs never drifts from the sum of the inputs by more than one LSB.
+  ImuErrorConfig cfg;
+  cfg.gyro.quantization = 2e-3;
+  ImuErrorModel m(cfg, 1, 0, 0, k100Hz);
+  const double lsb = 2e-3 * kDt;
+  const nav::ImuIncrement in = constant_motion();
+  Vec3 sum_in = Vec3::Zero(), sum_out = Vec3::Zero();
+  for (int k = 0; k < 10'000; ++k) {
+    const nav::ImuIncrement o = m.apply(in);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(o.dtheta_ib_b[i] / lsb, std::round(o.dtheta_ib_b[i] / lsb), 1e-6);
+    }
+    sum_in += in.dtheta_ib_b;
+    sum_out += o.dtheta_ib_b;
+  }
+  EXPECT_LE((sum_out - sum_in).cwiseAbs().maxCoeff(), 0.5 * lsb + 1e-15);
+}
+
+TEST(ImuErrorModel, GSensitiveBiasFollowsSpecificForce) {
+  ImuErrorConfig cfg;
+  cfg.gyro_g_sensitivity = 1e-5;
+  ImuErrorModel m(cfg, 2, 0, 0, k100Hz);
+  const nav::ImuIncrement in = constant_motion();
+  const nav::ImuIncrement o = m.apply(in);
+  const Vec3 want = m.turn_on().G * (in.dv_ib_b / kDt) * kDt;
+  EXPECT_LT((o.dtheta_ib_b - in.dtheta_ib_b - want).norm(), 1e-18);
+  EXPECT_GT(m.turn_on().G.norm(), 0.0);
+}
+
+TEST(FlickerGenerator, AnalyticAllanFloorIsFlatAcrossTheBand) {
+  // The generator's components (a GM process per decade, σ_i² = B² ln10/π) have the
+  // analytic Allan variance σ²(τ) = Σ 2σ_i²T_i/τ [1 − T_i/(2τ)(3 − 4e^{−τ/T_i} + e^{−2τ/T_i})];
+  // over [τ_min, τ_max] it must stay within ±2.5 % of the IEEE floor 0.664·B.
+  const double B = 1.0;
+  RandomStream s({1, 0, StreamSource::gyro_bias_instability, 0});
+  const FlickerGenerator f(B, 1.0, 1e4, kDt, s);
+  ASSERT_EQ(f.components(), 7);
+  double lo = 1e9, hi = 0.0;
+  for (double lt = 0.0; lt <= 4.0; lt += 0.01) {
+    const double tau = std::pow(10.0, lt);
+    double av = 0.0;
+    for (int i = 0; i < f.components(); ++i) {
+      const double T = f.correlation_time_s(i), s2 = f.component_sigma(i) * f.component_sigma(i), x = tau / T;
+      av += 2.0 * s2 * T / tau * (1.0 - T / (2.0 * tau) * (3.0 - 4.0 * std::exp(-x) + std::exp(-2.0 * x)));
+    }
+    const double ratio = std::sqrt(av) / (std::sqrt(2.0 * std::log(2.0) / std::numbers::pi) * B);
+    lo = std::min(lo, ratio);
+    hi = std::max(hi, ratio);
+  }
+  std::printf("flicker analytic ADEV / (0.664 B) over [1, 1e4] s: %.4f .. %.4f\n", lo, hi);
+  EXPECT_GT(lo, 0.975);
+  EXPECT_LT(hi, 1.025);
+}
+
+TEST(FlickerGenerator, ComponentsAreUpdatedSparsely) {
+  RandomStream s({1, 0, StreamSource::gyro_bias_instability, 0});
+  const FlickerGenerator f(1.0, 1.0, 1e4, kDt, s);
+  double updates_per_sample = 0.0;
+  for (int i = 0; i < f.components(); ++i) {
+    // Every component is updated at least 50 times per correlation time, or every sample.
+    if (f.update_interval(i) > 1) {
+      EXPECT_LE(f.update_interval(i) * kDt, f.correlation_time_s(i) / 50.0 + 1e-12);
+    }
+    // ... and not needlessly often: twice the interval would break the rule.
+    EXPECT_GT(2 * f.update_interval(i) * kDt, f.correlation_time_s(i) / 50.0);
+    updates_per_sample += 1.0 / f.update_interval(i);
+  }
+  EXPECT_LT(updates_per_sample, 2.0);
+}
+
+TEST(ImuErrorConfig, BadValuesNameTheFieldAndValue) {
+  struct Case {
+    const char* field;
+    void (*set)(ImuErrorConfig&);
+    const char* value;
+  };
+  const Case cases[] = {
+      {"gyro.noise_density", [](ImuErrorConfig& c) { c.gyro.noise_density = -1.0; }, "-1"},
+      {"accel.bias_instability", [](ImuErrorConfig& c) { c.accel.bias_instability = NAN; }, "nan"},
+      {"gyro.flicker_tau_min_s", [](ImuErrorConfig& c) { c.gyro.flicker_tau_min_s = 0.05; }, "0.05"},
+      {"accel.flicker_tau_max_s", [](ImuErrorConfig& c) { c.accel.flicker_tau_max_s = 0.5; }, "0.5"},
+      {"gyro.scale_factor", [](ImuErrorConfig& c) { c.gyro.scale_factor = -1e-3; }, "-0.001"},
+      {"gyro_g_sensitivity", [](ImuErrorConfig& c) { c.gyro_g_sensitivity = -2.0; }, "-2"},
+  };
+  for (const Case& k : cases) {
+    ImuErrorConfig cfg;
+    k.set(cfg);
+    try {
+      ImuErrorModel m(cfg, 0, 0, 0, k100Hz);
+      ADD_FAILURE() << k.field << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), k.field);
+      EXPECT_NE(std::string(e.what()).find(k.value), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(GradePresets, AllFiveExistAndUnknownNamesAreRejected) {
+  for (const char* name : {"navigation", "tactical_rlg", "tactical_mems", "industrial_mems", "consumer"}) {
+    const GradePreset& p = grade_preset(name);
+    EXPECT_EQ(p.name, name);
+    EXPECT_GT(p.config.gyro.noise_density, 0.0);
+    EXPECT_GT(p.config.accel.bias_instability, 0.0);
+    EXPECT_NO_THROW(p.config.validate(kDt));
+    for (const PresetTerm& t : p.terms) EXPECT_FALSE(t.source.empty()) << name << " " << t.key;
+  }
+  try {
+    (void)grade_preset("tactical_memz", "sensors.radar_imu.grade");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "sensors.radar_imu.grade");
+    EXPECT_NE(std::string(e.what()).find("tactical_memz"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("tactical_mems"), std::string::npos);  // lists the valid names
+  }
+}
+
+TEST(GradePresets, BiasInstabilityIsTheDatasheetMinimumOver0664) {
+  const GradePreset& p = grade_preset("tactical_rlg");
+  const double B_dph = p.config.gyro.bias_instability / (std::numbers::pi / 180.0 / 3600.0);
+  EXPECT_NEAR(0.664 * B_dph, 1.0, 1e-12);  // HG1700: 1 deg/h in-run stability
+}
+
+}  // namespace
+}  // namespace navmc::imu
