@@ -1,6 +1,13 @@
-# What runs campaigns, and the only layer that touches files. Includes: #include "engine/io/hdf5.hpp"
+# What runs campaigns and experiments, and the only layer that touches files.
+# Includes: #include "engine/io/hdf5.hpp", "engine/imu_allan.hpp"
 add_library(navmc_io
   io/hdf5.cpp)
 target_include_directories(navmc_io PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(navmc_io PUBLIC HDF5::HDF5)
 navmc_target_options(navmc_io)
+
+add_library(navmc_engine
+  imu_allan.cpp)
+target_include_directories(navmc_engine PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(navmc_engine PUBLIC navmc_imu navmc_analysis)
+navmc_target_options(navmc_engine)

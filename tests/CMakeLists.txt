@@ -31,3 +31,6 @@ add_test(NAME cli_bad_rate_exits_2
          COMMAND sh -c "\"$0\" demo --rate-hz 3; test $? -eq 2" $<TARGET_FILE:navmc>)
 add_test(NAME cli_unknown_option_exits_2
          COMMAND sh -c "\"$0\" demo --no-such-option; test $? -eq 2" $<TARGET_FILE:navmc>)
+
+# The static Allan experiment over every preset (a few seconds each in Release).
+navmc_add_test(imu_allan_test SOURCES imu_allan_test.cpp LIBS navmc_engine)

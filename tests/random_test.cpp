@@ -220,18 +220,18 @@ TEST(RandomStream, WordsDrawnCountsAcrossBlockBoundaries) {
     s.next_u64();
     EXPECT_EQ(s.words_drawn(), n);
   }
-  s.uniform();  // one word each
+  s.uniform();  // one word
   EXPECT_EQ(s.words_drawn(), 14u);
-  s.normal();
-  EXPECT_EQ(s.words_drawn(), 15u);
-  s.normal();  // 16: ends block 3 exactly
+  s.uniform();
+  s.uniform();  // 16: ends block 3 exactly
   EXPECT_EQ(s.words_drawn(), 16u);
   const RandomStream copy = s;
   EXPECT_EQ(copy.words_drawn(), 16u);
   s.uniform();
   EXPECT_EQ(s.words_drawn(), 17u);
+  // normal() takes at least one word each (the ziggurat may take more).
   for (int i = 0; i < 4000; ++i) s.normal();
-  EXPECT_EQ(s.words_drawn(), 4017u);
+  EXPECT_GE(s.words_drawn(), 4017u);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -254,9 +254,28 @@ TEST(RandomUniform, IsTheDocumentedFunctionOfEachWord) {
     const std::uint64_t w = words.next_u64();
     ASSERT_EQ(uniforms.uniform(), reference_uniform(w)) << "word " << i << " = " << w;
   }
-  // normal() is Φ⁻¹ of that uniform, bit for bit.
-  RandomStream u(key), n(key);
-  for (int i = 0; i < 10'000; ++i) ASSERT_EQ(n.normal(), normal_quantile(u.uniform()));
+}
+
+constexpr double kPinnedNormals[] = {-1.710955844808806, -2.2169757589841366, 1.2521640168101702, -0.41266808987660275};
+
+TEST(RandomNormal, MostDrawsUseOneWordAndTheSequenceIsPinned) {
+  // The ziggurat takes one 64-bit word per attempt and accepts ~98.8 % of first attempts
+  // (256 layers): over 10⁵ normals the words drawn are within 1.03 per normal.
+  const StreamKey key = pi_key(0, StreamSource::gyro_noise, 1);
+  RandomStream n(key);
+  double sum = 0.0;
+  for (int i = 0; i < 100'000; ++i) sum += n.normal();
+  const double words_per_normal = static_cast<double>(n.words_drawn()) / 100'000.0;
+  std::cout << "[ figures  ] ziggurat words per normal " << words_per_normal << "\n";
+  EXPECT_GE(words_per_normal, 1.0);
+  EXPECT_LT(words_per_normal, 1.03);
+  // A pinned prefix: any change of the method, the tables or the word layout breaks it
+  // (values printed by this build with %.17g; recompute only on purpose).
+  RandomStream p(key);
+  for (int i = 0; i < 4; ++i) std::printf("[ pinned   ] normal %d = %.17g\n", i, p.normal());
+  RandomStream q(key);
+  for (double want : kPinnedNormals) EXPECT_EQ(q.normal(), want);
+  EXPECT_TRUE(std::isfinite(sum));
 }
 
 TEST(RandomUniform, MapIsOpenExactAndSymmetricAtTheExtremes) {

@@ -57,7 +57,66 @@ double RandomStream::uniform() {
   return static_cast<double>(j) * kTwoPowMinus53;
 }
 
-double RandomStream::normal() { return normal_quantile(uniform()); }
+namespace {
+
+/// Tables of the 256-layer ziggurat for the standard normal (Doornik 2005, after Marsaglia
+/// & Tsang 2000): R = the start of the tail, V = the area of each layer; X[i] the layer
+/// edges (X[0] = V/f(R) so the base layer's box plus tail has area V, X[1] = R, X[256] = 0),
+/// Q[i] = X[i+1]/X[i] the fraction of layer i inside the next one. Built once from
+/// sqrt, log and exp (immutable afterwards).
+struct Ziggurat {
+  static constexpr int kLayers = 256;
+  static constexpr double kR = 3.6541528853610088;
+  static constexpr double kV = 0.00492867323399;
+  double X[kLayers + 1];
+  double Q[kLayers];
+  Ziggurat() {
+    double f = std::exp(-0.5 * kR * kR);
+    X[0] = kV / f;
+    X[1] = kR;
+    X[kLayers] = 0.0;
+    for (int i = 2; i < kLayers; ++i) {
+      X[i] = std::sqrt(-2.0 * std::log(kV / X[i - 1] + f));
+      f = std::exp(-0.5 * X[i] * X[i]);
+    }
+    for (int i = 0; i < kLayers; ++i) Q[i] = X[i + 1] / X[i];
+  }
+};
+
+const Ziggurat& ziggurat() {
+  static const Ziggurat z;
+  return z;
+}
+
+}  // namespace
+
+double RandomStream::normal() {
+  // One 64-bit word per attempt: the layer from its low 8 bits, a symmetric uniform
+  // u in (−1, 1) from its top 53 bits, u = (k − 2^52 + ½)·2^-52 (exact in double). About
+  // 99 % of draws return from the first comparison.
+  const Ziggurat& z = ziggurat();
+  for (;;) {
+    const std::uint64_t w = next_u64();
+    const int i = static_cast<int>(w & 0xFF);
+    const auto k = static_cast<std::int64_t>(w >> 11) - static_cast<std::int64_t>(kTwoPow52);
+    const double u = (static_cast<double>(k) + 0.5) * 0x1.0p-52;
+    if (std::fabs(u) < z.Q[i]) return u * z.X[i];
+    if (i == 0) {
+      // The tail beyond R (Marsaglia 1964): x = −ln(U1)/R, accept if −2 ln(U2) ≥ x².
+      double x, y;
+      do {
+        x = std::log(uniform()) / Ziggurat::kR;
+        y = std::log(uniform());
+      } while (-2.0 * y < x * x);
+      return u < 0.0 ? x - Ziggurat::kR : Ziggurat::kR - x;
+    }
+    // The wedge between layer i's box and the density.
+    const double x = u * z.X[i];
+    const double f0 = std::exp(-0.5 * (z.X[i] * z.X[i] - x * x));
+    const double f1 = std::exp(-0.5 * (z.X[i + 1] * z.X[i + 1] - x * x));
+    if (f1 + uniform() * (f0 - f1) < 1.0) return x;
+  }
+}
 
 double normal_quantile(double p) {
   // Wichura, Algorithm AS 241, Appl. Statist. 37 (1988) 477–484, function PPND16:

@@ -8,11 +8,15 @@
 /// easy as 1, 2, 3", SC'11; Random123). Key = (seed, run); counter = (draw block,
 /// source << 32 | instance, 0, 0). Each block gives four 64-bit words.
 /// Uniforms: the top 53 bits of a word, mapped to the open interval (0, 1).
-/// Normals: one uniform each through the inverse normal CDF of Wichura, "Algorithm AS 241:
-/// The percentage points of the normal distribution", Appl. Statist. 37 (1988) 477–484
-/// (PPND16, relative accuracy ~1e-16). It is the project's own (std::normal_distribution
-/// differs between standard libraries), uses one uniform per normal so a stream's k-th
-/// normal is a fixed function of its key and k, and needs only +, ×, ÷, sqrt and log.
+/// Normals: the 256-layer ziggurat of Marsaglia & Tsang, "The ziggurat method for generating
+/// random variables", J. Stat. Softw. 5(8) 2000, in the form of Doornik, "An improved
+/// ziggurat method to generate normal random samples" (2005), on one 64-bit word per
+/// attempt (~1.01 words per normal, ~3 ns). It is the project's own: std::normal_distribution
+/// differs between standard libraries; this depends only on the stream and on sqrt/log/exp.
+/// normal_quantile() (Wichura, "Algorithm AS 241: The percentage points of the normal
+/// distribution", Appl. Statist. 37 (1988) 477–484, PPND16, relative accuracy ~1e-16) is
+/// the inverse CDF for callers that need a normal as a monotone function of one uniform
+/// (Latin hypercube sampling, antithetic pairs).
 
 #include <array>
 #include <cstddef>
@@ -57,7 +61,7 @@ class RandomStream {
   std::uint64_t next_u64();
   /// Uniform on the open interval (0, 1), 53-bit resolution.
   double uniform();
-  /// Standard normal N(0, 1) (AS 241 on one uniform).
+  /// Standard normal N(0, 1) (ziggurat; consumes one 64-bit word ~99 % of the time).
   double normal();
 
   const StreamKey& key() const { return key_; }

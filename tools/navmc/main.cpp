@@ -1,166 +1,25 @@
-// navmc — the command-line program. Subcommands grow with the project:
-//   navmc demo        one run of the chain that exists (truth -> inverse INS -> strapdown)
-//   navmc trajectory  write a kinematic truth trajectory (and its IMU increments) as CSV
-// Exit codes: 0 success, 2 bad input (usage or configuration), 1 any other failure.
+// navmc — the command-line program. Each subcommand lives in a cmd_*.cpp file that
+// registers itself here; the library layers never print or exit, this program decides:
+// exit codes 0 success, 2 bad input (usage or configuration), 1 any other failure.
 
 #include <CLI/CLI.hpp>
 
-#include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <numbers>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "aircraft/kinematic_trajectory.hpp"
-#include "core/attitude.hpp"
+#include "commands.hpp"
 #include "core/error.hpp"
-#include "earth/earth.hpp"
-#include "imu/inverse_ins.hpp"
-#include "nav/strapdown.hpp"
 #include "navmc/version.hpp"
-
-namespace {
-
-using namespace navmc;
-constexpr double kRad2Deg = 180.0 / std::numbers::pi;
-
-aircraft::KinematicTrajectoryConfig preset(const std::string& name) {
-  if (name == "paper_weave_north") return aircraft::paper_weave_north();
-  if (name == "closure_2g") return aircraft::closure_2g();
-  throw ConfigError("--preset", name, "unknown trajectory preset (paper_weave_north, closure_2g)");
-}
-
-struct DemoOptions {
-  std::string preset = "paper_weave_north";
-  double rate_hz = 100.0;
-  bool json = false;
-};
-
-int run_demo(const DemoOptions& o) {
-  const Ticks period = period_from_rate_hz(o.rate_hz, "--rate-hz");
-  const double dt = to_seconds(period);
-  const aircraft::KinematicTrajectory traj(preset(o.preset));
-  const std::vector<aircraft::TruthSample> samples = traj.sample(period);
-  std::vector<earth::Pva> truth;
-  truth.reserve(samples.size());
-  for (const auto& s : samples) truth.push_back(s.pva);
-
-  const nav::StrapdownConfig cfg;
-  const std::vector<nav::ImuIncrement> inc = imu::inverse_ins(cfg, truth, dt);
-  nav::StrapdownState s = nav::make_strapdown_state(truth.front());
-  double max_pos = 0.0, max_vel = 0.0, max_att = 0.0, path_m = 0.0, max_bank = 0.0, max_n = 0.0;
-  double min_hdg = 1e9, max_hdg = -1e9;
-  for (std::size_t k = 0; k < inc.size(); ++k) {
-    nav::strapdown_step(cfg, s, inc[k], dt);
-    const earth::Pva& t = truth[k + 1];
-    max_pos = std::max(max_pos, earth::ned_offset(t.pos, s.pva.pos).norm());
-    max_vel = std::max(max_vel, (s.pva.v_eb_n - t.v_eb_n).norm());
-    max_att = std::max(max_att, att::angle_between(s.pva.q_b_n, t.q_b_n));
-    path_m += earth::ned_offset(truth[k].pos, t.pos).norm();
-    const att::Euler321 e = att::euler_from_quat(t.q_b_n);
-    max_bank = std::max(max_bank, std::abs(e.roll));
-    const double hdg = std::atan2(t.v_eb_n.y(), t.v_eb_n.x());
-    min_hdg = std::min(min_hdg, hdg);
-    max_hdg = std::max(max_hdg, hdg);
-    max_n = std::max(max_n, inc[k].dv_ib_b.norm() / dt / 9.80665);
-  }
-  const earth::Pva& a = truth.front();
-  const earth::Pva& b = truth.back();
-  const double fin_pos = earth::ned_offset(b.pos, s.pva.pos).norm();
-  const double fin_vel = (s.pva.v_eb_n - b.v_eb_n).norm();
-  const double fin_att = att::angle_between(s.pva.q_b_n, b.q_b_n);
-  if (o.json) {
-    std::printf(
-        "{\"preset\": \"%s\", \"rate_hz\": %.17g, \"duration_s\": %.17g, \"samples\": %zu, "
-        "\"path_m\": %.17g, \"climb_m\": %.17g, \"heading_min_deg\": %.17g, \"heading_max_deg\": %.17g, "
-        "\"max_bank_deg\": %.17g, \"max_specific_force_g\": %.17g, "
-        "\"closure\": {\"final_pos_m\": %.17g, \"final_vel_mps\": %.17g, \"final_att_rad\": %.17g, "
-        "\"max_pos_m\": %.17g, \"max_vel_mps\": %.17g, \"max_att_rad\": %.17g}}\n",
-        o.preset.c_str(), o.rate_hz, to_seconds(traj.duration()), samples.size(), path_m, b.pos.h - a.pos.h,
-        min_hdg * kRad2Deg, max_hdg * kRad2Deg, max_bank * kRad2Deg, max_n, fin_pos, fin_vel, fin_att,
-        max_pos, max_vel, max_att);
-    return 0;
-  }
-  std::printf("navmc %s (%s) — demo: one run of truth -> inverse INS -> strapdown\n", kVersion, kBuildId);
-  std::printf("  flight       %s: %.1f s at %.0f Hz (%zu samples)\n", o.preset.c_str(),
-              to_seconds(traj.duration()), o.rate_hz, samples.size());
-  std::printf("  start        lat %.6f deg  lon %.6f deg  h %.1f m  speed %.1f m/s\n", a.pos.lat * kRad2Deg,
-              a.pos.lon * kRad2Deg, a.pos.h, a.v_eb_n.norm());
-  std::printf("  end          lat %.6f deg  lon %.6f deg  h %.1f m  speed %.1f m/s\n", b.pos.lat * kRad2Deg,
-              b.pos.lon * kRad2Deg, b.pos.h, b.v_eb_n.norm());
-  std::printf("  path         %.1f m, climb %.1f m, track %.1f .. %.1f deg, max bank %.1f deg, max |f| %.2f g\n",
-              path_m, b.pos.h - a.pos.h, min_hdg * kRad2Deg, max_hdg * kRad2Deg, max_bank * kRad2Deg, max_n);
-  std::printf("  closure      final: pos %.3e m  vel %.3e m/s  att %.3e rad\n", fin_pos, fin_vel, fin_att);
-  std::printf("               max:   pos %.3e m  vel %.3e m/s  att %.3e rad\n", max_pos, max_vel, max_att);
-  return 0;
-}
-
-struct TrajectoryOptions {
-  std::string preset = "paper_weave_north";
-  double rate_hz = 100.0;
-  std::string out;
-  bool imu = false;
-};
-
-int run_trajectory(const TrajectoryOptions& o) {
-  const Ticks period = period_from_rate_hz(o.rate_hz, "--rate-hz");
-  const double dt = to_seconds(period);
-  const aircraft::KinematicTrajectory traj(preset(o.preset));
-  const std::vector<aircraft::TruthSample> samples = traj.sample(period);
-  std::ofstream file;
-  if (!o.out.empty()) {
-    file.open(o.out);
-    if (!file) throw std::runtime_error("cannot write " + o.out);
-  }
-  std::ostream& os = o.out.empty() ? std::cout : file;
-  os.precision(17);
-  os << "t_s,lat_deg,lon_deg,h_m,v_n_mps,v_e_mps,v_d_mps,roll_deg,pitch_deg,yaw_deg";
-  if (o.imu) os << ",dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dv_x_mps,dv_y_mps,dv_z_mps";
-  os << '\n';
-  imu::InverseIns inv({}, samples.front().pva);
-  for (std::size_t k = 0; k < samples.size(); ++k) {
-    const earth::Pva& p = samples[k].pva;
-    const att::Euler321 e = att::euler_from_quat(p.q_b_n);
-    os << to_seconds(samples[k].t) << ',' << p.pos.lat * kRad2Deg << ',' << p.pos.lon * kRad2Deg << ','
-       << p.pos.h << ',' << p.v_eb_n.x() << ',' << p.v_eb_n.y() << ',' << p.v_eb_n.z() << ','
-       << e.roll * kRad2Deg << ',' << e.pitch * kRad2Deg << ',' << e.yaw * kRad2Deg;
-    if (o.imu) {
-      // Row k carries the increments over [t_{k-1}, t_k] (none on the first row).
-      if (k == 0) {
-        os << ",,,,,,";
-      } else {
-        const nav::ImuIncrement inc = inv.step(p, dt);
-        os << ',' << inc.dtheta_ib_b.x() << ',' << inc.dtheta_ib_b.y() << ',' << inc.dtheta_ib_b.z() << ','
-           << inc.dv_ib_b.x() << ',' << inc.dv_ib_b.y() << ',' << inc.dv_ib_b.z();
-      }
-    }
-    os << '\n';
-  }
-  return 0;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"navmc — Monte Carlo campaign engine for integrated GPS/INS navigation"};
   app.require_subcommand(0, 1);
   app.set_version_flag("--version", std::string("navmc ") + navmc::kVersion + " (build " + navmc::kBuildId + ")");
 
-  DemoOptions demo;
-  CLI::App* demo_cmd = app.add_subcommand("demo", "One run of the chain that exists: truth -> inverse INS -> strapdown, with figures");
-  demo_cmd->add_option("--preset", demo.preset, "Trajectory preset: paper_weave_north, closure_2g")->capture_default_str();
-  demo_cmd->add_option("--rate-hz", demo.rate_hz, "IMU and truth rate [Hz]")->capture_default_str();
-  demo_cmd->add_flag("--json", demo.json, "Print one JSON object");
-
-  TrajectoryOptions trj;
-  CLI::App* trj_cmd = app.add_subcommand("trajectory", "Write a kinematic truth trajectory as CSV");
-  trj_cmd->add_option("--preset", trj.preset, "Trajectory preset: paper_weave_north, closure_2g")->capture_default_str();
-  trj_cmd->add_option("--rate-hz", trj.rate_hz, "Sample rate [Hz]")->capture_default_str();
-  trj_cmd->add_option("-o,--output", trj.out, "Output CSV file (default: standard output)");
-  trj_cmd->add_flag("--imu", trj.imu, "Add the error-free IMU increments from the inverse INS");
+  std::vector<navmc::cli::Command> commands;
+  navmc::cli::register_demo(app, commands);
+  navmc::cli::register_imu(app, commands);
 
   try {
     app.parse(argc, argv);
@@ -169,8 +28,9 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   try {
-    if (*demo_cmd) return run_demo(demo);
-    if (*trj_cmd) return run_trajectory(trj);
+    for (const navmc::cli::Command& c : commands) {
+      if (c.app->parsed()) return c.run();
+    }
     std::cout << app.help();
     return 0;
   } catch (const navmc::ConfigError& e) {
