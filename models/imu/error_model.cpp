@@ -85,30 +85,49 @@ FlickerGenerator::FlickerGenerator(double B, double tau_min_s, double tau_max_s,
   for (int i = 0; i < n_; ++i) {
     T_[i] = T0 * std::pow(10.0, i);
     sigma_[i] = sigma;
-    int M = 1;
-    while (2.0 * M * dt <= T_[i] / kUpdatesPerCorrelationTime && M < (1 << 30)) M *= 2;
+    std::uint64_t M = 1;
+    while (2.0 * static_cast<double>(M) * dt <= T_[i] / kUpdatesPerCorrelationTime && M < (std::uint64_t{1} << 40)) {
+      M *= 2;
+    }
     M_[i] = M;
-    inv_M_[i] = 1.0 / M;
-    phi_[i] = std::exp(-M * dt / T_[i]);
+    phi_[i] = std::exp(-static_cast<double>(M) * dt / T_[i]);
     q_[i] = sigma * std::sqrt(1.0 - phi_[i] * phi_[i]);
     a_[i] = sigma * s.normal();                    // stationary start
     b_[i] = phi_[i] * a_[i] + q_[i] * s.normal();  // value at the next update point
-    j_[i] = 0;
+    s_[i] = (b_[i] - a_[i]) / static_cast<double>(M);
+  }
+  resync();
+}
+
+void FlickerGenerator::resync() {
+  value_ = 0.0;
+  slope_ = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    const auto j = static_cast<double>(sample_ & (M_[i] - 1));  // samples since the last update
+    value_ += a_[i] + s_[i] * j;
+    slope_ += s_[i];
   }
 }
 
 double FlickerGenerator::next(RandomStream& s) {
-  double sum = 0.0;
-  for (int i = 0; i < n_; ++i) {
-    sum += a_[i] + (b_[i] - a_[i]) * (j_[i] * inv_M_[i]);
-    if (++j_[i] == M_[i]) {
-      j_[i] = 0;
-      a_[i] = b_[i];
-      b_[i] = phi_[i] * b_[i] + q_[i] * s.normal();
-    }
+  if (n_ == 0) return 0.0;
+  current_ = value_;
+  ++sample_;
+  value_ += slope_;
+  // Components whose update point this is: M_ is ascending and a power of two, so the
+  // first one that is not due ends the scan (on average < 2 components a sample).
+  // At its update point a component's interpolated value has reached b (to rounding), so
+  // only the slope changes.
+  for (int i = 0; i < n_ && (sample_ & (M_[i] - 1)) == 0; ++i) {
+    a_[i] = b_[i];
+    b_[i] = phi_[i] * b_[i] + q_[i] * s.normal();
+    const double s_new = (b_[i] - a_[i]) / static_cast<double>(M_[i]);
+    slope_ += s_new - s_[i];
+    s_[i] = s_new;
   }
-  current_ = sum;
-  return sum;
+  // Exact recomputation every 1024 samples bounds the incremental sums' rounding.
+  if ((sample_ & 1023) == 0) resync();
+  return current_;
 }
 
 ImuErrorModel::ImuErrorModel(const ImuErrorConfig& cfg, std::uint64_t seed, std::uint64_t run,

@@ -102,13 +102,19 @@ class FlickerGenerator {
   int components() const { return n_; }
   double correlation_time_s(int i) const { return T_[i]; }
   double component_sigma(int i) const { return sigma_[i]; }
-  int update_interval(int i) const { return M_[i]; }
+  int update_interval(int i) const { return static_cast<int>(M_[i]); }
 
  private:
-  int n_ = 0;
-  double current_ = 0.0;
-  std::array<double, kMaxComponents> T_{}, sigma_{}, phi_{}, q_{}, a_{}, b_{}, inv_M_{};
-  std::array<int, kMaxComponents> M_{}, j_{};
+  /// Recomputes value_ and slope_ from the components (bounds rounding drift).
+  void resync();
+
+  int n_ = 0;                 ///< components, sorted by update interval (ascending)
+  std::uint64_t sample_ = 0;  ///< samples generated
+  double current_ = 0.0;      ///< value returned by the last next()
+  double value_ = 0.0;        ///< Σ of the interpolated components at the next sample
+  double slope_ = 0.0;        ///< Σ of their per-sample slopes
+  std::array<double, kMaxComponents> T_{}, sigma_{}, phi_{}, q_{}, a_{}, b_{}, s_{};
+  std::array<std::uint64_t, kMaxComponents> M_{};  ///< update interval, a power of two
 };
 
 class ImuErrorModel {
