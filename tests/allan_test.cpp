@@ -15,7 +15,8 @@
 /// (NIST SP 1065 Table 5: edf ≈ 1.5 N/m white, 1.25 N/m flicker, N/m random-walk rate), so
 /// kSigmaBound·/√(2·⌊N/m⌋) bounds every point at roughly 5σ (a correct estimator fails about one
 /// point in a million); fitted coefficients get tolerances named with their reasons. With
-/// fixed keys every outcome is deterministic; the margins were checked over 10–40 other seeds.
+/// fixed keys every outcome is deterministic; the margins quoted at each test are the spread
+/// over 40 other seeds (1–40), run once to size the tolerances, not to pick a seed.
 
 #include "analysis/allan.hpp"
 
@@ -250,7 +251,7 @@ TEST(AllanWhiteNoise, AdevIsNOverRootTauAndFitsNWithinOnePercent) {
     ++checked;
   }
   EXPECT_GE(checked, 35);  // τ from 0.01 s to 100 s at 10 per decade (38 distinct m)
-  // AND N is within 1 % (statistical error of the fit ~0.1 % for 10⁶ samples)
+  // AND N is within 1 % (over 40 seeds N/N0 was 0.998–1.002)
   constexpr double kNTol = 0.01;
   ASSERT_TRUE(f.N_region.found);
   EXPECT_NEAR(f.N / N, 1.0, kNTol);
@@ -323,8 +324,8 @@ TEST(AllanRateRandomWalk, SlopeIsPlusHalfAndFitsKWithinFivePercent) {
   const AllanCurve c = overlapping_adev(x, dt_s);
   const AllanFit f = fit_allan_coefficients(c);
   // THEN the least-squares log-log slope over the points with ≥ 100 clusters is +½
-  // (scatter over seeds ~0.004; tolerance 0.03)
-  constexpr double kSlopeTol = 0.03;
+  // (over 40 seeds 0.477–0.511, σ ≈ 0.008; tolerance 0.05, far from white 0 or −½)
+  constexpr double kSlopeTol = 0.05;
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int n = 0;
   for (std::size_t i = 0; i < c.tau_s.size(); ++i) {
@@ -337,7 +338,7 @@ TEST(AllanRateRandomWalk, SlopeIsPlusHalfAndFitsKWithinFivePercent) {
   }
   const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
   EXPECT_NEAR(slope, 0.5, kSlopeTol);
-  // AND K is within 5 % (statistical error of the fit ~0.2 % here)
+  // AND K is within 5 % (over 40 seeds K/K0 was 0.998–1.002)
   constexpr double kKTol = 0.05;
   ASSERT_TRUE(f.K_region.found);
   EXPECT_NEAR(f.K / K, 1.0, kKTol);
@@ -362,7 +363,7 @@ TEST(AllanWhitePlusRateRandomWalk, FitsBothAndFindsNoFloor) {
   ASSERT_TRUE(f.K_region.found);
   // THEN N is within 1 % and K within 10 %: each region admits up to 20 % of the other
   // term's variance (slope window ±0.1), and the +½ region's points have ≤ 3000 clusters.
-  // Over 40 seeds N/N0 was 1.000–1.004 and K/K0 0.96–1.06.
+  // Over 40 seeds N/N0 was 1.000–1.004 and K/K0 0.956–1.059.
   constexpr double kNTol = 0.01, kKTol = 0.10;
   EXPECT_NEAR(f.N / N, 1.0, kNTol);
   EXPECT_NEAR(f.K / K, 1.0, kKTol);
@@ -415,8 +416,8 @@ TEST(AllanGaussMarkov, CurveMatchesAnalyticFormulaAndPeaksAt0617SigmaAt189Tc) {
   }
   EXPECT_GE(checked, 40);  // τ from 0.01 s to 400 s
   // AND the peak, located by a parabola in (ln τ, ln σ) through the points within ±0.3
-  // decade of the largest one on a 2 % grid, is 0.617σ_b at 1.89 T_c within 5 %. (At this
-  // length the peak value scatters by ~0.5 % and its τ by ~2 % over seeds.)
+  // decade of the largest one on a 2 % grid, is 0.617σ_b at 1.89 T_c within 5 %. (Over 40
+  // seeds the peak was 0.607–0.624 σ_b at 1.82–1.93 T_c.)
   std::vector<std::int64_t> fine;
   for (double m = 100.0; m <= 400.0; m *= 1.02) {
     const auto mi = static_cast<std::int64_t>(std::llround(m));
@@ -520,9 +521,9 @@ TEST(AllanFlickerFloor, TwoHourRecordAt100HzFitsBWithinFifteenPercent) {
     const double expected = std::sqrt(kAdisN * kAdisN / c.tau_s[i] + kAdisBand.avar(c.tau_s[i]));
     EXPECT_NEAR(c.adev[i] / expected, 1.0, relative_bound(c, i)) << "tau = " << c.tau_s[i];
   }
-  // AND B (the floor-region reading) is within 15 %: over 30 seeds it was 0.95–1.11 B, while
-  // the minimum-based reading was 0.63–1.07 B, median 0.89 B (the lowest of noisy points is
-  // biased low).
+  // AND B (the floor-region reading) is within 15 %: over 40 seeds it was 0.89–1.06 B
+  // (σ ≈ 4 %), while the minimum-based reading was 0.48–1.09 B, median 0.91 B (the lowest of
+  // noisy points is biased low). N/N0 was 1.002–1.005 (flicker inside the −½ region).
   constexpr double kBTol = 0.15;
   constexpr double kNTol = 0.01;
   ASSERT_EQ(f.B_source, BiasInstabilitySource::floor_region);
