@@ -22,6 +22,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -115,18 +117,7 @@ double relative_bound(const AllanCurve& c, std::size_t i) {
   return kSigmaBound / std::sqrt(2.0 * static_cast<double>(c.independent_clusters(i)));
 }
 
-ConfigError expect_config_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw something other than ConfigError: " << e.what();
-    return ConfigError("", "", "");
-  }
-  ADD_FAILURE() << "did not throw";
-  return ConfigError("", "", "");
-}
+using navmc::test::expect_config_error;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

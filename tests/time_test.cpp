@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -21,20 +23,7 @@ using navmc::Ticks;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Runs `f`, which must throw ConfigError, and returns the error for inspection.
-/// Fails the test (and returns an empty error) if nothing or something else is thrown.
-ConfigError expect_config_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw something other than ConfigError: " << e.what();
-    return ConfigError("", "", "");
-  }
-  ADD_FAILURE() << "did not throw";
-  return ConfigError("", "", "");
-}
+using navmc::test::expect_config_error;
 
 bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;
