@@ -34,3 +34,17 @@ add_test(NAME cli_unknown_option_exits_2
 
 # The static Allan experiment over every preset (a few seconds each in Release).
 navmc_add_test(imu_allan_test SOURCES imu_allan_test.cpp LIBS navmc_engine)
+
+# navmc imu: presets, the Allan experiment's JSON, its HDF5 file read by the plotting script.
+add_test(NAME cli_imu_presets_json COMMAND navmc imu presets --json)
+set_tests_properties(cli_imu_presets_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"name\": \"navigation\".*\"name\": \"consumer\"")
+add_test(NAME cli_imu_allan_json COMMAND navmc imu allan --grade tactical_rlg --hours 0.2 --json)
+set_tests_properties(cli_imu_allan_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"gyro\": {\"arw_deg_per_rt_h\": {\"configured\": [0-9.e-]+, \"estimated\": \\[.*\"bias_instability_ug\"")
+add_test(NAME cli_imu_allan_unknown_grade_exits_2
+         COMMAND sh -c "\"$0\" imu allan --grade tactical_memz; test $? -eq 2" $<TARGET_FILE:navmc>)
+set(NAVMC_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python with h5py, numpy and matplotlib (Debian's)")
+add_test(NAME cli_imu_allan_h5_and_plot
+         COMMAND sh -c "set -e; d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; \"$0\" imu allan --grade consumer --hours 0.2 -o \"$d/a.h5\" >/dev/null; \"$1\" \"$2\" \"$d/a.h5\" -o \"$d/a.png\" >/dev/null; test -s \"$d/a.png\"; \"$0\" imu allan --grade consumer --hours 0.2 -o \"$d/a.h5\" >/dev/null 2>&1 && exit 1; exit 0"
+                 $<TARGET_FILE:navmc> ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/plot_allan.py)

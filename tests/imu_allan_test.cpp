@@ -90,6 +90,24 @@ TEST_P(SlowGyroFloor, RecordOf300CornerTimesResolvesTheFloor) {
 
 INSTANTIATE_TEST_SUITE_P(GradePresets, SlowGyroFloor, ::testing::Values("navigation", "tactical_mems"));
 
+TEST(StaticImuAllan, RateRandomWalkHasItsSlopeAndCoefficient) {
+  // GIVEN a gyro triad with white noise and a rate random walk crossing at τ = 3 s, so two
+  // decades of the 2 h curve (≥ 10 independent clusters) follow the +½ slope
+  imu::ImuErrorConfig cfg;
+  cfg.gyro.noise_density = 1e-4;                            // [rad/√s]
+  cfg.gyro.rate_random_walk = 1e-4 * std::sqrt(3.0) / 3.0;  // N/√τ = K√(τ/3) at τ = 3 s
+  engine::StaticAllanOptions o;
+  o.hours = 2.0;
+  const engine::StaticAllanResult r = engine::static_imu_allan(cfg, o);
+  // THEN the +½ slope is found and K is read within ±10 % (and N within ±10 %) per axis
+  for (int i = 0; i < 3; ++i) {
+    const analysis::AllanFit& f = r.gyro[i].fit;
+    ASSERT_TRUE(f.K_region.found) << i;
+    EXPECT_NEAR(f.K / cfg.gyro.rate_random_walk, 1.0, 0.10) << i;
+    EXPECT_NEAR(f.N / cfg.gyro.noise_density, 1.0, kNoiseTol) << i;
+  }
+}
+
 TEST(StaticImuAllan, SameSeedIsBitIdentical) {
   const imu::GradePreset& p = imu::grade_preset("consumer");
   engine::StaticAllanOptions o;
