@@ -15,8 +15,13 @@ target_link_libraries(navmc_earth PUBLIC navmc_core)
 navmc_target_options(navmc_earth)
 
 add_library(navmc_nav
-  nav/strapdown.cpp)
-target_link_libraries(navmc_nav PUBLIC navmc_earth)
+  nav/strapdown.cpp
+  nav/error_state.cpp
+  nav/ins_filter.cpp
+  nav/sensor_mount.cpp
+  nav/fix_source.cpp
+  nav/egi_statistical.cpp)
+target_link_libraries(navmc_nav PUBLIC navmc_earth PRIVATE Boost::headers)
 navmc_target_options(navmc_nav)
 
 add_library(navmc_imu

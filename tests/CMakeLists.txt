@@ -48,3 +48,5 @@ set(NAVMC_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python with h5py, numpy and 
 add_test(NAME cli_imu_allan_h5_and_plot
          COMMAND sh -c "set -e; d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; \"$0\" imu allan --grade consumer --hours 0.2 -o \"$d/a.h5\" >/dev/null; \"$1\" \"$2\" \"$d/a.h5\" -o \"$d/a.png\" >/dev/null; test -s \"$d/a.png\"; \"$0\" imu allan --grade consumer --hours 0.2 -o \"$d/a.h5\" >/dev/null 2>&1 && exit 1; exit 0"
                  $<TARGET_FILE:navmc> ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/plot_allan.py)
+navmc_add_test(nav_sources_test SOURCES nav_sources_test.cpp LIBS navmc_nav)
+navmc_add_test(filter_test SOURCES error_state_test.cpp LIBS navmc_nav)

@@ -1,0 +1,141 @@
+#include "nav/error_state.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "core/attitude.hpp"
+#include "core/error.hpp"
+#include "earth/earth.hpp"
+#include "earth/wgs84.hpp"
+
+namespace navmc::nav {
+
+void SensorStateConfig::validate(const std::string& p) const {
+  require(std::isfinite(sigma) && sigma >= 0.0, p + ".sigma", sigma, "must be finite and >= 0");
+  if (model == SensorStateModel::random_walk) {
+    require(std::isfinite(psd) && psd >= 0.0, p + ".psd", psd, "must be finite and >= 0");
+  }
+  if (model == SensorStateModel::gauss_markov) {
+    require(std::isfinite(tau_s) && tau_s > 0.0, p + ".tau_s", tau_s, "must be positive for a Gauss-Markov state");
+  }
+}
+
+namespace {
+
+using att::skew;
+
+struct Partials {
+  Mat3 dwie_dp = Mat3::Zero();  ///< ∂ω_ie/∂δp
+  Mat3 dwen_dp = Mat3::Zero();  ///< ∂ω_en/∂δp
+  Mat3 dwen_dv = Mat3::Zero();  ///< ∂ω_en/∂δv
+  Mat3 dg_dp = Mat3::Zero();    ///< ∂g/∂δp
+};
+
+Partials partials(const earth::Pva& x) {
+  Partials d;
+  const double L = x.pos.lat, h = x.pos.h;
+  const double sL = std::sin(L), cL = std::cos(L), tL = sL / cL;
+  const earth::Radii R = earth::radii(L);
+  const double rn = R.meridian + h, re = R.transverse + h;
+  const Vec3& v = x.v_eb_n;
+  const double W = wgs84::kOmegaIE_rps;
+  // δlat = δp_N / rn, δh = −δp_D.
+  d.dwie_dp.col(0) = Vec3(-W * sL, 0.0, -W * cL) / rn;
+  d.dwen_dp.col(0) = Vec3(0.0, 0.0, -v.y() / (re * cL * cL)) / rn;
+  d.dwen_dp.col(2) = Vec3(v.y() / (re * re), -v.x() / (rn * rn), -v.y() * tL / (re * re));  // −∂/∂h
+  d.dwen_dv.col(0) = Vec3(0.0, -1.0 / rn, 0.0);
+  d.dwen_dv.col(1) = Vec3(1.0 / re, 0.0, -tL / re);
+  // Gravity gradient by central differences of the normal-gravity model (1 m and its
+  // latitude equivalent: the model is smooth, truncation ~1e-14 m/s² per m).
+  const double dlat = 1.0 / rn;
+  d.dg_dp.col(0) = (earth::gravity_n(L + dlat, h) - earth::gravity_n(L - dlat, h)) / 2.0;
+  d.dg_dp.col(2) = -(earth::gravity_n(L, h + 1.0) - earth::gravity_n(L, h - 1.0)) / 2.0;
+  return d;
+}
+
+}  // namespace
+
+StateMat error_dynamics(const DynamicsPoint& x, const ProcessNoise& m) {
+  StateMat F = StateMat::Zero();
+  const Partials d = partials(x.pva);
+  const double L = x.pva.pos.lat, h = x.pva.pos.h;
+  const double tL = std::tan(L);
+  const earth::Radii R = earth::radii(L);
+  const double rn = R.meridian + h, re = R.transverse + h;
+  const Vec3& v = x.pva.v_eb_n;
+  const Vec3 w_ie = earth::omega_ie_n(L);
+  const Vec3 w_en = earth::omega_en_n(x.pva.pos, v);
+  const Mat3& C = x.C_b_n;
+  const Vec3 f_n = C * x.f_ib_b;
+
+  // Position: δṗ = δv + transport of the NED-metre error.
+  Mat3 Fpp = Mat3::Zero();
+  Fpp(0, 0) = -v.z() / rn;
+  Fpp(0, 2) = v.x() / rn;
+  Fpp(1, 0) = v.y() * tL / rn;
+  Fpp(1, 1) = -(v.z() / re + v.x() * tL / rn);
+  Fpp(1, 2) = v.y() / re;
+  F.block<3, 3>(kIdxP, kIdxP) = Fpp;
+  F.block<3, 3>(kIdxP, kIdxV) = Mat3::Identity();
+
+  // Velocity.
+  F.block<3, 3>(kIdxV, kIdxP) = d.dg_dp + skew(v) * (2.0 * d.dwie_dp + d.dwen_dp);
+  F.block<3, 3>(kIdxV, kIdxV) = -skew(2.0 * w_ie + w_en) + skew(v) * d.dwen_dv;
+  F.block<3, 3>(kIdxV, kIdxPsi) = -skew(f_n);
+  const Vec3 ka = (Vec3::Ones() + x.s_a).cwiseInverse();
+  F.block<3, 3>(kIdxV, kIdxBa) = -C * ka.asDiagonal();
+  F.block<3, 3>(kIdxV, kIdxSa) = -C * x.f_ib_b.cwiseProduct(ka).asDiagonal();
+
+  // Attitude.
+  F.block<3, 3>(kIdxPsi, kIdxP) = -(d.dwie_dp + d.dwen_dp);
+  F.block<3, 3>(kIdxPsi, kIdxV) = -d.dwen_dv;
+  F.block<3, 3>(kIdxPsi, kIdxPsi) = -skew(w_ie + w_en);
+  const Vec3 kg = (Vec3::Ones() + x.s_g).cwiseInverse();
+  F.block<3, 3>(kIdxPsi, kIdxBg) = -C * kg.asDiagonal();
+  F.block<3, 3>(kIdxPsi, kIdxSg) = -C * x.omega_ib_b.cwiseProduct(kg).asDiagonal();
+
+  // Sensor states.
+  for (int i = 0; i < 3; ++i) {
+    F(kIdxBa + i, kIdxBa + i) = m.accel_bias.f_diag();
+    F(kIdxBg + i, kIdxBg + i) = m.gyro_bias.f_diag();
+    F(kIdxSa + i, kIdxSa + i) = m.accel_scale.f_diag();
+    F(kIdxSg + i, kIdxSg + i) = m.gyro_scale.f_diag();
+  }
+  return F;
+}
+
+StateMat process_noise_density(const DynamicsPoint& x, const ProcessNoise& m) {
+  StateMat Q = StateMat::Zero();
+  const Mat3& C = x.C_b_n;
+  const Vec3 ka = (Vec3::Ones() + x.s_a).cwiseInverse();
+  const Vec3 kg = (Vec3::Ones() + x.s_g).cwiseInverse();
+  Q.block<3, 3>(kIdxV, kIdxV) = m.accel_psd * C * ka.cwiseAbs2().asDiagonal() * C.transpose();
+  Q.block<3, 3>(kIdxPsi, kIdxPsi) = m.gyro_psd * C * kg.cwiseAbs2().asDiagonal() * C.transpose();
+  for (int i = 0; i < 3; ++i) {
+    Q(kIdxBa + i, kIdxBa + i) = m.accel_bias.q_psd();
+    Q(kIdxBg + i, kIdxBg + i) = m.gyro_bias.q_psd();
+    Q(kIdxSa + i, kIdxSa + i) = m.accel_scale.q_psd();
+    Q(kIdxSg + i, kIdxSg + i) = m.gyro_scale.q_psd();
+  }
+  return Q;
+}
+
+void discretize(const StateMat& F, const StateMat& Q, double dt, StateMat& Phi, StateMat& Qd) {
+  const StateMat Fdt = F * dt;
+  Phi = StateMat::Identity() + Fdt + 0.5 * Fdt * Fdt;
+  const StateMat FQ = F * Q;
+  Qd = Q * dt + 0.5 * (FQ + FQ.transpose()) * (dt * dt) + (FQ * F.transpose()) * (dt * dt * dt / 3.0);
+}
+
+Vec3 position_error_n(const earth::Lla& est, const earth::Lla& truth) {
+  double dlon = est.lon - truth.lon;
+  dlon = std::remainder(dlon, 2.0 * std::numbers::pi);
+  return earth::ned_from_lla_delta(est, est.lat - truth.lat, dlon, est.h - truth.h);
+}
+
+Vec3 attitude_error_n(const Quat& q_est, const Quat& q_true) {
+  return att::rotvec_from_quat(q_est * q_true.conjugate());
+}
+
+}  // namespace navmc::nav
