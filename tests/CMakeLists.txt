@@ -50,3 +50,5 @@ add_test(NAME cli_imu_allan_h5_and_plot
                  $<TARGET_FILE:navmc> ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR}/tools/plot_allan.py)
 navmc_add_test(nav_sources_test SOURCES nav_sources_test.cpp LIBS navmc_nav)
 navmc_add_test(filter_test SOURCES error_state_test.cpp LIBS navmc_nav)
+navmc_add_test(filter_consistency_test SOURCES filter_consistency_test.cpp
+               LIBS navmc_nav navmc_imu navmc_aircraft Boost::headers)

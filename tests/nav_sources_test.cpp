@@ -181,7 +181,7 @@ TEST(GaussMarkov3, ZeroSigmaGivesZerosButStillDraws) {
   GaussMarkov3 gm(Vec3::Zero(), 5.0, 1.0, "gm");
   RandomStream s({kSeed, 0, StreamSource::egi_errors, 0});
   for (int k = 0; k < 10; ++k) EXPECT_EQ(gm.next(s), Vec3::Zero());
-  EXPECT_EQ(s.words_drawn() > 0, true);  // the stream advanced: three normals per call
+  EXPECT_GE(s.words_drawn(), 30u);  // the stream advanced: three normals (>= 3 words) per call
 }
 
 TEST(GaussMarkov3, RejectsBadParametersNamingTheField) {
