@@ -1,4 +1,4 @@
 # Google Benchmark programs. Run: build/tools/bench/navmc_bench
-add_executable(navmc_bench bench_strapdown.cpp bench_random.cpp bench_imu.cpp)
+add_executable(navmc_bench bench_strapdown.cpp bench_random.cpp bench_imu.cpp bench_filter.cpp)
 target_link_libraries(navmc_bench PRIVATE navmc_imu navmc_aircraft navmc_analysis benchmark::benchmark benchmark::benchmark_main)
 navmc_target_options(navmc_bench)

@@ -1,0 +1,73 @@
+// Cost of one 21-state navigation filter over a 100 s run: 100 Hz IMU, 1 Hz GNSS position
+// and velocity fixes, covariance propagated at 10 Hz or 100 Hz.
+//   build/tools/bench/navmc_bench --benchmark_filter=Filter
+
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "aircraft/kinematic_trajectory.hpp"
+#include "imu/error_model.hpp"
+#include "imu/grades.hpp"
+#include "imu/inverse_ins.hpp"
+#include "nav/fix_source.hpp"
+#include "nav/ins_filter.hpp"
+
+namespace {
+
+using namespace navmc;
+
+struct Inputs {
+  earth::Pva start;
+  std::vector<nav::ImuIncrement> imu;
+  std::vector<nav::GnssFix> fixes;  // one per second
+};
+
+const Inputs& inputs() {
+  static const Inputs in = [] {
+    Inputs out;
+    const auto truth = aircraft::KinematicTrajectory(aircraft::paper_weave_north()).sample(10'000'000);
+    std::vector<earth::Pva> pva;
+    for (const auto& s : truth) pva.push_back(s.pva);
+    out.start = pva.front();
+    const auto inc = imu::inverse_ins({}, pva, 0.01);
+    imu::ImuErrorModel m(imu::grade_preset("tactical_rlg").config, 1, 0, 0, 10'000'000);
+    nav::GaussMarkovFixSource gnss({}, 1, 0, 0);
+    for (std::size_t k = 0; k < inc.size(); ++k) {
+      out.imu.push_back(m.apply(inc[k]));
+      if ((k + 1) % 100 == 0) out.fixes.push_back(gnss.fix(0, pva[k + 1].pos, pva[k + 1].v_eb_n));
+    }
+    return out;
+  }();
+  return in;
+}
+
+void BM_FilterRun100s(benchmark::State& state) {
+  const Inputs& in = inputs();
+  nav::InsFilterConfig cfg;
+  cfg.covariance_rate_hz = static_cast<double>(state.range(0));
+  cfg.noise.gyro_psd = 1e-9;
+  cfg.noise.accel_psd = 1e-6;
+  cfg.noise.gyro_bias.sigma = 5e-6;
+  cfg.noise.accel_bias.sigma = 1e-2;
+  cfg.noise.gyro_scale.sigma = 1e-4;
+  cfg.noise.accel_scale.sigma = 1e-4;
+  cfg.gate_probability = 0.0;
+  const Mat3 Rp = Vec3(2.25, 2.25, 9.0).asDiagonal(), Rv = Vec3(2.5e-3, 2.5e-3, 1e-2).asDiagonal();
+  for (auto _ : state) {
+    nav::InsFilter f(cfg, in.start, 0, 10'000'000);
+    for (std::size_t k = 0; k < in.imu.size(); ++k) {
+      f.propagate(in.imu[k]);
+      if ((k + 1) % 100 == 0) {
+        const nav::GnssFix& z = in.fixes[(k + 1) / 100 - 1];
+        benchmark::DoNotOptimize(f.update_position(nav::MeasurementType::gnss_position, z.pos, Vec3::Zero(), Rp));
+        benchmark::DoNotOptimize(f.update_velocity(nav::MeasurementType::gnss_velocity, z.v_n, Vec3::Zero(), Rv));
+      }
+    }
+    benchmark::DoNotOptimize(f.P());
+  }
+  state.SetLabel("covariance at " + std::to_string(state.range(0)) + " Hz");
+}
+BENCHMARK(BM_FilterRun100s)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
+
+}  // namespace
