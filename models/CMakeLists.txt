@@ -18,6 +18,7 @@ add_library(navmc_nav
   nav/strapdown.cpp
   nav/error_state.cpp
   nav/ins_filter.cpp
+  nav/navigators.cpp
   nav/sensor_mount.cpp
   nav/fix_source.cpp
   nav/egi_statistical.cpp)

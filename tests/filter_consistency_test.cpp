@@ -43,6 +43,7 @@
 #include "nav/egi_statistical.hpp"
 #include "nav/fix_source.hpp"
 #include "nav/ins_filter.hpp"
+#include "nav/navigators.hpp"
 #include "nav/sensor_mount.hpp"
 
 namespace navmc {
@@ -250,8 +251,9 @@ TEST(FilterConsistency, LooselyCoupledEgiMatchedModel) {
   nav::SensorMount antenna;
   antenna.lever_arm_b = Vec3(-2.0, 0.0, -1.5);
   nav::GaussMarkovFixConfig fix_cfg;  // white errors (τ = 0), 1 Hz
-  const Mat3 R_pos = fix_cfg.sigma_pos_m.cwiseAbs2().asDiagonal();
-  const Mat3 R_vel = fix_cfg.sigma_vel_mps.cwiseAbs2().asDiagonal();
+  nav::EgiLooselyCoupledConfig egi_cfg;
+  egi_cfg.filter = mi.filter;
+  egi_cfg.antenna_lever_arm_b = antenna.lever_arm_b;
   const int epochs = static_cast<int>(inc.size() / 100);
   Consistency c(epochs);
   // WHEN 100 seeded runs fly it
@@ -259,17 +261,18 @@ TEST(FilterConsistency, LooselyCoupledEgiMatchedModel) {
     imu::ImuErrorModel imu_model(mi.truth, kSeed, r, 0, kImuPeriod);
     nav::GaussMarkovFixSource gnss(fix_cfg, kSeed, r, 0);
     RandomStream init({kSeed, static_cast<std::uint64_t>(r), StreamSource::filter_init, 0});
-    nav::InsFilter f(mi.filter, nav::perturbed_initial_estimate(truth.front(), mi.filter, init), 0, kImuPeriod);
+    nav::EgiLooselyCoupled egi(egi_cfg, nav::perturbed_initial_estimate(truth.front(), mi.filter, init), 0,
+                               kImuPeriod);
     for (std::size_t k = 0; k < inc.size(); ++k) {
-      f.propagate(imu_model.apply(inc[k]));
+      egi.propagate(imu_model.apply(inc[k]));
       if ((k + 1) % 100 != 0) continue;
       const int e = static_cast<int>((k + 1) / 100) - 1;
       const aircraft::TruthSample& ts = fl.body[k + 1];
       const earth::Pva ant = nav::sensor_pva(ts.pva, ts.omega_nb_b, antenna);
-      const nav::GnssFix fix = gnss.fix(f.time(), ant.pos, ant.v_eb_n);
-      c.add_nis(f.update_position(nav::MeasurementType::gnss_position, fix.pos, antenna.lever_arm_b, R_pos), e);
-      c.add_nis(f.update_velocity(nav::MeasurementType::gnss_velocity, fix.v_n, antenna.lever_arm_b, R_vel), e);
-      c.add_nees(e, f.error_against(filter_truth(ts.pva, imu_model)), f.P());
+      nav::InnovationRecord rec[2];
+      const int n = egi.update(gnss.fix(egi.filter().time(), ant.pos, ant.v_eb_n), rec);
+      for (int i = 0; i < n; ++i) c.add_nis(rec[i], e);
+      c.add_nees(e, egi.filter().error_against(filter_truth(ts.pva, imu_model)), egi.filter().P());
     }
   }
   // THEN its ANEES and ANIS stay inside the 95 % bounds at ≥ 90 % of the epochs
@@ -291,33 +294,27 @@ TEST(FilterConsistency, RadarIntegratedNavigationMatchedModel) {
   const MatchedImu mi = matched_imu(0.15, 0.06, 10.0, 1.0, 500.0);
   nav::StatisticalEgiConfig egi_cfg;
   egi_cfg.rate_hz = 10.0;
-  const Mat3 R_pos = egi_cfg.sigma_pos_m.cwiseAbs2().asDiagonal();
-  const Mat3 R_vel = egi_cfg.sigma_vel_mps.cwiseAbs2().asDiagonal();
-  const Mat3 R_att = egi_cfg.sigma_att_rad.cwiseAbs2().asDiagonal();
   // The EGI seen from the radar IMU: lever arm in radar axes, EGI axes → radar axes.
-  const Vec3 lever_s = radar.q_s_b.conjugate() * (-radar.lever_arm_b);
-  const Quat q_egi_s = radar.q_s_b.conjugate();
+  nav::RadarNavigatorConfig nav_cfg;
+  nav_cfg.filter = mi.filter;
+  nav_cfg.lever_arm_to_egi_s = radar.q_s_b.conjugate() * (-radar.lever_arm_b);
+  nav_cfg.q_egi_s = radar.q_s_b.conjugate();
   const int epochs = static_cast<int>(inc.size() / 100);
   Consistency c(epochs);
   for (int r = 0; r < kRuns; ++r) {
     imu::ImuErrorModel imu_model(mi.truth, kSeed, r, 1, kImuPeriod);
     nav::StatisticalEgi egi(egi_cfg, kSeed, r);
     RandomStream init({kSeed, static_cast<std::uint64_t>(r), StreamSource::filter_init, 1});
-    nav::InsFilter f(mi.filter, nav::perturbed_initial_estimate(truth.front(), mi.filter, init), 0, kImuPeriod);
+    nav::RadarNavigator rn(nav_cfg, nav::perturbed_initial_estimate(truth.front(), mi.filter, init), 0, kImuPeriod);
     for (std::size_t k = 0; k < inc.size(); ++k) {
-      f.propagate(imu_model.apply(inc[k]));
+      rn.propagate(imu_model.apply(inc[k]));
       if ((k + 1) % 10 != 0) continue;
-      const nav::EgiOutput o = egi.measure(f.time(), fl.body[k + 1].pva);
-      const bool record = (k + 1) % 100 == 0;
+      nav::InnovationRecord rec[3];
+      const int n = rn.update(egi.measure(rn.filter().time(), fl.body[k + 1].pva), rec);
+      if ((k + 1) % 100 != 0) continue;  // recorded at 1 Hz
       const int e = static_cast<int>((k + 1) / 100) - 1;
-      const nav::InnovationRecord rp = f.update_position(nav::MeasurementType::egi_position, o.pva.pos, lever_s, R_pos);
-      const nav::InnovationRecord rv = f.update_velocity(nav::MeasurementType::egi_velocity, o.pva.v_eb_n, lever_s, R_vel);
-      const nav::InnovationRecord ra = f.update_attitude(nav::MeasurementType::egi_attitude, o.pva.q_b_n, q_egi_s, R_att);
-      if (!record) continue;
-      c.add_nis(rp, e);
-      c.add_nis(rv, e);
-      c.add_nis(ra, e);
-      c.add_nees(e, f.error_against(filter_truth(truth[k + 1], imu_model)), f.P());
+      for (int i = 0; i < n; ++i) c.add_nis(rec[i], e);
+      c.add_nees(e, rn.filter().error_against(filter_truth(truth[k + 1], imu_model)), rn.filter().P());
     }
   }
   report_and_check("radar integrated", c, kRuns);

@@ -15,6 +15,7 @@
 #include "imu/inverse_ins.hpp"
 #include "nav/egi_statistical.hpp"
 #include "nav/ins_filter.hpp"
+#include "nav/navigators.hpp"
 #include "nav/sensor_mount.hpp"
 
 namespace navmc {
@@ -68,25 +69,24 @@ TEST(PaperCase, RadarNavigationWithinThreeSigmaAndBetterThanTheEgi) {
   f_cfg.init_sigma_pos_m = Vec3(2.0, 2.0, 3.0);
   f_cfg.init_sigma_vel_mps = Vec3(0.1, 0.1, 0.1);
   f_cfg.init_sigma_att_rad = Vec3(1e-3, 1e-3, 2e-3);
+  nav::RadarNavigatorConfig nav_cfg;
+  nav_cfg.filter = f_cfg;
+  nav_cfg.lever_arm_to_egi_s = radar.q_s_b.conjugate() * (-radar.lever_arm_b);
+  nav_cfg.q_egi_s = radar.q_s_b.conjugate();
   RandomStream init({kSeed, 0, StreamSource::filter_init, 1});
-  nav::InsFilter f(f_cfg, nav::perturbed_initial_estimate(truth.front(), f_cfg, init), 0, kImuPeriod);
-  const Mat3 R_pos = egi_cfg.sigma_pos_m.cwiseAbs2().asDiagonal();
-  const Mat3 R_vel = egi_cfg.sigma_vel_mps.cwiseAbs2().asDiagonal();
-  const Mat3 R_att = egi_cfg.sigma_att_rad.cwiseAbs2().asDiagonal();
-  const Vec3 lever_s = radar.q_s_b.conjugate() * (-radar.lever_arm_b);
-  const Quat q_egi_s = radar.q_s_b.conjugate();
+  nav::RadarNavigator rn(nav_cfg, nav::perturbed_initial_estimate(truth.front(), f_cfg, init), 0, kImuPeriod);
+  const nav::InsFilter& f = rn.filter();
 
   // WHEN it flies, recording errors and σ at every EGI epoch
   int epochs = 0;
   std::array<int, nav::kNumStates> inside{};
   double sum2_radar = 0.0, sum2_egi = 0.0;
   for (std::size_t k = 0; k < inc.size(); ++k) {
-    f.propagate(imu_model.apply(inc[k]));
+    rn.propagate(imu_model.apply(inc[k]));
     if ((k + 1) % egi_every != 0) continue;
     const nav::EgiOutput o = egi.measure(f.time(), body[k + 1].pva);
-    f.update_position(nav::MeasurementType::egi_position, o.pva.pos, lever_s, R_pos);
-    f.update_velocity(nav::MeasurementType::egi_velocity, o.pva.v_eb_n, lever_s, R_vel);
-    f.update_attitude(nav::MeasurementType::egi_attitude, o.pva.q_b_n, q_egi_s, R_att);
+    nav::InnovationRecord rec[3];
+    rn.update(o, rec);
     nav::FilterTruth t;
     t.pva = truth[k + 1];
     t.accel_bias = imu_model.accel_bias();
