@@ -171,6 +171,32 @@ TEST(ErrorDynamics, TransitionMatchesFiniteDifferencesOfTheMechanization) {
   EXPECT_GT(std::abs(Phi_num(kIdxV + 2, kIdxP + 2)), 1e-7);
 }
 
+TEST(CovariancePropagation, BlockedFormEqualsDenseForm) {
+  // GIVEN the manoeuvring point, Gauss–Markov and random-walk sensor states, and a full P
+  const Scenario sc = scenario();
+  DynamicsPoint x;
+  x.pva = sc.truth.pva;
+  x.C_b_n = sc.truth.pva.q_b_n.toRotationMatrix();
+  x.f_ib_b = sc.f_b;
+  x.omega_ib_b = sc.w_b;
+  x.s_a = sc.truth.s_a;
+  x.s_g = sc.truth.s_g;
+  ProcessNoise m = sc.noise;
+  m.accel_psd = 1e-6;
+  m.gyro_psd = 1e-9;
+  m.gyro_bias.psd = 1e-12;
+  const StateMat F = error_dynamics(x, m), Q = process_noise_density(x, m);
+  StateMat L = StateMat::Random();
+  StateMat P = L * L.transpose() + StateMat::Identity();
+  // WHEN it is propagated over 0.1 s by the dense Φ P Φᵀ + Q_d and by the blocked form
+  StateMat Phi, Qd;
+  discretize(F, Q, 0.1, Phi, Qd);
+  const StateMat dense = Phi * P * Phi.transpose() + Qd;
+  propagate_covariance(F, Q, 0.1, P);
+  // THEN they agree to rounding (relative 1e-13 of the largest element)
+  EXPECT_LT((P - dense).cwiseAbs().maxCoeff(), 1e-13 * dense.cwiseAbs().maxCoeff());
+}
+
 /// Numerical ∂ν/∂δx by central differences of a measurement function of the estimate.
 template <class Fn>
 Eigen::Matrix<double, 3, kNumStates> numerical_H(const FullState& truth, Fn nu_of) {

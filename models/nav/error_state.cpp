@@ -128,6 +128,49 @@ void discretize(const StateMat& F, const StateMat& Q, double dt, StateMat& Phi, 
   Qd = Q * dt + 0.5 * (FQ + FQ.transpose()) * (dt * dt) + (FQ * F.transpose()) * (dt * dt * dt / 3.0);
 }
 
+void propagate_covariance(const StateMat& F, const StateMat& Q, double T, StateMat& P) {
+  constexpr int n = 9, s = 12;
+  using MatN = Eigen::Matrix<double, n, n>;
+  using MatNS = Eigen::Matrix<double, n, s>;
+  using VecS = Eigen::Matrix<double, s, 1>;
+  const MatN Fn = F.topLeftCorner<n, n>();
+  const MatNS Fs = F.topRightCorner<n, s>();
+  const VecS fd = F.bottomRightCorner<s, s>().diagonal();
+  const MatN Qn = Q.topLeftCorner<n, n>();
+  const VecS qs = Q.bottomRightCorner<s, s>().diagonal();
+  const double T2 = T * T, T3 = T2 * T;
+
+  // Φ = [[A, B], [0, diag(D)]]
+  const MatN FnFn = Fn * Fn;
+  const MatN A = MatN::Identity() + Fn * T + 0.5 * T2 * FnFn;
+  const MatNS FsFd = Fs * fd.asDiagonal();
+  const MatNS B = Fs * T + 0.5 * T2 * (Fn * Fs + FsFd);
+  const VecS D = VecS::Ones() + fd * T + 0.5 * T2 * fd.cwiseAbs2();
+
+  // Q_d blocks
+  const MatN FnQn = Fn * Qn;
+  const MatNS FsQs = Fs * qs.asDiagonal();
+  const MatN Qd_nn = Qn * T + 0.5 * T2 * (FnQn + FnQn.transpose()) +
+                     (T3 / 3.0) * (FnQn * Fn.transpose() + FsQs * Fs.transpose());
+  const MatNS Qd_ns = 0.5 * T2 * FsQs + (T3 / 3.0) * (FsQs * fd.asDiagonal());
+  const VecS Qd_ss = qs * T + T2 * fd.cwiseProduct(qs) + (T3 / 3.0) * fd.cwiseAbs2().cwiseProduct(qs);
+
+  // Φ P Φᵀ by blocks
+  const MatN Pnn = P.topLeftCorner<n, n>();
+  const MatNS Pns = P.topRightCorner<n, s>();
+  const Eigen::Matrix<double, s, s> Pss = P.bottomRightCorner<s, s>();
+  const MatNS Y = A * Pns;
+  const MatNS U = Y + B * Pss;
+  const MatN Pnn_new = A * Pnn * A.transpose() + U * B.transpose() + B * Y.transpose() + Qd_nn;
+  const MatNS Pns_new = U * D.asDiagonal() + Qd_ns;
+  Eigen::Matrix<double, s, s> Pss_new = D.asDiagonal() * Pss * D.asDiagonal();
+  Pss_new.diagonal() += Qd_ss;
+  P.topLeftCorner<n, n>() = Pnn_new;
+  P.topRightCorner<n, s>() = Pns_new;
+  P.bottomLeftCorner<s, n>() = Pns_new.transpose();
+  P.bottomRightCorner<s, s>() = Pss_new;
+}
+
 Vec3 position_error_n(const earth::Lla& est, const earth::Lla& truth) {
   double dlon = est.lon - truth.lon;
   dlon = std::remainder(dlon, 2.0 * std::numbers::pi);

@@ -95,6 +95,12 @@ StateMat process_noise_density(const DynamicsPoint& x, const ProcessNoise& model
 /// Φ and Q_d over Δt by the second-order series above.
 void discretize(const StateMat& F, const StateMat& Q, double dt, StateMat& Phi, StateMat& Qd);
 
+/// P ← Φ P Φᵀ + Q_d with Φ, Q_d of discretize(), exploiting the structure of F and Q: the
+/// sensor rows of F are diagonal, and Q couples nothing across the navigation and sensor
+/// blocks (~10k multiply-adds instead of ~46k dense). Equal to the dense form to rounding
+/// (tests/error_state_test.cpp).
+void propagate_covariance(const StateMat& F, const StateMat& Q, double dt, StateMat& P);
+
 /// The error of `estimate` against `truth` in these coordinates (position, velocity and
 /// attitude blocks; the sensor blocks are the caller's).
 Vec3 position_error_n(const earth::Lla& estimate, const earth::Lla& truth);

@@ -87,9 +87,7 @@ void InsFilter::flush_covariance() {
   x.s_a = s_a_;
   x.s_g = s_g_;
   const double T = pending_ * dt_;
-  StateMat Phi, Qd;
-  discretize(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, Phi, Qd);
-  P_ = Phi * P_ * Phi.transpose() + Qd;
+  propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_);
   P_ = 0.5 * (P_ + P_.transpose());
   pending_ = 0;
   sum_f_.setZero();
