@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "core/attitude.hpp"
+#include "core/error.hpp"
 #include "earth/earth.hpp"
 #include "nav/error_state.hpp"
 #include "nav/ins_filter.hpp"
@@ -273,6 +274,80 @@ TEST(MeasurementJacobian, AttitudeThroughTheMounting) {
   const double w = worst_column_error(numerical_H(sc.truth, nu_of), m.H);
   std::printf("attitude H vs finite differences: worst %.3e\n", w);
   EXPECT_LT(w, 1e-6);
+}
+
+InsFilterConfig small_filter_config() {
+  InsFilterConfig c;
+  c.noise.gyro_psd = 1e-9;
+  c.noise.accel_psd = 1e-6;
+  c.noise.gyro_bias.sigma = 5e-6;
+  c.noise.accel_bias.sigma = 1e-2;
+  c.noise.gyro_scale.sigma = 1e-4;
+  c.noise.accel_scale.sigma = 1e-4;
+  return c;
+}
+
+TEST(FilterDivergence, NonFiniteIncrementsThrowWithTheTime) {
+  // GIVEN a filter running on finite increments for 1 s
+  const Scenario sc = scenario();
+  InsFilter f(small_filter_config(), sc.truth.pva, 0, 10'000'000);
+  ImuIncrement inc;
+  inc.dtheta_ib_b = sc.w_b * 0.01;
+  inc.dv_ib_b = sc.f_b * 0.01;
+  for (int k = 0; k < 100; ++k) f.propagate(inc);
+  // WHEN a NaN arrives at t = 1.01 s
+  inc.dv_ib_b.x() = std::nan("");
+  // THEN the next covariance propagation (at 1.1 s) reports a divergence with its time,
+  // and nothing crashes
+  try {
+    for (int k = 0; k < 10; ++k) f.propagate(inc);
+    FAIL() << "no divergence reported";
+  } catch (const DivergenceError& e) {
+    EXPECT_EQ(e.time(), 1'100'000'000);
+    EXPECT_NE(e.reason().find("non-finite"), std::string::npos) << e.reason();
+  }
+}
+
+TEST(FilterDivergence, InnovationBeyondItsGateThrows) {
+  // GIVEN a filter at the truth with 5 m position σ
+  const Scenario sc = scenario();
+  InsFilter f(small_filter_config(), sc.truth.pva, 0, 10'000'000);
+  const Mat3 R = Mat3::Identity();
+  // WHEN a position fix 1 km away arrives (NIS ~ 4e4 against a gate of ~45 at 1e-9)
+  const earth::Lla far = earth::lla_plus_ned(sc.truth.pva.pos, Vec3(1000.0, 0.0, 0.0));
+  // THEN it is a divergence naming the measurement type, and a close fix is accepted
+  try {
+    f.update_position(MeasurementType::gnss_position, far, Vec3::Zero(), R);
+    FAIL() << "gate not applied";
+  } catch (const DivergenceError& e) {
+    EXPECT_NE(e.reason().find("gnss_position"), std::string::npos) << e.reason();
+    EXPECT_NE(e.reason().find("gate"), std::string::npos) << e.reason();
+  }
+  const earth::Lla near = earth::lla_plus_ned(sc.truth.pva.pos, Vec3(3.0, -2.0, 1.0));
+  const InnovationRecord r = f.update_position(MeasurementType::gnss_position, near, Vec3::Zero(), R);
+  EXPECT_EQ(r.m, 3);
+  EXPECT_GT(r.nis, 0.0);
+  EXPECT_LT(r.nis, 10.0);
+}
+
+TEST(FilterConfig, BadValuesNameTheField) {
+  InsFilterConfig c = small_filter_config();
+  c.covariance_rate_hz = 30.0;  // does not divide 100 Hz
+  try {
+    InsFilter f(c, scenario().truth.pva, 0, 10'000'000);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "covariance_rate_hz");
+  }
+  c = small_filter_config();
+  c.noise.accel_bias.model = SensorStateModel::gauss_markov;
+  c.noise.accel_bias.tau_s = 0.0;
+  try {
+    InsFilter f(c, scenario().truth.pva, 0, 10'000'000);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "noise.accel_bias.tau_s");
+  }
 }
 
 }  // namespace

@@ -96,8 +96,10 @@ void InsFilter::flush_covariance() {
 }
 
 void InsFilter::check_state(const char* where) const {
-  if (!P_.allFinite()) throw DivergenceError(t_, std::string("non-finite covariance after ") + where);
+  // The diagonal suffices: a non-finite off-diagonal element reaches the diagonal at the next
+  // propagation or update, and a covariance with a non-positive variance is not PD.
   for (int i = 0; i < kNumStates; ++i) {
+    if (!std::isfinite(P_(i, i))) throw DivergenceError(t_, std::string("non-finite covariance after ") + where);
     if (!(P_(i, i) > 0.0)) {
       throw DivergenceError(t_, std::string("covariance diagonal ") + std::to_string(i) + " not positive after " + where);
     }
@@ -128,9 +130,10 @@ InnovationRecord InsFilter::update(MeasurementType type, const Eigen::Matrix<dou
   }
   const Eigen::Matrix<double, kNumStates, M> K = llt.solve(PHt.transpose()).transpose();
   const StateVec dx = K * nu;
-  // Joseph form: P = (I − KH) P (I − KH)ᵀ + K R Kᵀ.
-  const StateMat IKH = StateMat::Identity() - K * H;
-  P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
+  // Joseph form P = (I − KH) P (I − KH)ᵀ + K R Kᵀ, multiplied out (exactly the same terms):
+  // P − K (HP) − (HP)ᵀ Kᵀ + K S Kᵀ, S = HPHᵀ + R — O(n²m) instead of O(n³).
+  const Eigen::Matrix<double, kNumStates, kNumStates> KHP = K * PHt.transpose();
+  P_ += (K * S) * K.transpose() - KHP - KHP.transpose();
   apply_correction(dx);
   P_ = 0.5 * (P_ + P_.transpose());
   check_state(to_string(type));
