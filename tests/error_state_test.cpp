@@ -79,6 +79,18 @@ Scenario scenario() {
   return s;
 }
 
+/// The linearization point of the scenario (estimate = truth).
+DynamicsPoint dynamics_point(const Scenario& sc) {
+  DynamicsPoint x;
+  x.pva = sc.truth.pva;
+  x.C_b_n = sc.truth.pva.q_b_n.toRotationMatrix();
+  x.f_ib_b = sc.f_b;
+  x.omega_ib_b = sc.w_b;
+  x.s_a = sc.truth.s_a;
+  x.s_g = sc.truth.s_g;
+  return x;
+}
+
 /// The estimate after n IMU steps of dt with the filter's IMU model: the IMU measures the
 /// true motion with the true errors; the estimate corrects with its own bias/scale factor.
 FullState propagate(const Scenario& sc, const FullState& x, const FullState& truth_sensors, int n, double dt) {
@@ -108,13 +120,7 @@ TEST(ErrorDynamics, TransitionMatchesFiniteDifferencesOfTheMechanization) {
   const Scenario sc = scenario();
   constexpr int kSteps = 10;
   constexpr double kDt = 0.01, kT = kSteps * kDt;
-  DynamicsPoint x;
-  x.pva = sc.truth.pva;
-  x.C_b_n = sc.truth.pva.q_b_n.toRotationMatrix();
-  x.f_ib_b = sc.f_b;
-  x.omega_ib_b = sc.w_b;
-  x.s_a = sc.truth.s_a;
-  x.s_g = sc.truth.s_g;
+  const DynamicsPoint x = dynamics_point(sc);
   const StateMat F = error_dynamics(x, sc.noise);
   // exp(FT) by its Taylor series (‖FT‖ ≈ 1.1 for the attitude-to-velocity coupling:
   // 25 terms leave < 1e-20): checks F itself, independent of the filter's second-order Φ.
@@ -175,13 +181,7 @@ TEST(ErrorDynamics, TransitionMatchesFiniteDifferencesOfTheMechanization) {
 TEST(CovariancePropagation, BlockedFormEqualsDenseForm) {
   // GIVEN the manoeuvring point, Gauss–Markov and random-walk sensor states, and a full P
   const Scenario sc = scenario();
-  DynamicsPoint x;
-  x.pva = sc.truth.pva;
-  x.C_b_n = sc.truth.pva.q_b_n.toRotationMatrix();
-  x.f_ib_b = sc.f_b;
-  x.omega_ib_b = sc.w_b;
-  x.s_a = sc.truth.s_a;
-  x.s_g = sc.truth.s_g;
+  const DynamicsPoint x = dynamics_point(sc);
   ProcessNoise m = sc.noise;
   m.accel_psd = 1e-6;
   m.gyro_psd = 1e-9;

@@ -9,13 +9,6 @@
 namespace navmc::nav {
 namespace {
 
-void require_sigma3(const Vec3& v, const char* field) {
-  for (int i = 0; i < 3; ++i) {
-    require(std::isfinite(v[i]) && v[i] >= 0.0, std::string(field) + "[" + std::to_string(i) + "]", v[i],
-            "must be finite and >= 0");
-  }
-}
-
 const StatisticalEgiConfig& validated(const StatisticalEgiConfig& cfg) {
   cfg.validate();
   return cfg;

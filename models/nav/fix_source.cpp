@@ -8,13 +8,6 @@
 namespace navmc::nav {
 namespace {
 
-void require_sigma3(const Vec3& v, const char* field) {
-  for (int i = 0; i < 3; ++i) {
-    require(std::isfinite(v[i]) && v[i] >= 0.0, std::string(field) + "[" + std::to_string(i) + "]", v[i],
-            "must be finite and >= 0");
-  }
-}
-
 void require_tau(double tau_s, const char* field) {
   require(!std::isnan(tau_s) && tau_s >= 0.0, field, tau_s,
           "must be >= 0 (0 = white noise, inf = random constant)");

@@ -29,6 +29,14 @@
 
 namespace navmc::nav {
 
+/// Throws ConfigError naming `field[i]` unless every component of a σ vector is finite and >= 0.
+inline void require_sigma3(const Vec3& v, const char* field) {
+  for (int i = 0; i < 3; ++i) {
+    require(std::isfinite(v[i]) && v[i] >= 0.0, std::string(field) + "[" + std::to_string(i) + "]", v[i],
+            "must be finite and >= 0");
+  }
+}
+
 class GaussMarkov3 {
  public:
   /// A zero process (σ = 0): next() returns zeros (and still draws its three normals).
