@@ -7,7 +7,8 @@ target_link_libraries(navmc_io PUBLIC HDF5::HDF5)
 navmc_target_options(navmc_io)
 
 add_library(navmc_engine
-  imu_allan.cpp)
+  imu_allan.cpp
+  paper_case.cpp)
 target_include_directories(navmc_engine PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(navmc_engine PUBLIC navmc_imu navmc_analysis)
+target_link_libraries(navmc_engine PUBLIC navmc_imu navmc_analysis navmc_aircraft)
 navmc_target_options(navmc_engine)

@@ -52,4 +52,4 @@ navmc_add_test(nav_sources_test SOURCES nav_sources_test.cpp LIBS navmc_nav)
 navmc_add_test(filter_test SOURCES error_state_test.cpp LIBS navmc_nav)
 navmc_add_test(filter_consistency_test SOURCES filter_consistency_test.cpp
                LIBS navmc_nav navmc_imu navmc_aircraft Boost::headers)
-navmc_add_test(paper_case_test SOURCES paper_case_test.cpp LIBS navmc_nav navmc_imu navmc_aircraft)
+navmc_add_test(paper_case_test SOURCES paper_case_test.cpp LIBS navmc_engine)

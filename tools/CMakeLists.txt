@@ -1,6 +1,6 @@
 add_executable(navmc navmc/main.cpp navmc/cmd_demo.cpp navmc/cmd_imu.cpp)
 target_include_directories(navmc PRIVATE "${CMAKE_BINARY_DIR}/generated")
-target_link_libraries(navmc PRIVATE navmc_engine navmc_io navmc_imu navmc_aircraft CLI11::CLI11)
+target_link_libraries(navmc PRIVATE navmc_engine navmc_io CLI11::CLI11)
 add_dependencies(navmc navmc_version)
 navmc_target_options(navmc)
 

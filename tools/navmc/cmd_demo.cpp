@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "core/attitude.hpp"
 #include "core/error.hpp"
+#include "engine/paper_case.hpp"
 #include "earth/earth.hpp"
 #include "imu/inverse_ins.hpp"
 #include "nav/strapdown.hpp"
@@ -69,9 +70,24 @@ int run_demo(const DemoOptions& o) {
   const double fin_pos = earth::ned_offset(b.pos, s.pva.pos).norm();
   const double fin_vel = (s.pva.v_eb_n - b.v_eb_n).norm();
   const double fin_att = att::angle_between(s.pva.q_b_n, b.q_b_n);
+  // The paper's §2.6 case: IMU errors, statistical EGI and the radar's integrated navigation.
+  const bool paper = o.preset == "paper_weave_north" && o.rate_hz == 100.0;
+  engine::PaperCaseResult pc;
+  double min_inside = 1.0;
+  if (paper) {
+    pc = engine::run_paper_case();
+    for (double v : pc.inside_3sigma) min_inside = std::min(min_inside, v);
+  }
   if (o.json) {
+    if (paper) {
+      std::printf("{\"paper_case\": {\"radar_position_rms_m\": %.17g, \"egi_position_rms_m\": %.17g, "
+                  "\"min_fraction_inside_3sigma\": %.17g, \"epochs\": %d}, ",
+                  pc.rms_radar_pos_m, pc.rms_egi_pos_m, min_inside, pc.epochs);
+    } else {
+      std::printf("{");
+    }
     std::printf(
-        "{\"preset\": \"%s\", \"rate_hz\": %.17g, \"duration_s\": %.17g, \"samples\": %zu, "
+        "\"preset\": \"%s\", \"rate_hz\": %.17g, \"duration_s\": %.17g, \"samples\": %zu, "
         "\"path_m\": %.17g, \"climb_m\": %.17g, \"heading_min_deg\": %.17g, \"heading_max_deg\": %.17g, "
         "\"max_bank_deg\": %.17g, \"max_specific_force_g\": %.17g, "
         "\"closure\": {\"final_pos_m\": %.17g, \"final_vel_mps\": %.17g, \"final_att_rad\": %.17g, "
@@ -92,6 +108,18 @@ int run_demo(const DemoOptions& o) {
               path_m, b.pos.h - a.pos.h, min_hdg * kRad2Deg, max_hdg * kRad2Deg, max_bank * kRad2Deg, max_n);
   std::printf("  closure      final: pos %.3e m  vel %.3e m/s  att %.3e rad\n", fin_pos, fin_vel, fin_att);
   std::printf("               max:   pos %.3e m  vel %.3e m/s  att %.3e rad\n", max_pos, max_vel, max_att);
+  if (paper) {
+    std::printf("  paper case   radar IMU (tactical MEMS, nose) + statistical EGI (Table 1, 50 Hz) -> radar filter\n");
+    std::printf("               position RMS: radar filter %.3f m, EGI output %.3f m (paper: 0.685 m, 2.171 m)\n",
+                pc.rms_radar_pos_m, pc.rms_egi_pos_m);
+    std::printf("               every state inside +-3 sigma at >= %.1f %% of %d epochs\n", 100.0 * min_inside,
+                pc.epochs);
+    const nav::StateVec& e = pc.final_error;
+    const nav::StateVec& sg = pc.final_sigma;
+    std::printf("               final error (1 sigma): pos %.3f (%.3f) m, vel %.4f (%.4f) m/s, heading %.4f (%.4f) deg\n",
+                e.head<3>().norm(), sg.head<3>().norm(), e.segment<3>(3).norm(), sg.segment<3>(3).norm(),
+                e[8] * kRad2Deg, sg[8] * kRad2Deg);
+  }
   return 0;
 }
 

@@ -1,0 +1,105 @@
+#include "engine/paper_case.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "aircraft/kinematic_trajectory.hpp"
+#include "core/attitude.hpp"
+#include "core/random.hpp"
+#include "imu/error_model.hpp"
+#include "imu/grades.hpp"
+#include "imu/inverse_ins.hpp"
+#include "nav/egi_statistical.hpp"
+#include "nav/navigators.hpp"
+#include "nav/sensor_mount.hpp"
+
+namespace navmc::engine {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr Ticks kImuPeriod = 10'000'000;  // 100 Hz
+
+/// The filter's assumption for a triad's bias: constant turn-on part plus the flicker
+/// generator's total variance (one Gauss–Markov process per decade, σ_i² = B² ln10/π) and a
+/// g-sensitive part, as the initial σ; in-run change as a random walk of PSD B²
+/// (conservative: over 100 s it allows 10·B).
+nav::SensorStateConfig bias_assumption(const imu::TriadErrorConfig& c, double g_part) {
+  nav::SensorStateConfig s;
+  s.model = nav::SensorStateModel::random_walk;
+  const double decades = std::floor(std::log10(100.0 * c.flicker_tau_max_s / c.flicker_tau_min_s) + 1e-9) + 1.0;
+  const double flicker_var = decades * c.bias_instability * c.bias_instability * std::log(10.0) / std::numbers::pi;
+  s.sigma = std::sqrt(c.bias_repeatability * c.bias_repeatability + flicker_var + g_part * g_part);
+  s.psd = c.bias_instability * c.bias_instability;
+  return s;
+}
+
+}  // namespace
+
+PaperCaseResult run_paper_case(const PaperCaseOptions& o) {
+  const auto body = aircraft::KinematicTrajectory(aircraft::paper_weave_north()).sample(kImuPeriod);
+  // The radar IMU 6.2 m ahead of and 0.4 m below the EGI reference point, mounted turned 3°
+  // in pitch and 1° in yaw (known to the filter). Its own triad misalignment is left out:
+  // neither filter has states for it.
+  nav::SensorMount radar;
+  radar.lever_arm_b = Vec3(6.2, 0.0, 0.4);
+  radar.q_s_b = att::quat_from_euler({0.0, 3.0 * kDeg, 1.0 * kDeg});
+  std::vector<earth::Pva> truth;
+  truth.reserve(body.size());
+  for (const auto& s : body) truth.push_back(nav::sensor_pva(s.pva, s.omega_nb_b, radar));
+  const auto inc = imu::inverse_ins({}, truth, to_seconds(kImuPeriod));
+  imu::ImuErrorConfig imu_cfg = imu::grade_preset("tactical_mems").config;
+  imu_cfg.gyro.misalignment_rad = imu_cfg.accel.misalignment_rad = 0.0;
+  imu::ImuErrorModel imu_model(imu_cfg, o.seed, 0, 1, kImuPeriod);
+
+  nav::StatisticalEgiConfig egi_cfg;  // Table 1 σ, white errors
+  egi_cfg.rate_hz = o.egi_rate_hz;
+  nav::StatisticalEgi egi(egi_cfg, o.seed, 0);
+  const auto egi_every = static_cast<std::size_t>(egi.period() / kImuPeriod);
+
+  nav::RadarNavigatorConfig nc;
+  nav::InsFilterConfig& fc = nc.filter;
+  fc.noise.gyro_psd = imu_cfg.gyro.noise_density * imu_cfg.gyro.noise_density;
+  fc.noise.accel_psd = imu_cfg.accel.noise_density * imu_cfg.accel.noise_density;
+  fc.noise.gyro_bias = bias_assumption(imu_cfg.gyro, imu_cfg.gyro_g_sensitivity * 9.80665 * std::sqrt(3.0));
+  fc.noise.accel_bias = bias_assumption(imu_cfg.accel, 0.0);
+  fc.noise.gyro_scale.sigma = imu_cfg.gyro.scale_factor;
+  fc.noise.accel_scale.sigma = imu_cfg.accel.scale_factor;
+  fc.init_sigma_pos_m = Vec3(2.0, 2.0, 3.0);
+  fc.init_sigma_vel_mps = Vec3(0.1, 0.1, 0.1);
+  fc.init_sigma_att_rad = Vec3(1e-3, 1e-3, 2e-3);
+  nc.lever_arm_to_egi_s = radar.q_s_b.conjugate() * (-radar.lever_arm_b);
+  nc.q_egi_s = radar.q_s_b.conjugate();
+  RandomStream init({o.seed, 0, StreamSource::filter_init, 1});
+  nav::RadarNavigator rn(nc, nav::perturbed_initial_estimate(truth.front(), fc, init), 0, kImuPeriod);
+  const nav::InsFilter& f = rn.filter();
+
+  PaperCaseResult r;
+  std::array<int, nav::kNumStates> inside{};
+  double sum2_radar = 0.0, sum2_egi = 0.0;
+  for (std::size_t k = 0; k < inc.size(); ++k) {
+    rn.propagate(imu_model.apply(inc[k]));
+    if ((k + 1) % egi_every != 0) continue;
+    const nav::EgiOutput out = egi.measure(f.time(), body[k + 1].pva);
+    nav::InnovationRecord rec[3];
+    rn.update(out, rec);
+    nav::FilterTruth t;
+    t.pva = truth[k + 1];
+    t.accel_bias = imu_model.accel_bias();
+    t.gyro_bias = imu_model.gyro_bias();
+    t.accel_scale = imu_model.turn_on().scale_factor_a;
+    t.gyro_scale = imu_model.turn_on().scale_factor_g;
+    r.final_error = f.error_against(t);
+    r.final_sigma = f.P().diagonal().cwiseSqrt();
+    for (int i = 0; i < nav::kNumStates; ++i) inside[i] += std::abs(r.final_error[i]) <= 3.0 * r.final_sigma[i] ? 1 : 0;
+    ++r.epochs;
+    sum2_radar += r.final_error.head<3>().squaredNorm();
+    sum2_egi += nav::position_error_n(out.pva.pos, body[k + 1].pva.pos).squaredNorm();
+  }
+  for (int i = 0; i < nav::kNumStates; ++i) r.inside_3sigma[i] = static_cast<double>(inside[i]) / r.epochs;
+  r.rms_radar_pos_m = std::sqrt(sum2_radar / r.epochs);
+  r.rms_egi_pos_m = std::sqrt(sum2_egi / r.epochs);
+  return r;
+}
+
+}  // namespace navmc::engine
