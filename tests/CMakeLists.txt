@@ -53,3 +53,7 @@ navmc_add_test(filter_test SOURCES error_state_test.cpp LIBS navmc_nav)
 navmc_add_test(filter_consistency_test SOURCES filter_consistency_test.cpp
                LIBS navmc_nav navmc_imu navmc_aircraft Boost::headers)
 navmc_add_test(paper_case_test SOURCES paper_case_test.cpp LIBS navmc_engine)
+# The main job's JSON is valid and carries the figures it claims.
+add_test(NAME cli_demo_json_figures
+         COMMAND sh -c "\"$0\" demo --json | \"$1\" -c \"import json, sys; d = json.load(sys.stdin); assert d['closure']['final_pos_m'] < 1e-3, d; p = d['paper_case']; assert p['radar_position_rms_m'] < p['egi_position_rms_m'], p; assert p['min_fraction_inside_3sigma'] >= 0.99, p\""
+                 $<TARGET_FILE:navmc> ${NAVMC_PYTHON})
