@@ -1,6 +1,7 @@
 # Statistics and reductions over simulated data. Includes: #include "analysis/allan.hpp"
 add_library(navmc_analysis
-  allan.cpp)
+  allan.cpp
+  consistency.cpp)
 target_include_directories(navmc_analysis PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(navmc_analysis PUBLIC navmc_core)
+target_link_libraries(navmc_analysis PUBLIC navmc_core PRIVATE Boost::headers)
 navmc_target_options(navmc_analysis)

@@ -1,0 +1,244 @@
+#include "analysis/consistency.hpp"
+
+#include <boost/math/distributions/chi_squared.hpp>
+
+#include <string>
+
+#include "core/error.hpp"
+
+namespace navmc::analysis {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void require_probability(double p) {
+  require(std::isfinite(p) && p > 0.0 && p < 1.0, "probability", p, "must be in the open interval (0, 1)");
+}
+
+/// The 3-D norm of row k of a 3-column block starting at column c0.
+double row_norm3(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen::Index k, Eigen::Index c0) {
+  return m.block<1, 3>(k, c0).norm();
+}
+
+BlockErrorStats stats_of_block(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen::Index c0) {
+  CompensatedSum sum_sq;
+  double max = 0.0;
+  bool any_nan = false;
+  double n = 0.0;
+  for (Eigen::Index k = 0; k < m.rows(); ++k) {
+    n = row_norm3(m, k, c0);
+    sum_sq.add(n * n);
+    if (std::isnan(n)) any_nan = true;
+    if (n > max) max = n;
+  }
+  BlockErrorStats s;
+  s.rms = std::sqrt(sum_sq.value() / static_cast<double>(m.rows()));
+  s.final = n;
+  s.max = any_nan ? kNaN : max;
+  return s;
+}
+
+void check_run(std::int64_t run) { require(run >= 0, "run", run, "must be >= 0"); }
+
+}  // namespace
+
+std::array<double, kNumBlocks> nees_blocks(const ErrorStateVec& e, const ErrorStateMat& P) {
+  std::array<double, kNumBlocks> out{};
+  for (int b = 0; b < kNumBlocks; ++b) {
+    const Eigen::Matrix<double, kBlockSize, 1> eb = e.segment<kBlockSize>(kBlockSize * b);
+    const Eigen::Matrix<double, kBlockSize, kBlockSize> Pb =
+        P.block<kBlockSize, kBlockSize>(kBlockSize * b, kBlockSize * b);
+    try {
+      out[static_cast<std::size_t>(b)] = nees<kBlockSize>(eb, Pb);
+    } catch (const std::domain_error& err) {
+      throw std::domain_error(std::string("nees_blocks: block ") + kBlockNames[static_cast<std::size_t>(b)] +
+                              ": " + err.what());
+    }
+  }
+  return out;
+}
+
+ChiSquareBounds average_chi2_bounds(int dof, std::int64_t runs, double probability) {
+  require(dof >= 1, "dof", dof, "must be >= 1");
+  require(runs >= 1, "runs", runs, "must be >= 1");
+  require_probability(probability);
+  const double n = static_cast<double>(runs);
+  const boost::math::chi_squared chi(static_cast<double>(dof) * n);
+  return {boost::math::quantile(chi, 0.5 * (1.0 - probability)) / n,
+          boost::math::quantile(chi, 0.5 * (1.0 + probability)) / n};
+}
+
+ConvergenceResult convergence_time(std::span<const double> t_s, std::span<const double> error,
+                                   std::span<const double> sigma, double threshold) {
+  require(std::isfinite(threshold) && threshold > 0.0, "threshold", threshold, "must be finite and > 0");
+  require(error.size() == t_s.size(), "error.size()", error.size(), "must equal t_s.size()");
+  require(sigma.size() == t_s.size(), "sigma.size()", sigma.size(), "must equal t_s.size()");
+  for (std::size_t k = 0; k < t_s.size(); ++k) {
+    const std::string at = "[" + std::to_string(k) + "]";
+    require(std::isfinite(t_s[k]), "t_s" + at, t_s[k], "must be finite");
+    if (k > 0) require(t_s[k] > t_s[k - 1], "t_s" + at, t_s[k], "must be greater than the previous time");
+    require(!(sigma[k] < 0.0), "sigma" + at, sigma[k], "must be >= 0");
+  }
+  const auto by_cov = [&](std::size_t k) { return std::isfinite(sigma[k]) && 3.0 * sigma[k] <= threshold; };
+  const auto by_err = [&](std::size_t k) {
+    const double a = std::abs(error[k]);
+    return std::isfinite(a) && std::isfinite(sigma[k]) && a <= threshold && a <= 3.0 * sigma[k];
+  };
+  // The first epoch of the final run of epochs satisfying `cond`, scanning back from the end.
+  const auto first_of_final_run = [&](auto cond, double& time, bool& flag) {
+    std::size_t k = t_s.size();
+    while (k > 0 && cond(k - 1)) --k;
+    flag = k < t_s.size();
+    time = flag ? t_s[k] : kNaN;
+  };
+  ConvergenceResult r;
+  first_of_final_run(by_cov, r.by_covariance_s, r.converged_by_covariance);
+  first_of_final_run(by_err, r.by_error_s, r.converged_by_error);
+  return r;
+}
+
+BlockErrorStats block_error_stats(const Eigen::Ref<const Eigen::MatrixXd>& errors) {
+  require(errors.rows() >= 1, "errors.rows()", errors.rows(), "must be >= 1");
+  require(errors.cols() == kBlockSize, "errors.cols()", errors.cols(), "must be 3");
+  return stats_of_block(errors, 0);
+}
+
+std::array<BlockErrorStats, kNumBlocks> block_error_stats_all(const Eigen::Ref<const Eigen::MatrixXd>& errors) {
+  require(errors.rows() >= 1, "errors.rows()", errors.rows(), "must be >= 1");
+  require(errors.cols() == kNumErrorStates, "errors.cols()", errors.cols(), "must be 21");
+  std::array<BlockErrorStats, kNumBlocks> out;
+  for (int b = 0; b < kNumBlocks; ++b) out[static_cast<std::size_t>(b)] = stats_of_block(errors, kBlockSize * b);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+EpochAccumulator::EpochAccumulator(std::int64_t epochs) {
+  require(epochs >= 0, "epochs", epochs, "must be >= 0");
+  const auto n = static_cast<std::size_t>(epochs);
+  sum_.resize(n);
+  count_.assign(n, 0);
+  last_run_.assign(n, -1);
+}
+
+void EpochAccumulator::add(std::int64_t run, std::int64_t epoch_index, double value) {
+  check_run(run);
+  require(epoch_index >= 0 && epoch_index < epochs(), "epoch_index", epoch_index,
+          "must be in [0, epochs)");
+  require(std::isfinite(value) && value >= 0.0, "value", value, "must be finite and >= 0 (a χ² statistic)");
+  const auto k = static_cast<std::size_t>(epoch_index);
+  require(last_run_[k] != run, "run", run, "already added a value at this epoch");
+  sum_[k].add(value);
+  ++count_[k];
+  last_run_[k] = run;
+}
+
+void EpochAccumulator::add_run(std::int64_t run, std::span<const double> values) {
+  require(static_cast<std::int64_t>(values.size()) <= epochs(), "values.size()", values.size(),
+          "must be <= epochs");
+  for (std::size_t k = 0; k < values.size(); ++k) add(run, static_cast<std::int64_t>(k), values[k]);
+}
+
+EpochChi2Stats EpochAccumulator::finalize(int dof, double probability) const {
+  require(dof >= 1, "dof", dof, "must be >= 1");
+  require_probability(probability);
+  const std::size_t n = sum_.size();
+  EpochChi2Stats s;
+  s.dof = dof;
+  s.probability = probability;
+  s.average.assign(n, kNaN);
+  s.runs = count_;
+  s.lo.assign(n, kNaN);
+  s.hi.assign(n, kNaN);
+  s.inside.assign(n, 0);
+  std::int64_t inside = 0;
+  std::int64_t cached_runs = 0;  // the quantiles depend on N only; N rarely changes between epochs
+  ChiSquareBounds cached{};
+  for (std::size_t k = 0; k < n; ++k) {
+    if (count_[k] == 0) continue;
+    if (count_[k] != cached_runs) {
+      cached = average_chi2_bounds(dof, count_[k], probability);
+      cached_runs = count_[k];
+    }
+    s.average[k] = sum_[k].value() / static_cast<double>(count_[k]);
+    s.lo[k] = cached.lo;
+    s.hi[k] = cached.hi;
+    s.inside[k] = (s.average[k] >= cached.lo && s.average[k] <= cached.hi) ? 1 : 0;
+    inside += s.inside[k];
+    ++s.epochs_with_data;
+  }
+  s.fraction_inside =
+      s.epochs_with_data > 0 ? static_cast<double>(inside) / static_cast<double>(s.epochs_with_data) : kNaN;
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+ErrorEnvelopeAccumulator::ErrorEnvelopeAccumulator(std::int64_t epochs, int states) : states_(states) {
+  require(epochs >= 0, "epochs", epochs, "must be >= 0");
+  require(states >= 1, "states", states, "must be >= 1");
+  const auto n = static_cast<std::size_t>(epochs);
+  cells_.resize(n * static_cast<std::size_t>(states));
+  count_.assign(n, 0);
+  last_run_.assign(n, -1);
+}
+
+void ErrorEnvelopeAccumulator::add(std::int64_t run, std::int64_t epoch_index, std::span<const double> error,
+                                   std::span<const double> sigma) {
+  check_run(run);
+  require(epoch_index >= 0 && epoch_index < epochs(), "epoch_index", epoch_index, "must be in [0, epochs)");
+  const auto m = static_cast<std::size_t>(states_);
+  require(error.size() == m, "error.size()", error.size(), "must equal states");
+  require(sigma.size() == m, "sigma.size()", sigma.size(), "must equal states");
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::string at = "[" + std::to_string(i) + "]";
+    require(std::isfinite(error[i]), "error" + at, error[i], "must be finite");
+    require(std::isfinite(sigma[i]) && sigma[i] >= 0.0, "sigma" + at, sigma[i], "must be finite and >= 0");
+  }
+  const auto k = static_cast<std::size_t>(epoch_index);
+  require(last_run_[k] != run, "run", run, "already added a value at this epoch");
+  Cell* c = &cells_[k * m];
+  for (std::size_t i = 0; i < m; ++i) {
+    c[i].e.add(error[i]);
+    c[i].e2.add(error[i] * error[i]);
+    c[i].sigma.add(sigma[i]);
+  }
+  ++count_[k];
+  last_run_[k] = run;
+}
+
+void ErrorEnvelopeAccumulator::add_run(std::int64_t run, const Eigen::Ref<const Eigen::MatrixXd>& errors,
+                                       const Eigen::Ref<const Eigen::MatrixXd>& sigmas) {
+  require(errors.rows() <= epochs(), "errors.rows()", errors.rows(), "must be <= epochs");
+  require(errors.cols() == states_, "errors.cols()", errors.cols(), "must equal states");
+  require(sigmas.rows() == errors.rows(), "sigmas.rows()", sigmas.rows(), "must equal errors.rows()");
+  require(sigmas.cols() == states_, "sigmas.cols()", sigmas.cols(), "must equal states");
+  Eigen::VectorXd e(states_), s(states_);
+  for (Eigen::Index k = 0; k < errors.rows(); ++k) {
+    e = errors.row(k).transpose();
+    s = sigmas.row(k).transpose();
+    add(run, k, std::span<const double>(e.data(), static_cast<std::size_t>(states_)),
+        std::span<const double>(s.data(), static_cast<std::size_t>(states_)));
+  }
+}
+
+ErrorEnvelope ErrorEnvelopeAccumulator::finalize() const {
+  const auto n = static_cast<Eigen::Index>(count_.size());
+  ErrorEnvelope out;
+  out.runs = count_;
+  out.rms = Eigen::MatrixXd::Constant(n, states_, kNaN);
+  out.mean_error = out.rms;
+  out.mean_sigma = out.rms;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const std::int64_t N = count_[static_cast<std::size_t>(k)];
+    if (N == 0) continue;
+    const double n_runs = static_cast<double>(N);
+    const Cell* c = &cells_[static_cast<std::size_t>(k) * static_cast<std::size_t>(states_)];
+    for (int i = 0; i < states_; ++i) {
+      out.rms(k, i) = std::sqrt(c[i].e2.value() / n_runs);
+      out.mean_error(k, i) = c[i].e.value() / n_runs;
+      out.mean_sigma(k, i) = c[i].sigma.value() / n_runs;
+    }
+  }
+  return out;
+}
+
+}  // namespace navmc::analysis
