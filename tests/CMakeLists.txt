@@ -51,7 +51,7 @@ add_test(NAME cli_imu_allan_h5_and_plot
 navmc_add_test(nav_sources_test SOURCES nav_sources_test.cpp LIBS navmc_nav)
 navmc_add_test(filter_test SOURCES error_state_test.cpp LIBS navmc_nav)
 navmc_add_test(filter_consistency_test SOURCES filter_consistency_test.cpp
-               LIBS navmc_nav navmc_imu navmc_aircraft Boost::headers)
+               LIBS navmc_nav navmc_imu navmc_aircraft navmc_analysis)
 navmc_add_test(paper_case_test SOURCES paper_case_test.cpp LIBS navmc_engine)
 # The main job's JSON is valid and carries the figures it claims.
 add_test(NAME cli_demo_json_figures

@@ -24,7 +24,6 @@
 
 #include <gtest/gtest.h>
 
-#include <boost/math/distributions/chi_squared.hpp>
 
 #include <array>
 #include <cmath>
@@ -36,6 +35,7 @@
 #include <vector>
 
 #include "aircraft/kinematic_trajectory.hpp"
+#include "analysis/consistency.hpp"
 #include "core/attitude.hpp"
 #include "core/random.hpp"
 #include "imu/error_model.hpp"
@@ -161,81 +161,60 @@ nav::FilterTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m
   return t;
 }
 
-/// NEES/NIS accumulated over runs at each recorded epoch.
+/// NEES/NIS accumulated over runs at each recorded epoch (analysis/consistency).
 struct Consistency {
-  static constexpr int kBlocks = 7;
+  static constexpr int kBlocks = analysis::kNumBlocks;
   int epochs = 0;
-  std::vector<double> nees_full;                       // Σ over runs, per epoch
-  std::vector<std::array<double, kBlocks>> nees_block;  // Σ over runs, per epoch and block
-  std::array<std::vector<double>, nav::kNumMeasurementTypes> nis;  // Σ over runs, per update epoch
+  analysis::EpochAccumulator nees_full;
+  std::vector<analysis::EpochAccumulator> nees_block;
+  std::vector<analysis::EpochAccumulator> nis;
   std::array<int, nav::kNumMeasurementTypes> nis_dim{};
 
-  explicit Consistency(int n) : epochs(n), nees_full(n, 0.0), nees_block(n) {
-    for (auto& b : nees_block) b.fill(0.0);
+  explicit Consistency(int n)
+      : epochs(n), nees_full(n), nees_block(kBlocks, analysis::EpochAccumulator(n)),
+        nis(nav::kNumMeasurementTypes, analysis::EpochAccumulator(n)) {}
+  void add_nees(int run, int k, const nav::StateVec& e, const nav::StateMat& P) {
+    nees_full.add(run, k, analysis::nees<nav::kNumStates>(e, P));
+    const std::array<double, kBlocks> b = analysis::nees_blocks(e, P);
+    for (int i = 0; i < kBlocks; ++i) nees_block[i].add(run, k, b[i]);
   }
-  void add_nees(int k, const nav::StateVec& e, const nav::StateMat& P) {
-    nees_full[k] += e.dot(P.ldlt().solve(e));
-    for (int b = 0; b < kBlocks; ++b) {
-      const Vec3 eb = e.segment<3>(3 * b);
-      nees_block[k][b] += eb.dot(P.block<3, 3>(3 * b, 3 * b).ldlt().solve(eb));
-    }
-  }
-  void add_nis(const nav::InnovationRecord& r, int k) {
-    auto& v = nis[static_cast<int>(r.type)];
-    if (static_cast<int>(v.size()) <= k) v.resize(k + 1, 0.0);
-    v[k] += r.nis;
+  void add_nis(int run, const nav::InnovationRecord& r, int k) {
+    nis[static_cast<int>(r.type)].add(run, k, r.nis);
     nis_dim[static_cast<int>(r.type)] = r.m;
   }
 };
 
-/// Fraction of epochs whose average over `runs` of a χ²(n) statistic is inside the
-/// two-sided bounds of probability `p`: [χ²_{(1−p)/2}(Nn)/N, χ²_{(1+p)/2}(Nn)/N].
-double fraction_inside(const std::vector<double>& sums, int n, int runs, double p, double* lo_out = nullptr,
-                       double* hi_out = nullptr) {
-  const boost::math::chi_squared chi(static_cast<double>(n) * runs);
-  const double lo = boost::math::quantile(chi, 0.5 * (1.0 - p)) / runs;
-  const double hi = boost::math::quantile(chi, 0.5 * (1.0 + p)) / runs;
-  if (lo_out) *lo_out = lo;
-  if (hi_out) *hi_out = hi;
-  int inside = 0;
-  for (double s : sums) inside += (s / runs >= lo && s / runs <= hi) ? 1 : 0;
-  return sums.empty() ? 0.0 : static_cast<double>(inside) / static_cast<double>(sums.size());
+double mean_of(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
-void report_and_check(const char* filter, const Consistency& c, int runs) {
-  const char* blocks[Consistency::kBlocks] = {"pos", "vel", "att", "b_a", "b_g", "s_a", "s_g"};
-  double lo, hi, lo3, hi3;
-  const double f_full = fraction_inside(c.nees_full, nav::kNumStates, runs, kNisBound, &lo, &hi);
-  const double f_full3 = fraction_inside(c.nees_full, nav::kNumStates, runs, kNeesBound, &lo3, &hi3);
-  double mean_full = 0.0;
-  for (double s : c.nees_full) mean_full += s / runs / c.epochs;
+void report_and_check(const char* filter, const Consistency& c) {
+  const auto full = c.nees_full.finalize(nav::kNumStates, kNisBound);
+  const auto full3 = c.nees_full.finalize(nav::kNumStates, kNeesBound);
   std::printf("%s: ANEES full mean %.2f (n = 21): inside 95 %% bounds %.2f..%.2f at %.1f %%, 99.9 %% bounds "
               "%.2f..%.2f at %.1f %% of %d epochs\n",
-              filter, mean_full, lo, hi, 100.0 * f_full, lo3, hi3, 100.0 * f_full3, c.epochs);
-  EXPECT_GE(f_full3, kRequiredFraction) << filter << " full-state ANEES";
+              filter, mean_of(full.average), full.lo[0], full.hi[0], 100.0 * full.fraction_inside, full3.lo[0],
+              full3.hi[0], 100.0 * full3.fraction_inside, c.epochs);
+  EXPECT_GE(full3.fraction_inside, kRequiredFraction) << filter << " full-state ANEES";
   for (int b = 0; b < Consistency::kBlocks; ++b) {
-    std::vector<double> s(c.epochs);
-    double mean = 0.0;
-    for (int k = 0; k < c.epochs; ++k) {
-      s[k] = c.nees_block[k][b];
-      mean += s[k] / runs / c.epochs;
-    }
-    const double f = fraction_inside(s, 3, runs, kNisBound, &lo, &hi);
-    const double f3 = fraction_inside(s, 3, runs, kNeesBound, &lo3, &hi3);
+    const auto st = c.nees_block[b].finalize(3, kNisBound);
+    const auto st3 = c.nees_block[b].finalize(3, kNeesBound);
     std::printf("%s:   ANEES %-3s mean %.2f: inside 95 %% bounds %.2f..%.2f at %.1f %%, 99.9 %% bounds %.2f..%.2f at "
                 "%.1f %%\n",
-                filter, blocks[b], mean, lo, hi, 100.0 * f, lo3, hi3, 100.0 * f3);
-    EXPECT_GE(f3, kRequiredFraction) << filter << " ANEES block " << blocks[b];
+                filter, analysis::kBlockNames[b], mean_of(st.average), st.lo[0], st.hi[0], 100.0 * st.fraction_inside,
+                st3.lo[0], st3.hi[0], 100.0 * st3.fraction_inside);
+    EXPECT_GE(st3.fraction_inside, kRequiredFraction) << filter << " ANEES block " << analysis::kBlockNames[b];
   }
   for (int t = 0; t < nav::kNumMeasurementTypes; ++t) {
-    if (c.nis[t].empty()) continue;
-    double mean = 0.0;
-    for (double s : c.nis[t]) mean += s / runs / static_cast<double>(c.nis[t].size());
-    const double f = fraction_inside(c.nis[t], c.nis_dim[t], runs, kNisBound, &lo, &hi);
-    std::printf("%s:   ANIS %-14s mean %.2f (m = %d, bounds %.2f..%.2f), inside at %.1f %% of %zu epochs\n", filter,
-                nav::to_string(static_cast<nav::MeasurementType>(t)), mean, c.nis_dim[t], lo, hi, 100.0 * f,
-                c.nis[t].size());
-    EXPECT_GE(f, kRequiredFraction) << filter << " ANIS " << nav::to_string(static_cast<nav::MeasurementType>(t));
+    if (c.nis_dim[t] == 0) continue;
+    const auto st = c.nis[t].finalize(c.nis_dim[t], kNisBound);
+    std::printf("%s:   ANIS %-14s mean %.2f (m = %d, bounds %.2f..%.2f), inside at %.1f %% of %lld epochs\n", filter,
+                nav::to_string(static_cast<nav::MeasurementType>(t)), mean_of(st.average), c.nis_dim[t], st.lo[0],
+                st.hi[0], 100.0 * st.fraction_inside, static_cast<long long>(st.epochs_with_data));
+    EXPECT_GE(st.fraction_inside, kRequiredFraction) << filter << " ANIS "
+                                                     << nav::to_string(static_cast<nav::MeasurementType>(t));
   }
 }
 
@@ -271,12 +250,12 @@ TEST(FilterConsistency, LooselyCoupledEgiMatchedModel) {
       const earth::Pva ant = nav::sensor_pva(ts.pva, ts.omega_nb_b, antenna);
       nav::InnovationRecord rec[2];
       const int n = egi.update(gnss.fix(egi.filter().time(), ant.pos, ant.v_eb_n), rec);
-      for (int i = 0; i < n; ++i) c.add_nis(rec[i], e);
-      c.add_nees(e, egi.filter().error_against(filter_truth(ts.pva, imu_model)), egi.filter().P());
+      for (int i = 0; i < n; ++i) c.add_nis(r, rec[i], e);
+      c.add_nees(r, e, egi.filter().error_against(filter_truth(ts.pva, imu_model)), egi.filter().P());
     }
   }
   // THEN its ANEES and ANIS stay inside the 95 % bounds at ≥ 90 % of the epochs
-  report_and_check("EGI loosely coupled", c, kRuns);
+  report_and_check("EGI loosely coupled", c);
 }
 
 TEST(FilterConsistency, RadarIntegratedNavigationMatchedModel) {
@@ -313,11 +292,11 @@ TEST(FilterConsistency, RadarIntegratedNavigationMatchedModel) {
       const int n = rn.update(egi.measure(rn.filter().time(), fl.body[k + 1].pva), rec);
       if ((k + 1) % 100 != 0) continue;  // recorded at 1 Hz
       const int e = static_cast<int>((k + 1) / 100) - 1;
-      for (int i = 0; i < n; ++i) c.add_nis(rec[i], e);
-      c.add_nees(e, rn.filter().error_against(filter_truth(truth[k + 1], imu_model)), rn.filter().P());
+      for (int i = 0; i < n; ++i) c.add_nis(r, rec[i], e);
+      c.add_nees(r, e, rn.filter().error_against(filter_truth(truth[k + 1], imu_model)), rn.filter().P());
     }
   }
-  report_and_check("radar integrated", c, kRuns);
+  report_and_check("radar integrated", c);
 }
 
 }  // namespace
