@@ -7,6 +7,7 @@ target_link_libraries(navmc_io PUBLIC HDF5::HDF5)
 navmc_target_options(navmc_io)
 
 add_library(navmc_engine
+  dispersion.cpp
   imu_allan.cpp
   paper_case.cpp)
 target_include_directories(navmc_engine PUBLIC "${PROJECT_SOURCE_DIR}")

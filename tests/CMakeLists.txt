@@ -58,3 +58,4 @@ add_test(NAME cli_demo_json_figures
          COMMAND sh -c "\"$0\" demo --json | \"$1\" -c \"import json, sys; d = json.load(sys.stdin); assert d['closure']['final_pos_m'] < 1e-3, d; p = d['paper_case']; assert p['radar_position_rms_m'] < p['egi_position_rms_m'], p; assert p['min_fraction_inside_3sigma'] >= 0.99, p\""
                  $<TARGET_FILE:navmc> ${NAVMC_PYTHON})
 navmc_add_test(consistency_stats_test SOURCES consistency_stats_test.cpp LIBS navmc_analysis Boost::headers)
+navmc_add_test(dispersion_test SOURCES dispersion_test.cpp LIBS navmc_engine)
