@@ -9,7 +9,9 @@ navmc_target_options(navmc_io)
 add_library(navmc_engine
   dispersion.cpp
   imu_allan.cpp
-  paper_case.cpp)
+  paper_case.cpp
+  toml_reader.cpp)
 target_include_directories(navmc_engine PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(navmc_engine PUBLIC navmc_imu navmc_analysis navmc_aircraft)
+target_link_libraries(navmc_engine PUBLIC navmc_imu navmc_analysis navmc_aircraft
+  tomlplusplus::tomlplusplus)
 navmc_target_options(navmc_engine)

@@ -59,3 +59,4 @@ add_test(NAME cli_demo_json_figures
                  $<TARGET_FILE:navmc> ${NAVMC_PYTHON})
 navmc_add_test(consistency_stats_test SOURCES consistency_stats_test.cpp LIBS navmc_analysis Boost::headers)
 navmc_add_test(dispersion_test SOURCES dispersion_test.cpp LIBS navmc_engine)
+navmc_add_test(toml_reader_test SOURCES toml_reader_test.cpp LIBS navmc_engine)
