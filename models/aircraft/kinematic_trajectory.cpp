@@ -272,25 +272,20 @@ KinematicTrajectory::KinematicTrajectory(KinematicTrajectoryConfig cfg) : cfg_(s
     }
     const double len_s = to_seconds(len);
 
-    // Speed and gamma transitions (0 = over the whole leg).
-    s.speed0_mps = speed;
-    if (L.speed_mps) {
-      s.dspeed_mps = *L.speed_mps - speed;
-      s.speed_ramp_s = L.speed_ramp_s > 0.0 ? L.speed_ramp_s : len_s;
-      if (s.speed_ramp_s > len_s + kTimeSlack_s) {
-        fail(F("speed_ramp_s"), L.speed_ramp_s, "must not exceed the leg's length " + fmt(len_s) + " s");
+    // Speed and gamma transitions (0 = over the whole leg): start value, change, ramp length.
+    const auto transition = [&](const std::optional<double>& target, double ramp_in, const char* ramp_field,
+                                double& current, double& start, double& change, double& ramp) {
+      start = current;
+      if (!target) return;
+      change = *target - current;
+      ramp = ramp_in > 0.0 ? ramp_in : len_s;
+      if (ramp > len_s + kTimeSlack_s) {
+        fail(F(ramp_field), ramp_in, "must not exceed the leg's length " + fmt(len_s) + " s");
       }
-      speed = *L.speed_mps;
-    }
-    s.gamma0_rad = gamma;
-    if (L.gamma_rad) {
-      s.dgamma_rad = *L.gamma_rad - gamma;
-      s.gamma_ramp_s = L.gamma_ramp_s > 0.0 ? L.gamma_ramp_s : len_s;
-      if (s.gamma_ramp_s > len_s + kTimeSlack_s) {
-        fail(F("gamma_ramp_s"), L.gamma_ramp_s, "must not exceed the leg's length " + fmt(len_s) + " s");
-      }
-      gamma = *L.gamma_rad;
-    }
+      current = *target;
+    };
+    transition(L.speed_mps, L.speed_ramp_s, "speed_ramp_s", speed, s.speed0_mps, s.dspeed_mps, s.speed_ramp_s);
+    transition(L.gamma_rad, L.gamma_ramp_s, "gamma_ramp_s", gamma, s.gamma0_rad, s.dgamma_rad, s.gamma_ramp_s);
     seg_.push_back(s);
     const Ticks t1 = t0 + len;
     leg_start_.push_back(t1);

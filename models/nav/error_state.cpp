@@ -25,6 +25,23 @@ namespace {
 
 using att::skew;
 
+/// The geometry of the point, evaluated once: trigonometry, radii and the frame rates.
+struct Geometry {
+  double L, h, sL, cL, tL, rn, re;
+  Vec3 w_ie, w_en;
+  explicit Geometry(const earth::Pva& x) : L(x.pos.lat), h(x.pos.h) {
+    sL = std::sin(L);
+    cL = std::cos(L);
+    tL = sL / cL;
+    const earth::Radii R = earth::radii_from_sin(sL);
+    rn = R.meridian + h;
+    re = R.transverse + h;
+    const Vec3& v = x.v_eb_n;
+    w_ie = Vec3(wgs84::kOmegaIE_rps * cL, 0.0, -wgs84::kOmegaIE_rps * sL);
+    w_en = Vec3(v.y() / re, -v.x() / rn, -v.y() * tL / re);  // Groves eq. 5.44
+  }
+};
+
 struct Partials {
   Mat3 dwie_dp = Mat3::Zero();  ///< ∂ω_ie/∂δp
   Mat3 dwen_dp = Mat3::Zero();  ///< ∂ω_en/∂δp
@@ -32,25 +49,21 @@ struct Partials {
   Mat3 dg_dp = Mat3::Zero();    ///< ∂g/∂δp
 };
 
-Partials partials(const earth::Pva& x) {
+Partials partials(const Geometry& g, const Vec3& v) {
   Partials d;
-  const double L = x.pos.lat, h = x.pos.h;
-  const double sL = std::sin(L), cL = std::cos(L), tL = sL / cL;
-  const earth::Radii R = earth::radii(L);
-  const double rn = R.meridian + h, re = R.transverse + h;
-  const Vec3& v = x.v_eb_n;
   const double W = wgs84::kOmegaIE_rps;
+  const double rn = g.rn, re = g.re;
   // δlat = δp_N / rn, δh = −δp_D.
-  d.dwie_dp.col(0) = Vec3(-W * sL, 0.0, -W * cL) / rn;
-  d.dwen_dp.col(0) = Vec3(0.0, 0.0, -v.y() / (re * cL * cL)) / rn;
-  d.dwen_dp.col(2) = Vec3(v.y() / (re * re), -v.x() / (rn * rn), -v.y() * tL / (re * re));  // −∂/∂h
+  d.dwie_dp.col(0) = Vec3(-W * g.sL, 0.0, -W * g.cL) / rn;
+  d.dwen_dp.col(0) = Vec3(0.0, 0.0, -v.y() / (re * g.cL * g.cL)) / rn;
+  d.dwen_dp.col(2) = Vec3(v.y() / (re * re), -v.x() / (rn * rn), -v.y() * g.tL / (re * re));  // −∂/∂h
   d.dwen_dv.col(0) = Vec3(0.0, -1.0 / rn, 0.0);
-  d.dwen_dv.col(1) = Vec3(1.0 / re, 0.0, -tL / re);
+  d.dwen_dv.col(1) = Vec3(1.0 / re, 0.0, -g.tL / re);
   // Gravity gradient by central differences of the normal-gravity model (1 m and its
   // latitude equivalent: the model is smooth, truncation ~1e-14 m/s² per m).
   const double dlat = 1.0 / rn;
-  d.dg_dp.col(0) = (earth::gravity_n(L + dlat, h) - earth::gravity_n(L - dlat, h)) / 2.0;
-  d.dg_dp.col(2) = -(earth::gravity_n(L, h + 1.0) - earth::gravity_n(L, h - 1.0)) / 2.0;
+  d.dg_dp.col(0) = (earth::gravity_n(g.L + dlat, g.h) - earth::gravity_n(g.L - dlat, g.h)) / 2.0;
+  d.dg_dp.col(2) = -(earth::gravity_n(g.L, g.h + 1.0) - earth::gravity_n(g.L, g.h - 1.0)) / 2.0;
   return d;
 }
 
@@ -58,14 +71,12 @@ Partials partials(const earth::Pva& x) {
 
 StateMat error_dynamics(const DynamicsPoint& x, const ProcessNoise& m) {
   StateMat F = StateMat::Zero();
-  const Partials d = partials(x.pva);
-  const double L = x.pva.pos.lat, h = x.pva.pos.h;
-  const double tL = std::tan(L);
-  const earth::Radii R = earth::radii(L);
-  const double rn = R.meridian + h, re = R.transverse + h;
+  const Geometry g(x.pva);
   const Vec3& v = x.pva.v_eb_n;
-  const Vec3 w_ie = earth::omega_ie_n(L);
-  const Vec3 w_en = earth::omega_en_n(x.pva.pos, v);
+  const Partials d = partials(g, v);
+  const double rn = g.rn, re = g.re, tL = g.tL;
+  const Vec3& w_ie = g.w_ie;
+  const Vec3& w_en = g.w_en;
   const Mat3& C = x.C_b_n;
   const Vec3 f_n = C * x.f_ib_b;
 

@@ -228,12 +228,6 @@ InnovationRecord InsFilter::update_attitude(MeasurementType type, const Quat& z_
   return update<3>(type, m.nu, m.H, R);
 }
 
-earth::Lla InsFilter::predicted_position(const Vec3& lever_b) const { return lever_arm_position(mech_.pva, lever_b); }
-
-Vec3 InsFilter::predicted_velocity(const Vec3& lever_b) const {
-  return lever_arm_velocity(mech_.pva, last_omega_, lever_b);
-}
-
 StateVec InsFilter::error_against(const FilterTruth& t) const {
   StateVec e;
   e.segment<3>(kIdxP) = position_error_n(mech_.pva.pos, t.pva.pos);
@@ -261,11 +255,4 @@ earth::Pva perturbed_initial_estimate(const earth::Pva& truth, const InsFilterCo
 template InnovationRecord InsFilter::update<3>(MeasurementType, const Eigen::Matrix<double, 3, 1>&,
                                                const Eigen::Matrix<double, 3, kNumStates>&,
                                                const Eigen::Matrix<double, 3, 3>&);
-template InnovationRecord InsFilter::update<6>(MeasurementType, const Eigen::Matrix<double, 6, 1>&,
-                                               const Eigen::Matrix<double, 6, kNumStates>&,
-                                               const Eigen::Matrix<double, 6, 6>&);
-template InnovationRecord InsFilter::update<9>(MeasurementType, const Eigen::Matrix<double, 9, 1>&,
-                                               const Eigen::Matrix<double, 9, kNumStates>&,
-                                               const Eigen::Matrix<double, 9, 9>&);
-
 }  // namespace navmc::nav

@@ -111,7 +111,8 @@ class InsFilter {
   /// One IMU interval: corrects the increments, integrates, propagates the covariance when due.
   void propagate(const ImuIncrement& measured);
 
-  /// Generic update with ν = z − h(x̂), H = ∂ν/∂δx, R (M ≤ 9).
+  /// Generic update with ν = z − h(x̂), H = ∂ν/∂δx, R. Instantiated for M = 3 (every
+  /// measurement type has three components); InnovationRecord holds up to 9.
   template <int M>
   InnovationRecord update(MeasurementType type, const Eigen::Matrix<double, M, 1>& nu,
                           const Eigen::Matrix<double, M, kNumStates>& H, const Eigen::Matrix<double, M, M>& R);
@@ -123,10 +124,6 @@ class InsFilter {
   InnovationRecord update_velocity(MeasurementType type, const Vec3& z_n, const Vec3& lever_b, const Mat3& R);
   /// Attitude of a unit whose axes map to this body's by q_m_b.
   InnovationRecord update_attitude(MeasurementType type, const Quat& z_q_m_n, const Quat& q_m_b, const Mat3& R);
-
-  /// Predicted measurements (for simulation and tests).
-  earth::Lla predicted_position(const Vec3& lever_b) const;
-  Vec3 predicted_velocity(const Vec3& lever_b) const;
 
   /// Brings the covariance to the current time (done automatically before updates).
   void flush_covariance();
