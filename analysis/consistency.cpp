@@ -171,6 +171,30 @@ EpochChi2Stats EpochAccumulator::finalize(int dof, double probability) const {
   return s;
 }
 
+EpochAccumulator::State EpochAccumulator::state() const {
+  State st;
+  st.sums.reserve(2 * sum_.size());
+  for (const CompensatedSum& c : sum_) {
+    const auto p = c.parts();
+    st.sums.push_back(p[0]);
+    st.sums.push_back(p[1]);
+  }
+  st.count = count_;
+  st.last_run = last_run_;
+  return st;
+}
+
+EpochAccumulator EpochAccumulator::from_state(const State& st) {
+  const std::size_t n = st.count.size();
+  require(st.sums.size() == 2 * n && st.last_run.size() == n, "state", st.sums.size(),
+          "needs 2 sums, 1 count and 1 last run per epoch");
+  EpochAccumulator a(static_cast<std::int64_t>(n));
+  for (std::size_t k = 0; k < n; ++k) a.sum_[k] = CompensatedSum::from_parts(st.sums[2 * k], st.sums[2 * k + 1]);
+  a.count_ = st.count;
+  a.last_run_ = st.last_run;
+  return a;
+}
+
 // ---------------------------------------------------------------------------------------
 ErrorEnvelopeAccumulator::ErrorEnvelopeAccumulator(std::int64_t epochs, int states) : states_(states) {
   require(epochs >= 0, "epochs", epochs, "must be >= 0");
@@ -218,6 +242,40 @@ void ErrorEnvelopeAccumulator::add_run(std::int64_t run, const Eigen::Ref<const 
     add(run, k, std::span<const double>(e.data(), static_cast<std::size_t>(states_)),
         std::span<const double>(s.data(), static_cast<std::size_t>(states_)));
   }
+}
+
+ErrorEnvelopeAccumulator::State ErrorEnvelopeAccumulator::state() const {
+  State st;
+  st.states = states_;
+  st.sums.reserve(6 * cells_.size());
+  for (const Cell& c : cells_) {
+    for (const CompensatedSum* s : {&c.e, &c.e2, &c.sigma}) {
+      const auto p = s->parts();
+      st.sums.push_back(p[0]);
+      st.sums.push_back(p[1]);
+    }
+  }
+  st.count = count_;
+  st.last_run = last_run_;
+  return st;
+}
+
+ErrorEnvelopeAccumulator ErrorEnvelopeAccumulator::from_state(const State& st) {
+  const std::size_t n = st.count.size();
+  require(st.states >= 1, "state", st.states, "states must be >= 1");
+  const std::size_t cells = n * static_cast<std::size_t>(st.states);
+  require(st.sums.size() == 6 * cells && st.last_run.size() == n, "state", st.sums.size(),
+          "needs 6 sums per epoch and state, 1 count and 1 last run per epoch");
+  ErrorEnvelopeAccumulator a(static_cast<std::int64_t>(n), st.states);
+  for (std::size_t i = 0; i < cells; ++i) {
+    const double* p = &st.sums[6 * i];
+    a.cells_[i].e = CompensatedSum::from_parts(p[0], p[1]);
+    a.cells_[i].e2 = CompensatedSum::from_parts(p[2], p[3]);
+    a.cells_[i].sigma = CompensatedSum::from_parts(p[4], p[5]);
+  }
+  a.count_ = st.count;
+  a.last_run_ = st.last_run;
+  return a;
 }
 
 ErrorEnvelope ErrorEnvelopeAccumulator::finalize() const {

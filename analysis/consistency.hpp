@@ -74,6 +74,15 @@ class CompensatedSum {
     sum_ = t;
   }
   double value() const { return sum_ + comp_; }
+  /// The running sum and its compensation, for checkpoints: from_parts(parts) continues
+  /// exactly where this sum stopped.
+  std::array<double, 2> parts() const { return {sum_, comp_}; }
+  static CompensatedSum from_parts(double sum, double compensation) {
+    CompensatedSum s;
+    s.sum_ = sum;
+    s.comp_ = compensation;
+    return s;
+  }
 
  private:
   double sum_ = 0.0;
@@ -192,6 +201,18 @@ class EpochAccumulator {
   EpochChi2Stats finalize(int dof, double probability = 0.95) const;
 
   std::int64_t epochs() const { return static_cast<std::int64_t>(sum_.size()); }
+
+  /// The complete internal state, for checkpoints (a resumed campaign continues the sums
+  /// bit for bit). `sums` holds (sum, compensation) pairs per epoch.
+  struct State {
+    std::vector<double> sums;            ///< 2 per epoch
+    std::vector<std::int64_t> count;     ///< 1 per epoch
+    std::vector<std::int64_t> last_run;  ///< 1 per epoch
+  };
+  State state() const;
+  /// Rebuilds an accumulator from state(). Throws ConfigError naming `state` if the sizes
+  /// are inconsistent.
+  static EpochAccumulator from_state(const State& state);
   /// N at one epoch so far.
   std::int64_t runs_at(std::int64_t epoch_index) const { return count_.at(static_cast<std::size_t>(epoch_index)); }
 
@@ -232,6 +253,19 @@ class ErrorEnvelopeAccumulator {
 
   std::int64_t epochs() const { return static_cast<std::int64_t>(count_.size()); }
   int states() const { return states_; }
+
+  /// The complete internal state, for checkpoints. `sums` holds, per epoch and state
+  /// (epoch-major), the (sum, compensation) pairs of e, e² and σ: 6 values.
+  struct State {
+    int states = 0;
+    std::vector<double> sums;            ///< 6 per epoch and state
+    std::vector<std::int64_t> count;     ///< 1 per epoch
+    std::vector<std::int64_t> last_run;  ///< 1 per epoch
+  };
+  State state() const;
+  /// Rebuilds an accumulator from state(). Throws ConfigError naming `state` if the sizes
+  /// are inconsistent.
+  static ErrorEnvelopeAccumulator from_state(const State& state);
 
  private:
   struct Cell {

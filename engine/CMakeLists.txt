@@ -7,11 +7,16 @@ target_link_libraries(navmc_io PUBLIC HDF5::HDF5)
 navmc_target_options(navmc_io)
 
 add_library(navmc_engine
+  campaign.cpp
   dispersion.cpp
   imu_allan.cpp
   paper_case.cpp
+  pipeline.cpp
+  results.cpp
+  runner.cpp
+  summary.cpp
   toml_reader.cpp)
 target_include_directories(navmc_engine PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(navmc_engine PUBLIC navmc_imu navmc_analysis navmc_aircraft
-  tomlplusplus::tomlplusplus)
+target_link_libraries(navmc_engine PUBLIC navmc_imu navmc_analysis navmc_aircraft navmc_io
+  tomlplusplus::tomlplusplus TBB::tbb)
 navmc_target_options(navmc_engine)

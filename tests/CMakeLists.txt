@@ -60,3 +60,53 @@ add_test(NAME cli_demo_json_figures
 navmc_add_test(consistency_stats_test SOURCES consistency_stats_test.cpp LIBS navmc_analysis Boost::headers)
 navmc_add_test(dispersion_test SOURCES dispersion_test.cpp LIBS navmc_engine)
 navmc_add_test(toml_reader_test SOURCES toml_reader_test.cpp LIBS navmc_engine)
+navmc_add_test(campaign_test SOURCES campaign_test.cpp LIBS navmc_engine)
+navmc_add_test(engine_test SOURCES engine_test.cpp LIBS navmc_engine)
+
+# navmc run / rerun / summarize on the paper's campaign, shortened: the results file passes the
+# documented-layout check, a rerun reproduces its row bit for bit, the plots are drawn, and bad
+# input exits 2 with file:line and leaves no results file behind.
+add_test(NAME cli_run_rerun_summarize_layout_plots
+         COMMAND sh -c "set -e; d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; \"$0\" run \"$2/campaigns/paper_case.toml\" --runs 24 --set scenario.duration_s=20 -o \"$d/p.h5\" -q; \"$1\" \"$2/tests/check_results_layout.py\" \"$d/p.h5\"; \"$0\" rerun \"$d/p.h5\" --run 7 | grep 'bit-identical: all'; \"$0\" summarize \"$d/p.h5\" --json | \"$1\" -c \"import json, sys; d = json.load(sys.stdin); assert d['ok'] == 24, d; assert 0 < d['filters']['radar']['anees']['time_average'] < 100, d\"; \"$1\" \"$2/tools/plot_campaign.py\" \"$d/p.h5\" -o \"$d/plots\" >/dev/null; ls \"$d/plots\" | grep -q png; \"$0\" run \"$2/campaigns/paper_case.toml\" --runs 24 -o \"$d/p.h5\" -q 2>/dev/null && exit 1; exit 0"
+                 $<TARGET_FILE:navmc> ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_run_loosely_coupled_layout
+         COMMAND sh -c "set -e; d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; \"$0\" run \"$2/campaigns/paper_case.toml\" --runs 8 --set scenario.duration_s=20 --set sensors.egi.mode=loosely_coupled -o \"$d/l.h5\" -q; \"$1\" \"$2/tests/check_results_layout.py\" \"$d/l.h5\"; \"$0\" summarize \"$d/l.h5\" | grep -q '^egi filter'"
+                 $<TARGET_FILE:navmc> ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+function(navmc_bad_campaign_test name text expect)
+  add_test(NAME cli_run_bad_input_${name}_exits_2
+           COMMAND sh -c "d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; printf '%s\\n' \"$1\" > \"$d/bad.toml\"; \"$0\" run \"$d/bad.toml\" -o \"$d/out.h5\" 2> \"$d/err\"; rc=$?; cat \"$d/err\"; test $rc -eq 2 && test ! -e \"$d/out.h5\" && grep -q 'bad.toml:[0-9]*:[0-9]*: ' \"$d/err\" && grep -q -- \"$2\" \"$d/err\""
+                   $<TARGET_FILE:navmc> "${text}" "${expect}")
+endfunction()
+navmc_bad_campaign_test(malformed "[campaign\nname = 1" "bad.toml:1")
+navmc_bad_campaign_test(misspelt_key "[campaign]\nname = 'x'\nruns = 2\nseed = 1\n[sensors.radar_imu]\nlever_arm = [1, 2, 3]" "sensors.radar_imu.lever_arm")
+navmc_bad_campaign_test(wrong_type "[campaign]\nname = 'x'\nruns = 'two'\nseed = 1" "campaign.runs")
+navmc_bad_campaign_test(negative_sigma "[campaign]\nname = 'x'\nruns = 2\nseed = 1\n[dispersions]\n'sensors.egi.tau_s' = { normal = { mean = 1.0, sigma = -1.0 } }" "sensors.egi.tau_s")
+navmc_bad_campaign_test(unknown_preset "[campaign]\nname = 'x'\nruns = 2\nseed = 1\n[sensors.radar_imu]\ngrade = 'tactical_memz'" "sensors.radar_imu.grade")
+add_test(NAME cli_kill_9_then_resume_equals_uninterrupted
+         COMMAND sh -c "set -e; d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; \"$1\" \"$2/tests/kill_resume_test.py\" \"$0\" \"$2/campaigns/paper_case.toml\" \"$d\""
+                 $<TARGET_FILE:navmc> ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_kill_9_then_resume_equals_uninterrupted PROPERTIES TIMEOUT 300)
+
+# navmc validate (campaign files): every committed campaign file validates (exit 0, ends with
+# "campaign OK"); a bad file, or a bad --set override, exits 2 with FILE:LINE:COL and the key path.
+file(GLOB NAVMC_CAMPAIGN_FILES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/campaigns/*.toml")
+foreach(campaign_file IN LISTS NAVMC_CAMPAIGN_FILES)
+  get_filename_component(campaign_name "${campaign_file}" NAME_WE)
+  add_test(NAME navmc_validate_${campaign_name}
+           COMMAND sh -c "out=$(\"$0\" validate \"$1\" --samples 3) || exit 1; printf '%s\\n' \"$out\" | tail -n 1 | grep -qx 'campaign OK'"
+                   $<TARGET_FILE:navmc> "${campaign_file}")
+endforeach()
+function(navmc_validate_bad_test name text expect)
+  add_test(NAME navmc_validate_bad_${name}_exits_2
+           COMMAND sh -c "d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; printf '%s\\n' \"$1\" > \"$d/bad.toml\"; \"$0\" validate \"$d/bad.toml\" > /dev/null 2> \"$d/err\"; rc=$?; cat \"$d/err\"; test $rc -eq 2 && grep -qF -- \"$2\" \"$d/err\""
+                   $<TARGET_FILE:navmc> "${text}" "${expect}")
+endfunction()
+navmc_validate_bad_test(misspelt_key "[campaign]\nname = 'x'\nruns = 2\nseed = 1\n[sensors.radar_imu]\nlever_arm = [1, 2, 3]"
+                        "bad.toml:6:1: sensors.radar_imu.lever_arm: unknown key")
+navmc_validate_bad_test(choice_on_vec3 "[campaign]\nname = 'x'\nruns = 2\nseed = 1\n[dispersions]\n'sensors.radar_imu.lever_arm_m' = { choice = ['a'] }"
+                        "bad.toml:6:35: dispersions.\"sensors.radar_imu.lever_arm_m\": choice is for preset targets only")
+navmc_validate_bad_test(grid_runs "[campaign]\nname = 'x'\nruns = 5\nseed = 1\nsampling = 'grid'\n[dispersions]\n'filters.radar.r_inflation' = { grid = [1.0, 2.0] }"
+                        "bad.toml:3:8: campaign.runs: must equal the grid's 2 combinations x 1 repeats")
+add_test(NAME navmc_validate_bad_set_exits_2
+         COMMAND sh -c "\"$0\" validate \"$1\" --set sensors.radar_imu.grade=foo > /dev/null 2> /dev/null; test $? -eq 2 && \"$0\" validate \"$1\" --set sensors.radar_imu.grade=foo 2>&1 >/dev/null | grep -qF -- '--set[0]:1:25: sensors.radar_imu.grade: must be one of'"
+                 $<TARGET_FILE:navmc> "${PROJECT_SOURCE_DIR}/campaigns/paper_case.toml")

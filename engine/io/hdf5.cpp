@@ -693,6 +693,35 @@ Dataset write_numeric(const Container& parent, std::string_view name, std::span<
 }
 }  // namespace
 
+namespace {
+template <class T>
+void overwrite_numeric(const Dataset& ds, std::span<const T> data) {
+  const QuietErrors quiet;
+  const Where w{ds.file_name(), ds.path(), "overwrite dataset"};
+  const Hid type = checked(H5Dget_type(ds.id()), w);
+  if (!matches_exactly<T>(type.get())) {
+    fail(w, "stored as " + describe_type(type.get()) + ", written as " + type_name<T>());
+  }
+  if (ds.element_count() != data.size()) {
+    fail(w, "holds " + std::to_string(ds.element_count()) + " elements but " + std::to_string(data.size()) +
+                " were given");
+  }
+  if (!data.empty()) check(H5Dwrite(ds.id(), Traits<T>::mem(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), w);
+}
+}  // namespace
+
+void overwrite_dataset(const Dataset& dataset, std::span<const double> data) { overwrite_numeric(dataset, data); }
+void overwrite_dataset(const Dataset& dataset, std::span<const std::int64_t> data) {
+  overwrite_numeric(dataset, data);
+}
+
+void remove(const Container& parent, std::string_view path) {
+  const QuietErrors quiet;
+  const std::string p(path);
+  const Where w{parent.file_name(), p.starts_with('/') ? p : join_path(parent.path(), p), "remove link"};
+  check(H5Ldelete(parent.id(), p.c_str(), H5P_DEFAULT), w);
+}
+
 Dataset write_dataset(const Container& parent, std::string_view name, std::span<const double> data, const Dims& dims,
                       std::string_view units) {
   return write_numeric(parent, name, data, dims, units);

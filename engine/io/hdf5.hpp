@@ -273,6 +273,16 @@ Array<T> read_dataset(const Dataset& dataset);
 template <Element T>
 Array<T> read_rows(const Dataset& dataset, std::size_t first_row, std::size_t n_rows);
 
+/// Overwrites every element of an existing numeric dataset in place (same element count, the
+/// stored type must hold T exactly: e.g. a checkpoint rewritten at each flush). Throws
+/// Hdf5Error on a type or size mismatch.
+void overwrite_dataset(const Dataset& dataset, std::span<const double> data);
+void overwrite_dataset(const Dataset& dataset, std::span<const std::int64_t> data);
+
+/// Removes the link `path` (relative to `parent` or absolute) to a group or dataset. The space
+/// is reused by later writes while the file is open (h5repack reclaims it for good).
+void remove(const Container& parent, std::string_view path);
+
 // ---- Attributes ---------------------------------------------------------------------------------
 // On a file (its root group), a group or a dataset. Writing replaces an existing attribute of the
 // same name, so a status can go from "running" to "complete".

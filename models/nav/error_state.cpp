@@ -152,17 +152,17 @@ void propagate_covariance(const StateMat& F, const StateMat& Q, double T, StateM
   const double T2 = T * T, T3 = T2 * T;
 
   // Φ = [[A, B], [0, diag(D)]]
-  const MatN FnFn = Fn * Fn;
+  const MatN FnFn = Fn.lazyProduct(Fn);  // lazy: coefficient-based at these fixed sizes, no GEMM packing
   const MatN A = MatN::Identity() + Fn * T + 0.5 * T2 * FnFn;
   const MatNS FsFd = Fs * fd.asDiagonal();
-  const MatNS B = Fs * T + 0.5 * T2 * (Fn * Fs + FsFd);
+  const MatNS B = Fs * T + 0.5 * T2 * (Fn.lazyProduct(Fs) + FsFd);
   const VecS D = VecS::Ones() + fd * T + 0.5 * T2 * fd.cwiseAbs2();
 
   // Q_d blocks
-  const MatN FnQn = Fn * Qn;
+  const MatN FnQn = Fn.lazyProduct(Qn);
   const MatNS FsQs = Fs * qs.asDiagonal();
   const MatN Qd_nn = Qn * T + 0.5 * T2 * (FnQn + FnQn.transpose()) +
-                     (T3 / 3.0) * (FnQn * Fn.transpose() + FsQs * Fs.transpose());
+                     (T3 / 3.0) * (FnQn.lazyProduct(Fn.transpose()) + FsQs.lazyProduct(Fs.transpose()));
   const MatNS Qd_ns = 0.5 * T2 * FsQs + (T3 / 3.0) * (FsQs * fd.asDiagonal());
   const VecS Qd_ss = qs * T + T2 * fd.cwiseProduct(qs) + (T3 / 3.0) * fd.cwiseAbs2().cwiseProduct(qs);
 
@@ -170,9 +170,11 @@ void propagate_covariance(const StateMat& F, const StateMat& Q, double T, StateM
   const MatN Pnn = P.topLeftCorner<n, n>();
   const MatNS Pns = P.topRightCorner<n, s>();
   const Eigen::Matrix<double, s, s> Pss = P.bottomRightCorner<s, s>();
-  const MatNS Y = A * Pns;
-  const MatNS U = Y + B * Pss;
-  const MatN Pnn_new = A * Pnn * A.transpose() + U * B.transpose() + B * Y.transpose() + Qd_nn;
+  const MatNS Y = A.lazyProduct(Pns);
+  const MatNS U = Y + B.lazyProduct(Pss);
+  const MatN APnn = A.lazyProduct(Pnn);
+  const MatN Pnn_new =
+      APnn.lazyProduct(A.transpose()) + U.lazyProduct(B.transpose()) + B.lazyProduct(Y.transpose()) + Qd_nn;
   const MatNS Pns_new = U * D.asDiagonal() + Qd_ns;
   Eigen::Matrix<double, s, s> Pss_new = D.asDiagonal() * Pss * D.asDiagonal();
   Pss_new.diagonal() += Qd_ss;

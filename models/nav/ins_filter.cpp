@@ -117,8 +117,10 @@ InnovationRecord InsFilter::update(MeasurementType type, const Eigen::Matrix<dou
                                    const Eigen::Matrix<double, M, kNumStates>& H, const Eigen::Matrix<double, M, M>& R) {
   static_assert(M >= 1 && M <= 9);
   flush_covariance();
-  const Eigen::Matrix<double, kNumStates, M> PHt = P_ * H.transpose();
-  const Eigen::Matrix<double, M, M> S = H * PHt + R;
+  // Coefficient-based (lazy) products: at these small fixed sizes they unroll and vectorize,
+  // where Eigen's default GEMM path spends most of its time packing.
+  const Eigen::Matrix<double, kNumStates, M> PHt = P_.lazyProduct(H.transpose());
+  const Eigen::Matrix<double, M, M> S = H.lazyProduct(PHt) + R;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   if (llt.info() != Eigen::Success || !nu.allFinite()) {
     throw DivergenceError(t_, std::string(to_string(type)) + " innovation covariance not positive definite");
@@ -132,8 +134,9 @@ InnovationRecord InsFilter::update(MeasurementType type, const Eigen::Matrix<dou
   const StateVec dx = K * nu;
   // Joseph form P = (I − KH) P (I − KH)ᵀ + K R Kᵀ, multiplied out (exactly the same terms):
   // P − K (HP) − (HP)ᵀ Kᵀ + K S Kᵀ, S = HPHᵀ + R — O(n²m) instead of O(n³).
-  const Eigen::Matrix<double, kNumStates, kNumStates> KHP = K * PHt.transpose();
-  P_ += (K * S) * K.transpose() - KHP - KHP.transpose();
+  const Eigen::Matrix<double, kNumStates, M> KS = K.lazyProduct(S);
+  const Eigen::Matrix<double, kNumStates, kNumStates> KHP = K.lazyProduct(PHt.transpose());
+  P_ += KS.lazyProduct(K.transpose()) - KHP - KHP.transpose();
   apply_correction(dx);
   P_ = 0.5 * (P_ + P_.transpose());
   check_state(to_string(type));

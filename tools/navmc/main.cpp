@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "engine/toml_reader.hpp"
 #include "navmc/version.hpp"
 
 int main(int argc, char** argv) {
@@ -20,6 +21,8 @@ int main(int argc, char** argv) {
   std::vector<navmc::cli::Command> commands;
   navmc::cli::register_demo(app, commands);
   navmc::cli::register_imu(app, commands);
+  navmc::cli::register_validate(app, commands);
+  navmc::cli::register_run(app, commands);
 
   try {
     app.parse(argc, argv);
@@ -33,6 +36,9 @@ int main(int argc, char** argv) {
     }
     std::cout << app.help();
     return 0;
+  } catch (const navmc::engine::CampaignError& e) {
+    std::cerr << "navmc: error: " << e.what() << '\n';
+    return 2;
   } catch (const navmc::ConfigError& e) {
     std::cerr << "navmc: error: " << e.what() << '\n';
     return 2;

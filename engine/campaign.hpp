@@ -1,0 +1,198 @@
+#pragma once
+/// @file campaign.hpp
+/// A campaign file (TOML) resolved into typed, SI-unit settings: the scenario, the sensors as
+/// the world has them (`truth`) and as the filters believe them (`assumed`), the filters'
+/// tuning, the dispersions and their sampling, what to record and the convergence thresholds.
+/// The file format is documented key by key in campaigns/README.md; this header is its
+/// contract with the pipeline (engine/pipeline.hpp) and the runner.
+///
+/// Truth and assumption. Every sensor setting exists twice: `RunSetup::truth` (what the
+/// world is: the IMU that generates the measurements, the lever arm the signals really
+/// travel, the EGI's real error σ) and `RunSetup::assumed` (what the navigation software is
+/// configured with: the filter's IMU model, its lever arm and mounting, the σ the EGI and the
+/// receiver report). The campaign file's `[sensors.*]` sections set both. A dispersion
+/// target selects which one it changes:
+///   "sensors.radar_imu.lever_arm_m"        both (a different airframe: the filter knows it)
+///   "truth.sensors.radar_imu.lever_arm_m"  the world only (a lever-arm error: the filter keeps the nominal)
+///   "filter.sensors.radar_imu.lever_arm_m" the software only (a mis-surveyed lever arm)
+/// `scenario.*` targets change the world, `filters.*` targets the software; neither takes a
+/// prefix. The known targets and their kinds are `dispersion_targets()`.
+///
+/// Units. Key names carry the unit in the file (`alt_ft`, `mount_deg`, `sigma_att_deg`,
+/// `scale_factor_converged_ppm`); every value is converted to SI once, here. Sampled
+/// dispersion values are kept in the file's unit (that is what the results file records,
+/// with the unit as an attribute) and converted when applied to a RunSetup.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "aircraft/kinematic_trajectory.hpp"
+#include "core/types.hpp"
+#include "engine/dispersion.hpp"
+#include "nav/egi_statistical.hpp"
+#include "nav/fix_source.hpp"
+
+namespace navmc::engine {
+
+/// The flight.
+struct ScenarioSpec {
+  std::string truth = "kinematic";  ///< truth source; only "kinematic" until the 6-DOF model lands
+  std::string route = "paper_weave_north";  ///< preset name, or "legs" for explicit [[scenario.legs]]
+  aircraft::KinematicTrajectoryConfig trajectory;  ///< start and legs, resolved (SI)
+  double duration_s = 0.0;       ///< [s] simulated length, > 0 and ≤ the route's length
+  double truth_rate_hz = 100.0;  ///< [Hz] truth sample rate = IMU rate of both IMUs
+  /// [ns since 1970-01-01T00:00:00Z, UTC] epoch of the flight's start (`scenario.epoch`).
+  /// Recorded with each run; the kinematic truth and the Gauss–Markov fixes do not depend
+  /// on it (the satellite-based GNSS source will).
+  std::int64_t epoch_ns = 0;
+};
+
+/// One IMU: its grade preset and whether the triad's mounting misalignment is simulated
+/// (neither filter has states for it, so the default leaves it out, as in the paper).
+struct ImuSpec {
+  std::string grade = "tactical_mems";  ///< a preset of imu::grade_presets()
+  bool misalignment = false;
+};
+
+/// The sensors of one aircraft.
+struct SensorSpec {
+  ImuSpec radar_imu;
+  Vec3 radar_lever_arm_m{6.2, 0.0, 0.4};  ///< [m] radar IMU from the EGI reference point, body axes
+  Vec3 radar_mount_rad{0.0, 3.0 * aircraft::kDeg_rad, 1.0 * aircraft::kDeg_rad};  ///< [rad] roll, pitch, yaw of the radar IMU axes in body axes
+
+  enum class EgiMode { statistical, loosely_coupled };
+  EgiMode egi_mode = EgiMode::statistical;
+  /// Statistical EGI (truth + Table 1 errors). In `assumed`, the σ are what the EGI reports.
+  /// rate_hz is also the EGI output rate in loosely coupled mode.
+  nav::StatisticalEgiConfig egi;
+  /// Loosely coupled EGI: its IMU (at the EGI reference point, body axes) and GNSS fixes.
+  ImuSpec egi_imu{"tactical_rlg", false};
+  nav::GaussMarkovFixConfig gnss;  ///< in `assumed`, the σ the receiver reports
+  Vec3 antenna_lever_arm_m{-2.0, 0.0, -1.5};  ///< [m] GNSS antenna from the EGI reference point, body axes
+};
+
+/// Tuning of one navigation filter (the radar's, or the loosely coupled EGI's).
+struct FilterSpec {
+  double covariance_rate_hz = 10.0;  ///< [Hz] a divisor of the IMU rate
+  /// [-] multiplies every assumed process-noise PSD (ARW², VRW², bias random walks); 1 = the
+  /// model derived from the assumed IMU grade.
+  double process_noise_scale = 1.0;
+  double r_inflation = 1.0;          ///< [-] R = inflation × the aiding source's reported covariance
+  bool use_attitude = true;          ///< radar only: aid with the EGI attitude
+  Vec3 init_sigma_pos_m{2.0, 2.0, 3.0};     ///< [m] initial 1σ NED; also the σ of the initial error drawn
+  Vec3 init_sigma_vel_mps{0.1, 0.1, 0.1};   ///< [m/s]
+  Vec3 init_sigma_att_rad{1e-3, 1e-3, 2e-3};///< [rad]
+  double gate_probability = 1e-9;    ///< innovation gate (0 = off), see nav::InsFilterConfig
+};
+
+/// Everything one run needs besides its index and the seed.
+struct RunSetup {
+  ScenarioSpec scenario;
+  SensorSpec truth;
+  SensorSpec assumed;
+  FilterSpec radar_filter;
+  FilterSpec egi_filter;
+};
+
+/// What the results file keeps.
+struct RecordSpec {
+  /// [Hz] rate of the decimated time series and of the /stats epochs; must divide the
+  /// aiding rate of each filter (the EGI output rate for the radar filter, the GNSS rate
+  /// for the loosely coupled EGI).
+  double timeseries_rate_hz = 1.0;
+  /// The first N runs (by index) keep their decimated time series in /timeseries; 0 = none.
+  /// Capped at the number of runs.
+  std::int64_t full_timeseries_runs = 20;
+};
+
+/// Campaign statistics settings.
+struct AnalysisSpec {
+  double sf_threshold_accel = 100e-6;  ///< [-] scale-factor convergence threshold (file: ppm)
+  double sf_threshold_gyro = 100e-6;   ///< [-]
+  double chi2_probability = 0.95;      ///< two-sided probability of the ANEES/ANIS bounds
+};
+
+struct Campaign {
+  std::string name;
+  std::uint64_t runs = 1;
+  std::uint64_t seed = 0;
+  SamplingMethod sampling = SamplingMethod::monte_carlo;
+  int grid_repeats = 1;
+  RunSetup nominal;
+  std::vector<Dispersion> dispersions;  ///< targets as written, e.g. "truth.sensors.radar_imu.lever_arm_m"
+  RecordSpec record;
+  AnalysisSpec analysis;
+
+  std::string file;                    ///< the file name used in messages
+  std::string text;                    ///< the campaign file's text, as read
+  std::vector<std::string> overrides;  ///< the --set key=value strings, in order
+};
+
+/// Parses and validates a campaign file. `overrides` are `key.path=value` strings (the CLI's
+/// --set) applied on top of the file before it is read: the value is TOML
+/// (`campaign.runs=200`, `sensors.radar_imu.lever_arm_m=[6.0,0,0.4]`), and a value that is
+/// not valid TOML is taken as a string (`sensors.radar_imu.grade=tactical_rlg`).
+/// Throws CampaignError (file:line:column: key path: rule) for every mistake: syntax, unknown
+/// key, wrong type, out-of-range value, unknown preset or dispersion target, a dispersion
+/// whose kind does not suit its target, bad sampling settings (a grid whose combinations ×
+/// repeats ≠ runs). An error in an override names `--set[i]` as the file.
+Campaign load_campaign(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+/// The same from text; `file` names it in errors.
+Campaign parse_campaign(std::string_view text, std::string file, const std::vector<std::string>& overrides = {});
+
+/// What a dispersion target holds.
+enum class TargetKind {
+  number,  ///< a scalar (numeric distributions, grid)
+  vec3,    ///< three components (numeric distributions, per axis or shared)
+  preset,  ///< a string from a list (choice only)
+  time,    ///< an epoch (uniform_time only)
+};
+
+struct TargetInfo {
+  std::string target;  ///< without the truth./filter. prefix, e.g. "sensors.radar_imu.lever_arm_m"
+  TargetKind kind = TargetKind::number;
+  std::string units;   ///< UDUNITS spelling of the sampled value ("m", "degree", "1", "ns")
+  bool prefixable = false;  ///< true for sensors.*: truth./filter. prefixes allowed
+  /// true if the target changes the body truth trajectory (scenario.*): such a campaign
+  /// cannot share the truth between runs.
+  bool changes_trajectory = false;
+  std::vector<std::string> options;  ///< preset targets: the allowed strings
+};
+
+/// Every target a dispersion may name (without prefixes).
+const std::vector<TargetInfo>& dispersion_targets();
+/// The target info for a dispersion target as written (prefix stripped); nullptr if unknown.
+const TargetInfo* find_target(std::string_view target);
+
+/// The RunSetup of one run: the nominal one with the sampled values applied (in dispersion
+/// order). Throws ConfigError naming the target if an applied value makes a setting invalid
+/// (e.g. a sampled covariance rate that does not divide the IMU rate) — the runner records
+/// that run as failed.
+RunSetup apply_sample(const Campaign& campaign, const std::vector<SampledValue>& sample);
+
+/// True if no dispersion of the campaign changes the body truth trajectory.
+bool trajectory_shared(const Campaign& campaign);
+/// True if, in addition, the radar IMU's true mount (lever arm and mounting) is the same in
+/// every run, so the radar IMU's true increments can be shared too.
+bool radar_truth_shared(const Campaign& campaign);
+
+/// The resolved campaign as readable text (TOML-like, values in SI with their units, every
+/// default shown), for `navmc validate`.
+std::string describe(const Campaign& campaign);
+
+/// The sampler of a campaign's dispersions.
+DispersionSampler make_sampler(const Campaign& campaign);
+
+}  // namespace navmc::engine
+
+namespace navmc::engine {
+
+/// An epoch [ns since 1970-01-01T00:00:00Z, UTC] as RFC 3339 text, e.g.
+/// "2021-02-23T00:00:00Z" or "2020-06-25T13:44:02.5Z" (fractional seconds only when
+/// non-zero, trailing zeros dropped): how `scenario.epoch` and uniform_time samples are shown.
+std::string format_epoch_utc(std::int64_t epoch_ns);
+
+}  // namespace navmc::engine

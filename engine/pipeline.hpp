@@ -1,0 +1,136 @@
+#pragma once
+/// @file pipeline.hpp
+/// One run of a campaign, end to end: truth → IMUs → EGI → radar filter → analysis.
+///
+///  1. Truth. The body (EGI reference point) trajectory from the kinematic generator at the
+///     truth rate; the radar IMU's trajectory through its true mount (lever arm and mounting,
+///     nav::sensor_pva); the true increments of each IMU by the inverse INS. These depend on
+///     the scenario and the true mounts only, so the runner computes them once and shares
+///     them (read-only) across runs when no dispersion changes them (`Truth`).
+///  2. Sensors. Each IMU's errors (imu::ImuErrorModel, instance 0 = EGI IMU, 1 = radar IMU)
+///     from its true grade. The EGI is either statistical (truth + Table 1 errors with the
+///     true σ, reporting the assumed σ) or loosely coupled: its own 21-state filter on the
+///     EGI IMU aided by Gauss–Markov GNSS fixes at the true antenna (the receiver reports the
+///     assumed σ), whose estimate (σ from its P) is the EGI output at the EGI rate.
+///  3. Radar filter: nav::RadarNavigator on the radar IMU with the assumed lever arm and
+///     mounting, aided at every EGI output.
+///  4. Analysis at the record epochs (multiples of 1 / record.timeseries_rate_hz, which
+///     coincide with aiding updates): the error against truth in the filter's error-state
+///     coordinates (after that epoch's update), its 1σ from P, the full NEES and the NEES of
+///     each 3-state block, and the NIS of each measurement type updated at that epoch. Per-run
+///     metrics are reductions over the record epochs (analysis::block_error_stats_all,
+///     analysis::convergence_time; mean NEES), except the mean NIS of each type, which is over
+///     every update. The metrics therefore depend only on (campaign, seed, run), never on
+///     whether full-rate series are kept (rerun) — a rerun reproduces a row bit for bit.
+///
+/// The filters assume the IMU model of the *assumed* grade: white-noise PSDs from ARW/VRW;
+/// biases as a random walk whose initial σ covers the turn-on bias, the flicker generator's
+/// total variance and (gyro) the g-sensitivity; scale factors as random constants with the
+/// grade's σ; all PSDs times the filter's process_noise_scale.
+///
+/// A diverging filter (nav::DivergenceError) ends the run as `diverged` at that time; any
+/// other exception as `failed` with its message. Series stop at the last recorded epoch.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "aircraft/truth.hpp"
+#include "analysis/consistency.hpp"
+#include "core/time.hpp"
+#include "engine/campaign.hpp"
+#include "nav/ins_filter.hpp"
+#include "nav/strapdown.hpp"
+
+namespace navmc::engine {
+
+/// The true motion shared by runs (read-only once built).
+struct BodyTruth {
+  Ticks period = 0;                             ///< [ns] truth sample period (= IMU period)
+  std::vector<aircraft::TruthSample> body;      ///< k = 0 … N (N periods)
+  std::vector<nav::ImuIncrement> egi_imu;       ///< true increments of the EGI IMU (at the body), N
+};
+struct SensorTruth {
+  std::vector<earth::Pva> radar;                ///< the radar IMU's true PVA, k = 0 … N
+  std::vector<nav::ImuIncrement> radar_imu;     ///< its true increments, N
+};
+
+/// Builds the body truth of a scenario (throws ConfigError for an infeasible one).
+std::shared_ptr<const BodyTruth> make_body_truth(const ScenarioSpec& scenario);
+/// Builds the radar IMU's truth through the true mount of `truth_sensors`.
+std::shared_ptr<const SensorTruth> make_sensor_truth(const BodyTruth& body, const SensorSpec& truth_sensors);
+
+enum class RunStatus : std::uint8_t { ok = 0, diverged = 1, failed = 2 };
+const char* to_string(RunStatus s);
+
+/// Number of record epochs of a filter aided every `aiding_period`, recording every
+/// `record_period`, over `duration`.
+std::int64_t record_epochs(Ticks duration, Ticks record_period);
+
+/// The recorded history and the metrics of one filter in one run.
+struct FilterRun {
+  static constexpr int kStates = nav::kNumStates;
+  static constexpr int kBlocks = analysis::kNumBlocks;
+  static constexpr int kTypes = nav::kNumMeasurementTypes;
+
+  std::int64_t epochs = 0;          ///< record epochs planned (the campaign's grid)
+  std::int64_t recorded = 0;        ///< record epochs reached (< epochs if the run ended early)
+  std::vector<double> error;        ///< (recorded × 21) estimate − truth, error-state coordinates
+  std::vector<double> sigma;        ///< (recorded × 21) 1σ from P
+  std::vector<double> nees;         ///< (recorded) full-state NEES
+  std::vector<double> nees_block;   ///< (recorded × 7) NEES per block
+  std::vector<double> nis;          ///< (recorded × 5) NIS per measurement type at that epoch (NaN if none)
+
+  // Metrics (NaN when the run did not end ok).
+  std::array<analysis::BlockErrorStats, kBlocks> blocks{};
+  double nees_mean = 0.0;                        ///< over the record epochs
+  std::array<double, kBlocks> nees_block_mean{};
+  std::array<double, kTypes> nis_mean{};         ///< over every update of that type (NaN if none)
+  std::array<std::int64_t, kTypes> nis_count{};  ///< updates of that type
+  std::array<analysis::ConvergenceResult, 3> sf_accel{}, sf_gyro{};
+
+  /// Full-rate history (rerun only): every aiding update.
+  struct Full {
+    std::vector<double> t_s, error, sigma, nees, nees_block, nis;  ///< as above, one row per update
+  };
+  std::unique_ptr<Full> full;
+};
+
+struct RunResult {
+  std::uint64_t run = 0;
+  RunStatus status = RunStatus::ok;
+  std::string reason;                 ///< empty when ok
+  double end_time_s = 0.0;            ///< [s] simulated time reached (the divergence time if diverged)
+  double wall_time_s = 0.0;           ///< [s] wall-clock cost of the run
+  std::vector<SampledValue> sample;   ///< the sampled dispersions
+  FilterRun radar;
+  bool has_egi_filter = false;        ///< loosely coupled EGI: its filter is recorded too
+  FilterRun egi;
+};
+
+/// Truth a runner may share between runs; null members are built per run.
+struct SharedTruth {
+  std::shared_ptr<const BodyTruth> body;
+  std::shared_ptr<const SensorTruth> sensors;
+};
+
+struct RunOptions {
+  bool full_rate = false;  ///< keep FilterRun::full (every update)
+};
+
+/// Runs one run of `campaign`: samples its dispersions (from `sampler`), applies them, and
+/// simulates. Never throws for a run's own failure (status and reason say it); throws only
+/// for a run index out of range.
+RunResult run_one(const Campaign& campaign, const DispersionSampler& sampler, std::uint64_t run,
+                  const SharedTruth& shared, const RunOptions& options = {});
+
+/// The same with a given setup (no sampling); `sample` is copied into the result.
+RunResult run_setup(const Campaign& campaign, const RunSetup& setup, std::vector<SampledValue> sample,
+                    std::uint64_t run, const SharedTruth& shared, const RunOptions& options = {});
+
+/// The truth a campaign can share (built here; empty members where dispersions change it).
+SharedTruth make_shared_truth(const Campaign& campaign);
+
+}  // namespace navmc::engine

@@ -1,0 +1,703 @@
+#include "engine/results.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "core/error.hpp"
+#include "engine/io/hdf5.hpp"
+
+namespace navmc::engine {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kFormat = "navmc-results 1";
+constexpr std::array<const char*, analysis::kNumBlocks> kBlockUnits = {"m", "m/s", "rad", "m/s2", "rad/s", "1", "1"};
+
+using Clock = std::chrono::steady_clock;
+
+/// Accumulates wall time into a counter for the scope's duration.
+class BusyTimer {
+ public:
+  explicit BusyTimer(double& total) : total_(total), start_(Clock::now()) {}
+  ~BusyTimer() { total_ += std::chrono::duration<double>(Clock::now() - start_).count(); }
+  BusyTimer(const BusyTimer&) = delete;
+  BusyTimer& operator=(const BusyTimer&) = delete;
+
+ private:
+  double& total_;
+  Clock::time_point start_;
+};
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string join_lines(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "\n" : "") + v[i];
+  return s;
+}
+
+const char* sampling_name(SamplingMethod m) {
+  switch (m) {
+    case SamplingMethod::monte_carlo: return "monte_carlo";
+    case SamplingMethod::latin_hypercube: return "latin_hypercube";
+    case SamplingMethod::grid: return "grid";
+  }
+  return "unknown";
+}
+
+// ---- Columns: one appendable dataset and its buffered rows --------------------------------------
+
+class ColumnBase {
+ public:
+  virtual ~ColumnBase() = default;
+  virtual void flush() = 0;                   ///< appends the buffered rows
+  virtual void truncate(std::size_t rows) = 0;
+  virtual std::size_t rows() const = 0;       ///< on disk
+};
+
+template <io::Element T>
+class Column final : public ColumnBase {
+ public:
+  Column(io::AppendableDataset<T> ds) : ds_(std::move(ds)) {}  // NOLINT
+  void push(const T* row) { buf_.insert(buf_.end(), row, row + ds_.row_elements()); }
+  void push(const T& v) { buf_.push_back(v); }
+  void push(std::span<const T> row) { buf_.insert(buf_.end(), row.begin(), row.end()); }
+  std::size_t row_elements() const { return ds_.row_elements(); }
+  void flush() override {
+    if (buf_.empty()) return;
+    ds_.append(std::span<const T>(buf_));
+    buf_.clear();
+  }
+  void truncate(std::size_t rows) override {
+    buf_.clear();
+    ds_.resize(rows);
+  }
+  std::size_t rows() const override { return ds_.size(); }
+
+ private:
+  io::AppendableDataset<T> ds_;
+  std::vector<T> buf_;
+};
+
+/// The columns of one file, created or reopened by name.
+class Columns {
+ public:
+  Columns(const io::File& file, bool reopen) : file_(file), reopen_(reopen) {}
+
+  template <io::Element T>
+  Column<T>& add(const std::string& path, const io::Dims& row_shape, const std::string& units,
+                 std::vector<ColumnBase*>& group) {
+    io::AppendableDataset<T> ds = [&] {
+      if (reopen_) return io::AppendableDataset<T>::open(file_, path);
+      io::AppendableConfig cfg;
+      cfg.units = units;
+      return io::AppendableDataset<T>::create(file_, path, row_shape, cfg);
+    }();
+    auto col = std::make_unique<Column<T>>(std::move(ds));
+    Column<T>& ref = *col;
+    group.push_back(col.get());
+    owned_.push_back(std::move(col));
+    return ref;
+  }
+  void flush() {
+    for (auto& c : owned_) c->flush();
+  }
+
+ private:
+  const io::File& file_;
+  bool reopen_;
+  std::vector<std::unique_ptr<ColumnBase>> owned_;
+};
+
+// ---- Per-filter layout --------------------------------------------------------------------------
+
+struct FilterColumns {
+  std::string name;            ///< "radar" or "egi"
+  std::vector<int> types;      ///< measurement types this filter updates with
+  std::int64_t epochs = 0;     ///< record epochs
+  std::int64_t series_epochs = 0;  ///< epochs per /timeseries row
+  std::vector<double> t_s;     ///< record epoch times
+  std::vector<double> series_t_s;
+
+  // /runs/<f>/...
+  Column<double>* nees_mean = nullptr;
+  std::array<Column<double>*, analysis::kNumBlocks> nees_block_mean{}, rms{}, final_{}, max{};
+  std::vector<Column<double>*> nis_mean;
+  std::vector<Column<std::int64_t>*> nis_count;
+  std::array<Column<double>*, 2> conv_cov_s{}, conv_err_s{};  // s_a, s_g
+  std::array<Column<std::uint8_t>*, 2> conv_cov{}, conv_err{};
+  // /timeseries/<f>/...
+  Column<std::uint64_t>* ts_run = nullptr;
+  std::array<Column<double>*, analysis::kNumBlocks> ts_error{}, ts_sigma{}, ts_nees_block{};
+  Column<double>* ts_nees = nullptr;
+  std::vector<Column<double>*> ts_nis;
+
+  // Statistics.
+  std::vector<analysis::EpochAccumulator> acc;  ///< [0] full NEES, [1..7] blocks, then one per type
+  std::unique_ptr<analysis::ErrorEnvelopeAccumulator> env;
+};
+
+std::vector<int> filter_types(const std::string& name) {
+  if (name == "egi") return {static_cast<int>(nav::MeasurementType::gnss_position),
+                             static_cast<int>(nav::MeasurementType::gnss_velocity)};
+  return {static_cast<int>(nav::MeasurementType::egi_position), static_cast<int>(nav::MeasurementType::egi_velocity),
+          static_cast<int>(nav::MeasurementType::egi_attitude)};
+}
+
+std::string short_type(int t) {
+  std::string s = nav::to_string(static_cast<nav::MeasurementType>(t));
+  return s;
+}
+
+}  // namespace
+
+// ---- The writer ---------------------------------------------------------------------------------
+
+struct ResultsWriter::Impl {
+  std::string path;
+  io::File file;
+  const Campaign* campaign = nullptr;
+  Series series = Series::record;
+  std::unique_ptr<Columns> cols;
+  std::vector<ColumnBase*> run_cols;     ///< one row per run
+  std::vector<ColumnBase*> series_cols;  ///< one row per kept run
+  std::uint64_t next = 0;        ///< runs added
+  std::uint64_t committed = 0;   ///< runs on disk
+  std::uint64_t kept = 0;        ///< /timeseries rows added
+  std::uint64_t keep_limit = 0;  ///< runs that keep series (record mode)
+  int slot = -1;                 ///< last checkpoint slot written
+  RunCounts counts;
+  double busy = 0.0;
+  bool finished = false;
+
+  // /runs
+  Column<std::uint64_t>* index = nullptr;
+  Column<std::uint8_t>* status = nullptr;
+  Column<std::string>* reason = nullptr;
+  Column<double>* end_time = nullptr;
+  Column<double>* wall_time = nullptr;
+  std::vector<ColumnBase*> params;  ///< one per dispersion (typed by its target kind)
+  std::vector<TargetKind> param_kind;
+  std::vector<FilterColumns> filters;
+
+  void build(bool reopen);
+  void add_filter_columns(FilterColumns& f, bool reopen);
+  std::vector<double> state_doubles() const;
+  std::vector<std::int64_t> state_integers() const;
+  void restore_state(const std::vector<double>& d, const std::vector<std::int64_t>& n);
+  void create_slots();
+  void write_checkpoint();
+  void write_stats();
+  void write_filter_stats(const io::Group& g, const FilterColumns& f) const;
+};
+
+namespace {
+
+Ticks period_of(double rate_hz, const char* field) { return period_from_rate_hz(rate_hz, field); }
+
+void chi2_group(const io::Group& parent, const std::string& name, const analysis::EpochChi2Stats& s) {
+  const io::Group g = io::Group::create(parent, name);
+  io::write_dataset(g, "average", std::span<const double>(s.average), {}, "1");
+  io::write_dataset(g, "lo", std::span<const double>(s.lo), {}, "1");
+  io::write_dataset(g, "hi", std::span<const double>(s.hi), {}, "1");
+  io::write_dataset(g, "runs", std::span<const std::int64_t>(s.runs), {}, "1");
+  io::write_dataset(g, "inside", std::span<const std::uint8_t>(s.inside), {}, "1");
+  io::write_attribute(g, "dof", static_cast<std::int64_t>(s.dof));
+  io::write_attribute(g, "probability", s.probability);
+  io::write_attribute(g, "fraction_inside", s.fraction_inside);
+  io::write_attribute(g, "epochs_with_data", s.epochs_with_data);
+  analysis::CompensatedSum sum;
+  std::int64_t n = 0;
+  for (double v : s.average) {
+    if (std::isfinite(v)) {
+      sum.add(v);
+      ++n;
+    }
+  }
+  io::write_attribute(g, "time_average", n > 0 ? sum.value() / static_cast<double>(n) : kNaN);
+}
+
+}  // namespace
+
+void ResultsWriter::Impl::add_filter_columns(FilterColumns& f, bool reopen) {
+  (void)reopen;
+  const std::string r = "runs/" + f.name + "/";
+  f.nees_mean = &cols->add<double>(r + "nees_mean", {}, "1", run_cols);
+  for (int b = 0; b < analysis::kNumBlocks; ++b) {
+    const std::string blk = analysis::kBlockNames[static_cast<std::size_t>(b)];
+    const std::string u = kBlockUnits[static_cast<std::size_t>(b)];
+    const auto i = static_cast<std::size_t>(b);
+    f.nees_block_mean[i] = &cols->add<double>(r + "nees_block_mean/" + blk, {}, "1", run_cols);
+    f.rms[i] = &cols->add<double>(r + "rms/" + blk, {}, u, run_cols);
+    f.final_[i] = &cols->add<double>(r + "final/" + blk, {}, u, run_cols);
+    f.max[i] = &cols->add<double>(r + "max/" + blk, {}, u, run_cols);
+  }
+  for (int t : f.types) {
+    f.nis_mean.push_back(&cols->add<double>(r + "nis_mean/" + short_type(t), {}, "1", run_cols));
+    f.nis_count.push_back(&cols->add<std::int64_t>(r + "nis_count/" + short_type(t), {}, "1", run_cols));
+  }
+  for (int w = 0; w < 2; ++w) {
+    const std::string blk = w == 0 ? "s_a" : "s_g";
+    const auto i = static_cast<std::size_t>(w);
+    f.conv_cov_s[i] = &cols->add<double>(r + "convergence/" + blk + "/by_covariance_s", {3}, "s", run_cols);
+    f.conv_err_s[i] = &cols->add<double>(r + "convergence/" + blk + "/by_error_s", {3}, "s", run_cols);
+    f.conv_cov[i] = &cols->add<std::uint8_t>(r + "convergence/" + blk + "/converged_by_covariance", {3}, "1", run_cols);
+    f.conv_err[i] = &cols->add<std::uint8_t>(r + "convergence/" + blk + "/converged_by_error", {3}, "1", run_cols);
+  }
+  const std::string s = "timeseries/" + f.name + "/";
+  const auto T = static_cast<std::size_t>(f.series_epochs);
+  f.ts_run = &cols->add<std::uint64_t>(s + "run", {}, "1", series_cols);
+  for (int b = 0; b < analysis::kNumBlocks; ++b) {
+    const std::string blk = analysis::kBlockNames[static_cast<std::size_t>(b)];
+    const std::string u = kBlockUnits[static_cast<std::size_t>(b)];
+    const auto i = static_cast<std::size_t>(b);
+    f.ts_error[i] = &cols->add<double>(s + "error/" + blk, {T, 3}, u, series_cols);
+    f.ts_sigma[i] = &cols->add<double>(s + "sigma/" + blk, {T, 3}, u, series_cols);
+    f.ts_nees_block[i] = &cols->add<double>(s + "nees_block/" + blk, {T}, "1", series_cols);
+  }
+  f.ts_nees = &cols->add<double>(s + "nees", {T}, "1", series_cols);
+  for (int t : f.types) f.ts_nis.push_back(&cols->add<double>(s + "nis/" + short_type(t), {T}, "1", series_cols));
+
+  f.acc.clear();
+  for (int i = 0; i < 1 + analysis::kNumBlocks + static_cast<int>(f.types.size()); ++i) f.acc.emplace_back(f.epochs);
+  f.env = std::make_unique<analysis::ErrorEnvelopeAccumulator>(f.epochs, nav::kNumStates);
+}
+
+void ResultsWriter::Impl::build(bool reopen) {
+  const Campaign& c = *campaign;
+  cols = std::make_unique<Columns>(file, reopen);
+  index = &cols->add<std::uint64_t>("runs/index", {}, "1", run_cols);
+  status = &cols->add<std::uint8_t>("runs/status", {}, "1", run_cols);
+  reason = &cols->add<std::string>("runs/reason", {}, "", run_cols);
+  end_time = &cols->add<double>("runs/end_time_s", {}, "s", run_cols);
+  wall_time = &cols->add<double>("timing/wall_time_s", {}, "s", run_cols);
+  for (const Dispersion& d : c.dispersions) {
+    const TargetInfo* info = find_target(d.target);
+    const TargetKind kind = info ? info->kind : TargetKind::number;
+    const std::string units = info ? info->units : "";
+    const std::string path = "runs/params/" + d.target;
+    param_kind.push_back(kind);
+    switch (kind) {
+      case TargetKind::number: params.push_back(&cols->add<double>(path, {}, units, run_cols)); break;
+      case TargetKind::vec3: params.push_back(&cols->add<double>(path, {3}, units, run_cols)); break;
+      case TargetKind::preset: params.push_back(&cols->add<std::string>(path, {}, "", run_cols)); break;
+      case TargetKind::time: params.push_back(&cols->add<std::int64_t>(path, {}, "ns", run_cols)); break;
+    }
+  }
+  if (!reopen) {
+    const io::Group rg = io::Group::open(file, "runs");
+    io::write_attribute(io::Dataset::open(rg, "status"), "codes", "0 = ok, 1 = diverged, 2 = failed");
+    for (const Dispersion& d : c.dispersions) {
+      const io::Dataset ds = io::Dataset::open(rg, "params/" + d.target);
+      io::write_attribute(ds, "distribution", d.dist.name());
+      if (const TargetInfo* info = find_target(d.target); info && info->kind == TargetKind::time) {
+        io::write_attribute(ds, "epoch", "1970-01-01T00:00:00Z (UTC, no leap seconds)");
+      }
+    }
+  }
+
+  const Ticks record = period_of(c.record.timeseries_rate_hz, "record.timeseries_rate_hz");
+  const Ticks duration = ticks_from_seconds(c.nominal.scenario.duration_s, "scenario.duration_s");
+  const bool loosely = c.nominal.truth.egi_mode == SensorSpec::EgiMode::loosely_coupled;
+  std::vector<std::pair<std::string, Ticks>> list = {{"radar", period_of(c.nominal.truth.egi.rate_hz, "sensors.egi.rate_hz")}};
+  if (loosely) list.emplace_back("egi", period_of(c.nominal.truth.gnss.rate_hz, "sensors.gnss.rate_hz"));
+  filters.clear();
+  filters.reserve(list.size());
+  for (const auto& [name, aiding] : list) {
+    FilterColumns& f = filters.emplace_back();
+    f.name = name;
+    f.types = filter_types(name);
+    f.epochs = record_epochs(duration, record);
+    for (std::int64_t k = 0; k < f.epochs; ++k) f.t_s.push_back(to_seconds((k + 1) * record));
+    const Ticks sp = series == Series::full_rate ? aiding : record;
+    f.series_epochs = duration / sp;
+    for (std::int64_t k = 0; k < f.series_epochs; ++k) f.series_t_s.push_back(to_seconds((k + 1) * sp));
+    add_filter_columns(f, reopen);
+    if (!reopen) {
+      io::write_dataset(file, "timeseries/" + name + "/t_s", std::span<const double>(f.series_t_s), {}, "s");
+    }
+  }
+}
+
+std::vector<double> ResultsWriter::Impl::state_doubles() const {
+  std::vector<double> d;
+  for (const FilterColumns& f : filters) {
+    for (const auto& a : f.acc) {
+      const auto st = a.state();
+      d.insert(d.end(), st.sums.begin(), st.sums.end());
+    }
+    const auto st = f.env->state();
+    d.insert(d.end(), st.sums.begin(), st.sums.end());
+  }
+  return d;
+}
+
+std::vector<std::int64_t> ResultsWriter::Impl::state_integers() const {
+  std::vector<std::int64_t> n = {static_cast<std::int64_t>(counts.ok), static_cast<std::int64_t>(counts.diverged),
+                                 static_cast<std::int64_t>(counts.failed), static_cast<std::int64_t>(kept)};
+  for (const FilterColumns& f : filters) {
+    for (const auto& a : f.acc) {
+      const auto st = a.state();
+      n.insert(n.end(), st.count.begin(), st.count.end());
+      n.insert(n.end(), st.last_run.begin(), st.last_run.end());
+    }
+    const auto st = f.env->state();
+    n.insert(n.end(), st.count.begin(), st.count.end());
+    n.insert(n.end(), st.last_run.begin(), st.last_run.end());
+  }
+  return n;
+}
+
+void ResultsWriter::Impl::restore_state(const std::vector<double>& d, const std::vector<std::int64_t>& n) {
+  const auto bad = [&] { throw ConfigError("--resume", path, "the checkpoint does not match this campaign's layout"); };
+  if (n.size() < 4) bad();
+  counts = {static_cast<std::uint64_t>(n[0]), static_cast<std::uint64_t>(n[1]), static_cast<std::uint64_t>(n[2])};
+  kept = static_cast<std::uint64_t>(n[3]);
+  std::size_t di = 0, ni = 4;
+  const auto take_d = [&](std::size_t k) {
+    if (di + k > d.size()) bad();
+    std::vector<double> v(d.begin() + static_cast<std::ptrdiff_t>(di), d.begin() + static_cast<std::ptrdiff_t>(di + k));
+    di += k;
+    return v;
+  };
+  const auto take_n = [&](std::size_t k) {
+    if (ni + k > n.size()) bad();
+    std::vector<std::int64_t> v(n.begin() + static_cast<std::ptrdiff_t>(ni), n.begin() + static_cast<std::ptrdiff_t>(ni + k));
+    ni += k;
+    return v;
+  };
+  for (FilterColumns& f : filters) {
+    const auto E = static_cast<std::size_t>(f.epochs);
+    for (auto& a : f.acc) {
+      analysis::EpochAccumulator::State st;
+      st.sums = take_d(2 * E);
+      st.count = take_n(E);
+      st.last_run = take_n(E);
+      a = analysis::EpochAccumulator::from_state(st);
+    }
+    analysis::ErrorEnvelopeAccumulator::State st;
+    st.states = nav::kNumStates;
+    st.sums = take_d(6 * E * nav::kNumStates);
+    st.count = take_n(E);
+    st.last_run = take_n(E);
+    f.env = std::make_unique<analysis::ErrorEnvelopeAccumulator>(analysis::ErrorEnvelopeAccumulator::from_state(st));
+  }
+  if (di != d.size() || ni != n.size()) bad();
+}
+
+void ResultsWriter::Impl::create_slots() {
+  const auto d = state_doubles();
+  const auto n = state_integers();
+  for (int s = 0; s < 2; ++s) {
+    const io::Group g = io::Group::create(file, "checkpoint/slot" + std::to_string(s));
+    io::write_dataset(g, "doubles", std::span<const double>(d));
+    io::write_dataset(g, "integers", std::span<const std::int64_t>(n));
+    io::write_attribute(g, "runs_committed", std::uint64_t{0});
+  }
+}
+
+void ResultsWriter::Impl::write_checkpoint() {
+  cols->flush();
+  const int s = slot == 0 ? 1 : 0;
+  const io::Group g = io::Group::open(file, "checkpoint/slot" + std::to_string(s));
+  const auto d = state_doubles();
+  const auto n = state_integers();
+  io::overwrite_dataset(io::Dataset::open(g, "doubles"), std::span<const double>(d));
+  io::overwrite_dataset(io::Dataset::open(g, "integers"), std::span<const std::int64_t>(n));
+  io::write_attribute(g, "runs_committed", next);
+  file.flush();  // the slot is on disk before the root points at it
+  io::write_attribute(file, "runs_committed", next);
+  io::write_attribute(file, "checkpoint_slot", static_cast<std::int64_t>(s));
+  file.flush();
+  slot = s;
+  committed = next;
+}
+
+void ResultsWriter::Impl::write_filter_stats(const io::Group& parent, const FilterColumns& f) const {
+  const io::Group g = io::Group::create(parent, f.name);
+  const double p = campaign->analysis.chi2_probability;
+  io::write_dataset(g, "t_s", std::span<const double>(f.t_s), {}, "s");
+  chi2_group(g, "anees", f.acc[0].finalize(nav::kNumStates, p));
+  const io::Group blocks = io::Group::create(g, "anees_block");
+  for (int b = 0; b < analysis::kNumBlocks; ++b) {
+    chi2_group(blocks, analysis::kBlockNames[static_cast<std::size_t>(b)],
+               f.acc[static_cast<std::size_t>(1 + b)].finalize(analysis::kBlockSize, p));
+  }
+  const io::Group nis = io::Group::create(g, "anis");
+  for (std::size_t i = 0; i < f.types.size(); ++i) {
+    chi2_group(nis, short_type(f.types[i]), f.acc[1 + analysis::kNumBlocks + i].finalize(3, p));
+  }
+  const analysis::ErrorEnvelope env = f.env->finalize();
+  io::write_dataset(g, "runs", std::span<const std::int64_t>(env.runs), {}, "1");
+  const auto E = static_cast<std::size_t>(f.epochs);
+  std::vector<double> buf(E * 3);
+  const auto block_of = [&](const Eigen::MatrixXd& m, int b, double scale) {
+    for (std::size_t k = 0; k < E; ++k) {
+      for (int j = 0; j < 3; ++j) buf[k * 3 + static_cast<std::size_t>(j)] = scale * m(static_cast<Eigen::Index>(k), 3 * b + j);
+    }
+    return std::span<const double>(buf);
+  };
+  for (int b = 0; b < analysis::kNumBlocks; ++b) {
+    const std::string blk = analysis::kBlockNames[static_cast<std::size_t>(b)];
+    const std::string u = kBlockUnits[static_cast<std::size_t>(b)];
+    io::write_dataset(g, "rms/" + blk, block_of(env.rms, b, 1.0), {E, 3}, u);
+    io::write_dataset(g, "mean_error/" + blk, block_of(env.mean_error, b, 1.0), {E, 3}, u);
+    io::write_dataset(g, "mean_3sigma/" + blk, block_of(env.mean_sigma, b, 3.0), {E, 3}, u);
+  }
+}
+
+void ResultsWriter::Impl::write_stats() {
+  if (io::exists(file, "stats")) io::remove(file, "stats");
+  const io::Group g = io::Group::create(file, "stats");
+  io::write_attribute(g, "runs_ok", counts.ok);
+  io::write_attribute(g, "runs_diverged", counts.diverged);
+  io::write_attribute(g, "runs_failed", counts.failed);
+  io::write_attribute(g, "chi2_probability", campaign->analysis.chi2_probability);
+  for (const FilterColumns& f : filters) write_filter_stats(g, f);
+}
+
+// ---- Public API ---------------------------------------------------------------------------------
+
+ResultsWriter::ResultsWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+ResultsWriter::~ResultsWriter() = default;
+
+std::unique_ptr<ResultsWriter> ResultsWriter::create(const std::filesystem::path& path, const Campaign& campaign,
+                                                     const WriterInfo& info, bool overwrite, Series series) {
+  auto impl = std::make_unique<Impl>();
+  BusyTimer timer(impl->busy);
+  impl->path = path.string();
+  impl->campaign = &campaign;
+  impl->series = series;
+  impl->file = io::File::create(path, overwrite ? io::Overwrite::yes : io::Overwrite::no);
+  io::File& f = impl->file;
+  io::write_attribute(f, "format", kFormat);
+  io::write_attribute(f, "navmc_version", info.navmc_version);
+  io::write_attribute(f, "build_id", info.build_id);
+  io::write_attribute(f, "created_utc", utc_now());
+  io::write_attribute(f, "campaign_name", campaign.name);
+  io::write_attribute(f, "campaign_file", campaign.file);
+  io::write_attribute(f, "campaign_toml", campaign.text);
+  io::write_attribute(f, "campaign_overrides", join_lines(campaign.overrides));
+  io::write_attribute(f, "seed", campaign.seed);
+  io::write_attribute(f, "runs_requested", campaign.runs);
+  io::write_attribute(f, "sampling", sampling_name(campaign.sampling));
+  io::write_attribute(f, "series", series == Series::record ? "record" : "full_rate");
+  io::write_attribute(f, "record_rate_hz", campaign.record.timeseries_rate_hz);
+  io::write_attribute(f, "stream_key",
+                      "Philox4x64-10 keyed (seed, run index, source, instance); sources: 1 dispersion_sampling, "
+                      "2 gyro_noise, 3 accel_noise, 4 gyro_bias_instability, 5 accel_bias_instability, "
+                      "6 gyro_rate_random_walk, 7 accel_rate_random_walk, 8 gyro_turn_on, 9 accel_turn_on, "
+                      "10 gnss_pseudorange, 11 gnss_doppler, 15 egi_errors, 16 filter_init; instance 0 = EGI, 1 = radar");
+  io::write_attribute(f, "status", "running");
+  io::write_attribute(f, "runs_committed", std::uint64_t{0});
+  io::write_attribute(f, "checkpoint_slot", std::int64_t{-1});
+  impl->keep_limit = series == Series::full_rate
+                         ? std::numeric_limits<std::uint64_t>::max()
+                         : std::min<std::uint64_t>(campaign.runs, static_cast<std::uint64_t>(
+                                                                      std::max<std::int64_t>(0, campaign.record.full_timeseries_runs)));
+  impl->build(false);
+  impl->create_slots();
+  f.flush();
+  return std::unique_ptr<ResultsWriter>(new ResultsWriter(std::move(impl)));
+}
+
+std::unique_ptr<ResultsWriter> ResultsWriter::resume(const std::filesystem::path& path, const Campaign& campaign,
+                                                     const WriterInfo& info) {
+  (void)info;
+  auto impl = std::make_unique<Impl>();
+  BusyTimer timer(impl->busy);
+  impl->path = path.string();
+  impl->campaign = &campaign;
+  impl->file = io::File::open_read_write(path);
+  io::File& f = impl->file;
+  const auto refuse = [&](const std::string& why) { throw ConfigError("--resume", impl->path, why); };
+  if (!io::has_attribute(f, "format") || io::read_attribute_string(f, "format") != kFormat) {
+    refuse("not a navmc results file");
+  }
+  if (io::read_attribute_string(f, "series") != "record") refuse("a rerun file cannot be resumed");
+  if (io::read_attribute_string(f, "campaign_toml") != campaign.text ||
+      io::read_attribute_string(f, "campaign_overrides") != join_lines(campaign.overrides)) {
+    refuse("the file was written from a different campaign text or --set/--runs/--seed overrides");
+  }
+  impl->keep_limit = std::min<std::uint64_t>(
+      campaign.runs, static_cast<std::uint64_t>(std::max<std::int64_t>(0, campaign.record.full_timeseries_runs)));
+  impl->build(true);
+  const std::int64_t slot = io::read_attribute_int64(f, "checkpoint_slot");
+  const std::uint64_t K = io::read_attribute_uint64(f, "runs_committed");
+  if (slot >= 0) {
+    const io::Group g = io::Group::open(f, "checkpoint/slot" + std::to_string(slot));
+    if (io::read_attribute_uint64(g, "runs_committed") != K) refuse("its checkpoint slot does not match runs_committed");
+    impl->restore_state(io::read_dataset<double>(g, "doubles").data, io::read_dataset<std::int64_t>(g, "integers").data);
+  } else if (K != 0) {
+    refuse("runs_committed is set but no checkpoint slot is");
+  }
+  impl->slot = static_cast<int>(slot);
+  impl->next = impl->committed = K;
+  for (ColumnBase* c : impl->run_cols) {
+    if (c->rows() < K) refuse("a per-run dataset has fewer rows than runs_committed");
+    c->truncate(K);
+  }
+  for (ColumnBase* c : impl->series_cols) {
+    if (c->rows() < impl->kept) refuse("a time-series dataset has fewer rows than the checkpoint");
+    c->truncate(impl->kept);
+  }
+  if (io::exists(f, "stats")) io::remove(f, "stats");
+  io::write_attribute(f, "status", "running");
+  f.flush();
+  return std::unique_ptr<ResultsWriter>(new ResultsWriter(std::move(impl)));
+}
+
+std::uint64_t ResultsWriter::next_run() const { return impl_->next; }
+std::uint64_t ResultsWriter::committed() const { return impl_->committed; }
+bool ResultsWriter::complete() const { return impl_->next >= impl_->campaign->runs; }
+RunCounts ResultsWriter::counts() const { return impl_->counts; }
+double ResultsWriter::busy_seconds() const { return impl_->busy; }
+
+void ResultsWriter::add(const RunResult& r) {
+  Impl& m = *impl_;
+  BusyTimer timer(m.busy);
+  if (m.series == Series::record && r.run != m.next) {
+    throw std::logic_error("ResultsWriter::add: run " + std::to_string(r.run) + " out of order (expected " +
+                           std::to_string(m.next) + ")");
+  }
+  m.index->push(r.run);
+  m.status->push(static_cast<std::uint8_t>(r.status));
+  m.reason->push(r.reason);
+  m.end_time->push(r.end_time_s);
+  m.wall_time->push(r.wall_time_s);
+  for (std::size_t i = 0; i < m.params.size(); ++i) {
+    const SampledValue& v = r.sample.at(i);
+    switch (m.param_kind[i]) {
+      case TargetKind::number: static_cast<Column<double>*>(m.params[i])->push(v.values.at(0)); break;
+      case TargetKind::vec3: static_cast<Column<double>*>(m.params[i])->push(std::span<const double>(v.values)); break;
+      case TargetKind::preset: static_cast<Column<std::string>*>(m.params[i])->push(v.label); break;
+      case TargetKind::time: static_cast<Column<std::int64_t>*>(m.params[i])->push(v.time_ns); break;
+    }
+  }
+  const bool keep = m.kept < m.keep_limit && (m.series == Series::full_rate || r.run < m.keep_limit);
+  const bool ok = r.status == RunStatus::ok;
+  for (FilterColumns& f : m.filters) {
+    const FilterRun& fr = f.name == "egi" ? r.egi : r.radar;
+    f.nees_mean->push(fr.nees_mean);
+    for (std::size_t b = 0; b < analysis::kNumBlocks; ++b) {
+      f.nees_block_mean[b]->push(fr.nees_block_mean[b]);
+      f.rms[b]->push(fr.blocks[b].rms);
+      f.final_[b]->push(fr.blocks[b].final);
+      f.max[b]->push(fr.blocks[b].max);
+    }
+    for (std::size_t i = 0; i < f.types.size(); ++i) {
+      const auto t = static_cast<std::size_t>(f.types[i]);
+      f.nis_mean[i]->push(fr.nis_mean[t]);
+      f.nis_count[i]->push(fr.nis_count[t]);
+    }
+    for (std::size_t w = 0; w < 2; ++w) {
+      const auto& sf = w == 0 ? fr.sf_accel : fr.sf_gyro;
+      double cs[3], es[3];
+      std::uint8_t cf[3], ef[3];
+      for (std::size_t a = 0; a < 3; ++a) {
+        cs[a] = sf[a].by_covariance_s;
+        es[a] = sf[a].by_error_s;
+        cf[a] = sf[a].converged_by_covariance ? 1 : 0;
+        ef[a] = sf[a].converged_by_error ? 1 : 0;
+      }
+      f.conv_cov_s[w]->push(cs);
+      f.conv_err_s[w]->push(es);
+      f.conv_cov[w]->push(cf);
+      f.conv_err[w]->push(ef);
+    }
+    if (keep) {
+      const bool full = m.series == Series::full_rate && fr.full;
+      const std::vector<double>& err = full ? fr.full->error : fr.error;
+      const std::vector<double>& sig = full ? fr.full->sigma : fr.sigma;
+      const std::vector<double>& nees = full ? fr.full->nees : fr.nees;
+      const std::vector<double>& nb = full ? fr.full->nees_block : fr.nees_block;
+      const std::vector<double>& nis = full ? fr.full->nis : fr.nis;
+      const auto T = static_cast<std::size_t>(f.series_epochs);
+      const std::size_t have = std::min(T, nees.size());
+      f.ts_run->push(r.run);
+      std::vector<double> row(T * 3);
+      for (std::size_t b = 0; b < analysis::kNumBlocks; ++b) {
+        for (int which = 0; which < 2; ++which) {
+          const std::vector<double>& src = which == 0 ? err : sig;
+          std::fill(row.begin(), row.end(), kNaN);
+          for (std::size_t k = 0; k < have; ++k) {
+            for (std::size_t j = 0; j < 3; ++j) row[k * 3 + j] = src[k * nav::kNumStates + 3 * b + j];
+          }
+          (which == 0 ? f.ts_error[b] : f.ts_sigma[b])->push(std::span<const double>(row));
+        }
+        std::vector<double> v(T, kNaN);
+        for (std::size_t k = 0; k < have; ++k) v[k] = nb[k * analysis::kNumBlocks + b];
+        f.ts_nees_block[b]->push(std::span<const double>(v));
+      }
+      std::vector<double> v(T, kNaN);
+      for (std::size_t k = 0; k < have; ++k) v[k] = nees[k];
+      f.ts_nees->push(std::span<const double>(v));
+      for (std::size_t i = 0; i < f.types.size(); ++i) {
+        std::fill(v.begin(), v.end(), kNaN);
+        for (std::size_t k = 0; k < have; ++k) v[k] = nis[k * nav::kNumMeasurementTypes + static_cast<std::size_t>(f.types[i])];
+        f.ts_nis[i]->push(std::span<const double>(v));
+      }
+    }
+    if (ok) {
+      const auto run = static_cast<std::int64_t>(r.run);
+      const auto K = static_cast<std::size_t>(fr.recorded);
+      f.acc[0].add_run(run, std::span<const double>(fr.nees.data(), K));
+      std::vector<double> v(K);
+      for (std::size_t b = 0; b < analysis::kNumBlocks; ++b) {
+        for (std::size_t k = 0; k < K; ++k) v[k] = fr.nees_block[k * analysis::kNumBlocks + b];
+        f.acc[1 + b].add_run(run, v);
+      }
+      for (std::size_t i = 0; i < f.types.size(); ++i) {
+        for (std::size_t k = 0; k < K; ++k) {
+          const double x = fr.nis[k * nav::kNumMeasurementTypes + static_cast<std::size_t>(f.types[i])];
+          if (std::isfinite(x)) f.acc[1 + analysis::kNumBlocks + i].add(run, static_cast<std::int64_t>(k), x);
+        }
+      }
+      using RowMat = Eigen::Matrix<double, Eigen::Dynamic, nav::kNumStates, Eigen::RowMajor>;
+      const Eigen::Map<const RowMat> e(fr.error.data(), fr.recorded, nav::kNumStates);
+      const Eigen::Map<const RowMat> s(fr.sigma.data(), fr.recorded, nav::kNumStates);
+      f.env->add_run(run, e, s);
+    }
+  }
+  if (keep) ++m.kept;
+  switch (r.status) {
+    case RunStatus::ok: ++m.counts.ok; break;
+    case RunStatus::diverged: ++m.counts.diverged; break;
+    case RunStatus::failed: ++m.counts.failed; break;
+  }
+  ++m.next;
+}
+
+void ResultsWriter::checkpoint() {
+  BusyTimer timer(impl_->busy);
+  impl_->write_checkpoint();
+}
+
+void ResultsWriter::finish() {
+  Impl& m = *impl_;
+  if (m.finished) return;
+  BusyTimer timer(m.busy);
+  m.write_checkpoint();
+  m.write_stats();
+  const char* status = m.series == Series::full_rate ? "rerun" : (m.next >= m.campaign->runs ? "complete" : "interrupted");
+  io::write_attribute(m.file, "status", status);
+  m.file.flush();
+  m.cols.reset();
+  m.file.close();
+  m.finished = true;
+}
+
+}  // namespace navmc::engine

@@ -1,0 +1,61 @@
+#pragma once
+/// @file runner.hpp
+/// Executes a campaign on all cores: a TBB pipeline whose first stage hands out run indices
+/// in order (and stops handing them out when asked to stop), whose middle stage simulates
+/// runs in parallel (engine/pipeline.hpp), and whose last stage passes the results, in run
+/// order, to the one results writer (engine/results.hpp). At most `max_in_flight` results
+/// exist at any time, so memory does not grow with the number of runs, and the file's
+/// contents do not depend on the number of threads.
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+
+#include "engine/campaign.hpp"
+#include "engine/results.hpp"
+
+namespace navmc::engine {
+
+struct Progress {
+  std::uint64_t done = 0;      ///< runs in the file (including those from before a resume)
+  std::uint64_t total = 0;     ///< runs of the campaign
+  std::uint64_t executed = 0;  ///< runs executed by this invocation
+  double elapsed_s = 0.0;      ///< [s] wall time of this invocation
+  RunCounts counts;
+};
+
+struct RunnerOptions {
+  std::filesystem::path output;
+  int threads = 0;              ///< 0 = every core
+  bool resume = false;
+  bool overwrite = false;
+  WriterInfo info;
+  /// Set (e.g. by a signal handler) to stop scheduling new runs; runs in flight finish and
+  /// are written, then the file is marked interrupted.
+  const std::atomic<bool>* stop = nullptr;
+  /// Called from the writer stage after each run (keep it cheap).
+  std::function<void(const Progress&)> on_progress;
+  double checkpoint_interval_s = 2.0;   ///< [s] checkpoint at least this often...
+  std::uint64_t checkpoint_runs = 512;  ///< ...and every this many runs
+  int max_in_flight = 0;                ///< 0 = 4 × threads
+};
+
+struct CampaignOutcome {
+  std::uint64_t runs_total = 0;
+  std::uint64_t runs_in_file = 0;
+  std::uint64_t executed = 0;   ///< by this invocation
+  RunCounts counts;
+  bool interrupted = false;
+  bool already_complete = false;  ///< --resume on a complete file: nothing was run
+  double wall_s = 0.0;            ///< [s] this invocation
+  double writer_s = 0.0;          ///< [s] inside the writer
+  double truth_s = 0.0;           ///< [s] building the shared truth
+  int threads = 1;
+};
+
+/// Runs (or resumes) `campaign` into options.output. Throws ConfigError/Hdf5Error for a
+/// file it cannot create or resume; a run's own failure is recorded, never thrown.
+CampaignOutcome run_campaign(const Campaign& campaign, const RunnerOptions& options);
+
+}  // namespace navmc::engine

@@ -1,0 +1,153 @@
+#include "engine/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "analysis/consistency.hpp"
+#include "engine/io/hdf5.hpp"
+
+namespace navmc::engine {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The q-quantile (linear interpolation between order statistics) of the finite values.
+double quantile(std::vector<double> v, double q) {
+  std::erase_if(v, [](double x) { return !std::isfinite(x); });
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(pos));
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v[i];
+}
+
+double mean(const std::vector<double>& v) {
+  analysis::CompensatedSum s;
+  std::size_t n = 0;
+  for (double x : v) {
+    if (std::isfinite(x)) {
+      s.add(x);
+      ++n;
+    }
+  }
+  return n ? s.value() / static_cast<double>(n) : kNaN;
+}
+
+template <io::Element T>
+std::vector<T> rows(const io::File& f, const std::string& path, std::size_t n) {
+  const io::Dataset ds = io::Dataset::open(f, path);
+  const std::size_t have = ds.dims().empty() ? 0 : ds.dims()[0];
+  return io::read_rows<T>(ds, 0, std::min(n, have)).data;
+}
+
+Chi2Summary chi2(const io::File& f, const std::string& path, const std::string& name) {
+  const io::Group g = io::Group::open(f, path);
+  Chi2Summary s;
+  s.name = name;
+  s.dof = io::read_attribute_int64(g, "dof");
+  s.time_average = io::read_attribute_double(g, "time_average");
+  s.fraction_inside = io::read_attribute_double(g, "fraction_inside");
+  s.epochs = io::read_attribute_int64(g, "epochs_with_data");
+  const auto lo = io::read_dataset<double>(g, "lo").data;
+  const auto hi = io::read_dataset<double>(g, "hi").data;
+  s.lo = lo.empty() ? kNaN : lo.back();
+  s.hi = hi.empty() ? kNaN : hi.back();
+  return s;
+}
+
+}  // namespace
+
+ResultsSummary summarize_results(const std::filesystem::path& path) {
+  const io::File f = io::File::open_read_only(path);
+  ResultsSummary s;
+  s.file = path.string();
+  s.campaign = io::read_attribute_string(f, "campaign_name");
+  s.status = io::read_attribute_string(f, "status");
+  s.seed = io::read_attribute_uint64(f, "seed");
+  s.runs_requested = io::read_attribute_uint64(f, "runs_requested");
+  // Complete and interrupted files end on a checkpoint; a killed one is trusted up to it.
+  const std::size_t n = io::read_attribute_uint64(f, "runs_committed");
+  s.runs_in_file = n;
+  const auto status = rows<std::uint8_t>(f, "runs/status", n);
+  const auto index = rows<std::uint64_t>(f, "runs/index", n);
+  const auto reason = rows<std::string>(f, "runs/reason", n);
+  std::vector<char> ok(status.size(), 0);
+  for (std::size_t i = 0; i < status.size(); ++i) {
+    if (status[i] == 0) {
+      ++s.ok;
+      ok[i] = 1;
+    } else {
+      (status[i] == 1 ? s.diverged : s.failed) += 1;
+      if (s.first_failures.size() < 5) s.first_failures.emplace_back(index[i], reason[i]);
+    }
+  }
+  s.run_wall_mean_s = mean(rows<double>(f, "timing/wall_time_s", n));
+  const auto ok_only = [&](std::vector<double> v) {
+    std::vector<double> out;
+    for (std::size_t i = 0; i < v.size() && i < ok.size(); ++i) {
+      if (ok[i]) out.push_back(v[i]);
+    }
+    return out;
+  };
+  static constexpr std::array<const char*, analysis::kNumBlocks> kUnits = {"m", "m/s", "rad", "m/s2", "rad/s", "1", "1"};
+  for (const std::string name : {"radar", "egi"}) {
+    if (!io::exists(f, "runs/" + name)) continue;
+    FilterSummary fs;
+    fs.name = name;
+    const std::string r = "runs/" + name + "/";
+    for (std::size_t b = 0; b < analysis::kNumBlocks; ++b) {
+      BlockSummary bs;
+      bs.block = analysis::kBlockNames[b];
+      bs.units = kUnits[b];
+      const auto rms = ok_only(rows<double>(f, r + "rms/" + bs.block, n));
+      bs.rms_median = quantile(rms, 0.5);
+      bs.rms_mean = mean(rms);
+      bs.rms_p95 = quantile(rms, 0.95);
+      bs.final_median = quantile(ok_only(rows<double>(f, r + "final/" + bs.block, n)), 0.5);
+      bs.max_median = quantile(ok_only(rows<double>(f, r + "max/" + bs.block, n)), 0.5);
+      fs.blocks.push_back(bs);
+    }
+    fs.nees_mean_median = quantile(ok_only(rows<double>(f, r + "nees_mean", n)), 0.5);
+    for (const std::string st : {"s_a", "s_g"}) {
+      const std::string c = r + "convergence/" + st + "/";
+      const auto cov_s = rows<double>(f, c + "by_covariance_s", n);
+      const auto err_s = rows<double>(f, c + "by_error_s", n);
+      for (int a = 0; a < 3; ++a) {
+        ConvergenceSummary cs;
+        cs.state = st;
+        cs.axis = a;
+        std::vector<double> tc, te;
+        for (std::size_t i = 0; i < ok.size(); ++i) {
+          if (!ok[i]) continue;
+          tc.push_back(cov_s[3 * i + static_cast<std::size_t>(a)]);
+          te.push_back(err_s[3 * i + static_cast<std::size_t>(a)]);
+        }
+        const auto fraction = [](const std::vector<double>& v) {
+          if (v.empty()) return kNaN;
+          return static_cast<double>(std::count_if(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) /
+                 static_cast<double>(v.size());
+        };
+        cs.fraction_by_covariance = fraction(tc);
+        cs.median_by_covariance_s = quantile(tc, 0.5);
+        cs.fraction_by_error = fraction(te);
+        cs.median_by_error_s = quantile(te, 0.5);
+        fs.convergence.push_back(cs);
+      }
+    }
+    const std::string st = "stats/" + name;
+    fs.has_stats = io::exists(f, st + "/anees");
+    if (fs.has_stats) {
+      fs.anees = chi2(f, st + "/anees", "anees");
+      for (const char* b : analysis::kBlockNames) fs.anees_block.push_back(chi2(f, st + "/anees_block/" + b, b));
+      for (const std::string& t : io::child_names(io::Group::open(f, st + "/anis"))) {
+        fs.anis.push_back(chi2(f, st + "/anis/" + t, t));
+      }
+    }
+    s.filters.push_back(std::move(fs));
+  }
+  return s;
+}
+
+}  // namespace navmc::engine

@@ -1,0 +1,62 @@
+#pragma once
+/// @file summary.hpp
+/// The tables a user reads first, from a results file (engine/results.hpp): run counts and
+/// the first failures; per filter the distribution over ok runs of each block's RMS, final
+/// and maximum error (median, mean, 95th percentile); the campaign ANEES/ANIS (time average
+/// of the per-epoch average, the bounds for the final N, the fraction of epochs inside); and
+/// the scale-factor convergence per axis (fraction of ok runs converged, median time).
+/// Works on complete, interrupted and killed files (a killed file is read up to its last
+/// checkpoint, and has no /stats).
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace navmc::engine {
+
+struct BlockSummary {
+  std::string block, units;
+  double rms_median = 0, rms_mean = 0, rms_p95 = 0;  ///< over ok runs
+  double final_median = 0, max_median = 0;
+};
+
+struct Chi2Summary {
+  std::string name;
+  std::int64_t dof = 0;
+  double time_average = 0;     ///< mean over epochs of the run-averaged statistic
+  double lo = 0, hi = 0;       ///< bounds at the last epoch (its N)
+  double fraction_inside = 0;  ///< of epochs with data
+  std::int64_t epochs = 0;
+};
+
+struct ConvergenceSummary {
+  std::string state;  ///< "s_a" or "s_g"
+  int axis = 0;
+  double fraction_by_covariance = 0, median_by_covariance_s = 0;  ///< median over converged runs
+  double fraction_by_error = 0, median_by_error_s = 0;
+};
+
+struct FilterSummary {
+  std::string name;
+  std::vector<BlockSummary> blocks;
+  double nees_mean_median = 0;  ///< median over ok runs of the run's mean NEES
+  bool has_stats = false;
+  Chi2Summary anees;
+  std::vector<Chi2Summary> anees_block, anis;
+  std::vector<ConvergenceSummary> convergence;
+};
+
+struct ResultsSummary {
+  std::string file, campaign, status;
+  std::uint64_t seed = 0, runs_requested = 0, runs_in_file = 0, ok = 0, diverged = 0, failed = 0;
+  double run_wall_mean_s = 0;  ///< mean wall time per run
+  std::vector<std::pair<std::uint64_t, std::string>> first_failures;  ///< up to 5: run, reason
+  std::vector<FilterSummary> filters;
+};
+
+/// Reads the summary of a results file; throws io::Hdf5Error for an unreadable file.
+ResultsSummary summarize_results(const std::filesystem::path& path);
+
+}  // namespace navmc::engine

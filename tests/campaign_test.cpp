@@ -1,0 +1,830 @@
+/// @file campaign_test.cpp
+/// The campaign-file parser (engine/campaign.hpp, format in campaigns/README.md): the defaults
+/// reproduce the paper's case, units are converted once, every dispersion kind becomes the
+/// right Distribution, sampled values land on the truth and/or the assumed side by prefix,
+/// every kind of mistake is reported at its file, line, column and key path, --set
+/// overrides merge into the file and errors in them name "--set[i]", and the resolved
+/// description is deterministic. The campaigns/*.toml files are checked by the ctest
+/// entries `navmc_validate_*` (tests/CMakeLists.txt), which run `navmc validate` on them.
+
+#include "engine/campaign.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "engine/toml_reader.hpp"
+#include "test_support.hpp"
+
+namespace navmc::engine {
+namespace {
+
+namespace fs = std::filesystem;
+using navmc::test::expect_config_error;
+
+constexpr double kDeg = aircraft::kDeg_rad;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The three required keys, lines 1-4; test text appended starts at line 5.
+const std::string kHead = "[campaign]\nname = \"t\"\nruns = 10\nseed = 1\n";
+
+Campaign parse(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  return parse_campaign(text, "test.toml", overrides);
+}
+
+/// Parses `text`, which must fail with a CampaignError, and returns it.
+CampaignError parse_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    parse(text, overrides);
+  } catch (const CampaignError& e) {
+    return e;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "threw something other than CampaignError: " << e.what();
+    return CampaignError("", 0, 0, "", "");
+  }
+  ADD_FAILURE() << "no CampaignError thrown";
+  return CampaignError("", 0, 0, "", "");
+}
+
+/// 1-based column of the first `needle` on 1-based line `line` of `text` (0 if absent),
+/// so that expected positions follow the test text instead of being counted by hand.
+std::uint32_t column_of(const std::string& text, std::uint32_t line, const std::string& needle) {
+  std::size_t begin = 0;
+  for (std::uint32_t l = 1; l < line; ++l) begin = text.find('\n', begin) + 1;
+  const std::string row = text.substr(begin, text.find('\n', begin) - begin);
+  const std::size_t at = row.find(needle);
+  return at == std::string::npos ? 0 : static_cast<std::uint32_t>(at + 1);
+}
+
+/// Asserts the error's position, key path and (a fragment of) its rule.
+void expect_at(const CampaignError& e, const std::string& file, std::uint32_t line, std::uint32_t column,
+               const std::string& key_path, const std::string& rule_fragment) {
+  EXPECT_EQ(e.file(), file) << e.what();
+  EXPECT_EQ(e.line(), line) << e.what();
+  EXPECT_EQ(e.column(), column) << e.what();
+  EXPECT_GT(column, 0u) << "the expected column was not found in the test text";
+  EXPECT_EQ(e.key_path(), key_path) << e.what();
+  EXPECT_NE(e.rule().find(rule_fragment), std::string::npos) << e.what();
+}
+
+void expect_vec(const Vec3& v, const Vec3& want) {
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(v[i], want[i]) << "component " << i;
+}
+
+// ---- defaults and units ------------------------------------------------------------------------
+
+TEST(CampaignDefaults, ReproduceThePaperCase) {
+  // GIVEN only the required keys.
+  const Campaign c = parse(kHead);
+  EXPECT_EQ(c.name, "t");
+  EXPECT_EQ(c.runs, 10u);
+  EXPECT_EQ(c.seed, 1u);
+  EXPECT_EQ(c.sampling, SamplingMethod::monte_carlo);
+  EXPECT_EQ(c.grid_repeats, 1);
+  EXPECT_EQ(c.file, "test.toml");
+  EXPECT_EQ(c.text, kHead);
+
+  // The paper's §2.6 flight: Seoul, 10,000 ft, 100 s weave north at 100 Hz.
+  const ScenarioSpec& sc = c.nominal.scenario;
+  EXPECT_EQ(sc.truth, "kinematic");
+  EXPECT_EQ(sc.route, "paper_weave_north");
+  const aircraft::KinematicTrajectoryConfig preset = aircraft::paper_weave_north();
+  EXPECT_DOUBLE_EQ(sc.trajectory.start.pos.lat, 37.5665 * kDeg);
+  EXPECT_DOUBLE_EQ(sc.trajectory.start.pos.lon, 126.9780 * kDeg);
+  EXPECT_EQ(sc.trajectory.start.pos.h, 3048.0);  // 10,000 ft exactly
+  EXPECT_EQ(sc.trajectory.start.heading_rad, 0.0);
+  EXPECT_EQ(sc.trajectory.start.speed_mps, 200.0);
+  ASSERT_EQ(sc.trajectory.legs.size(), preset.legs.size());
+  EXPECT_EQ(sc.trajectory.legs[1].heading, aircraft::HeadingManeuver::weave);
+  EXPECT_DOUBLE_EQ(sc.duration_s, 100.0);
+  EXPECT_DOUBLE_EQ(sc.truth_rate_hz, 100.0);
+  EXPECT_EQ(sc.epoch_ns, 1'614'038'400'000'000'000);  // 2021-02-23T00:00:00Z
+
+  // Sensors: the struct defaults (tactical MEMS radar IMU, Table 1 EGI at 50 Hz), and the
+  // world and the filter agree.
+  const SensorSpec& t = c.nominal.truth;
+  EXPECT_EQ(t.radar_imu.grade, "tactical_mems");
+  EXPECT_FALSE(t.radar_imu.misalignment);
+  expect_vec(t.radar_lever_arm_m, Vec3(6.2, 0.0, 0.4));
+  expect_vec(t.radar_mount_rad, Vec3(0.0, 3.0 * kDeg, 1.0 * kDeg));
+  EXPECT_EQ(t.egi_mode, SensorSpec::EgiMode::statistical);
+  EXPECT_DOUBLE_EQ(t.egi.rate_hz, 50.0);
+  expect_vec(t.egi.sigma_pos_m, Vec3(1.2, 1.2, 1.9));
+  expect_vec(t.egi.sigma_att_rad, Vec3(0.02 * kDeg, 0.02 * kDeg, 0.005 * kDeg));
+  EXPECT_EQ(t.egi_imu.grade, "tactical_rlg");
+  EXPECT_DOUBLE_EQ(t.gnss.rate_hz, 1.0);
+  EXPECT_EQ(c.nominal.assumed.radar_imu.grade, t.radar_imu.grade);
+  expect_vec(c.nominal.assumed.radar_lever_arm_m, t.radar_lever_arm_m);
+
+  const FilterSpec& f = c.nominal.radar_filter;
+  EXPECT_DOUBLE_EQ(f.covariance_rate_hz, 10.0);
+  EXPECT_DOUBLE_EQ(f.process_noise_scale, 1.0);
+  EXPECT_TRUE(f.use_attitude);
+  expect_vec(f.init_sigma_att_rad, FilterSpec{}.init_sigma_att_rad);  // exactly the header's rad
+  EXPECT_DOUBLE_EQ(c.record.timeseries_rate_hz, 1.0);
+  EXPECT_EQ(c.record.full_timeseries_runs, 20);
+  EXPECT_DOUBLE_EQ(c.analysis.sf_threshold_accel, 100e-6);
+  EXPECT_DOUBLE_EQ(c.analysis.chi2_probability, 0.95);
+  EXPECT_TRUE(c.dispersions.empty());
+  EXPECT_TRUE(trajectory_shared(c));
+  EXPECT_TRUE(radar_truth_shared(c));
+}
+
+TEST(CampaignUnits, FileUnitsAreConvertedToSiOnce) {
+  const std::string text = kHead + R"(
+[scenario]
+route = "legs"
+truth_rate_hz = 200
+duration_s = 50.0
+epoch = "2021-02-23T09:00:00+09:00"
+start = { lat_deg = 45.0, lon_deg = -7.5, alt_ft = 10000, heading_deg = 90.0, speed_mps = 180.0, gamma_deg = 1.0 }
+[[scenario.legs]]
+duration_s = 20
+gamma_deg = 0.0
+gamma_ramp_s = 5
+[[scenario.legs]]
+heading = "turn"
+heading_change_deg = -45.0
+turn_rate_dps = 3.0
+ramp_s = 2.0
+[[scenario.legs]]
+duration_s = 80
+heading = "weave"
+weave_amplitude_deg = 5.0
+weave_period_s = 40
+speed_mps = 200
+
+[sensors.radar_imu]
+mount_deg = [1.0, -2.0, 90.0]
+[sensors.egi]
+sigma_att_deg = [0.1, 0.2, 0.3]
+tau_s = inf
+[sensors.gnss]
+tau_pos_s = "inf"
+[filters.egi]
+init_sigma_att_deg = [1.0, 2.0, 3.0]
+[analysis]
+scale_factor_converged_ppm = { accel = 150.0, gyro = 250.0 }
+)";
+  const Campaign c = parse(text);
+  const aircraft::KinematicTrajectoryConfig& tr = c.nominal.scenario.trajectory;
+  EXPECT_DOUBLE_EQ(tr.start.pos.lat, 45.0 * kDeg);
+  EXPECT_DOUBLE_EQ(tr.start.pos.lon, -7.5 * kDeg);
+  EXPECT_EQ(tr.start.pos.h, 3048.0);  // ft -> m with the exact international foot
+  EXPECT_DOUBLE_EQ(tr.start.heading_rad, 90.0 * kDeg);
+  EXPECT_DOUBLE_EQ(tr.start.gamma_rad, 1.0 * kDeg);
+  ASSERT_EQ(tr.legs.size(), 3u);
+  EXPECT_DOUBLE_EQ(*tr.legs[0].gamma_rad, 0.0);
+  EXPECT_DOUBLE_EQ(tr.legs[0].gamma_ramp_s, 5.0);
+  EXPECT_EQ(tr.legs[1].heading, aircraft::HeadingManeuver::turn);
+  EXPECT_DOUBLE_EQ(tr.legs[1].heading_change_rad, -45.0 * kDeg);
+  EXPECT_DOUBLE_EQ(*tr.legs[1].turn_rate_rps, 3.0 * kDeg);
+  EXPECT_FALSE(tr.legs[1].bank_rad.has_value());
+  EXPECT_EQ(tr.legs[1].duration_s, 0.0);  // the turn's own length
+  EXPECT_DOUBLE_EQ(tr.legs[2].weave_amplitude_rad, 5.0 * kDeg);
+  EXPECT_DOUBLE_EQ(*tr.legs[2].speed_mps, 200.0);
+  EXPECT_DOUBLE_EQ(c.nominal.scenario.truth_rate_hz, 200.0);
+  EXPECT_DOUBLE_EQ(c.nominal.scenario.duration_s, 50.0);
+  EXPECT_EQ(c.nominal.scenario.epoch_ns, 1'614'038'400'000'000'000);  // 09:00+09:00 = 00:00Z
+
+  expect_vec(c.nominal.truth.radar_mount_rad, Vec3(1.0 * kDeg, -2.0 * kDeg, 90.0 * kDeg));
+  expect_vec(c.nominal.truth.egi.sigma_att_rad, Vec3(0.1 * kDeg, 0.2 * kDeg, 0.3 * kDeg));
+  EXPECT_EQ(c.nominal.truth.egi.tau_s, kInf);
+  EXPECT_EQ(c.nominal.truth.gnss.tau_pos_s, kInf);
+  expect_vec(c.nominal.egi_filter.init_sigma_att_rad, Vec3(1.0 * kDeg, 2.0 * kDeg, 3.0 * kDeg));
+  EXPECT_DOUBLE_EQ(c.analysis.sf_threshold_accel, 150e-6);
+  EXPECT_DOUBLE_EQ(c.analysis.sf_threshold_gyro, 250e-6);
+
+  const Campaign m = parse(kHead + "[scenario.start]\nalt_m = 1000.5\n");
+  EXPECT_EQ(m.nominal.scenario.trajectory.start.pos.h, 1000.5);
+}
+
+TEST(CampaignUnits, EpochAsTomlDateTimeAndFormatting) {
+  const Campaign c = parse(kHead + "[scenario]\nepoch = 2020-06-25T12:30:00.25Z\n");
+  EXPECT_EQ(c.nominal.scenario.epoch_ns, 1'593'088'200'250'000'000);
+  EXPECT_EQ(format_epoch_utc(c.nominal.scenario.epoch_ns), "2020-06-25T12:30:00.25Z");
+  EXPECT_EQ(format_epoch_utc(0), "1970-01-01T00:00:00Z");
+  EXPECT_EQ(format_epoch_utc(-1), "1969-12-31T23:59:59.999999999Z");
+}
+
+// ---- dispersion kinds ----------------------------------------------------------------------------
+
+TEST(CampaignDispersions, EveryKindBecomesTheRightDistribution) {
+  const std::string text = kHead + R"(
+[dispersions]
+"filters.radar.r_inflation" = { fixed = 2.0 }
+"filter.sensors.radar_imu.lever_arm_m" = { fixed = [6.0, 0.1, 0.3] }
+"filters.radar.process_noise_scale" = { uniform = [0.5, 2.0] }
+"filter.sensors.radar_imu.mount_deg" = { uniform = [-0.1, 0.1] }
+"truth.sensors.radar_imu.mount_deg" = { uniform = { lo = [-1.0, 0.25, 0.0], hi = 0.5 } }
+"scenario.start.speed_mps" = { normal = { mean = 200.0, sigma = 10.0 } }
+"truth.sensors.radar_imu.lever_arm_m" = { normal = { mean = [6.2, 0.0, 0.4], sigma = [0.01, 0.02, 0.03] } }
+"sensors.egi.tau_s" = { truncated_normal = { mean = 10.0, sigma = 5.0, lo = 0.0 } }
+"truth.sensors.egi.sigma_pos_m" = { lognormal = { mu = 0.1, sigma = 0.2 }, per_axis = false }
+"sensors.radar_imu.grade" = { choice = ["tactical_mems", "navigation"], weights = [3.0, 1.0] }
+"sensors.egi_imu.grade" = { choice = ["tactical_rlg", "navigation"] }
+"scenario.epoch" = { uniform_time = [2020-06-25T00:00:00Z, "2020-06-26T00:00:00Z"] }
+"filters.egi.covariance_rate_hz" = { grid = [5, 10, 20] }
+)";
+  const Campaign c = parse(text);
+  ASSERT_EQ(c.dispersions.size(), 13u);
+  std::map<std::string, const Dispersion*> by;
+  for (const Dispersion& d : c.dispersions) by[d.target] = &d;
+  // Kept in file order, targets as written (with prefix).
+  EXPECT_EQ(c.dispersions[0].target, "filters.radar.r_inflation");
+  EXPECT_EQ(c.dispersions[12].target, "filters.egi.covariance_rate_hz");
+
+  const Dispersion& fixed = *by.at("filters.radar.r_inflation");
+  EXPECT_EQ(fixed.components, 1);
+  EXPECT_EQ(std::get<Fixed>(fixed.dist.kind).value, 2.0);
+
+  const Dispersion& fixed3 = *by.at("filter.sensors.radar_imu.lever_arm_m");
+  ASSERT_EQ(fixed3.components, 3);
+  ASSERT_EQ(fixed3.per_component.size(), 3u);
+  EXPECT_EQ(std::get<Fixed>(fixed3.component(1).kind).value, 0.1);
+
+  const Uniform& u = std::get<Uniform>(by.at("filters.radar.process_noise_scale")->dist.kind);
+  EXPECT_EQ(u.lo, 0.5);
+  EXPECT_EQ(u.hi, 2.0);
+
+  // A scalar interval on a vec3: one distribution for every component, independent draws.
+  const Dispersion& broadcast = *by.at("filter.sensors.radar_imu.mount_deg");
+  EXPECT_EQ(broadcast.components, 3);
+  EXPECT_TRUE(broadcast.per_axis);
+  EXPECT_TRUE(broadcast.per_component.empty());
+  EXPECT_EQ(std::get<Uniform>(broadcast.dist.kind).lo, -0.1);
+  EXPECT_EQ(broadcast.dimensions(), 3);
+
+  // Per-component lo with a broadcast hi.
+  const Dispersion& perc = *by.at("truth.sensors.radar_imu.mount_deg");
+  ASSERT_EQ(perc.per_component.size(), 3u);
+  EXPECT_EQ(std::get<Uniform>(perc.component(0).kind).lo, -1.0);
+  EXPECT_EQ(std::get<Uniform>(perc.component(2).kind).lo, 0.0);
+  EXPECT_EQ(std::get<Uniform>(perc.component(1).kind).hi, 0.5);
+
+  const Normal& n = std::get<Normal>(by.at("scenario.start.speed_mps")->dist.kind);
+  EXPECT_EQ(n.mean, 200.0);
+  EXPECT_EQ(n.sigma, 10.0);
+
+  const Dispersion& nv = *by.at("truth.sensors.radar_imu.lever_arm_m");
+  ASSERT_EQ(nv.per_component.size(), 3u);
+  EXPECT_TRUE(nv.per_axis);
+  EXPECT_EQ(std::get<Normal>(nv.component(2).kind).mean, 0.4);
+  EXPECT_EQ(std::get<Normal>(nv.component(1).kind).sigma, 0.02);
+
+  const TruncatedNormal& tn = std::get<TruncatedNormal>(by.at("sensors.egi.tau_s")->dist.kind);
+  EXPECT_EQ(tn.mean, 10.0);
+  EXPECT_EQ(tn.sigma, 5.0);
+  EXPECT_EQ(tn.lo, 0.0);
+  EXPECT_EQ(tn.hi, kInf);  // hi omitted: one-sided
+
+  const Dispersion& ln = *by.at("truth.sensors.egi.sigma_pos_m");
+  EXPECT_FALSE(ln.per_axis);
+  EXPECT_EQ(ln.dimensions(), 1);  // one shared draw for N, E, D
+  EXPECT_EQ(std::get<LogNormal>(ln.dist.kind).mu, 0.1);
+  EXPECT_EQ(std::get<LogNormal>(ln.dist.kind).sigma, 0.2);
+
+  const Choice& ch = std::get<Choice>(by.at("sensors.radar_imu.grade")->dist.kind);
+  EXPECT_EQ(ch.options, (std::vector<std::string>{"tactical_mems", "navigation"}));
+  EXPECT_EQ(ch.weights, (std::vector<double>{3.0, 1.0}));
+  EXPECT_EQ(std::get<Choice>(by.at("sensors.egi_imu.grade")->dist.kind).weights,
+            (std::vector<double>{1.0, 1.0}));  // default: equal
+
+  const UniformTime& ut = std::get<UniformTime>(by.at("scenario.epoch")->dist.kind);
+  EXPECT_EQ(ut.t0_ns, 1'593'043'200'000'000'000);  // a TOML date-time
+  EXPECT_EQ(ut.t1_ns, 1'593'129'600'000'000'000);  // an RFC 3339 string
+
+  EXPECT_EQ(std::get<GridValues>(by.at("filters.egi.covariance_rate_hz")->dist.kind).values,
+            (std::vector<double>{5.0, 10.0, 20.0}));
+
+  // Scenario start targets change the trajectory; a world-side mount dispersion the radar truth.
+  EXPECT_FALSE(trajectory_shared(c));
+  EXPECT_FALSE(radar_truth_shared(c));
+}
+
+TEST(CampaignDispersions, SharingFlagsFollowTheTargetsAndPrefixes) {
+  const auto with = [](const std::string& target) {
+    return parse(kHead + "[dispersions]\n\"" + target + "\" = { normal = { mean = 1.0, sigma = 0.01 } }\n");
+  };
+  EXPECT_TRUE(radar_truth_shared(with("filter.sensors.radar_imu.lever_arm_m")));  // software only
+  EXPECT_FALSE(radar_truth_shared(with("truth.sensors.radar_imu.lever_arm_m")));
+  EXPECT_FALSE(radar_truth_shared(with("sensors.radar_imu.mount_deg")));
+  EXPECT_TRUE(radar_truth_shared(with("sensors.egi.tau_s")));
+  const Campaign alt = with("scenario.start.alt_ft");
+  EXPECT_FALSE(trajectory_shared(alt));
+  EXPECT_FALSE(radar_truth_shared(alt));
+}
+
+TEST(CampaignDispersions, TargetRegistry) {
+  const TargetInfo* lever = find_target("truth.sensors.radar_imu.lever_arm_m");
+  ASSERT_NE(lever, nullptr);
+  EXPECT_EQ(lever->target, "sensors.radar_imu.lever_arm_m");
+  EXPECT_EQ(lever->kind, TargetKind::vec3);
+  EXPECT_EQ(lever->units, "m");
+  EXPECT_TRUE(lever->prefixable);
+  EXPECT_EQ(find_target("filter.sensors.radar_imu.grade")->options.size(), 5u);
+  EXPECT_EQ(find_target("scenario.start.alt_ft")->units, "ft");
+  EXPECT_TRUE(find_target("scenario.start.heading_deg")->changes_trajectory);
+  EXPECT_EQ(find_target("scenario.epoch")->kind, TargetKind::time);
+  EXPECT_EQ(find_target("filters.egi.init_sigma_att_deg")->units, "degree");
+  EXPECT_EQ(find_target("truth.scenario.epoch"), nullptr);  // not prefixable
+  EXPECT_EQ(find_target("sensors.radar_imu.lever_arm"), nullptr);
+  for (const TargetInfo& t : dispersion_targets()) {
+    EXPECT_EQ(t.prefixable, t.target.starts_with("sensors.")) << t.target;
+    EXPECT_EQ(t.changes_trajectory, t.target.starts_with("scenario.start.")) << t.target;
+    EXPECT_EQ(t.kind == TargetKind::preset, !t.options.empty()) << t.target;
+  }
+}
+
+// ---- apply_sample --------------------------------------------------------------------------------
+
+SampledValue value(std::string target, std::vector<double> values) {
+  SampledValue v;
+  v.target = std::move(target);
+  v.values = std::move(values);
+  return v;
+}
+
+/// A campaign with one dispersion on `target` (its kind does not matter to apply_sample).
+Campaign one(const std::string& target, const std::string& dist) {
+  return parse(kHead + "[dispersions]\n\"" + target + "\" = " + dist + "\n");
+}
+
+TEST(CampaignApply, PrefixSelectsTheWorldTheFilterOrBoth) {
+  const std::string normal3 = "{ normal = { mean = [6.2, 0.0, 0.4], sigma = 0.01 } }";
+  const Vec3 nominal(6.2, 0.0, 0.4), sampled(6.25, -0.01, 0.41);
+  const std::vector<double> s{6.25, -0.01, 0.41};
+
+  // truth.: the world's lever arm changes, the filter keeps the nominal.
+  const Campaign t = one("truth.sensors.radar_imu.lever_arm_m", normal3);
+  const RunSetup rt = apply_sample(t, {value("truth.sensors.radar_imu.lever_arm_m", s)});
+  expect_vec(rt.truth.radar_lever_arm_m, sampled);
+  expect_vec(rt.assumed.radar_lever_arm_m, nominal);
+
+  // filter.: the other way round.
+  const Campaign f = one("filter.sensors.radar_imu.lever_arm_m", normal3);
+  const RunSetup rf = apply_sample(f, {value("filter.sensors.radar_imu.lever_arm_m", s)});
+  expect_vec(rf.truth.radar_lever_arm_m, nominal);
+  expect_vec(rf.assumed.radar_lever_arm_m, sampled);
+
+  // No prefix: both.
+  const Campaign b = one("sensors.radar_imu.lever_arm_m", normal3);
+  const RunSetup rb = apply_sample(b, {value("sensors.radar_imu.lever_arm_m", s)});
+  expect_vec(rb.truth.radar_lever_arm_m, sampled);
+  expect_vec(rb.assumed.radar_lever_arm_m, sampled);
+
+  // The nominal itself is untouched.
+  expect_vec(b.nominal.truth.radar_lever_arm_m, nominal);
+}
+
+TEST(CampaignApply, ValuesInFileUnitsAreConvertedWhenApplied) {
+  const Campaign m = one("truth.sensors.radar_imu.mount_deg", "{ uniform = [-1.0, 1.0] }");
+  const RunSetup rm = apply_sample(m, {value("truth.sensors.radar_imu.mount_deg", {0.5, 3.0, -1.0})});
+  expect_vec(rm.truth.radar_mount_rad, Vec3(0.5 * kDeg, 3.0 * kDeg, -1.0 * kDeg));
+  expect_vec(rm.assumed.radar_mount_rad, m.nominal.assumed.radar_mount_rad);
+
+  const Campaign a = one("scenario.start.alt_ft", "{ uniform = [5000.0, 20000.0] }");
+  EXPECT_EQ(apply_sample(a, {value("scenario.start.alt_ft", {20000.0})}).scenario.trajectory.start.pos.h, 6096.0);
+
+  const Campaign h = one("scenario.start.heading_deg", "{ uniform = [0.0, 360.0] }");
+  EXPECT_DOUBLE_EQ(apply_sample(h, {value("scenario.start.heading_deg", {90.0})}).scenario.trajectory.start.heading_rad,
+                   90.0 * kDeg);
+
+  const Campaign g = one("filters.egi.init_sigma_att_deg", "{ uniform = [0.01, 1.0] }");
+  const RunSetup rg = apply_sample(g, {value("filters.egi.init_sigma_att_deg", {0.1, 0.2, 0.3})});
+  expect_vec(rg.egi_filter.init_sigma_att_rad, Vec3(0.1 * kDeg, 0.2 * kDeg, 0.3 * kDeg));
+  expect_vec(rg.radar_filter.init_sigma_att_rad, g.nominal.radar_filter.init_sigma_att_rad);
+
+  const Campaign e = one("truth.sensors.egi.sigma_att_deg", "{ uniform = [0.01, 1.0] }");
+  const RunSetup re = apply_sample(e, {value("truth.sensors.egi.sigma_att_deg", {0.04, 0.04, 0.01})});
+  expect_vec(re.truth.egi.sigma_att_rad, Vec3(0.04 * kDeg, 0.04 * kDeg, 0.01 * kDeg));
+  expect_vec(re.assumed.egi.sigma_att_rad, e.nominal.assumed.egi.sigma_att_rad);  // what the EGI reports
+}
+
+TEST(CampaignApply, PresetLabelAndTime) {
+  const Campaign c = parse(kHead + R"([dispersions]
+"filter.sensors.radar_imu.grade" = { choice = ["navigation", "consumer"] }
+"scenario.epoch" = { uniform_time = ["2020-06-25T00:00:00Z", "2020-06-26T00:00:00Z"] }
+"filters.radar.process_noise_scale" = { lognormal = { mu = 0.0, sigma = 0.3 } }
+)");
+  SampledValue grade = value("filter.sensors.radar_imu.grade", {1.0});
+  grade.label = "consumer";
+  SampledValue epoch = value("scenario.epoch", {0.0});
+  epoch.time_ns = 1'593'050'000'123'456'789;
+  const RunSetup r = apply_sample(c, {grade, epoch, value("filters.radar.process_noise_scale", {1.5})});
+  EXPECT_EQ(r.assumed.radar_imu.grade, "consumer");
+  EXPECT_EQ(r.truth.radar_imu.grade, "tactical_mems");
+  EXPECT_EQ(r.scenario.epoch_ns, 1'593'050'000'123'456'789);
+  EXPECT_EQ(r.radar_filter.process_noise_scale, 1.5);
+  EXPECT_EQ(r.egi_filter.process_noise_scale, 1.0);
+
+  // The sampler's own output applies (one value per dispersion, in order).
+  const DispersionSampler sampler = make_sampler(c);
+  for (std::uint64_t run = 0; run < c.runs; ++run) {
+    const std::vector<SampledValue> s = sampler.sample(run);
+    const RunSetup rs = apply_sample(c, s);
+    EXPECT_EQ(rs.assumed.radar_imu.grade, s[0].label);
+    EXPECT_EQ(rs.scenario.epoch_ns, s[1].time_ns);
+    EXPECT_EQ(rs.radar_filter.process_noise_scale, s[2].values[0]);
+  }
+}
+
+TEST(CampaignApply, InvalidSampledValueIsAConfigErrorNamingTheTarget) {
+  // A sampled covariance rate that does not divide the 100 Hz IMU rate: a failed run.
+  const Campaign c = one("filters.radar.covariance_rate_hz", "{ grid = [10, 40] }");
+  EXPECT_NO_THROW(apply_sample(c, {value("filters.radar.covariance_rate_hz", {10.0})}));
+  const ConfigError e =
+      expect_config_error([&] { apply_sample(c, {value("filters.radar.covariance_rate_hz", {40.0})}); });
+  EXPECT_EQ(e.field(), "filters.radar.covariance_rate_hz");
+  EXPECT_EQ(e.value(), "40");
+  EXPECT_NE(e.rule().find("must divide the IMU rate"), std::string::npos) << e.what();
+
+  // A negative σ drawn for the EGI: the model's validate() rule, named by the target.
+  const Campaign s = one("truth.sensors.egi.sigma_pos_m", "{ normal = { mean = 1.0, sigma = 1.0 } }");
+  const ConfigError es = expect_config_error(
+      [&] { apply_sample(s, {value("truth.sensors.egi.sigma_pos_m", {1.0, -0.2, 1.0})}); });
+  EXPECT_EQ(es.field(), "truth.sensors.egi.sigma_pos_m");
+  EXPECT_NE(es.rule().find("sigma_pos_m[1]"), std::string::npos) << es.what();
+
+  // A start speed below the model's minimum.
+  const Campaign v = one("scenario.start.speed_mps", "{ normal = { mean = 200.0, sigma = 50.0 } }");
+  EXPECT_EQ(expect_config_error([&] { apply_sample(v, {value("scenario.start.speed_mps", {10.0})}); }).field(),
+            "scenario.start.speed_mps");
+
+  // The sample must match the dispersions.
+  EXPECT_EQ(expect_config_error([&] { apply_sample(v, {}); }).field(), "sample");
+}
+
+// ---- sampling ------------------------------------------------------------------------------------
+
+TEST(CampaignSampling, GridAndLatinHypercubeThroughMakeSampler) {
+  const Campaign g = parse(R"([campaign]
+name = "grid"
+runs = 20
+seed = 3
+sampling = "grid"
+grid_repeats = 2
+[dispersions]
+"filters.radar.process_noise_scale" = { grid = [0.5, 1.0, 2.0, 4.0, 8.0] }
+"filters.radar.r_inflation" = { grid = [1.0, 2.0] }
+"filters.radar.covariance_rate_hz" = { fixed = 20 }
+)");
+  // A fixed value under grid sampling is a one-point grid.
+  EXPECT_EQ(std::get<GridValues>(g.dispersions[2].dist.kind).values, std::vector<double>{20.0});
+  const DispersionSampler gs = make_sampler(g);
+  EXPECT_EQ(gs.grid_combinations(), 10u);
+  EXPECT_EQ(gs.sample(0)[0].values[0], 0.5);
+  EXPECT_EQ(gs.sample(1)[0].values[0], 0.5);  // repeats are consecutive
+  EXPECT_EQ(gs.sample(2)[0].values[0], 1.0);
+  EXPECT_EQ(gs.sample(19)[1].values[0], 2.0);
+  EXPECT_EQ(gs.sample(9)[1].values[0], 1.0);
+
+  const Campaign l = parse(R"([campaign]
+name = "lhs"
+runs = 500
+seed = 4
+sampling = "latin_hypercube"
+[dispersions]
+"sensors.radar_imu.grade" = { choice = ["navigation", "tactical_rlg", "tactical_mems", "industrial_mems", "consumer"] }
+)");
+  const DispersionSampler ls = make_sampler(l);
+  std::map<std::string, int> count;
+  for (std::uint64_t r = 0; r < l.runs; ++r) ++count[ls.sample(r)[0].label];
+  for (const auto& [grade, n] : count) EXPECT_EQ(n, 100) << grade;  // stratified: exactly 100 each
+}
+
+// ---- errors --------------------------------------------------------------------------------------
+
+TEST(CampaignErrors, MalformedToml) {
+  const std::string text = kHead + "[scenario]\nduration_s = [1.0, 2.0\n";
+  const CampaignError e = parse_error(text);
+  EXPECT_EQ(e.file(), "test.toml");
+  EXPECT_EQ(e.line(), 6u);
+  EXPECT_GT(e.column(), 0u);
+  EXPECT_TRUE(e.key_path().empty());
+  EXPECT_FALSE(e.rule().empty());
+}
+
+TEST(CampaignErrors, MisspeltKeyInASection) {
+  const std::string text = kHead + "[sensors.radar_imu]\nlever_arm = [6.2, 0.0, 0.4]\n";
+  expect_at(parse_error(text), "test.toml", 6, 1, "sensors.radar_imu.lever_arm",
+            "unknown key (known here: grade, misalignment, lever_arm_m, mount_deg)");
+}
+
+TEST(CampaignErrors, UnknownKeyIsReportedBeforeRulesBetweenKeys) {
+  // The covariance rate does not divide the truth rate, but the misspelling (which may be
+  // its cause) is reported first.
+  const std::string text = kHead + "[filters.radar]\ncovariance_rate_hz = 40\n[record]\ntimeseries_rte_hz = 2\n";
+  expect_at(parse_error(text), "test.toml", 8, 1, "record.timeseries_rte_hz", "unknown key");
+  const std::string alone = kHead + "[filters.radar]\ncovariance_rate_hz = 40\n";
+  expect_at(parse_error(alone), "test.toml", 6, column_of(alone, 6, "40"), "filters.radar.covariance_rate_hz",
+            "must divide truth_rate_hz = 100 Hz");
+}
+
+TEST(CampaignErrors, WrongType) {
+  const std::string text = kHead + "[sensors.radar_imu]\nlever_arm_m = \"6.2\"\n";
+  expect_at(parse_error(text), "test.toml", 6, column_of(text, 6, "\"6.2\""), "sensors.radar_imu.lever_arm_m",
+            "must be an array of 3 numbers (got string)");
+  const std::string runs = "[campaign]\nname = \"t\"\nruns = 10.0\nseed = 1\n";
+  expect_at(parse_error(runs), "test.toml", 3, column_of(runs, 3, "10.0"), "campaign.runs",
+            "must be an integer (got floating-point)");
+}
+
+TEST(CampaignErrors, MissingRequiredKeyAndEmptyName) {
+  const std::string text = "[campaign]\nname = \"t\"\nseed = 1\n";
+  expect_at(parse_error(text), "test.toml", 1, 1, "campaign.runs", "required key is missing");
+  const std::string empty = "[campaign]\nname = \"\"\nruns = 1\nseed = 1\n";
+  expect_at(parse_error(empty), "test.toml", 2, column_of(empty, 2, "\"\""), "campaign.name", "must not be empty");
+}
+
+TEST(CampaignErrors, UnknownPresetListsThePresets) {
+  const std::string text = kHead + "[sensors.radar_imu]\ngrade = \"tactical_memz\"\n";
+  expect_at(parse_error(text), "test.toml", 6, column_of(text, 6, "\"tactical_memz\""), "sensors.radar_imu.grade",
+            "must be one of: navigation, tactical_rlg, tactical_mems, industrial_mems, consumer");
+}
+
+TEST(CampaignErrors, SixDofTruthIsNotAvailableYet) {
+  const std::string text = kHead + "[scenario]\ntruth = \"aircraft_6dof\"\n";
+  expect_at(parse_error(text), "test.toml", 6, column_of(text, 6, "\"aircraft_6dof\""), "scenario.truth",
+            "not available yet (issue: 6-DOF truth)");
+}
+
+TEST(CampaignErrors, NegativeSigmaInADispersion) {
+  const std::string text =
+      kHead + "[dispersions]\n\"filters.radar.r_inflation\" = { normal = { mean = 1.0, sigma = -0.5 } }\n";
+  expect_at(parse_error(text), "test.toml", 6, column_of(text, 6, "-0.5"),
+            "dispersions.\"filters.radar.r_inflation\".normal.sigma", "must be >= 0 (got -0.5)");
+
+  // One component of a vector parameter: at that element.
+  const std::string vec = kHead +
+      "[dispersions]\n"
+      "\"sensors.gnss.sigma_pos_m\" = { normal = { mean = [1.5, 1.5, 3.0], sigma = [0.1, -0.1, 0.2] } }\n";
+  expect_at(parse_error(vec), "test.toml", 6, column_of(vec, 6, "-0.1"),
+            "dispersions.\"sensors.gnss.sigma_pos_m\".normal.sigma[1]", "must be >= 0 (got -0.10000000000000001)");
+
+  // A broadcast scalar that is bad for every component: at the scalar.
+  const std::string bc = kHead +
+      "[dispersions]\n\"sensors.gnss.sigma_pos_m\" = { normal = { mean = [1.5, 1.5, 3.0], sigma = -1.0 } }\n";
+  expect_at(parse_error(bc), "test.toml", 6, column_of(bc, 6, "-1.0"),
+            "dispersions.\"sensors.gnss.sigma_pos_m\".normal.sigma", "[0] = -1: must be >= 0");
+}
+
+TEST(CampaignErrors, UnknownTargetListsTheKnownOnes) {
+  const std::string text =
+      kHead + "[dispersions]\n\"sensors.radar_imu.lever_arm\" = { normal = { mean = 1.0, sigma = 0.1 } }\n";
+  expect_at(parse_error(text), "test.toml", 6, column_of(text, 6, "{"), "dispersions.\"sensors.radar_imu.lever_arm\"",
+            "unknown dispersion target (known: sensors.radar_imu.grade, sensors.radar_imu.lever_arm_m,");
+  const std::string prefix = kHead + "[dispersions]\n\"truth.filters.radar.r_inflation\" = { fixed = 1.0 }\n";
+  expect_at(parse_error(prefix), "test.toml", 6, column_of(prefix, 6, "{"),
+            "dispersions.\"truth.filters.radar.r_inflation\"", "takes no truth./filter. prefix");
+}
+
+TEST(CampaignErrors, KindMustSuitTheTarget) {
+  const std::string choice = kHead + "[dispersions]\n\"sensors.radar_imu.lever_arm_m\" = { choice = [\"a\", \"b\"] }\n";
+  expect_at(parse_error(choice), "test.toml", 6, column_of(choice, 6, "{"),
+            "dispersions.\"sensors.radar_imu.lever_arm_m\"", "choice is for preset targets only");
+  const std::string preset = kHead + "[dispersions]\n\"sensors.radar_imu.grade\" = { uniform = [0.0, 1.0] }\n";
+  expect_at(parse_error(preset), "test.toml", 6, column_of(preset, 6, "{"), "dispersions.\"sensors.radar_imu.grade\"",
+            "choice is the only dispersion for a preset target");
+  const std::string grid3 = kHead + "[dispersions]\n\"sensors.radar_imu.lever_arm_m\" = { grid = [1.0, 2.0] }\n";
+  expect_at(parse_error(grid3), "test.toml", 6, column_of(grid3, 6, "{"),
+            "dispersions.\"sensors.radar_imu.lever_arm_m\"", "grid is for number targets only");
+  const std::string option =
+      kHead + "[dispersions]\n\"sensors.radar_imu.grade\" = { choice = [\"navigation\", \"tactical\"] }\n";
+  expect_at(parse_error(option), "test.toml", 6, column_of(option, 6, "\"tactical\""),
+            "dispersions.\"sensors.radar_imu.grade\".choice[1]", "must be one of: navigation,");
+  const std::string two = kHead + "[dispersions]\n\"filters.radar.r_inflation\" = { fixed = 1.0, grid = [1.0] }\n";
+  expect_at(parse_error(two), "test.toml", 6, column_of(two, 6, "[1.0]"),
+            "dispersions.\"filters.radar.r_inflation\".grid", "one distribution per dispersion (also has fixed)");
+  const std::string order =
+      kHead + "[dispersions]\n\"sensors.radar_imu.mount_deg\" = { uniform = { lo = [0.0, 1.0, 0.0], hi = 0.5 } }\n";
+  expect_at(parse_error(order), "test.toml", 6, column_of(order, 6, "0.5"),
+            "dispersions.\"sensors.radar_imu.mount_deg\".uniform.hi", "must be greater than lo (component 1:");
+  const std::string axis = kHead + "[dispersions]\n\"filters.radar.r_inflation\" = { fixed = 1.0, per_axis = false }\n";
+  expect_at(parse_error(axis), "test.toml", 6, column_of(axis, 6, "false"),
+            "dispersions.\"filters.radar.r_inflation\".per_axis", "is for vec3 targets only");
+}
+
+TEST(CampaignErrors, UnknownKeyNextToValuesTheReaderCannotRead) {
+  // choice and uniform_time are read from the TOML table directly: their neighbours are
+  // still checked for misspellings.
+  const std::string text =
+      kHead + "[dispersions]\n\"sensors.radar_imu.grade\" = { choice = [\"navigation\"], wieghts = [1.0] }\n";
+  expect_at(parse_error(text), "test.toml", 6, column_of(text, 6, "wieghts"),
+            "dispersions.\"sensors.radar_imu.grade\".wieghts", "unknown key");
+}
+
+TEST(CampaignErrors, GridWithWrongRuns) {
+  const std::string text = R"([campaign]
+name = "g"
+runs = 7
+seed = 1
+sampling = "grid"
+grid_repeats = 2
+[dispersions]
+"filters.radar.r_inflation" = { grid = [1.0, 2.0] }
+)";
+  expect_at(parse_error(text), "test.toml", 3, column_of(text, 3, "7"), "campaign.runs",
+            "must equal the grid's 2 combinations x 2 repeats");
+  const std::string normal = R"([campaign]
+name = "g"
+runs = 2
+seed = 1
+sampling = "grid"
+[dispersions]
+"filters.radar.r_inflation" = { normal = { mean = 1.0, sigma = 0.1 } }
+)";
+  expect_at(parse_error(normal), "test.toml", 7, column_of(normal, 7, "{"), "dispersions.\"filters.radar.r_inflation\"",
+            "grid sampling takes grid and fixed dispersions only (got normal)");
+}
+
+TEST(CampaignErrors, DuplicateTarget) {
+  const std::string text = kHead + R"([dispersions]
+"sensors.radar_imu.lever_arm_m" = { normal = { mean = [6.2, 0.0, 0.4], sigma = 0.01 } }
+"filter.sensors.radar_imu.mount_deg" = { uniform = [-0.1, 0.1] }
+"truth.sensors.radar_imu.mount_deg" = { uniform = [-0.1, 0.1] }
+"truth.sensors.radar_imu.lever_arm_m" = { normal = { mean = [6.2, 0.0, 0.4], sigma = 0.01 } }
+)";
+  // truth. and filter. of one setting are two sides; no prefix and truth. collide.
+  expect_at(parse_error(text), "test.toml", 9, column_of(text, 9, "{"),
+            "dispersions.\"truth.sensors.radar_imu.lever_arm_m\"",
+            "disperses the same setting as dispersions.\"sensors.radar_imu.lever_arm_m\"");
+}
+
+TEST(CampaignErrors, UniformTimeOutOfOrderAndWithoutOffset) {
+  const std::string text = kHead +
+      "[dispersions]\n\"scenario.epoch\" = { uniform_time = [\"2020-06-26T00:00:00Z\", 2020-06-25T00:00:00Z] }\n";
+  expect_at(parse_error(text), "test.toml", 6, column_of(text, 6, "2020-06-25"),
+            "dispersions.\"scenario.epoch\".uniform_time[1]",
+            "must be later than uniform_time[0] = 2020-06-26T00:00:00Z");
+  const std::string local = kHead + "[scenario]\nepoch = 2020-06-25T00:00:00\n";
+  expect_at(parse_error(local), "test.toml", 6, column_of(local, 6, "2020"), "scenario.epoch",
+            "must carry a UTC offset");
+  const std::string bad = kHead + "[scenario]\nepoch = \"June 25\"\n";
+  expect_at(parse_error(bad), "test.toml", 6, column_of(bad, 6, "\"June"), "scenario.epoch", "must be an RFC 3339");
+}
+
+TEST(CampaignErrors, InfeasibleLegIsReportedAtItsFileKey) {
+  const std::string text = kHead + R"([scenario]
+route = "legs"
+start = { lat_deg = 45.0, lon_deg = 7.0, alt_m = 1000.0, heading_deg = 0.0, speed_mps = 200.0 }
+[[scenario.legs]]
+duration_s = 10
+[[scenario.legs]]
+duration_s = 30
+heading = "turn"
+heading_change_deg = 90
+turn_rate_dps = 20
+)";
+  // 20 deg/s at 200 m/s needs ~82 deg of bank (limit 80): blamed on the rate, in the file's unit's key.
+  expect_at(parse_error(text), "test.toml", 14, column_of(text, 14, "20"), "scenario.legs[1].turn_rate_dps",
+            "exceeds max_bank_rad");
+  const std::string missing = kHead + "[scenario]\nroute = \"legs\"\nstart = { lat_deg = 1.0 }\n";
+  expect_at(parse_error(missing), "test.toml", 7, column_of(missing, 7, "{"), "scenario.start.lon_deg",
+            "required key is missing");
+  const std::string preset = kHead + "[scenario]\nroute = \"closure_2g\"\n[[scenario.legs]]\nduration_s = 1\n";
+  expect_at(parse_error(preset), "test.toml", 7, 1, "scenario.legs", "is used with route = \"legs\" only");
+  const std::string hold = kHead + R"([scenario]
+route = "legs"
+start = { lat_deg = 45.0, lon_deg = 7.0, alt_m = 1000.0, heading_deg = 0.0, speed_mps = 200.0 }
+[[scenario.legs]]
+duration_s = 10
+bank_deg = 30
+)";
+  expect_at(parse_error(hold), "test.toml", 10, column_of(hold, 10, "30"), "scenario.legs[0].bank_deg",
+            "is used by heading = \"turn\" legs only");
+}
+
+TEST(CampaignErrors, RatesMustDivideEachOther) {
+  // 8 Hz (125 ms) is not a whole number of 20 Hz (50 ms) EGI periods.
+  const std::string record = kHead + "[record]\ntimeseries_rate_hz = 8\n[sensors.egi]\nrate_hz = 20\n";
+  expect_at(parse_error(record), "test.toml", 6, column_of(record, 6, "8"), "record.timeseries_rate_hz",
+            "must divide the EGI rate");
+  const std::string whole = kHead + "[scenario]\ntruth_rate_hz = 3\n";
+  expect_at(parse_error(whole), "test.toml", 6, column_of(whole, 6, "3"), "scenario.truth_rate_hz",
+            "must divide one second into a whole number of nanoseconds");
+  const std::string dur = kHead + "[scenario]\nduration_s = 100.5\n";
+  expect_at(parse_error(dur), "test.toml", 6, column_of(dur, 6, "100.5"), "scenario.duration_s",
+            "must be <= the route's length 100 s");
+}
+
+// ---- --set overrides -----------------------------------------------------------------------------
+
+TEST(CampaignOverrides, NumberArrayStringAndNewTables) {
+  const std::string text = kHead + "[sensors.radar_imu]\ngrade = \"tactical_mems\"\n";
+  const Campaign c = parse(text, {"campaign.runs=200", "sensors.radar_imu.lever_arm_m=[6.0, 0, 0.5]",
+                                  "sensors.radar_imu.grade=tactical_rlg", "filters.radar.r_inflation = 2.5",
+                                  "scenario.epoch=2020-06-25T12:00:00Z", "campaign.name=my run"});
+  EXPECT_EQ(c.runs, 200u);
+  expect_vec(c.nominal.truth.radar_lever_arm_m, Vec3(6.0, 0.0, 0.5));
+  EXPECT_EQ(c.nominal.truth.radar_imu.grade, "tactical_rlg");  // not TOML: taken as a string
+  EXPECT_EQ(c.nominal.radar_filter.r_inflation, 2.5);          // [filters] created
+  EXPECT_EQ(c.nominal.scenario.epoch_ns, 1'593'086'400'000'000'000);
+  EXPECT_EQ(c.name, "my run");
+  EXPECT_EQ(c.overrides.size(), 6u);
+
+  // Later overrides win; a quoted TOML string works too.
+  const Campaign d = parse(kHead, {"campaign.runs=5", "campaign.runs=6", "sensors.egi.mode=\"loosely_coupled\""});
+  EXPECT_EQ(d.runs, 6u);
+  EXPECT_EQ(d.nominal.truth.egi_mode, SensorSpec::EgiMode::loosely_coupled);
+
+  // A whole inline table replaces the leaf, including the dispersions.
+  const Campaign e = parse(kHead, {R"(dispersions={"filters.radar.r_inflation"={uniform=[1,2]}})"});
+  ASSERT_EQ(e.dispersions.size(), 1u);
+  EXPECT_EQ(std::get<Uniform>(e.dispersions[0].dist.kind).hi, 2.0);
+}
+
+TEST(CampaignOverrides, ErrorsNameTheOverride) {
+  const std::string text = kHead + "[sensors.radar_imu]\ngrade = \"tactical_mems\"\n";
+  // The value's column inside the --set argument.
+  expect_at(parse_error(text, {"sensors.radar_imu.grade=foo"}), "--set[0]", 1, 25, "sensors.radar_imu.grade",
+            "must be one of:");
+  expect_at(parse_error(text, {"campaign.runs=5", "sensors.radar_imu.lever_arm_m=[1, 2]"}), "--set[1]", 1, 31,
+            "sensors.radar_imu.lever_arm_m", "must be an array of 3 numbers (got 2 elements)");
+  expect_at(parse_error(text, {"campaign.runs=0"}), "--set[0]", 1, 15, "campaign.runs", "must be > 0 (got 0)");
+  // Rules checked after reading (here: the truth rate divides the covariance rate) too.
+  expect_at(parse_error(text, {"filters.radar.covariance_rate_hz=40"}), "--set[0]", 1, 34,
+            "filters.radar.covariance_rate_hz", "must divide truth_rate_hz");
+  // A start override that makes the preset's flight infeasible.
+  expect_at(parse_error(text, {"scenario.start.speed_mps=20"}), "--set[0]", 1, 26, "scenario.start.speed_mps",
+            "min_speed_mps");
+
+  // An unknown key in an override is reported like any unknown key, at the override.
+  const CampaignError u = parse_error(text, {"sensors.radar_imu.lever=1"});
+  EXPECT_EQ(u.file(), "--set[0]");
+  EXPECT_EQ(u.line(), 1u);
+  EXPECT_EQ(u.key_path(), "sensors.radar_imu.lever");
+  EXPECT_NE(u.rule().find("unknown key"), std::string::npos) << u.what();
+
+  // The file's own errors still name the file.
+  EXPECT_EQ(parse_error(kHead + "[record]\nfull_timeseries_runs = -1\n", {"campaign.runs=5"}).file(), "test.toml");
+
+  // Malformed overrides.
+  EXPECT_EQ(parse_error(kHead, {"campaign.runs"}).file(), "--set[0]");
+  EXPECT_EQ(parse_error(kHead, {"campaign.\"runs\"=5"}).rule().find("bare keys") != std::string::npos, true);
+}
+
+// ---- describe and files --------------------------------------------------------------------------
+
+TEST(CampaignDescribe, DeterministicAndMentionsEverySection) {
+  const std::string text = kHead + R"([dispersions]
+"truth.sensors.radar_imu.lever_arm_m" = { normal = { mean = [6.2, 0.0, 0.4], sigma = 0.01 } }
+"sensors.radar_imu.grade" = { choice = ["tactical_mems", "tactical_rlg"], weights = [0.7, 0.3] }
+"scenario.epoch" = { uniform_time = ["2020-06-25T00:00:00Z", "2020-06-26T00:00:00Z"] }
+)";
+  const std::string a = describe(parse(text));
+  EXPECT_EQ(a, describe(parse(text)));
+  for (const char* section :
+       {"[campaign]", "[scenario]", "[scenario.start]", "[[scenario.legs]]", "[sensors.radar_imu]", "[sensors.egi]",
+        "[sensors.egi_imu]", "[sensors.gnss]", "[filters.radar]", "[filters.egi]", "[record]", "[analysis]",
+        "[dispersions]", "# sampling: monte_carlo, 10 runs, seed 1"}) {
+    EXPECT_NE(a.find(section), std::string::npos) << section << "\n" << a;
+  }
+  // SI values with their units.
+  EXPECT_NE(a.find("lever_arm_m = [6.2, 0, 0.4]"), std::string::npos) << a;
+  EXPECT_NE(a.find("alt_m = 3048"), std::string::npos) << a;
+  EXPECT_NE(a.find("# m above the WGS-84 ellipsoid (10000 ft)"), std::string::npos) << a;
+  EXPECT_NE(a.find("epoch = 2021-02-23T00:00:00Z"), std::string::npos) << a;
+  EXPECT_NE(a.find("\"truth.sensors.radar_imu.lever_arm_m\" = { normal = { mean = [6.2, 0, 0.4], "
+                   "sigma = [0.01, 0.01, 0.01] }, per_axis = true }  # m; world only"),
+            std::string::npos)
+      << a;
+  EXPECT_NE(a.find("uniform_time = [2020-06-25T00:00:00Z, 2020-06-26T00:00:00Z]"), std::string::npos) << a;
+  // A different campaign describes differently.
+  EXPECT_NE(a, describe(parse(text, {"campaign.runs=11"})));
+}
+
+TEST(CampaignFiles, LoadCampaignReadsAFileAndNamesIt) {
+  std::random_device rd;
+  const fs::path dir = fs::temp_directory_path() / ("navmc_campaign_" + std::to_string(rd()) + std::to_string(rd()));
+  ASSERT_TRUE(fs::create_directory(dir));
+  const fs::path file = dir / "c.toml";
+  std::ofstream(file) << kHead << "[sensors.radar_imu]\nlever_arm = 1\n";
+  const std::function<void()> load = [&] { load_campaign(file); };
+  try {
+    load();
+    ADD_FAILURE() << "no error";
+  } catch (const CampaignError& e) {
+    EXPECT_EQ(e.file(), file.string());
+    EXPECT_EQ(e.line(), 6u);
+  }
+  std::ofstream(file) << kHead;
+  const Campaign c = load_campaign(file, {"campaign.seed=9"});
+  EXPECT_EQ(c.seed, 9u);
+  EXPECT_EQ(c.file, file.string());
+  EXPECT_EQ(c.text, kHead);
+  EXPECT_THROW(load_campaign(dir / "missing.toml"), CampaignError);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace navmc::engine

@@ -1,0 +1,587 @@
+#!/usr/bin/python3
+"""Check that a campaign results file written by `navmc run` has the documented HDF5 layout.
+
+    tests/check_results_layout.py RESULTS.h5
+
+The ground truth is engine/results.cpp (ResultsWriter). Checked:
+
+- every root attribute, with its HDF5 type (string / u64 / i64 / f64) and allowed values
+  (format, series, sampling, status, checkpoint_slot), and campaign_toml not empty;
+- /runs/{index,status,reason,end_time_s}, /timing/wall_time_s and /runs/params/*: present,
+  documented dtypes, first dimension runs_committed (>= while the status is "running": a file
+  killed inside a checkpoint may hold rows past it), status codes in {0, 1, 2};
+- /runs/<filter>/… for radar (always) and egi (optional): every metric, dtype and shape;
+- /timeseries/<filter>/…: (R,), (R,T), (R,T,3) against its t_s of length T;
+- /stats/<filter>/… (when present; a killed file has none): (E,), (E,3) against its t_s,
+  lo <= hi where finite, inside in {0, 1} and consistent with average/lo/hi, the group
+  attributes, and the status counts against /runs/status;
+- every numeric dataset under /runs, /timing, /timeseries and /stats has a "units" attribute
+  that is a string (and the documented unit where the layout fixes one); appendable
+  (per-run) numeric datasets are chunked with deflate;
+- /checkpoint/slot0|slot1 and the slot named by checkpoint_slot.
+
+Prints "layout OK: …" and exits 0, or prints every problem and exits 1. Uses Debian's
+python3-h5py and python3-numpy (run with /usr/bin/python3).
+"""
+import argparse
+import re
+import sys
+
+import h5py
+import numpy as np
+
+FORMAT = "navmc-results 1"
+BLOCKS = ("pos", "vel", "att", "b_a", "b_g", "s_a", "s_g")
+BLOCK_UNITS = {"pos": "m", "vel": "m/s", "att": "rad", "b_a": "m/s2", "b_g": "rad/s", "s_a": "1", "s_g": "1"}
+FILTER_TYPES = {
+    "radar": ("egi_position", "egi_velocity", "egi_attitude"),
+    "egi": ("gnss_position", "gnss_velocity"),
+}
+STATUSES = ("running", "interrupted", "complete", "rerun")
+STR, U64, I64, F64 = "str", "u64", "i64", "f64"
+ROOT_ATTRS = {
+    "format": STR, "navmc_version": STR, "build_id": STR, "created_utc": STR, "campaign_name": STR,
+    "campaign_file": STR, "campaign_toml": STR, "campaign_overrides": STR, "seed": U64,
+    "runs_requested": U64, "sampling": STR, "series": STR, "record_rate_hz": F64, "stream_key": STR,
+    "status": STR, "runs_committed": U64, "checkpoint_slot": I64,
+}
+NUMPY_OF = {U64: np.dtype("<u8"), I64: np.dtype("<i8"), F64: np.dtype("<f8")}
+PYTYPE_OF = {U64: np.uint64, I64: np.int64, F64: np.float64}
+
+
+class Checker:
+    def __init__(self, f):
+        self.f = f
+        self.problems = []
+        self.notes = []
+        self.datasets_checked = 0
+
+    def bad(self, msg):
+        self.problems.append(msg)
+
+    # ---- attributes ------------------------------------------------------------------------
+
+    def attr(self, obj, name, kind, where=None):
+        """Checks that obj has attribute `name` of `kind`; returns its value or None."""
+        where = where or obj.name
+        if name not in obj.attrs:
+            self.bad(f"{where}: attribute '{name}' missing")
+            return None
+        aid = obj.attrs.get_id(name)
+        value = obj.attrs[name]
+        if kind == STR:
+            if h5py.check_string_dtype(aid.dtype) is None or not isinstance(value, str):
+                self.bad(f"{where}: attribute '{name}' should be a string, is {aid.dtype} ({type(value).__name__})")
+                return None
+            return value
+        if aid.dtype != NUMPY_OF[kind] or aid.shape not in ((), (1,)):
+            self.bad(f"{where}: attribute '{name}' should be a scalar {kind}, is {aid.dtype} shape {aid.shape}")
+            return None
+        if aid.shape == (1,):
+            value = value[0]
+        if not isinstance(value, PYTYPE_OF[kind]):
+            self.bad(f"{where}: attribute '{name}' reads as {type(value).__name__}, expected {PYTYPE_OF[kind].__name__}")
+            return None
+        return value
+
+    # ---- datasets --------------------------------------------------------------------------
+
+    def dataset(self, path, dtype, shape, units=None, appendable=False):
+        """Checks a dataset. dtype: numpy dtype or "str"; shape: tuple with None for 'any';
+        units: the required unit (None: any string; "" for strings: none required).
+        Returns the data (numpy array) or None."""
+        obj = self.f.get(path)
+        path = "/" + path.lstrip("/")
+        if obj is None:
+            self.bad(f"{path}: missing")
+            return None
+        if not isinstance(obj, h5py.Dataset):
+            self.bad(f"{path}: is a {type(obj).__name__}, expected a dataset")
+            return None
+        self.datasets_checked += 1
+        ok = True
+        if dtype == STR:
+            info = h5py.check_string_dtype(obj.dtype)
+            if info is None:
+                self.bad(f"{path}: dtype {obj.dtype}, expected strings")
+                ok = False
+            elif info.length is not None:
+                self.bad(f"{path}: fixed-length strings ({obj.dtype}), expected variable-length")
+        elif obj.dtype != np.dtype(dtype):
+            self.bad(f"{path}: dtype {obj.dtype}, expected {np.dtype(dtype)}")
+            ok = False
+        if len(obj.shape) != len(shape) or any(s is not None and s != o for s, o in zip(shape, obj.shape)):
+            want = "(" + ", ".join("?" if s is None else str(s) for s in shape) + ")"
+            self.bad(f"{path}: shape {obj.shape}, expected {want}")
+            ok = False
+        if units is not None and dtype != STR:
+            got = obj.attrs.get("units")
+            if isinstance(got, str) and got != units:
+                self.bad(f"{path}: units '{got}', expected '{units}'")
+        if appendable:
+            if obj.chunks is None or not obj.maxshape or obj.maxshape[0] is not None:
+                self.bad(f"{path}: not appendable (chunks {obj.chunks}, maxshape {obj.maxshape})")
+            elif dtype != STR and obj.compression != "gzip":
+                self.bad(f"{path}: chunked but not deflate-compressed (compression {obj.compression})")
+        if not ok:
+            return None
+        data = obj[()]
+        if dtype == STR:
+            data = obj.asstr()[()]
+        return data
+
+    def units_everywhere(self, top):
+        """Every numeric dataset under `top` has a string "units" attribute."""
+        if top not in self.f:
+            return
+
+        def visit(name, obj):
+            if not isinstance(obj, h5py.Dataset) or h5py.check_string_dtype(obj.dtype) is not None:
+                return
+            path = f"/{top}/{name}"
+            if "units" not in obj.attrs:
+                self.bad(f"{path}: numeric dataset without a 'units' attribute")
+                return
+            aid = obj.attrs.get_id("units")
+            if h5py.check_string_dtype(aid.dtype) is None or not isinstance(obj.attrs["units"], str):
+                self.bad(f"{path}: 'units' attribute is not a string ({aid.dtype})")
+
+        self.f[top].visititems(visit)
+
+    def members(self, path, expected):
+        """Notes members of group `path` that the layout does not document."""
+        g = self.f.get(path)
+        if isinstance(g, h5py.Group):
+            extra = sorted(set(g.keys()) - set(expected))
+            if extra:
+                self.notes.append(f"{path}: undocumented members {extra}")
+
+    # ---- the file --------------------------------------------------------------------------
+
+    def root(self):
+        f = self.f
+        a = {name: self.attr(f, name, kind, "/") for name, kind in ROOT_ATTRS.items()}
+        if a["format"] is not None and a["format"] != FORMAT:
+            self.bad(f"/: format '{a['format']}', expected '{FORMAT}'")
+        if a["campaign_toml"] is not None and not a["campaign_toml"].strip():
+            self.bad("/: campaign_toml is empty")
+        if a["campaign_name"] is not None and not a["campaign_name"]:
+            self.bad("/: campaign_name is empty")
+        if a["created_utc"] is not None and not re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", a["created_utc"]):
+            self.bad(f"/: created_utc '{a['created_utc']}' is not YYYY-MM-DDTHH:MM:SSZ")
+        if a["sampling"] is not None and a["sampling"] not in ("monte_carlo", "latin_hypercube", "grid"):
+            self.bad(f"/: sampling '{a['sampling']}' not one of monte_carlo, latin_hypercube, grid")
+        if a["series"] is not None and a["series"] not in ("record", "full_rate"):
+            self.bad(f"/: series '{a['series']}' not one of record, full_rate")
+        if a["status"] is not None and a["status"] not in STATUSES:
+            self.bad(f"/: status '{a['status']}' not one of {', '.join(STATUSES)}")
+        if a["record_rate_hz"] is not None and not (np.isfinite(a["record_rate_hz"]) and a["record_rate_hz"] > 0):
+            self.bad(f"/: record_rate_hz {a['record_rate_hz']} must be finite and > 0")
+        if a["checkpoint_slot"] is not None and a["checkpoint_slot"] not in (-1, 0, 1):
+            self.bad(f"/: checkpoint_slot {a['checkpoint_slot']} not in {{-1, 0, 1}}")
+        status, series = a["status"], a["series"]
+        if status == "rerun" and series not in (None, "full_rate"):
+            self.bad(f"/: status 'rerun' with series '{series}' (expected full_rate)")
+        if status in ("complete", "interrupted") and series not in (None, "record"):
+            self.bad(f"/: status '{status}' with series '{series}' (expected record)")
+        committed, requested = a["runs_committed"], a["runs_requested"]
+        if committed is not None and requested is not None and series == "record":
+            if committed > requested:
+                self.bad(f"/: runs_committed {committed} > runs_requested {requested}")
+            if status == "complete" and committed != requested:
+                self.bad(f"/: status 'complete' but runs_committed {committed} != runs_requested {requested}")
+            if status == "interrupted" and committed >= requested:
+                self.bad(f"/: status 'interrupted' but runs_committed {committed} >= runs_requested {requested}")
+        if committed is not None and a["checkpoint_slot"] == -1 and committed != 0:
+            self.bad(f"/: checkpoint_slot -1 but runs_committed {committed}")
+        return a
+
+    def row_count(self, a):
+        """The per-run row count every /runs dataset must have (and whether more is tolerated)."""
+        n = a["runs_committed"]
+        if n is None:
+            ds = self.f.get("runs/index")
+            n = ds.shape[0] if isinstance(ds, h5py.Dataset) and ds.ndim == 1 else None
+        return (None if n is None else int(n)), a["status"] == "running"
+
+    def runs(self, a, n, lenient):
+        f = self.f
+        if "runs" not in f:
+            self.bad("/runs: missing")
+            return None, {}
+        rows = {}
+
+        def col(path, dtype, inner=(), units=None):
+            ds = f.get(path)
+            shape = ((ds.shape[0] if lenient and isinstance(ds, h5py.Dataset) and ds.ndim >= 1 else n),) + inner
+            data = self.dataset(path, dtype, shape, units, appendable=True)
+            if data is not None:
+                rows[path] = data.shape[0]
+                if lenient and n is not None and data.shape[0] < n:
+                    self.bad(f"/{path}: {data.shape[0]} rows < runs_committed {n}")
+            return data
+
+        index = col("runs/index", "<u8", units="1")
+        status = col("runs/status", "u1", units="1")
+        reason = col("runs/reason", STR)
+        end = col("runs/end_time_s", "<f8", units="s")
+        wall = col("timing/wall_time_s", "<f8", units="s")
+        if "runs/status" in f:
+            self.attr(f["runs/status"], "codes", STR)
+        # A killed file is valid up to runs_committed rows; check the contents of those only.
+        m = n if n is not None else None
+        cut = (lambda x: x if x is None or m is None else x[:m])
+        index, status, reason, end, wall = map(cut, (index, status, reason, end, wall))
+        if status is not None:
+            badcodes = sorted(set(np.unique(status).tolist()) - {0, 1, 2})
+            if badcodes:
+                self.bad(f"/runs/status: codes {badcodes} outside {{0, 1, 2}}")
+            if reason is not None and len(reason) == len(status):
+                for k in np.flatnonzero(status == 0)[:1000]:
+                    if reason[k] != "":
+                        self.bad(f"/runs/reason[{k}]: '{reason[k]}' for a run with status ok (expected empty)")
+                        break
+                for k in np.flatnonzero(status == 2)[:1000]:
+                    if reason[k] == "":
+                        self.bad(f"/runs/reason[{k}]: empty for a failed run")
+                        break
+        if index is not None:
+            if a["series"] == "record" and not np.array_equal(index, np.arange(len(index), dtype=np.uint64)):
+                self.bad("/runs/index: not 0, 1, 2, … in a record-series file")
+            if len(np.unique(index)) != len(index):
+                self.bad("/runs/index: repeated run indices")
+        if end is not None and np.any(~np.isfinite(end) | (end < 0)):
+            self.bad("/runs/end_time_s: negative or non-finite values")
+        if wall is not None and np.any(~np.isfinite(wall) | (wall < 0)):
+            self.bad("/timing/wall_time_s: negative or non-finite values")
+        self.params(n, lenient, col)
+        self.members("runs", ("index", "status", "reason", "end_time_s", "params") + tuple(FILTER_TYPES))
+        self.members("timing", ("wall_time_s",))
+        return status, rows
+
+    def params(self, n, lenient, col):
+        g = self.f.get("runs/params")
+        if g is None:
+            return  # a campaign without dispersions has no /runs/params
+        if not isinstance(g, h5py.Group):
+            self.bad("/runs/params: not a group")
+            return
+
+        def visit(name, obj):
+            if not isinstance(obj, h5py.Dataset):
+                return
+            path = f"runs/params/{name}"
+            self.attr(obj, "distribution", STR)
+            if h5py.check_string_dtype(obj.dtype) is not None:
+                col(path, STR)
+            elif obj.dtype == np.dtype("<i8"):
+                col(path, "<i8", units="ns")
+                self.attr(obj, "epoch", STR)
+            elif obj.dtype == np.dtype("<f8"):
+                col(path, "<f8", (3,) if obj.ndim == 2 else ())
+                if obj.ndim == 2 and obj.shape[1] != 3:
+                    self.bad(f"/{path}: vector parameter with {obj.shape[1]} components, expected 3")
+            else:
+                self.bad(f"/{path}: dtype {obj.dtype}, expected f64, i64 (time) or string (preset)")
+
+        g.visititems(visit)
+
+    def filters(self):
+        names = []
+        for top in ("runs", "timeseries", "stats"):
+            g = self.f.get(top)
+            if isinstance(g, h5py.Group):
+                names += [k for k in g.keys() if k in FILTER_TYPES and isinstance(g[k], h5py.Group)]
+        found = sorted(set(names), key=list(FILTER_TYPES).index)
+        if "radar" not in found:
+            self.bad("no radar filter group under /runs, /timeseries or /stats")
+        return found or ["radar"]
+
+    def run_metrics(self, flt, n, lenient):
+        r = f"runs/{flt}/"
+        data = {}
+
+        def col(path, dtype, inner=(), units=None):
+            ds = self.f.get(path)
+            shape = ((ds.shape[0] if lenient and isinstance(ds, h5py.Dataset) and ds.ndim >= 1 else n),) + inner
+            d = self.dataset(path, dtype, shape, units, appendable=True)
+            if d is not None:
+                data[path] = d[:n] if n is not None else d
+            return d
+
+        col(r + "nees_mean", "<f8", units="1")
+        for b in BLOCKS:
+            col(r + f"nees_block_mean/{b}", "<f8", units="1")
+            for what in ("rms", "final", "max"):
+                col(r + f"{what}/{b}", "<f8", units=BLOCK_UNITS[b])
+        for t in FILTER_TYPES[flt]:
+            col(r + f"nis_mean/{t}", "<f8", units="1")
+            cnt = col(r + f"nis_count/{t}", "<i8", units="1")
+            if cnt is not None and np.any(cnt < 0):
+                self.bad(f"/{r}nis_count/{t}: negative counts")
+        for blk in ("s_a", "s_g"):
+            c = r + f"convergence/{blk}/"
+            for how in ("covariance", "error"):
+                t = col(c + f"by_{how}_s", "<f8", (3,), "s")
+                flag = col(c + f"converged_by_{how}", "u1", (3,), "1")
+                if flag is not None:
+                    fl = flag[:n] if n is not None else flag
+                    if np.any((fl != 0) & (fl != 1)):
+                        self.bad(f"/{c}converged_by_{how}: values outside {{0, 1}}")
+                    if t is not None and t.shape == flag.shape:
+                        tt = t[:n] if n is not None else t
+                        if np.any(np.isfinite(tt) != (fl == 1)):
+                            self.bad(f"/{c}: by_{how}_s is NaN exactly where converged_by_{how} is 0 — violated")
+        self.members(f"runs/{flt}", ("nees_mean", "nees_block_mean", "rms", "final", "max", "nis_mean",
+                                     "nis_count", "convergence"))
+        return {k: v.shape[0] for k, v in data.items()}
+
+    def timeseries(self, flt, a, n, index):
+        s = f"timeseries/{flt}/"
+        if s.rstrip("/") not in self.f:
+            self.bad(f"/{s.rstrip('/')}: missing")
+            return None
+        t = self.dataset(s + "t_s", "<f8", (None,), "s")
+        T = None if t is None else t.shape[0]
+        if t is not None:
+            if T and (np.any(~np.isfinite(t)) or np.any(np.diff(t) <= 0) or t[0] <= 0):
+                self.bad(f"/{s}t_s: not finite, positive and strictly increasing")
+            rate = a["record_rate_hz"]
+            if a["series"] == "record" and rate and T and not np.allclose(t, np.arange(1, T + 1) / rate, rtol=1e-9, atol=1e-9):
+                self.bad(f"/{s}t_s: not k / record_rate_hz (k = 1 … {T}) in a record-series file")
+        run = self.dataset(s + "run", "<u8", (None,), "1", appendable=True)
+        R = None if run is None else run.shape[0]
+        if run is not None:
+            if n is not None and a["status"] != "running" and R > n:
+                self.bad(f"/{s}run: {R} rows > runs_committed {n}")
+            if a["series"] == "record" and not np.array_equal(run, np.arange(R, dtype=np.uint64)):
+                self.bad(f"/{s}run: not 0, 1, … {R - 1} in a record-series file")
+            if index is not None and not np.all(np.isin(run, index)):
+                self.bad(f"/{s}run: run indices not in /runs/index")
+        for b in BLOCKS:
+            self.dataset(s + f"error/{b}", "<f8", (R, T, 3), BLOCK_UNITS[b], appendable=True)
+            sig = self.dataset(s + f"sigma/{b}", "<f8", (R, T, 3), BLOCK_UNITS[b], appendable=True)
+            if sig is not None and np.any(sig[np.isfinite(sig)] < 0):
+                self.bad(f"/{s}sigma/{b}: negative σ")
+            self.dataset(s + f"nees_block/{b}", "<f8", (R, T), "1", appendable=True)
+        self.dataset(s + "nees", "<f8", (R, T), "1", appendable=True)
+        for ty in FILTER_TYPES[flt]:
+            self.dataset(s + f"nis/{ty}", "<f8", (R, T), "1", appendable=True)
+        self.members(s.rstrip("/"), ("t_s", "run", "error", "sigma", "nees_block", "nees", "nis"))
+        return R, T, t
+
+    def chi2(self, path, E, dof, prob, runs_ok):
+        g = self.f.get(path)
+        if not isinstance(g, h5py.Group):
+            self.bad(f"/{path}: missing")
+            return
+        avg = self.dataset(path + "/average", "<f8", (E,), "1")
+        lo = self.dataset(path + "/lo", "<f8", (E,), "1")
+        hi = self.dataset(path + "/hi", "<f8", (E,), "1")
+        runs = self.dataset(path + "/runs", "<i8", (E,), "1")
+        inside = self.dataset(path + "/inside", "u1", (E,), "1")
+        d = self.attr(g, "dof", I64)
+        if d is not None and d != dof:
+            self.bad(f"/{path}: dof {d}, expected {dof}")
+        p = self.attr(g, "probability", F64)
+        if p is not None and prob is not None and p != prob:
+            self.bad(f"/{path}: probability {p} != /stats chi2_probability {prob}")
+        frac = self.attr(g, "fraction_inside", F64)
+        ewd = self.attr(g, "epochs_with_data", I64)
+        tavg = self.attr(g, "time_average", F64)
+        if any(x is None for x in (avg, lo, hi, runs, inside)):
+            return
+        both = np.isfinite(lo) & np.isfinite(hi)
+        if np.any(lo[both] > hi[both]):
+            self.bad(f"/{path}: lo > hi at {int(np.sum(lo[both] > hi[both]))} epochs")
+        if np.any((inside != 0) & (inside != 1)):
+            self.bad(f"/{path}/inside: values outside {{0, 1}}")
+        if np.any(runs < 0) or (runs_ok is not None and np.any(runs > runs_ok)):
+            self.bad(f"/{path}/runs: outside [0, runs_ok = {runs_ok}]")
+        has = runs > 0
+        if not np.array_equal(np.isfinite(avg), has) or not np.array_equal(both, has):
+            self.bad(f"/{path}: average/lo/hi not finite exactly where runs > 0")
+        if np.any(inside[~has] != 0):
+            self.bad(f"/{path}/inside: 1 at epochs without runs")
+        with np.errstate(invalid="ignore"):
+            expect = (avg >= lo) & (avg <= hi)
+        if not np.array_equal(inside[has] == 1, expect[has]):
+            self.bad(f"/{path}/inside: disagrees with lo <= average <= hi")
+        if ewd is not None and ewd != int(np.sum(has)):
+            self.bad(f"/{path}: epochs_with_data {ewd} != epochs with runs > 0 ({int(np.sum(has))})")
+        if frac is not None:
+            want = np.mean(inside[has]) if np.any(has) else np.nan
+            if not (np.isnan(frac) and np.isnan(want)) and not np.isclose(frac, want, rtol=1e-12, atol=1e-12):
+                self.bad(f"/{path}: fraction_inside {frac} != {want}")
+        if tavg is not None:
+            want = np.mean(avg[has]) if np.any(has) else np.nan
+            if not (np.isnan(tavg) and np.isnan(want)) and not np.isclose(tavg, want, rtol=1e-9, atol=0):
+                self.bad(f"/{path}: time_average {tavg} != mean of the finite averages {want}")
+
+    def stats(self, flts, a, status, n):
+        g = self.f.get("stats")
+        if g is None:
+            if a["status"] in ("complete", "interrupted", "rerun"):
+                self.bad(f"/stats: missing in a file with status '{a['status']}'")
+            else:
+                self.notes.append("/stats absent (status running: killed or still being written)")
+            return {}
+        counts = {k: self.attr(g, f"runs_{k}", U64) for k in ("ok", "diverged", "failed")}
+        prob = self.attr(g, "chi2_probability", F64)
+        if prob is not None and not 0 < prob < 1:
+            self.bad(f"/stats: chi2_probability {prob} not in (0, 1)")
+        if status is not None:
+            for code, k in enumerate(("ok", "diverged", "failed")):
+                if counts[k] is not None and counts[k] != np.sum(status == code):
+                    self.bad(f"/stats: runs_{k} {counts[k]} != /runs/status == {code} count {int(np.sum(status == code))}")
+        if n is not None and all(v is not None for v in counts.values()) and sum(counts.values()) != n:
+            self.bad(f"/stats: runs_ok + runs_diverged + runs_failed = {sum(counts.values())} != runs_committed {n}")
+        out = {}
+        for flt in flts:
+            s = f"stats/{flt}"
+            if s not in self.f:
+                self.bad(f"/{s}: missing")
+                continue
+            t = self.dataset(s + "/t_s", "<f8", (None,), "s")
+            E = None if t is None else t.shape[0]
+            if t is not None and E and (np.any(~np.isfinite(t)) or np.any(np.diff(t) <= 0) or t[0] <= 0):
+                self.bad(f"/{s}/t_s: not finite, positive and strictly increasing")
+            out[flt] = t
+            runs = self.dataset(s + "/runs", "<i8", (E,), "1")
+            if runs is not None and counts["ok"] is not None and (np.any(runs < 0) or np.any(runs > counts["ok"])):
+                self.bad(f"/{s}/runs: outside [0, runs_ok]")
+            self.chi2(s + "/anees", E, 21, prob, counts["ok"])
+            for b in BLOCKS:
+                self.chi2(s + f"/anees_block/{b}", E, 3, prob, counts["ok"])
+            for ty in FILTER_TYPES[flt]:
+                self.chi2(s + f"/anis/{ty}", E, 3, prob, counts["ok"])
+            for b in BLOCKS:
+                rms = self.dataset(s + f"/rms/{b}", "<f8", (E, 3), BLOCK_UNITS[b])
+                self.dataset(s + f"/mean_error/{b}", "<f8", (E, 3), BLOCK_UNITS[b])
+                m3 = self.dataset(s + f"/mean_3sigma/{b}", "<f8", (E, 3), BLOCK_UNITS[b])
+                for name, x in (("rms", rms), ("mean_3sigma", m3)):
+                    if x is not None and np.any(x[np.isfinite(x)] < 0):
+                        self.bad(f"/{s}/{name}/{b}: negative values")
+            self.members(s, ("t_s", "runs", "anees", "anees_block", "anis", "rms", "mean_error", "mean_3sigma"))
+        extra = sorted(set(k for k in g.keys() if isinstance(g[k], h5py.Group)) - set(flts))
+        if extra:
+            self.bad(f"/stats: filter groups {extra} with no /runs or /timeseries counterpart")
+        return out
+
+    def checkpoint(self, a, status, kept):
+        g = self.f.get("checkpoint")
+        if not isinstance(g, h5py.Group):
+            self.bad("/checkpoint: missing")
+            return
+        for s in ("slot0", "slot1"):
+            p = f"checkpoint/{s}"
+            if p not in self.f:
+                self.bad(f"/{p}: missing")
+                continue
+            self.dataset(p + "/doubles", "<f8", (None,))
+            self.dataset(p + "/integers", "<i8", (None,))
+            self.attr(self.f[p], "runs_committed", U64)
+        slot = a["checkpoint_slot"]
+        if slot in (0, 1) and f"checkpoint/slot{slot}/integers" in self.f:
+            g = self.f[f"checkpoint/slot{slot}"]
+            rc = g.attrs.get("runs_committed")
+            if a["runs_committed"] is not None and rc is not None and rc != a["runs_committed"]:
+                self.bad(f"/checkpoint/slot{slot}: runs_committed {rc} != root runs_committed {a['runs_committed']}")
+            ints = g["integers"][()]
+            if ints.dtype == np.dtype("<i8") and len(ints) >= 4:
+                if status is not None and list(ints[:3]) != [int(np.sum(status == c)) for c in range(3)]:
+                    self.bad(f"/checkpoint/slot{slot}: status counts {list(ints[:3])} disagree with /runs/status")
+                for flt, R in kept.items():
+                    if R is not None and a["status"] != "running" and ints[3] != R:
+                        self.bad(f"/checkpoint/slot{slot}: kept series {ints[3]} != /timeseries/{flt} rows {R}")
+
+    def campaign_egi_mode(self, a):
+        """'loosely_coupled' / 'statistical' from the campaign text and overrides, None if unknown."""
+        try:
+            import tomllib
+        except ImportError:
+            return None
+        mode = None
+        try:
+            doc = tomllib.loads(a["campaign_toml"] or "")
+            mode = doc.get("sensors", {}).get("egi", {}).get("mode")
+        except (tomllib.TOMLDecodeError, AttributeError):
+            return None
+        for line in (a["campaign_overrides"] or "").splitlines():
+            key, _, value = line.partition("=")
+            if key.strip() == "sensors.egi.mode":
+                mode = value.strip().strip('"')
+        return mode or "statistical"
+
+    def run(self):
+        a = self.root()
+        n, lenient = self.row_count(a)
+        status, rows = self.runs(a, n, lenient)
+        index = self.f["runs/index"][()] if isinstance(self.f.get("runs/index"), h5py.Dataset) else None
+        if index is not None and n is not None:
+            index = index[:n]
+        flts = self.filters()
+        mode = self.campaign_egi_mode(a)
+        if mode is not None and ("egi" in flts) != (mode == "loosely_coupled"):
+            self.notes.append(f"EGI mode from the campaign text looks like '{mode}' but the egi filter group is "
+                              f"{'present' if 'egi' in flts else 'absent'} (check the campaign)")
+        run_rows = {}
+        kept = {}
+        series = {}
+        for flt in flts:
+            run_rows.update(self.run_metrics(flt, n, lenient))
+            r = self.timeseries(flt, a, n, index)
+            if r is not None:
+                kept[flt], _, series[flt] = r
+        if len(set(rows.values()) | set(run_rows.values())) > 1:
+            self.bad(f"per-run datasets differ in row count: {sorted(set(rows.values()) | set(run_rows.values()))}")
+        stat_t = self.stats(flts, a, status, n)
+        for flt in flts:
+            t, e = series.get(flt), stat_t.get(flt)
+            if a["series"] == "record" and t is not None and e is not None and not np.array_equal(t, e):
+                self.bad(f"/timeseries/{flt}/t_s ({len(t)}) differs from /stats/{flt}/t_s ({len(e)}) in a record-series file")
+        self.checkpoint(a, status, kept)
+        for top in ("runs", "timing", "timeseries", "stats"):
+            self.units_everywhere(top)
+        self.members("/", ("runs", "timing", "timeseries", "stats", "checkpoint"))
+        summary = {
+            "status": a["status"], "series": a["series"], "runs": n, "filters": flts,
+            "kept": kept, "epochs": {f: (None if t is None else len(t)) for f, t in series.items()},
+            "stats_epochs": {f: (None if t is None else len(t)) for f, t in stat_t.items()},
+        }
+        return summary
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("results", help="campaign results file (HDF5) from `navmc run`")
+    args = ap.parse_args()
+    try:
+        f = h5py.File(args.results, "r")
+    except OSError as e:
+        print(f"{args.results}: cannot open as HDF5: {e}")
+        return 1
+    with f:
+        c = Checker(f)
+        try:
+            s = c.run()
+        except Exception as e:  # a layout so broken that a check itself failed: still a failure
+            c.bad(f"checker stopped: {type(e).__name__}: {e}")
+            s = None
+    for note in c.notes:
+        print(f"note: {note}")
+    if c.problems:
+        print(f"{args.results}: {len(c.problems)} layout problem(s):")
+        for p in c.problems:
+            print(f"  - {p}")
+        return 1
+    kept = ", ".join(f"{k} {v} x {s['epochs'].get(k)}" for k, v in s["kept"].items())
+    stats = ", ".join(f"{k} {v}" for k, v in s["stats_epochs"].items()) or "none"
+    print(f"layout OK: {args.results}: status {s['status']}, series {s['series']}, {s['runs']} runs, "
+          f"filters {'+'.join(s['filters'])}, time series (runs x epochs) {kept}, stats epochs {stats}, "
+          f"{c.datasets_checked} datasets checked")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

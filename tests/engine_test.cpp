@@ -1,0 +1,269 @@
+// The campaign engine end to end: results do not depend on the thread count, an interrupted
+// campaign resumed equals an uninterrupted one, a run reproduced alone equals its row, failing
+// runs are recorded and the campaign goes on, and the statistics state survives checkpoints.
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analysis/consistency.hpp"
+#include "engine/campaign.hpp"
+#include "engine/io/hdf5.hpp"
+#include "engine/pipeline.hpp"
+#include "engine/results.hpp"
+#include "engine/runner.hpp"
+
+namespace navmc::engine {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A short campaign (20 s of the paper's weave) with dispersions of every kind of target.
+std::string campaign_text(int runs, const std::string& extra = "") {
+  return "[campaign]\nname = \"engine_test\"\nruns = " + std::to_string(runs) +
+         "\nseed = 77\nsampling = \"latin_hypercube\"\n"
+         "[scenario]\nduration_s = 20.0\n"
+         "[sensors.egi]\nrate_hz = 10\n"
+         "[record]\ntimeseries_rate_hz = 1\nfull_timeseries_runs = 5\n"
+         "[dispersions]\n"
+         "\"truth.sensors.radar_imu.lever_arm_m\" = { normal = { mean = [6.2, 0.0, 0.4], sigma = [0.01, 0.01, 0.01] } }\n"
+         "\"sensors.radar_imu.grade\" = { choice = [\"tactical_mems\", \"tactical_rlg\"], weights = [0.7, 0.3] }\n"
+         "\"filters.radar.process_noise_scale\" = { lognormal = { mu = 0.0, sigma = 0.2 } }\n" +
+         extra;
+}
+
+fs::path temp_file(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("navmc_engine_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+CampaignOutcome run(const Campaign& c, const fs::path& out, int threads, const std::atomic<bool>* stop = nullptr,
+                    std::function<void(const Progress&)> progress = {}, bool resume = false) {
+  RunnerOptions o;
+  o.output = out;
+  o.threads = threads;
+  o.overwrite = !resume;
+  o.resume = resume;
+  o.info = {"test", "test"};
+  o.stop = stop;
+  o.on_progress = std::move(progress);
+  o.checkpoint_runs = 16;
+  return run_campaign(c, o);
+}
+
+/// Every dataset path under `group`.
+void datasets_under(const io::File& f, const std::string& group, std::vector<std::string>& out) {
+  for (const std::string& name : io::child_names(io::Group::open(f, group))) {
+    const std::string p = group + "/" + name;
+    try {
+      (void)io::Group::open(f, p);
+      datasets_under(f, p, out);
+    } catch (const io::Hdf5Error&) {
+      out.push_back(p);
+    }
+  }
+}
+
+template <io::Element T>
+bool equal_as(const io::File& a, const io::File& b, const std::string& p) {
+  const auto x = io::read_dataset<T>(a, p);
+  const auto y = io::read_dataset<T>(b, p);
+  if (x.dims != y.dims) return false;
+  if constexpr (std::is_same_v<T, std::string>) {
+    return x.data == y.data;
+  } else {
+    return std::memcmp(x.data.data(), y.data.data(), x.data.size() * sizeof(T)) == 0;
+  }
+}
+
+/// Bit-for-bit equality of every dataset under `group` in both files; returns the paths that differ.
+std::vector<std::string> differences(const fs::path& pa, const fs::path& pb, const std::string& group) {
+  const io::File a = io::File::open_read_only(pa);
+  const io::File b = io::File::open_read_only(pb);
+  std::vector<std::string> pa_list, pb_list, diff;
+  datasets_under(a, group, pa_list);
+  datasets_under(b, group, pb_list);
+  if (pa_list != pb_list) diff.push_back(group + " (different dataset lists)");
+  for (const std::string& p : pa_list) {
+    if (!io::exists(b, p)) continue;
+    bool same = false;
+    try {
+      same = equal_as<double>(a, b, p);
+    } catch (const io::Hdf5Error&) {
+      try {
+        same = equal_as<std::int64_t>(a, b, p);
+      } catch (const io::Hdf5Error&) {
+        try {
+          same = equal_as<std::uint64_t>(a, b, p);
+        } catch (const io::Hdf5Error&) {
+          try {
+            same = equal_as<std::uint8_t>(a, b, p);
+          } catch (const io::Hdf5Error&) {
+            same = equal_as<std::string>(a, b, p);
+          }
+        }
+      }
+    }
+    if (!same) diff.push_back(p);
+  }
+  return diff;
+}
+
+TEST(CampaignEngine, ThreadCountDoesNotChangeAnyResult) {
+  // GIVEN a 200-run Latin hypercube campaign
+  const Campaign c = parse_campaign(campaign_text(200), "engine_test.toml");
+  const fs::path one = temp_file("j1.h5"), two = temp_file("j2.h5");
+  // WHEN it runs on one thread and on two
+  const CampaignOutcome r1 = run(c, one, 1);
+  const CampaignOutcome r2 = run(c, two, 2);
+  // THEN every run ends and /runs, /stats and /timeseries are bit-identical
+  EXPECT_EQ(r1.counts.total(), 200u);
+  EXPECT_EQ(r2.counts.total(), 200u);
+  EXPECT_EQ(r1.counts.ok, 200u) << "diverged " << r1.counts.diverged << " failed " << r1.counts.failed;
+  for (const char* g : {"/runs", "/stats", "/timeseries"}) {
+    const auto d = differences(one, two, g);
+    EXPECT_TRUE(d.empty()) << g << ": " << d.size() << " datasets differ, first " << (d.empty() ? "" : d[0]);
+  }
+  std::printf("200 runs: 1 thread %.3f s (%.2f ms/run), 2 threads %.3f s, speed-up %.2f\n", r1.wall_s,
+              1e3 * r1.wall_s / 200.0, r2.wall_s, r1.wall_s / r2.wall_s);
+}
+
+TEST(CampaignEngine, InterruptedAndResumedEqualsUninterrupted) {
+  const Campaign c = parse_campaign(campaign_text(120), "engine_test.toml");
+  const fs::path whole = temp_file("whole.h5"), parts = temp_file("parts.h5");
+  run(c, whole, 2);
+  // GIVEN a campaign stopped after ~50 runs (as SIGINT does: the runs in flight finish)
+  std::atomic<bool> stop{false};
+  const CampaignOutcome first =
+      run(c, parts, 2, &stop, [&](const Progress& p) { if (p.done >= 50) stop.store(true); });
+  ASSERT_TRUE(first.interrupted);
+  ASSERT_LT(first.runs_in_file, 120u);
+  {
+    const io::File f = io::File::open_read_only(parts);
+    EXPECT_EQ(io::read_attribute_string(f, "status"), "interrupted");
+    EXPECT_EQ(io::read_attribute_uint64(f, "runs_committed"), first.runs_in_file);
+  }
+  // WHEN it is resumed
+  const CampaignOutcome second = run(c, parts, 1, nullptr, {}, true);
+  // THEN exactly the missing runs were executed and the file equals the uninterrupted one
+  EXPECT_EQ(second.executed, 120u - first.runs_in_file);
+  EXPECT_FALSE(second.interrupted);
+  for (const char* g : {"/runs", "/stats", "/timeseries"}) {
+    const auto d = differences(whole, parts, g);
+    EXPECT_TRUE(d.empty()) << g << ": " << d.size() << " datasets differ, first " << (d.empty() ? "" : d[0]);
+  }
+  // AND resuming a complete file runs nothing
+  const CampaignOutcome third = run(c, parts, 1, nullptr, {}, true);
+  EXPECT_TRUE(third.already_complete);
+  EXPECT_EQ(third.executed, 0u);
+}
+
+TEST(CampaignEngine, ResumeRefusesAnotherCampaign) {
+  const Campaign c = parse_campaign(campaign_text(10), "engine_test.toml");
+  const fs::path out = temp_file("other.h5");
+  run(c, out, 1);
+  const Campaign other = parse_campaign(campaign_text(10), "engine_test.toml", {"campaign.seed=78"});
+  EXPECT_THROW(run(other, out, 1, nullptr, {}, true), ConfigError);
+}
+
+TEST(CampaignEngine, RunAloneAtFullRateReproducesItsMetrics) {
+  // GIVEN run 7 of a campaign, once as the runner does it and once alone with full-rate series
+  const Campaign c = parse_campaign(campaign_text(20), "engine_test.toml");
+  const DispersionSampler sampler = make_sampler(c);
+  const RunResult a = run_one(c, sampler, 7, make_shared_truth(c));
+  RunOptions full;
+  full.full_rate = true;
+  const RunResult b = run_one(c, sampler, 7, SharedTruth{}, full);  // truth rebuilt, not shared
+  // THEN the metrics and recorded series are bit-identical, and the full series has every update
+  ASSERT_EQ(a.status, RunStatus::ok) << a.reason;
+  EXPECT_EQ(std::memcmp(&a.radar.nees_mean, &b.radar.nees_mean, sizeof(double)), 0);
+  EXPECT_EQ(a.radar.error, b.radar.error);
+  EXPECT_EQ(a.radar.sigma, b.radar.sigma);
+  for (std::size_t i = 0; i < analysis::kNumBlocks; ++i) {
+    EXPECT_EQ(a.radar.blocks[i].rms, b.radar.blocks[i].rms);
+    EXPECT_EQ(a.radar.blocks[i].max, b.radar.blocks[i].max);
+  }
+  ASSERT_TRUE(b.radar.full);
+  EXPECT_EQ(b.radar.full->t_s.size(), 200u);  // 20 s at 10 Hz
+  EXPECT_EQ(a.radar.recorded, 20);
+  // AND the full series at the record epochs equals the recorded one
+  for (std::size_t k = 0; k < 20; ++k) {
+    for (std::size_t i = 0; i < nav::kNumStates; ++i) {
+      EXPECT_EQ(b.radar.full->error[(10 * k + 9) * nav::kNumStates + i], a.radar.error[k * nav::kNumStates + i]);
+    }
+  }
+}
+
+TEST(CampaignEngine, FailingRunsAreRecordedAndTheCampaignGoesOn) {
+  // GIVEN a grid over the radar filter's R inflation (1e-9 starves it of measurement noise:
+  // its innovations blow through the gate, a divergence) and its covariance rate (30 Hz does
+  // not divide 1 s into whole nanoseconds: a bad setting for that run)
+  const std::string text =
+      "[campaign]\nname = \"failing\"\nruns = 4\nseed = 1\nsampling = \"grid\"\n"
+      "[scenario]\nduration_s = 10.0\n[sensors.egi]\nrate_hz = 10\n"
+      "[dispersions]\n\"filters.radar.r_inflation\" = { grid = [1.0, 1e-9] }\n"
+      "\"filters.radar.covariance_rate_hz\" = { grid = [10.0, 30.0] }\n";
+  const Campaign c = parse_campaign(text, "failing.toml");
+  const fs::path out = temp_file("failing.h5");
+  // WHEN it runs
+  const CampaignOutcome r = run(c, out, 2);
+  // THEN every run is in the file with its status and reason, and the statistics count only ok runs
+  EXPECT_EQ(r.counts.total(), 4u);
+  EXPECT_EQ(r.counts.ok, 1u);
+  EXPECT_EQ(r.counts.diverged, 1u);
+  EXPECT_EQ(r.counts.failed, 2u);
+  const io::File f = io::File::open_read_only(out);
+  const auto status = io::read_dataset<std::uint8_t>(f, "runs/status").data;
+  const auto reason = io::read_dataset<std::string>(f, "runs/reason").data;
+  const auto end = io::read_dataset<double>(f, "runs/end_time_s").data;
+  const auto rms = io::read_dataset<double>(f, "runs/radar/rms/pos").data;
+  ASSERT_EQ(status.size(), 4u);
+  EXPECT_EQ(status[0], 0);
+  EXPECT_TRUE(reason[0].empty());
+  EXPECT_TRUE(std::isfinite(rms[0]));
+  EXPECT_EQ(status[1], 1);
+  EXPECT_NE(reason[1].find("diverged"), std::string::npos) << reason[1];
+  EXPECT_LT(end[1], 10.0);
+  EXPECT_TRUE(std::isnan(rms[1]));
+  for (std::size_t i : {2u, 3u}) {
+    EXPECT_EQ(status[i], 2) << reason[i];
+    EXPECT_NE(reason[i].find("covariance_rate_hz"), std::string::npos) << reason[i];
+  }
+  EXPECT_EQ(io::read_attribute_uint64(io::Group::open(f, "stats"), "runs_ok"), 1u);
+  EXPECT_EQ(io::read_attribute_string(f, "status"), "complete");
+}
+
+TEST(CampaignEngine, StatisticsStateRoundTripsThroughACheckpoint) {
+  analysis::EpochAccumulator a(4);
+  analysis::ErrorEnvelopeAccumulator e(4, 2);
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 4; ++k) {
+      a.add(r, k, 0.1 * (r + 1) + k);
+      const double err[2] = {0.3 * r - k, 1e-3 * k}, sig[2] = {1.0 + r, 2.0};
+      e.add(r, k, err, sig);
+    }
+  }
+  analysis::EpochAccumulator a2 = analysis::EpochAccumulator::from_state(a.state());
+  analysis::ErrorEnvelopeAccumulator e2 = analysis::ErrorEnvelopeAccumulator::from_state(e.state());
+  a.add(3, 0, 5.0);
+  a2.add(3, 0, 5.0);
+  EXPECT_EQ(a.finalize(3).average, a2.finalize(3).average);
+  EXPECT_EQ(e.finalize().rms, e2.finalize().rms);
+  EXPECT_EQ(e.finalize().mean_sigma, e2.finalize().mean_sigma);
+  EXPECT_THROW(a2.add(3, 0, 1.0), ConfigError);  // the run bookkeeping came along too
+  auto bad = a.state();
+  bad.count.pop_back();
+  EXPECT_THROW(analysis::EpochAccumulator::from_state(bad), ConfigError);
+}
+
+}  // namespace
+}  // namespace navmc::engine

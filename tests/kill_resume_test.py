@@ -1,0 +1,90 @@
+#!/usr/bin/python3
+"""Kill -9 partway through a campaign, then --resume: the final datasets must equal an
+uninterrupted run's, bit for bit.
+
+usage: kill_resume_test.py NAVMC CAMPAIGN.toml WORKDIR
+"""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+RUNS = 240
+
+
+def command(navmc, campaign, out, *extra):
+    return [navmc, "run", campaign, "-o", out, "--runs", str(RUNS), "--set", "scenario.duration_s=20",
+            "--set", "record.full_timeseries_runs=30", "--checkpoint-runs", "8", "-j", "2", "-q", *extra]
+
+
+def datasets(f, group):
+    out = {}
+
+    def visit(name, obj):
+        if isinstance(obj, h5py.Dataset):
+            out[group + "/" + name] = obj[()]
+    f[group].visititems(visit)
+    return out
+
+
+def same(a, b):
+    if a.dtype != b.dtype or a.shape != b.shape:
+        return False
+    if a.dtype.kind == "f":
+        return a.tobytes() == b.tobytes()
+    return np.array_equal(a, b)
+
+
+def main():
+    navmc, campaign, work = sys.argv[1:4]
+    os.makedirs(work, exist_ok=True)
+    whole, killed = os.path.join(work, "whole.h5"), os.path.join(work, "killed.h5")
+    t0 = time.monotonic()
+    subprocess.run(command(navmc, campaign, whole, "--overwrite"), check=True)
+    full_time = time.monotonic() - t0
+    print(f"uninterrupted: {RUNS} runs in {full_time:.2f} s")
+
+    committed = 0
+    for fraction in (0.5, 0.3, 0.7, 0.2, 0.8):
+        if os.path.exists(killed):
+            os.remove(killed)
+        p = subprocess.Popen(command(navmc, campaign, killed))
+        time.sleep(fraction * full_time)
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        with h5py.File(killed, "r") as f:
+            committed = int(f.attrs["runs_committed"])
+            status = f.attrs["status"]
+        print(f"killed at {fraction:.0%} of the run time: status {status}, {committed} runs committed")
+        if status == "running" and 0 < committed < RUNS:
+            break
+    else:
+        print("could not kill the campaign partway (machine too fast or too slow)")
+        return 1
+
+    subprocess.run(command(navmc, campaign, killed, "--resume"), check=True)
+    problems = []
+    with h5py.File(whole, "r") as a, h5py.File(killed, "r") as b:
+        if b.attrs["status"] != "complete":
+            problems.append(f"status after resume is {b.attrs['status']}")
+        for group in ("runs", "stats", "timeseries"):
+            da, db = datasets(a, group), datasets(b, group)
+            if sorted(da) != sorted(db):
+                problems.append(f"/{group}: dataset lists differ: {sorted(set(da) ^ set(db))}")
+            for name in sorted(set(da) & set(db)):
+                if not same(da[name], db[name]):
+                    problems.append(f"{name} differs")
+        n = len(datasets(a, "runs")) + len(datasets(a, "stats")) + len(datasets(a, "timeseries"))
+    if problems:
+        print("\n".join(problems))
+        return 1
+    print(f"kill -9 after {committed} committed runs, then --resume: all {n} datasets equal the uninterrupted run's")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,443 @@
+// navmc run | rerun | summarize: campaigns into results files, one run again, the first tables.
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "engine/campaign.hpp"
+#include "engine/io/hdf5.hpp"
+#include "engine/pipeline.hpp"
+#include "engine/results.hpp"
+#include "engine/runner.hpp"
+#include "engine/summary.hpp"
+#include "navmc/version.hpp"
+
+namespace navmc::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_signal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+  std::signal(sig, SIG_DFL);  // a second signal ends the program at once
+}
+
+engine::WriterInfo writer_info() { return {kVersion, kBuildId}; }
+
+std::string duration_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "--";
+  char buf[32];
+  const auto t = static_cast<long long>(s + 0.5);
+  if (t >= 3600) {
+    std::snprintf(buf, sizeof buf, "%lldh%02lldm", t / 3600, (t / 60) % 60);
+  } else if (t >= 60) {
+    std::snprintf(buf, sizeof buf, "%lldm%02llds", t / 60, t % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%llds", t);
+  }
+  return buf;
+}
+
+/// Progress on stderr: a bar redrawn in place on a terminal, a line every 10 s otherwise.
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(bool quiet) : quiet_(quiet), tty_(isatty(STDERR_FILENO) == 1) {}
+  void operator()(const engine::Progress& p) {
+    if (quiet_) return;
+    const double since = p.elapsed_s - last_;
+    const bool last = p.done == p.total;
+    if (!last && since < (tty_ ? 0.1 : 10.0)) return;
+    last_ = p.elapsed_s;
+    const double rate = p.elapsed_s > 0 ? static_cast<double>(p.executed) / p.elapsed_s : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(p.total - p.done) / rate : -1.0;
+    char line[200];
+    if (tty_) {
+      constexpr int kWidth = 30;
+      const int filled = static_cast<int>(kWidth * static_cast<double>(p.done) / static_cast<double>(p.total));
+      std::string bar(static_cast<std::size_t>(filled), '#');
+      bar.resize(kWidth, '.');
+      std::snprintf(line, sizeof line, "\r[%s] %llu/%llu  %.1f runs/s  ETA %s  (diverged %llu, failed %llu) ",
+                    bar.c_str(), static_cast<unsigned long long>(p.done), static_cast<unsigned long long>(p.total),
+                    rate, duration_text(eta).c_str(), static_cast<unsigned long long>(p.counts.diverged),
+                    static_cast<unsigned long long>(p.counts.failed));
+      std::fputs(line, stderr);
+      if (last) std::fputc('\n', stderr);
+    } else {
+      std::snprintf(line, sizeof line, "navmc: %llu/%llu runs, %.1f runs/s, ETA %s, diverged %llu, failed %llu\n",
+                    static_cast<unsigned long long>(p.done), static_cast<unsigned long long>(p.total), rate,
+                    duration_text(eta).c_str(), static_cast<unsigned long long>(p.counts.diverged),
+                    static_cast<unsigned long long>(p.counts.failed));
+      std::fputs(line, stderr);
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  bool quiet_;
+  bool tty_;
+  double last_ = -1e9;
+};
+
+std::string fmt(double v, const char* f = "%.4g") {
+  if (!std::isfinite(v)) return "-";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string summary_text(const engine::ResultsSummary& s) {
+  std::ostringstream o;
+  o << "campaign " << s.campaign << " (" << s.file << "): status " << s.status << ", " << s.runs_in_file << " of "
+    << s.runs_requested << " runs, seed " << s.seed << "\n";
+  o << "runs: ok " << s.ok << ", diverged " << s.diverged << ", failed " << s.failed << "; mean wall time per run "
+    << fmt(1e3 * s.run_wall_mean_s, "%.2f") << " ms\n";
+  for (const auto& [run, why] : s.first_failures) o << "  run " << run << ": " << why << "\n";
+  for (const engine::FilterSummary& f : s.filters) {
+    o << "\n" << f.name << " filter — error over ok runs (RMS over each run's record epochs)\n";
+    o << "  block  units   RMS median      mean       p95  final median  max median\n";
+    for (const engine::BlockSummary& b : f.blocks) {
+      char line[200];
+      std::snprintf(line, sizeof line, "  %-5s  %-6s %10s %9s %9s %13s %11s\n", b.block.c_str(), b.units.c_str(),
+                    fmt(b.rms_median).c_str(), fmt(b.rms_mean).c_str(), fmt(b.rms_p95).c_str(),
+                    fmt(b.final_median).c_str(), fmt(b.max_median).c_str());
+      o << line;
+    }
+    o << "  median of per-run mean NEES: " << fmt(f.nees_mean_median, "%.3f") << " (dof 21)\n";
+    if (f.has_stats) {
+      o << "  consistency (per-epoch averages over ok runs, two-sided bounds)\n";
+      o << "  statistic            dof   time avg   bounds (last epoch)   epochs inside\n";
+      const auto row = [&](const std::string& label, const engine::Chi2Summary& c) {
+        char line[200];
+        std::snprintf(line, sizeof line, "  %-20s %3lld %10s   [%7s, %7s]   %6s %% of %lld\n", label.c_str(),
+                      static_cast<long long>(c.dof), fmt(c.time_average, "%.3f").c_str(), fmt(c.lo, "%.3f").c_str(),
+                      fmt(c.hi, "%.3f").c_str(), fmt(100.0 * c.fraction_inside, "%.1f").c_str(),
+                      static_cast<long long>(c.epochs));
+        o << line;
+      };
+      row("ANEES", f.anees);
+      for (const auto& c : f.anees_block) row("ANEES " + c.name, c);
+      for (const auto& c : f.anis) row("ANIS " + c.name, c);
+    } else {
+      o << "  (no /stats: the file was not finished; run with --resume to complete it)\n";
+    }
+    o << "  scale-factor convergence (ok runs): fraction converged, median time [s]\n";
+    o << "  state axis  by covariance        by error\n";
+    for (const auto& c : f.convergence) {
+      char line[200];
+      std::snprintf(line, sizeof line, "  %-5s %4d  %5s %% %8s   %5s %% %8s\n", c.state.c_str(), c.axis,
+                    fmt(100.0 * c.fraction_by_covariance, "%.1f").c_str(), fmt(c.median_by_covariance_s, "%.1f").c_str(),
+                    fmt(100.0 * c.fraction_by_error, "%.1f").c_str(), fmt(c.median_by_error_s, "%.1f").c_str());
+      o << line;
+    }
+  }
+  return o.str();
+}
+
+std::string summary_json(const engine::ResultsSummary& s) {
+  std::ostringstream o;
+  o << "{\"file\": " << json_string(s.file) << ", \"campaign\": " << json_string(s.campaign)
+    << ", \"status\": " << json_string(s.status) << ", \"seed\": " << s.seed
+    << ", \"runs_requested\": " << s.runs_requested << ", \"runs_in_file\": " << s.runs_in_file
+    << ", \"ok\": " << s.ok << ", \"diverged\": " << s.diverged << ", \"failed\": " << s.failed
+    << ", \"run_wall_mean_s\": " << json_number(s.run_wall_mean_s) << ", \"first_failures\": [";
+  for (std::size_t i = 0; i < s.first_failures.size(); ++i) {
+    o << (i ? ", " : "") << "{\"run\": " << s.first_failures[i].first
+      << ", \"reason\": " << json_string(s.first_failures[i].second) << "}";
+  }
+  o << "], \"filters\": {";
+  const auto chi = [&](const engine::Chi2Summary& c) {
+    std::ostringstream q;
+    q << "{\"dof\": " << c.dof << ", \"time_average\": " << json_number(c.time_average)
+      << ", \"lo\": " << json_number(c.lo) << ", \"hi\": " << json_number(c.hi)
+      << ", \"fraction_inside\": " << json_number(c.fraction_inside) << ", \"epochs\": " << c.epochs << "}";
+    return q.str();
+  };
+  for (std::size_t k = 0; k < s.filters.size(); ++k) {
+    const engine::FilterSummary& f = s.filters[k];
+    o << (k ? ", " : "") << json_string(f.name) << ": {\"blocks\": {";
+    for (std::size_t i = 0; i < f.blocks.size(); ++i) {
+      const auto& b = f.blocks[i];
+      o << (i ? ", " : "") << json_string(b.block) << ": {\"units\": " << json_string(b.units)
+        << ", \"rms_median\": " << json_number(b.rms_median) << ", \"rms_mean\": " << json_number(b.rms_mean)
+        << ", \"rms_p95\": " << json_number(b.rms_p95) << ", \"final_median\": " << json_number(b.final_median)
+        << ", \"max_median\": " << json_number(b.max_median) << "}";
+    }
+    o << "}, \"nees_mean_median\": " << json_number(f.nees_mean_median);
+    if (f.has_stats) {
+      o << ", \"anees\": " << chi(f.anees) << ", \"anees_block\": {";
+      for (std::size_t i = 0; i < f.anees_block.size(); ++i) {
+        o << (i ? ", " : "") << json_string(f.anees_block[i].name) << ": " << chi(f.anees_block[i]);
+      }
+      o << "}, \"anis\": {";
+      for (std::size_t i = 0; i < f.anis.size(); ++i) {
+        o << (i ? ", " : "") << json_string(f.anis[i].name) << ": " << chi(f.anis[i]);
+      }
+      o << "}";
+    }
+    o << ", \"convergence\": [";
+    for (std::size_t i = 0; i < f.convergence.size(); ++i) {
+      const auto& c = f.convergence[i];
+      o << (i ? ", " : "") << "{\"state\": " << json_string(c.state) << ", \"axis\": " << c.axis
+        << ", \"fraction_by_covariance\": " << json_number(c.fraction_by_covariance)
+        << ", \"median_by_covariance_s\": " << json_number(c.median_by_covariance_s)
+        << ", \"fraction_by_error\": " << json_number(c.fraction_by_error)
+        << ", \"median_by_error_s\": " << json_number(c.median_by_error_s) << "}";
+    }
+    o << "]}";
+  }
+  o << "}}\n";
+  return o.str();
+}
+
+// ---- run ----------------------------------------------------------------------------------------
+
+struct RunArgs {
+  std::string campaign, output;
+  int threads = 0;
+  std::int64_t runs = 0, seed = -1;
+  std::uint64_t checkpoint_runs = 512;
+  double checkpoint_s = 2.0;
+  std::vector<std::string> sets;
+  bool resume = false, overwrite = false, quiet = false, no_summary = false;
+};
+
+int do_run(const RunArgs& a) {
+  std::vector<std::string> overrides = a.sets;
+  if (a.runs > 0) overrides.push_back("campaign.runs=" + std::to_string(a.runs));
+  if (a.seed >= 0) overrides.push_back("campaign.seed=" + std::to_string(a.seed));
+  const engine::Campaign c = engine::load_campaign(a.campaign, overrides);
+  std::filesystem::path out = a.output.empty() ? std::filesystem::path("results") / (c.name + ".h5")
+                                               : std::filesystem::path(a.output);
+  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  if (!a.resume && !a.overwrite && std::filesystem::exists(out)) {
+    throw ConfigError("-o", out.string(), "exists: pass --overwrite to replace it or --resume to complete it");
+  }
+  engine::RunnerOptions opt;
+  opt.output = out;
+  opt.threads = a.threads;
+  opt.resume = a.resume;
+  opt.overwrite = a.overwrite;
+  opt.info = writer_info();
+  opt.stop = &g_stop;
+  opt.checkpoint_runs = a.checkpoint_runs;
+  opt.checkpoint_interval_s = a.checkpoint_s;
+  ProgressPrinter progress(a.quiet);
+  opt.on_progress = [&](const engine::Progress& p) { progress(p); };
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const engine::CampaignOutcome r = engine::run_campaign(c, opt);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!a.quiet) {
+    std::fprintf(stderr,
+                 "navmc: %s: %llu runs executed on %d threads in %.2f s (%.3f ms per run per thread; truth %.3f s, "
+                 "writer %.3f s = %.2f %% of wall time)\n",
+                 out.string().c_str(), static_cast<unsigned long long>(r.executed), r.threads, r.wall_s,
+                 r.executed ? 1e3 * r.wall_s * r.threads / static_cast<double>(r.executed) : 0.0, r.truth_s, r.writer_s,
+                 r.wall_s > 0 ? 100.0 * r.writer_s / r.wall_s : 0.0);
+  }
+  if (r.interrupted) {
+    std::fprintf(stderr, "navmc: interrupted after %llu of %llu runs; complete it with: navmc run %s -o %s --resume\n",
+                 static_cast<unsigned long long>(r.runs_in_file), static_cast<unsigned long long>(r.runs_total),
+                 a.campaign.c_str(), out.string().c_str());
+    return 128 + (g_signal ? static_cast<int>(g_signal) : SIGINT);
+  }
+  if (!a.no_summary) std::cout << summary_text(engine::summarize_results(out));
+  return 0;
+}
+
+// ---- rerun --------------------------------------------------------------------------------------
+
+std::vector<std::string> split_lines(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start < s.size()) {
+    const std::size_t end = s.find('\n', start);
+    out.push_back(s.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+/// Every dataset path under `group` (recursively).
+void datasets_under(const io::File& f, const std::string& group, std::vector<std::string>& out) {
+  for (const std::string& name : io::child_names(io::Group::open(f, group))) {
+    const std::string p = group + "/" + name;
+    bool is_group = true;
+    try {
+      (void)io::Group::open(f, p);
+    } catch (const io::Hdf5Error&) {
+      is_group = false;
+    }
+    if (is_group) {
+      datasets_under(f, p, out);
+    } else {
+      out.push_back(p);
+    }
+  }
+}
+
+template <io::Element T>
+bool same_row(const io::File& a, std::size_t ra, const io::File& b, std::size_t rb, const std::string& p) {
+  const auto x = io::read_rows<T>(io::Dataset::open(a, p), ra, 1).data;
+  const auto y = io::read_rows<T>(io::Dataset::open(b, p), rb, 1).data;
+  if constexpr (std::is_same_v<T, std::string>) {
+    return x == y;
+  } else {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(T)) == 0;
+  }
+}
+
+/// Compares row `ra` of every /runs dataset of `a` with row `rb` of `b`, bit for bit.
+std::vector<std::string> differing_rows(const io::File& a, std::size_t ra, const io::File& b, std::size_t rb,
+                                        std::size_t& compared) {
+  std::vector<std::string> paths, diff;
+  datasets_under(a, "/runs", paths);
+  compared = paths.size();
+  for (const std::string& p : paths) {
+    bool same = false;
+    try {
+      same = same_row<double>(a, ra, b, rb, p);
+    } catch (const io::Hdf5Error&) {
+      try {
+        same = same_row<std::uint64_t>(a, ra, b, rb, p);
+      } catch (const io::Hdf5Error&) {
+        try {
+          same = same_row<std::int64_t>(a, ra, b, rb, p);
+        } catch (const io::Hdf5Error&) {
+          try {
+            same = same_row<std::uint8_t>(a, ra, b, rb, p);
+          } catch (const io::Hdf5Error&) {
+            same = same_row<std::string>(a, ra, b, rb, p);
+          }
+        }
+      }
+    }
+    if (!same) diff.push_back(p);
+  }
+  return diff;
+}
+
+int do_rerun(const std::string& results, std::uint64_t run, std::string output, bool overwrite, bool quiet) {
+  std::string text, file, overrides;
+  {
+    const io::File f = io::File::open_read_only(results);
+    text = io::read_attribute_string(f, "campaign_toml");
+    file = io::read_attribute_string(f, "campaign_file");
+    overrides = io::read_attribute_string(f, "campaign_overrides");
+  }
+  const engine::Campaign c = engine::parse_campaign(text, file, split_lines(overrides));
+  if (run >= c.runs) throw ConfigError("--run", std::to_string(run), "must be below the campaign's runs (" + std::to_string(c.runs) + ")");
+  std::filesystem::path in(results);
+  std::filesystem::path out = output.empty()
+                                  ? in.parent_path() / (in.stem().string() + "_run" + std::to_string(run) + ".h5")
+                                  : std::filesystem::path(output);
+  if (!overwrite && std::filesystem::exists(out)) {
+    throw ConfigError("-o", out.string(), "exists: pass --overwrite to replace it");
+  }
+  const engine::DispersionSampler sampler = engine::make_sampler(c);
+  engine::RunOptions ro;
+  ro.full_rate = true;
+  const engine::RunResult r = engine::run_one(c, sampler, run, engine::make_shared_truth(c), ro);
+  {
+    auto w = engine::ResultsWriter::create(out, c, writer_info(), overwrite, engine::ResultsWriter::Series::full_rate);
+    w->add(r);
+    w->finish();
+  }
+  // The row of the original file, if it holds this run.
+  const io::File a = io::File::open_read_only(results);
+  const io::File b = io::File::open_read_only(out);
+  const std::uint64_t committed = io::read_attribute_uint64(a, "runs_committed");
+  if (!quiet) {
+    std::printf("run %llu: %s%s%s, full-rate series in %s\n", static_cast<unsigned long long>(run), engine::to_string(r.status),
+                r.reason.empty() ? "" : ": ", r.reason.c_str(), out.string().c_str());
+  }
+  if (run >= committed) {
+    std::printf("run %llu is not in %s yet: nothing to compare\n", static_cast<unsigned long long>(run), results.c_str());
+    return 0;
+  }
+  std::size_t compared = 0;
+  const auto diff = differing_rows(a, run, b, 0, compared);
+  if (diff.empty()) {
+    std::printf("bit-identical: all %zu /runs fields of run %llu equal those in %s\n", compared,
+                static_cast<unsigned long long>(run), results.c_str());
+    return 0;
+  }
+  std::printf("NOT identical: %zu of %zu /runs fields of run %llu differ from %s:\n", diff.size(), compared,
+              static_cast<unsigned long long>(run), results.c_str());
+  for (const auto& p : diff) std::printf("  %s\n", p.c_str());
+  return 1;
+}
+
+}  // namespace
+
+void register_run(CLI::App& app, std::vector<Command>& commands) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand("run", "Run a campaign file into an HDF5 results file");
+  run->add_option("campaign", args->campaign, "Campaign file (TOML)")->required()->check(CLI::ExistingFile);
+  run->add_option("-o,--output", args->output, "Results file (default results/<campaign name>.h5)");
+  run->add_option("-j,--threads", args->threads, "Threads (default: every core)")->check(CLI::Range(1, 4096));
+  run->add_option("--runs", args->runs, "Number of runs (overrides campaign.runs)")->check(CLI::Range(1LL, 1LL << 40));
+  run->add_option("--seed", args->seed, "Campaign seed (overrides campaign.seed)")->check(CLI::NonNegativeNumber);
+  run->add_option("--set", args->sets, "Override a campaign key: --set key.path=value (repeatable)");
+  run->add_option("--checkpoint-runs", args->checkpoint_runs,
+                  "Checkpoint (append, save statistics, flush) at least every N runs (default 512)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
+  run->add_option("--checkpoint-seconds", args->checkpoint_s, "...and at least every S seconds (default 2)")
+      ->check(CLI::Range(0.0, 86400.0));
+  run->add_flag("--resume", args->resume, "Complete an interrupted or killed results file");
+  run->add_flag("--overwrite", args->overwrite, "Replace an existing results file");
+  run->add_flag("-q,--quiet", args->quiet, "No progress and no summary");
+  run->add_flag("--no-summary", args->no_summary, "Do not print the summary tables");
+  commands.push_back({run, [args] {
+                        RunArgs a = *args;
+                        if (a.quiet) a.no_summary = true;
+                        if (a.resume && a.overwrite) throw ConfigError("--resume", "--overwrite", "choose one");
+                        return do_run(a);
+                      }});
+
+  struct RerunArgs {
+    std::string results, output;
+    std::uint64_t run = 0;
+    bool overwrite = false, quiet = false;
+  };
+  auto rr = std::make_shared<RerunArgs>();
+  CLI::App* rerun = app.add_subcommand("rerun", "Reproduce one run of a results file with full-rate time series");
+  rerun->add_option("results", rr->results, "Results file")->required()->check(CLI::ExistingFile);
+  rerun->add_option("--run", rr->run, "Run index")->required();
+  rerun->add_option("-o,--output", rr->output, "Output file (default <results>_run<K>.h5)");
+  rerun->add_flag("--overwrite", rr->overwrite, "Replace an existing output file");
+  rerun->add_flag("-q,--quiet", rr->quiet, "Print only the comparison");
+  commands.push_back({rerun, [rr] { return do_rerun(rr->results, rr->run, rr->output, rr->overwrite, rr->quiet); }});
+
+  struct SumArgs {
+    std::string results;
+    bool json = false;
+  };
+  auto sa = std::make_shared<SumArgs>();
+  CLI::App* sum = app.add_subcommand("summarize", "Print the first tables of a results file");
+  sum->add_option("results", sa->results, "Results file")->required()->check(CLI::ExistingFile);
+  sum->add_flag("--json", sa->json, "Machine-readable output");
+  commands.push_back({sum, [sa] {
+                        const engine::ResultsSummary s = engine::summarize_results(sa->results);
+                        std::cout << (sa->json ? summary_json(s) : summary_text(s));
+                        return 0;
+                      }});
+}
+
+}  // namespace navmc::cli
