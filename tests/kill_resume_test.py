@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Kill -9 partway through a campaign, then --resume: the final datasets must equal an
-uninterrupted run's, bit for bit.
+uninterrupted run's, bit for bit. Then the same with SIGINT, which must stop the campaign
+cleanly (exit 130, status "interrupted", every run written committed).
 
 usage: kill_resume_test.py NAVMC CAMPAIGN.toml WORKDIR
 """
@@ -83,6 +84,29 @@ def main():
         print("\n".join(problems))
         return 1
     print(f"kill -9 after {committed} committed runs, then --resume: all {n} datasets equal the uninterrupted run's")
+
+    stopped = os.path.join(work, "sigint.h5")
+    p = subprocess.Popen(command(navmc, campaign, stopped))
+    time.sleep(0.5 * full_time)
+    p.send_signal(signal.SIGINT)
+    rc = p.wait()
+    with h5py.File(stopped, "r") as f:
+        status, committed = f.attrs["status"], int(f.attrs["runs_committed"])
+        rows = f["runs/index"].shape[0]
+        has_stats = "stats" in f
+    print(f"SIGINT: exit {rc}, status {status}, {committed} runs committed, {rows} rows, /stats {has_stats}")
+    if rc != 130 or status != "interrupted" or committed != rows or not has_stats or not 0 < committed < RUNS:
+        print("SIGINT did not stop the campaign cleanly")
+        return 1
+    subprocess.run(command(navmc, campaign, stopped, "--resume"), check=True)
+    with h5py.File(whole, "r") as a, h5py.File(stopped, "r") as b:
+        for group in ("runs", "stats", "timeseries"):
+            da, db = datasets(a, group), datasets(b, group)
+            bad = [k for k in da if k not in db or not same(da[k], db[k])]
+            if bad or sorted(da) != sorted(db):
+                print(f"after SIGINT and --resume, /{group} differs: {bad[:5]}")
+                return 1
+    print("SIGINT, then --resume: equal to the uninterrupted run")
     return 0
 
 
