@@ -57,6 +57,9 @@ inline constexpr int kNumBlocks = 7;        ///< blocks of the 21-state layout a
 /// Block names as they appear in result files, in state order.
 inline constexpr std::array<const char*, kNumBlocks> kBlockNames = {"pos", "vel", "att", "b_a",
                                                                     "b_g", "s_a", "s_g"};
+/// Their units (UDUNITS spelling), as result files record them.
+inline constexpr std::array<const char*, kNumBlocks> kBlockUnits = {"m", "m/s", "rad", "m/s2",
+                                                                    "rad/s", "1", "1"};
 
 using ErrorStateVec = Eigen::Matrix<double, kNumErrorStates, 1>;
 using ErrorStateMat = Eigen::Matrix<double, kNumErrorStates, kNumErrorStates>;

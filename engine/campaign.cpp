@@ -273,40 +273,21 @@ const toml::table& empty_table() {
   return kEmpty;
 }
 
-/// A TableReader with the table it reads. The reader has no getter for date-times, arrays
-/// of strings or infinities; those values are read from the table, after `mark()` has
-/// counted the key as read.
+/// A TableReader with the helpers the campaign's sections share.
 struct Section {
   TableReader r{empty_table()};
-  const toml::table* t = &empty_table();
 
-  Section sub(std::string_view key, Presence presence = Presence::optional) {
-    TableReader child = r.table(key, presence);
-    const toml::node* n = t->get(key);
-    return Section{child, n ? n->as_table() : &empty_table()};
-  }
+  Section sub(std::string_view key, Presence presence = Presence::optional) { return Section{r.table(key, presence)}; }
   std::vector<Section> subs(std::string_view key) {
-    std::vector<TableReader> readers = r.tables(key);
     std::vector<Section> out;
-    const toml::node* n = t->get(key);
-    for (std::size_t i = 0; i < readers.size(); ++i) {
-      out.push_back(Section{readers[i], n->as_array()->get(i)->as_table()});
-    }
+    for (TableReader& t : r.tables(key)) out.push_back(Section{std::move(t)});
     return out;
   }
-  const toml::node* node(std::string_view key) const { return t->get(key); }
+  const toml::node* node(std::string_view key) const { return r.peek(key); }
   bool has(std::string_view key) const { return r.has(key); }
   std::string path(std::string_view key) const { return join_path(r.path(), key); }
-  /// Counts `key` as read. Every getter records the key before it checks the type, so a
-  /// failed string read of a non-string records it too (tests/campaign_test.cpp checks
-  /// that unknown keys next to such values are still reported).
-  void mark(std::string_view key) {
-    if (!has(key)) return;
-    try {
-      (void)r.string(key, std::string{});
-    } catch (const CampaignError&) {
-    }
-  }
+  /// Counts `key` as read (for values read from the raw node).
+  void mark(std::string_view key) { (void)r.node(key); }
   [[noreturn]] void fail(std::string_view key, const std::string& rule) const { r.fail(key, rule); }
   /// An error at `node` (an element of an array the reader cannot read), path `key_path`.
   [[noreturn]] void fail_node(const toml::node& node, const std::string& key_path, const std::string& rule) const {
@@ -1297,7 +1278,7 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
   try {
     // Phase 1: every key, its type and its own range.
     Readers rd;
-    rd.root = Section{TableReader(root, file), &root};
+    rd.root = Section{TableReader(root, file)};
     rd.campaign = rd.root.sub("campaign", Presence::required);
     Section& cs = rd.campaign;
     c.name = cs.r.string("name");

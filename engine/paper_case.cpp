@@ -7,6 +7,7 @@
 #include "aircraft/kinematic_trajectory.hpp"
 #include "core/attitude.hpp"
 #include "core/random.hpp"
+#include "engine/pipeline.hpp"
 #include "imu/error_model.hpp"
 #include "imu/grades.hpp"
 #include "imu/inverse_ins.hpp"
@@ -19,20 +20,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr Ticks kImuPeriod = 10'000'000;  // 100 Hz
-
-/// The filter's assumption for a triad's bias: constant turn-on part plus the flicker
-/// generator's total variance (one Gauss–Markov process per decade, σ_i² = B² ln10/π) and a
-/// g-sensitive part, as the initial σ; in-run change as a random walk of PSD B²
-/// (conservative: over 100 s it allows 10·B).
-nav::SensorStateConfig bias_assumption(const imu::TriadErrorConfig& c, double g_part) {
-  nav::SensorStateConfig s;
-  s.model = nav::SensorStateModel::random_walk;
-  const double decades = std::floor(std::log10(100.0 * c.flicker_tau_max_s / c.flicker_tau_min_s) + 1e-9) + 1.0;
-  const double flicker_var = decades * c.bias_instability * c.bias_instability * std::log(10.0) / std::numbers::pi;
-  s.sigma = std::sqrt(c.bias_repeatability * c.bias_repeatability + flicker_var + g_part * g_part);
-  s.psd = c.bias_instability * c.bias_instability;
-  return s;
-}
 
 }  // namespace
 
@@ -48,9 +35,8 @@ PaperCaseResult run_paper_case(const PaperCaseOptions& o) {
   truth.reserve(body.size());
   for (const auto& s : body) truth.push_back(nav::sensor_pva(s.pva, s.omega_nb_b, radar));
   const auto inc = imu::inverse_ins({}, truth, to_seconds(kImuPeriod));
-  imu::ImuErrorConfig imu_cfg = imu::grade_preset("tactical_mems").config;
-  imu_cfg.gyro.misalignment_rad = imu_cfg.accel.misalignment_rad = 0.0;
-  imu::ImuErrorModel imu_model(imu_cfg, o.seed, 0, 1, kImuPeriod);
+  const ImuSpec radar_imu{"tactical_mems", false};
+  imu::ImuErrorModel imu_model(imu_errors(radar_imu, "grade"), o.seed, 0, 1, kImuPeriod);
 
   nav::StatisticalEgiConfig egi_cfg;  // Table 1 σ, white errors
   egi_cfg.rate_hz = o.egi_rate_hz;
@@ -58,16 +44,10 @@ PaperCaseResult run_paper_case(const PaperCaseOptions& o) {
   const auto egi_every = static_cast<std::size_t>(egi.period() / kImuPeriod);
 
   nav::RadarNavigatorConfig nc;
-  nav::InsFilterConfig& fc = nc.filter;
-  fc.noise.gyro_psd = imu_cfg.gyro.noise_density * imu_cfg.gyro.noise_density;
-  fc.noise.accel_psd = imu_cfg.accel.noise_density * imu_cfg.accel.noise_density;
-  fc.noise.gyro_bias = bias_assumption(imu_cfg.gyro, imu_cfg.gyro_g_sensitivity * 9.80665 * std::sqrt(3.0));
-  fc.noise.accel_bias = bias_assumption(imu_cfg.accel, 0.0);
-  fc.noise.gyro_scale.sigma = imu_cfg.gyro.scale_factor;
-  fc.noise.accel_scale.sigma = imu_cfg.accel.scale_factor;
-  fc.init_sigma_pos_m = Vec3(2.0, 2.0, 3.0);
-  fc.init_sigma_vel_mps = Vec3(0.1, 0.1, 0.1);
-  fc.init_sigma_att_rad = Vec3(1e-3, 1e-3, 2e-3);
+  // The campaign pipeline's filter model of the IMU, with the paper case's tuning (the
+  // FilterSpec defaults: 2/2/3 m, 0.1 m/s, 1/1/2 mrad initial σ, covariance at 10 Hz).
+  nc.filter = filter_config(radar_imu, FilterSpec{}, "grade");
+  const nav::InsFilterConfig& fc = nc.filter;
   nc.lever_arm_to_egi_s = radar.q_s_b.conjugate() * (-radar.lever_arm_b);
   nc.q_egi_s = radar.q_s_b.conjugate();
   RandomStream init({o.seed, 0, StreamSource::filter_init, 1});

@@ -32,13 +32,6 @@ nav::SensorMount radar_mount(const SensorSpec& s) {
   return m;
 }
 
-/// The error configuration of one IMU as the world has it.
-imu::ImuErrorConfig true_imu_errors(const ImuSpec& spec, const std::string& field) {
-  imu::ImuErrorConfig c = imu::grade_preset(spec.grade, field).config;
-  if (!spec.misalignment) c.gyro.misalignment_rad = c.accel.misalignment_rad = 0.0;
-  return c;
-}
-
 /// The filter's model of a triad's bias: the turn-on part, the flicker generator's total
 /// variance (one Gauss–Markov process per decade, σ_i² = B² ln10/π) and a g-sensitive part as
 /// the initial σ; in-run change as a random walk of PSD B² (conservative: over 100 s it allows
@@ -51,6 +44,14 @@ nav::SensorStateConfig bias_assumption(const imu::TriadErrorConfig& c, double g_
   s.sigma = std::sqrt(c.bias_repeatability * c.bias_repeatability + flicker_var + g_part * g_part);
   s.psd = psd_scale * c.bias_instability * c.bias_instability;
   return s;
+}
+
+}  // namespace
+
+imu::ImuErrorConfig imu_errors(const ImuSpec& spec, const std::string& field) {
+  imu::ImuErrorConfig c = imu::grade_preset(spec.grade, field).config;
+  if (!spec.misalignment) c.gyro.misalignment_rad = c.accel.misalignment_rad = 0.0;
+  return c;
 }
 
 nav::InsFilterConfig filter_config(const ImuSpec& assumed_imu, const FilterSpec& f, const std::string& field) {
@@ -72,6 +73,8 @@ nav::InsFilterConfig filter_config(const ImuSpec& assumed_imu, const FilterSpec&
   return fc;
 }
 
+namespace {
+
 nav::FilterTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m) {
   nav::FilterTruth t;
   t.pva = pva;
@@ -80,6 +83,16 @@ nav::FilterTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m
   t.accel_scale = m.turn_on().scale_factor_a;
   t.gyro_scale = m.turn_on().scale_factor_g;
   return t;
+}
+
+/// The metrics of a run that did not end ok.
+void set_all_nan(FilterRun& f) {
+  for (auto& b : f.blocks) b = {kNaN, kNaN, kNaN};
+  f.nees_mean = kNaN;
+  f.nees_block_mean.fill(kNaN);
+  f.nis_mean.fill(kNaN);
+  f.sf_accel.fill(analysis::ConvergenceResult{});
+  f.sf_gyro.fill(analysis::ConvergenceResult{});
 }
 
 /// Records one filter at its record epochs and accumulates its NIS.
@@ -143,7 +156,7 @@ class Recorder {
     }
     const auto K = static_cast<std::size_t>(out_.recorded);
     if (K == 0) {
-      set_nan();
+      set_all_nan(out_);
       return;
     }
     const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, FilterRun::kStates, Eigen::RowMajor>> err(
@@ -170,15 +183,6 @@ class Recorder {
             analysis::convergence_time(t_s_, e, s, threshold);
       }
     }
-  }
-
-  /// Metrics of a run that did not end ok.
-  void set_nan() {
-    for (auto& b : out_.blocks) b = {kNaN, kNaN, kNaN};
-    out_.nees_mean = kNaN;
-    out_.nees_block_mean.fill(kNaN);
-    out_.nis_mean.fill(kNaN);
-    for (auto* sf : {&out_.sf_accel, &out_.sf_gyro}) sf->fill(analysis::ConvergenceResult{});
   }
 
  private:
@@ -214,7 +218,7 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
           "must divide the EGI rate");
 
   // The radar IMU and its filter.
-  imu::ImuErrorModel radar_imu(true_imu_errors(setup.truth.radar_imu, "sensors.radar_imu.grade"), seed, run, 1, dt);
+  imu::ImuErrorModel radar_imu(imu_errors(setup.truth.radar_imu, "sensors.radar_imu.grade"), seed, run, 1, dt);
   nav::RadarNavigatorConfig nc;
   nc.filter = filter_config(setup.assumed.radar_imu, setup.radar_filter, "sensors.radar_imu.grade");
   nc.r_inflation = setup.radar_filter.r_inflation;
@@ -237,7 +241,7 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
   Ticks gnss_period = 0;
   if (loosely) {
     r.has_egi_filter = true;
-    egi_imu.emplace(true_imu_errors(setup.truth.egi_imu, "sensors.egi_imu.grade"), seed, run, 0, dt);
+    egi_imu.emplace(imu_errors(setup.truth.egi_imu, "sensors.egi_imu.grade"), seed, run, 0, dt);
     gnss.emplace(setup.truth.gnss, seed, run, 0);
     gnss_period = gnss->period();
     require(gnss_period % dt == 0, "sensors.gnss.rate_hz", setup.truth.gnss.rate_hz, "must divide the truth rate");
@@ -256,6 +260,7 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
   }
 
   const std::size_t N = sensors->radar_imu.size();
+  nav::InnovationRecord gnss_innov[2], radar_innov[3];  // reused every update
   for (std::size_t k = 0; k < N; ++k) {
     const Ticks t = static_cast<Ticks>(k + 1) * dt;
     const aircraft::TruthSample& ts = body->body[k + 1];
@@ -266,9 +271,8 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         nav::GnssFix fix = gnss->fix(t, ant.pos, ant.v_eb_n);
         fix.sigma_pos_n = setup.assumed.gnss.sigma_pos_m;  // what the receiver reports
         fix.sigma_vel_n = setup.assumed.gnss.sigma_vel_mps;
-        nav::InnovationRecord rec[2];
-        const int n = egi_filter->update(fix, rec);
-        egi_rec->after_update(egi_filter->filter(), filter_truth(ts.pva, *egi_imu), rec, n);
+        const int n = egi_filter->update(fix, gnss_innov);
+        egi_rec->after_update(egi_filter->filter(), filter_truth(ts.pva, *egi_imu), gnss_innov, n);
       }
     }
     radar.propagate(radar_imu.apply(sensors->radar_imu[k]));
@@ -283,21 +287,11 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
       out.sigma_vel_n = setup.assumed.egi.sigma_vel_mps;
       out.sigma_att_n = setup.assumed.egi.sigma_att_rad;
     }
-    nav::InnovationRecord rec[3];
-    const int n = radar.update(out, rec);
-    radar_rec.after_update(radar.filter(), filter_truth(sensors->radar[k + 1], radar_imu), rec, n);
+    const int n = radar.update(out, radar_innov);
+    radar_rec.after_update(radar.filter(), filter_truth(sensors->radar[k + 1], radar_imu), radar_innov, n);
   }
   radar_rec.finish(c.analysis);
   if (egi_rec) egi_rec->finish(c.analysis);
-}
-
-void set_all_nan(FilterRun& f) {
-  for (auto& b : f.blocks) b = {kNaN, kNaN, kNaN};
-  f.nees_mean = kNaN;
-  f.nees_block_mean.fill(kNaN);
-  f.nis_mean.fill(kNaN);
-  f.sf_accel.fill(analysis::ConvergenceResult{});
-  f.sf_gyro.fill(analysis::ConvergenceResult{});
 }
 
 }  // namespace
@@ -350,15 +344,20 @@ SharedTruth make_shared_truth(const Campaign& campaign) {
   return s;
 }
 
-RunResult run_setup(const Campaign& campaign, const RunSetup& setup, std::vector<SampledValue> sample,
-                    std::uint64_t run, const SharedTruth& shared, const RunOptions& options) {
+namespace {
+
+/// One run; `setup` null means: apply `sample` to the campaign (a failure there is the run's).
+RunResult run_impl(const Campaign& campaign, const RunSetup* setup, std::vector<SampledValue> sample,
+                   std::uint64_t run, const SharedTruth& shared, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   RunResult r;
   r.run = run;
   r.sample = std::move(sample);
   Ticks sim_time = 0;
   try {
-    simulate(campaign, setup, run, shared, options, r, sim_time);
+    RunSetup applied;
+    if (!setup) applied = apply_sample(campaign, r.sample);
+    simulate(campaign, setup ? *setup : applied, run, shared, options, r, sim_time);
   } catch (const nav::DivergenceError& e) {
     r.status = RunStatus::diverged;
     r.reason = e.what();
@@ -376,23 +375,16 @@ RunResult run_setup(const Campaign& campaign, const RunSetup& setup, std::vector
   return r;
 }
 
+}  // namespace
+
+RunResult run_setup(const Campaign& campaign, const RunSetup& setup, std::vector<SampledValue> sample,
+                    std::uint64_t run, const SharedTruth& shared, const RunOptions& options) {
+  return run_impl(campaign, &setup, std::move(sample), run, shared, options);
+}
+
 RunResult run_one(const Campaign& campaign, const DispersionSampler& sampler, std::uint64_t run,
                   const SharedTruth& shared, const RunOptions& options) {
-  std::vector<SampledValue> sample = sampler.sample(run);
-  RunSetup setup;
-  try {
-    setup = apply_sample(campaign, sample);
-  } catch (const std::exception& e) {
-    RunResult r;
-    r.run = run;
-    r.sample = std::move(sample);
-    r.status = RunStatus::failed;
-    r.reason = e.what();
-    set_all_nan(r.radar);
-    set_all_nan(r.egi);
-    return r;
-  }
-  return run_setup(campaign, setup, std::move(sample), run, shared, options);
+  return run_impl(campaign, nullptr, sampler.sample(run), run, shared, options);
 }
 
 }  // namespace navmc::engine

@@ -41,6 +41,7 @@
 #include "analysis/consistency.hpp"
 #include "core/time.hpp"
 #include "engine/campaign.hpp"
+#include "imu/error_model.hpp"
 #include "nav/ins_filter.hpp"
 #include "nav/strapdown.hpp"
 
@@ -57,6 +58,13 @@ struct SensorTruth {
   std::vector<nav::ImuIncrement> radar_imu;     ///< its true increments, N
 };
 
+/// The error configuration of one IMU as the world has it: its grade preset, with the
+/// triad misalignment zeroed unless `spec.misalignment`. `field` names the grade in errors.
+imu::ImuErrorConfig imu_errors(const ImuSpec& spec, const std::string& field);
+/// A navigation filter's configuration: the IMU model of the grade it assumes (see the file
+/// notes) and its tuning.
+nav::InsFilterConfig filter_config(const ImuSpec& assumed_imu, const FilterSpec& tuning, const std::string& field);
+
 /// Builds the body truth of a scenario (throws ConfigError for an infeasible one).
 std::shared_ptr<const BodyTruth> make_body_truth(const ScenarioSpec& scenario);
 /// Builds the radar IMU's truth through the true mount of `truth_sensors`.
@@ -65,8 +73,8 @@ std::shared_ptr<const SensorTruth> make_sensor_truth(const BodyTruth& body, cons
 enum class RunStatus : std::uint8_t { ok = 0, diverged = 1, failed = 2 };
 const char* to_string(RunStatus s);
 
-/// Number of record epochs of a filter aided every `aiding_period`, recording every
-/// `record_period`, over `duration`.
+/// Number of record epochs, one every `record_period`, in `duration` (the first at
+/// `record_period`).
 std::int64_t record_epochs(Ticks duration, Ticks record_period);
 
 /// The recorded history and the metrics of one filter in one run.

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <limits>
 #include <span>
 #include <vector>
@@ -16,7 +15,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kFormat = "navmc-results 1";
-constexpr std::array<const char*, analysis::kNumBlocks> kBlockUnits = {"m", "m/s", "rad", "m/s2", "rad/s", "1", "1"};
+using analysis::kBlockUnits;
 
 using Clock = std::chrono::steady_clock;
 
@@ -34,12 +33,9 @@ class BusyTimer {
 };
 
 std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  const auto s = std::chrono::duration_cast<std::chrono::seconds>(now).count();
+  return format_epoch_utc(s * 1'000'000'000);  // whole seconds
 }
 
 std::string join_lines(const std::vector<std::string>& v) {
@@ -156,10 +152,7 @@ std::vector<int> filter_types(const std::string& name) {
           static_cast<int>(nav::MeasurementType::egi_attitude)};
 }
 
-std::string short_type(int t) {
-  std::string s = nav::to_string(static_cast<nav::MeasurementType>(t));
-  return s;
-}
+std::string short_type(int t) { return nav::to_string(static_cast<nav::MeasurementType>(t)); }
 
 }  // namespace
 
@@ -193,7 +186,7 @@ struct ResultsWriter::Impl {
   std::vector<FilterColumns> filters;
 
   void build(bool reopen);
-  void add_filter_columns(FilterColumns& f, bool reopen);
+  void add_filter_columns(FilterColumns& f);
   std::vector<double> state_doubles() const;
   std::vector<std::int64_t> state_integers() const;
   void restore_state(const std::vector<double>& d, const std::vector<std::int64_t>& n);
@@ -231,8 +224,7 @@ void chi2_group(const io::Group& parent, const std::string& name, const analysis
 
 }  // namespace
 
-void ResultsWriter::Impl::add_filter_columns(FilterColumns& f, bool reopen) {
-  (void)reopen;
+void ResultsWriter::Impl::add_filter_columns(FilterColumns& f) {
   const std::string r = "runs/" + f.name + "/";
   f.nees_mean = &cols->add<double>(r + "nees_mean", {}, "1", run_cols);
   for (int b = 0; b < analysis::kNumBlocks; ++b) {
@@ -324,7 +316,7 @@ void ResultsWriter::Impl::build(bool reopen) {
     const Ticks sp = series == Series::full_rate ? aiding : record;
     f.series_epochs = duration / sp;
     for (std::int64_t k = 0; k < f.series_epochs; ++k) f.series_t_s.push_back(to_seconds((k + 1) * sp));
-    add_filter_columns(f, reopen);
+    add_filter_columns(f);
     if (!reopen) {
       io::write_dataset(file, "timeseries/" + name + "/t_s", std::span<const double>(f.series_t_s), {}, "s");
     }
@@ -514,9 +506,7 @@ std::unique_ptr<ResultsWriter> ResultsWriter::create(const std::filesystem::path
   return std::unique_ptr<ResultsWriter>(new ResultsWriter(std::move(impl)));
 }
 
-std::unique_ptr<ResultsWriter> ResultsWriter::resume(const std::filesystem::path& path, const Campaign& campaign,
-                                                     const WriterInfo& info) {
-  (void)info;
+std::unique_ptr<ResultsWriter> ResultsWriter::resume(const std::filesystem::path& path, const Campaign& campaign) {
   auto impl = std::make_unique<Impl>();
   BusyTimer timer(impl->busy);
   impl->path = path.string();

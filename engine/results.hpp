@@ -52,8 +52,7 @@ class ResultsWriter {
                                                Series series = Series::record);
   /// Reopens a file for `--resume`. Throws ConfigError naming `--resume` if the file was
   /// made from another campaign (text, overrides) or has no consistent checkpoint.
-  static std::unique_ptr<ResultsWriter> resume(const std::filesystem::path& path, const Campaign& campaign,
-                                               const WriterInfo& info);
+  static std::unique_ptr<ResultsWriter> resume(const std::filesystem::path& path, const Campaign& campaign);
 
   ~ResultsWriter();
   ResultsWriter(const ResultsWriter&) = delete;

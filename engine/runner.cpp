@@ -24,7 +24,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunnerOptions& opti
   out.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
   std::unique_ptr<ResultsWriter> writer =
-      options.resume ? ResultsWriter::resume(options.output, campaign, options.info)
+      options.resume ? ResultsWriter::resume(options.output, campaign)
                      : ResultsWriter::create(options.output, campaign, options.info, options.overwrite);
   const std::uint64_t first = writer->next_run();
   if (options.resume && first >= campaign.runs) {

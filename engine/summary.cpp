@@ -91,7 +91,6 @@ ResultsSummary summarize_results(const std::filesystem::path& path) {
     }
     return out;
   };
-  static constexpr std::array<const char*, analysis::kNumBlocks> kUnits = {"m", "m/s", "rad", "m/s2", "rad/s", "1", "1"};
   for (const std::string name : {"radar", "egi"}) {
     if (!io::exists(f, "runs/" + name)) continue;
     FilterSummary fs;
@@ -100,7 +99,7 @@ ResultsSummary summarize_results(const std::filesystem::path& path) {
     for (std::size_t b = 0; b < analysis::kNumBlocks; ++b) {
       BlockSummary bs;
       bs.block = analysis::kBlockNames[b];
-      bs.units = kUnits[b];
+      bs.units = analysis::kBlockUnits[b];
       const auto rms = ok_only(rows<double>(f, r + "rms/" + bs.block, n));
       bs.rms_median = quantile(rms, 0.5);
       bs.rms_mean = mean(rms);

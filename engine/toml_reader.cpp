@@ -162,6 +162,10 @@ const toml::node* TableReader::find(std::string_view key) {
 
 bool TableReader::has(std::string_view key) const { return state_->table->contains(key); }
 
+const toml::node* TableReader::node(std::string_view key) { return find(key); }
+
+const toml::node* TableReader::peek(std::string_view key) const { return state_->table->get(key); }
+
 std::vector<std::string> TableReader::keys() const {
   std::vector<std::pair<toml::source_position, std::string>> found;
   for (auto&& [k, v] : *state_->table) found.emplace_back(v.source().begin, std::string(k.str()));

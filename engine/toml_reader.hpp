@@ -130,6 +130,13 @@ class TableReader {
   /// Whether `key` is present. Does not count as reading it.
   bool has(std::string_view key) const;
 
+  /// The raw value of `key` (nullptr if absent), counted as read: for values no getter here
+  /// reads (date-times, arrays of strings, `inf` written as text). Report a rule it breaks
+  /// with `fail()`.
+  const toml::node* node(std::string_view key);
+  /// The raw value of `key` (nullptr if absent), not counted as read.
+  const toml::node* peek(std::string_view key) const;
+
   /// Every key present, in file order. Does not count as reading them (for tables whose
   /// keys are data, e.g. dispersion targets: read each one, or `table()` it, as usual).
   std::vector<std::string> keys() const;

@@ -60,60 +60,17 @@ CampaignOutcome run(const Campaign& c, const fs::path& out, int threads, const s
   return run_campaign(c, o);
 }
 
-/// Every dataset path under `group`.
-void datasets_under(const io::File& f, const std::string& group, std::vector<std::string>& out) {
-  for (const std::string& name : io::child_names(io::Group::open(f, group))) {
-    const std::string p = group + "/" + name;
-    try {
-      (void)io::Group::open(f, p);
-      datasets_under(f, p, out);
-    } catch (const io::Hdf5Error&) {
-      out.push_back(p);
-    }
-  }
-}
-
-template <io::Element T>
-bool equal_as(const io::File& a, const io::File& b, const std::string& p) {
-  const auto x = io::read_dataset<T>(a, p);
-  const auto y = io::read_dataset<T>(b, p);
-  if (x.dims != y.dims) return false;
-  if constexpr (std::is_same_v<T, std::string>) {
-    return x.data == y.data;
-  } else {
-    return std::memcmp(x.data.data(), y.data.data(), x.data.size() * sizeof(T)) == 0;
-  }
-}
-
 /// Bit-for-bit equality of every dataset under `group` in both files; returns the paths that differ.
 std::vector<std::string> differences(const fs::path& pa, const fs::path& pb, const std::string& group) {
   const io::File a = io::File::open_read_only(pa);
   const io::File b = io::File::open_read_only(pb);
-  std::vector<std::string> pa_list, pb_list, diff;
-  datasets_under(a, group, pa_list);
-  datasets_under(b, group, pb_list);
-  if (pa_list != pb_list) diff.push_back(group + " (different dataset lists)");
-  for (const std::string& p : pa_list) {
-    if (!io::exists(b, p)) continue;
-    bool same = false;
-    try {
-      same = equal_as<double>(a, b, p);
-    } catch (const io::Hdf5Error&) {
-      try {
-        same = equal_as<std::int64_t>(a, b, p);
-      } catch (const io::Hdf5Error&) {
-        try {
-          same = equal_as<std::uint64_t>(a, b, p);
-        } catch (const io::Hdf5Error&) {
-          try {
-            same = equal_as<std::uint8_t>(a, b, p);
-          } catch (const io::Hdf5Error&) {
-            same = equal_as<std::string>(a, b, p);
-          }
-        }
-      }
+  const std::vector<std::string> in_a = io::dataset_paths(a, group), in_b = io::dataset_paths(b, group);
+  std::vector<std::string> diff;
+  if (in_a != in_b) diff.push_back(group + " (different dataset lists)");
+  for (const std::string& p : in_a) {
+    if (io::exists(b, p) && !io::datasets_identical(io::Dataset::open(a, p), io::Dataset::open(b, p))) {
+      diff.push_back(p);
     }
-    if (!same) diff.push_back(p);
   }
   return diff;
 }

@@ -763,3 +763,40 @@ TEST_F(Hdf5Test, H5pyReadsShapesDtypesAndUnitsWithNoNavmcCode) {
 }
 
 }  // namespace
+
+namespace navmc::io {
+namespace {
+
+TEST_F(Hdf5Test, DatasetPathsAndBitwiseComparison) {
+  // GIVEN two files with the same nested datasets, one differing in a single element
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<double> x = {1.0, nan, 3.0, 4.0};
+  std::vector<double> y = x;
+  y[3] = std::nextafter(4.0, 5.0);
+  const std::vector<std::string> s = {"ok", "diverged"};
+  const std::vector<std::uint8_t> flags = {0, 1};
+  for (const char* name : {"a.h5", "b.h5"}) {
+    File f = File::create(file(name), Overwrite::yes);
+    write_dataset(f, "runs/x", std::span<const double>(name[0] == 'a' ? x : y), {2, 2}, "m");
+    write_dataset(f, "runs/deep/s", std::span<const std::string>(s));
+    write_dataset(f, "runs/deep/flag", std::span<const std::uint8_t>(flags));
+    write_dataset(f, "other", std::span<const double>(x));
+  }
+  const File a = File::open_read_only(file("a.h5")), b = File::open_read_only(file("b.h5"));
+  // THEN the listing is recursive and in name order
+  EXPECT_EQ(dataset_paths(a, "runs"), (std::vector<std::string>{"/runs/deep/flag", "/runs/deep/s", "/runs/x"}));
+  // AND the comparison is bitwise (NaN equal to itself), per row and per dataset
+  const Dataset ax = Dataset::open(a, "runs/x"), bx = Dataset::open(b, "runs/x");
+  EXPECT_TRUE(rows_identical(ax, 0, bx, 0, 1));
+  EXPECT_FALSE(rows_identical(ax, 1, bx, 1, 1));
+  EXPECT_FALSE(datasets_identical(ax, bx));
+  EXPECT_TRUE(datasets_identical(Dataset::open(a, "runs/deep/s"), Dataset::open(b, "runs/deep/s")));
+  EXPECT_TRUE(datasets_identical(Dataset::open(a, "runs/deep/flag"), Dataset::open(b, "runs/deep/flag")));
+  EXPECT_FALSE(rows_identical(Dataset::open(a, "runs/deep/s"), 0, Dataset::open(b, "runs/deep/s"), 1, 1));
+  // AND datasets of different types or shapes are not identical
+  EXPECT_FALSE(datasets_identical(Dataset::open(a, "other"), ax));
+  EXPECT_FALSE(datasets_identical(Dataset::open(a, "runs/deep/flag"), Dataset::open(a, "runs/deep/s")));
+}
+
+}  // namespace
+}  // namespace navmc::io

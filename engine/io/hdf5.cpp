@@ -933,6 +933,63 @@ std::vector<std::string> child_names(const Container& parent) {
   return names;
 }
 
+std::vector<std::string> dataset_paths(const Container& parent, std::string_view group) {
+  const Group g = Group::open(parent, group);
+  std::vector<std::string> out;
+  for (const std::string& name : child_names(g)) {
+    const QuietErrors quiet;
+    const std::string path = join_path(g.path(), name);
+    const Hid obj = checked(H5Oopen(g.id(), name.c_str(), H5P_DEFAULT), Where{g.file_name(), path, "open member"});
+    if (H5Iget_type(obj.get()) == H5I_GROUP) {
+      for (std::string& p : dataset_paths(g, name)) out.push_back(std::move(p));
+    } else if (H5Iget_type(obj.get()) == H5I_DATASET) {
+      out.push_back(path);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+template <Element T>
+bool same_rows(const Dataset& a, std::size_t fa, const Dataset& b, std::size_t fb, std::size_t n) {
+  const Array<T> x = read_rows<T>(a, fa, n);
+  const Array<T> y = read_rows<T>(b, fb, n);
+  if (x.dims != y.dims) return false;
+  if constexpr (std::same_as<T, std::string>) {
+    return x.data == y.data;
+  } else {
+    return std::memcmp(x.data.data(), y.data.data(), x.data.size() * sizeof(T)) == 0;
+  }
+}
+
+}  // namespace
+
+bool rows_identical(const Dataset& a, std::size_t first_a, const Dataset& b, std::size_t first_b,
+                    std::size_t n_rows) {
+  const QuietErrors quiet;
+  const Hid ta = checked(H5Dget_type(a.id()), Where{a.file_name(), a.path(), "compare rows"});
+  const Hid tb = checked(H5Dget_type(b.id()), Where{b.file_name(), b.path(), "compare rows"});
+  const H5T_class_t cls = H5Tget_class(ta.get());
+  if (cls != H5Tget_class(tb.get())) return false;
+  if (cls == H5T_STRING) return same_rows<std::string>(a, first_a, b, first_b, n_rows);
+  if (H5Tequal(ta.get(), tb.get()) <= 0) return false;
+  if (matches_exactly<double>(ta.get())) return same_rows<double>(a, first_a, b, first_b, n_rows);
+  if (matches_exactly<float>(ta.get())) return same_rows<float>(a, first_a, b, first_b, n_rows);
+  if (matches_exactly<std::int64_t>(ta.get())) return same_rows<std::int64_t>(a, first_a, b, first_b, n_rows);
+  if (matches_exactly<std::uint64_t>(ta.get())) return same_rows<std::uint64_t>(a, first_a, b, first_b, n_rows);
+  if (matches_exactly<std::int32_t>(ta.get())) return same_rows<std::int32_t>(a, first_a, b, first_b, n_rows);
+  if (matches_exactly<std::uint8_t>(ta.get())) return same_rows<std::uint8_t>(a, first_a, b, first_b, n_rows);
+  fail(Where{a.file_name(), a.path(), "compare rows"}, "unsupported element type " + describe_type(ta.get()));
+}
+
+bool datasets_identical(const Dataset& a, const Dataset& b) {
+  const Dims da = a.dims(), db = b.dims();
+  if (da != db) return false;
+  if (da.empty()) fail(Where{a.file_name(), a.path(), "compare datasets"}, "scalar datasets are not compared");
+  return rows_identical(a, 0, b, 0, da[0]);
+}
+
 // ---- AppendableDataset ------------------------------------------------------------------------
 
 void AppendableConfig::validate() const {

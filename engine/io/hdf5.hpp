@@ -329,6 +329,19 @@ bool exists(const Container& parent, std::string_view path);
 /// Names of the direct children (groups and datasets) of `parent`, in name order.
 std::vector<std::string> child_names(const Container& parent);
 
+/// Absolute paths of every dataset below the group `group` (relative to `parent` or absolute),
+/// recursively, in name order.
+std::vector<std::string> dataset_paths(const Container& parent, std::string_view group);
+
+/// True if `n_rows` rows of `a` from `first_a` equal `n_rows` rows of `b` from `first_b` bit for
+/// bit: the same stored element type and row shape, the same bytes (NaN equals the same NaN),
+/// for strings the same text. Throws Hdf5Error if a row range is out of bounds.
+bool rows_identical(const Dataset& a, std::size_t first_a, const Dataset& b, std::size_t first_b,
+                    std::size_t n_rows);
+/// True if `a` and `b` have the same shape and every row is identical as above (not for scalar
+/// datasets: Hdf5Error).
+bool datasets_identical(const Dataset& a, const Dataset& b);
+
 // ---- Appendable datasets ------------------------------------------------------------------------
 
 /// Storage of an AppendableDataset.

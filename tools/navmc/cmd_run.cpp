@@ -6,7 +6,6 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -274,61 +273,17 @@ std::vector<std::string> split_lines(const std::string& s) {
   return out;
 }
 
-/// Every dataset path under `group` (recursively).
-void datasets_under(const io::File& f, const std::string& group, std::vector<std::string>& out) {
-  for (const std::string& name : io::child_names(io::Group::open(f, group))) {
-    const std::string p = group + "/" + name;
-    bool is_group = true;
-    try {
-      (void)io::Group::open(f, p);
-    } catch (const io::Hdf5Error&) {
-      is_group = false;
-    }
-    if (is_group) {
-      datasets_under(f, p, out);
-    } else {
-      out.push_back(p);
-    }
-  }
-}
-
-template <io::Element T>
-bool same_row(const io::File& a, std::size_t ra, const io::File& b, std::size_t rb, const std::string& p) {
-  const auto x = io::read_rows<T>(io::Dataset::open(a, p), ra, 1).data;
-  const auto y = io::read_rows<T>(io::Dataset::open(b, p), rb, 1).data;
-  if constexpr (std::is_same_v<T, std::string>) {
-    return x == y;
-  } else {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(T)) == 0;
-  }
-}
-
-/// Compares row `ra` of every /runs dataset of `a` with row `rb` of `b`, bit for bit.
+/// Compares row `ra` of every /runs dataset of `a` with row `rb` of `b`, bit for bit; returns
+/// the paths that differ.
 std::vector<std::string> differing_rows(const io::File& a, std::size_t ra, const io::File& b, std::size_t rb,
                                         std::size_t& compared) {
-  std::vector<std::string> paths, diff;
-  datasets_under(a, "/runs", paths);
+  const std::vector<std::string> paths = io::dataset_paths(a, "/runs");
   compared = paths.size();
+  std::vector<std::string> diff;
   for (const std::string& p : paths) {
-    bool same = false;
-    try {
-      same = same_row<double>(a, ra, b, rb, p);
-    } catch (const io::Hdf5Error&) {
-      try {
-        same = same_row<std::uint64_t>(a, ra, b, rb, p);
-      } catch (const io::Hdf5Error&) {
-        try {
-          same = same_row<std::int64_t>(a, ra, b, rb, p);
-        } catch (const io::Hdf5Error&) {
-          try {
-            same = same_row<std::uint8_t>(a, ra, b, rb, p);
-          } catch (const io::Hdf5Error&) {
-            same = same_row<std::string>(a, ra, b, rb, p);
-          }
-        }
-      }
+    if (!io::exists(b, p) || !io::rows_identical(io::Dataset::open(a, p), ra, io::Dataset::open(b, p), rb, 1)) {
+      diff.push_back(p);
     }
-    if (!same) diff.push_back(p);
   }
   return diff;
 }
