@@ -187,8 +187,9 @@ struct ResultsWriter::Impl {
 
   void build(bool reopen);
   void add_filter_columns(FilterColumns& f);
-  std::vector<double> state_doubles() const;
-  std::vector<std::int64_t> state_integers() const;
+  /// The statistics state: (sum, compensation) pairs in `d`; the status counts, the kept-series
+  /// count and each accumulator's counts and last runs in `n` (the order restore_state reads).
+  void state(std::vector<double>& d, std::vector<std::int64_t>& n) const;
   void restore_state(const std::vector<double>& d, const std::vector<std::int64_t>& n);
   void create_slots();
   void write_checkpoint();
@@ -323,33 +324,19 @@ void ResultsWriter::Impl::build(bool reopen) {
   }
 }
 
-std::vector<double> ResultsWriter::Impl::state_doubles() const {
-  std::vector<double> d;
-  for (const FilterColumns& f : filters) {
-    for (const auto& a : f.acc) {
-      const auto st = a.state();
-      d.insert(d.end(), st.sums.begin(), st.sums.end());
-    }
-    const auto st = f.env->state();
+void ResultsWriter::Impl::state(std::vector<double>& d, std::vector<std::int64_t>& n) const {
+  d.clear();
+  n = {static_cast<std::int64_t>(counts.ok), static_cast<std::int64_t>(counts.diverged),
+       static_cast<std::int64_t>(counts.failed), static_cast<std::int64_t>(kept)};
+  const auto put = [&](const auto& st) {
     d.insert(d.end(), st.sums.begin(), st.sums.end());
-  }
-  return d;
-}
-
-std::vector<std::int64_t> ResultsWriter::Impl::state_integers() const {
-  std::vector<std::int64_t> n = {static_cast<std::int64_t>(counts.ok), static_cast<std::int64_t>(counts.diverged),
-                                 static_cast<std::int64_t>(counts.failed), static_cast<std::int64_t>(kept)};
-  for (const FilterColumns& f : filters) {
-    for (const auto& a : f.acc) {
-      const auto st = a.state();
-      n.insert(n.end(), st.count.begin(), st.count.end());
-      n.insert(n.end(), st.last_run.begin(), st.last_run.end());
-    }
-    const auto st = f.env->state();
     n.insert(n.end(), st.count.begin(), st.count.end());
     n.insert(n.end(), st.last_run.begin(), st.last_run.end());
+  };
+  for (const FilterColumns& f : filters) {
+    for (const auto& a : f.acc) put(a.state());
+    put(f.env->state());
   }
-  return n;
 }
 
 void ResultsWriter::Impl::restore_state(const std::vector<double>& d, const std::vector<std::int64_t>& n) {
@@ -390,8 +377,9 @@ void ResultsWriter::Impl::restore_state(const std::vector<double>& d, const std:
 }
 
 void ResultsWriter::Impl::create_slots() {
-  const auto d = state_doubles();
-  const auto n = state_integers();
+  std::vector<double> d;
+  std::vector<std::int64_t> n;
+  state(d, n);
   for (int s = 0; s < 2; ++s) {
     const io::Group g = io::Group::create(file, "checkpoint/slot" + std::to_string(s));
     io::write_dataset(g, "doubles", std::span<const double>(d));
@@ -404,8 +392,9 @@ void ResultsWriter::Impl::write_checkpoint() {
   cols->flush();
   const int s = slot == 0 ? 1 : 0;
   const io::Group g = io::Group::open(file, "checkpoint/slot" + std::to_string(s));
-  const auto d = state_doubles();
-  const auto n = state_integers();
+  std::vector<double> d;
+  std::vector<std::int64_t> n;
+  state(d, n);
   io::overwrite_dataset(io::Dataset::open(g, "doubles"), std::span<const double>(d));
   io::overwrite_dataset(io::Dataset::open(g, "integers"), std::span<const std::int64_t>(n));
   io::write_attribute(g, "runs_committed", next);

@@ -127,19 +127,24 @@ class Plotter:
             scale, unit, title, axes = DISPLAY[b]
             err = g[f"error/{b}"][row] * scale
             sig3 = 3.0 * g[f"sigma/{b}"][row] * scale
-            fig, ax = plt.subplots(3, 1, sharex=True, figsize=(8, 7.5))
-            for j in range(3):
-                a = ax[j]
-                a.plot(t, err[:, j], color="tab:blue", lw=1, label="error")
-                a.plot(t, sig3[:, j], "r--", lw=1, label="±3σ (filter P)")
-                a.plot(t, -sig3[:, j], "r--", lw=1)
-                a.set_ylabel(f"{axes[j]} [{unit}]")
-                a.grid(True, alpha=0.3)
-            ax[0].legend(fontsize=8, loc="upper right")
-            ax[-1].set_xlabel("time [s]")
-            self.suptitle(fig, f"{title} and ±3σ, run {run}{status}")
-            fig.tight_layout()
-            self.save(fig, f"run{run}_{b}")
+            self.three_axes(t, [(err, "error", dict(color="tab:blue")),
+                                (sig3, "±3σ (filter P)", dict(ls="--", color="r")),
+                                (-sig3, None, dict(ls="--", color="r"))],
+                            axes, unit, f"{title} and ±3σ, run {run}{status}", f"run{run}_{b}")
+
+    def three_axes(self, t, curves, axes, unit, title, name):
+        """One figure of three stacked axes; curves are (data (T, 3), label or None, style)."""
+        fig, ax = plt.subplots(3, 1, sharex=True, figsize=(8, 7.5))
+        for j in range(3):
+            for data, label, style in curves:
+                ax[j].plot(t, data[:, j], lw=1, label=label, **style)
+            ax[j].set_ylabel(f"{axes[j]} [{unit}]")
+            ax[j].grid(True, alpha=0.3)
+        ax[0].legend(fontsize=8, loc="upper right")
+        ax[-1].set_xlabel("time [s]")
+        self.suptitle(fig, title)
+        fig.tight_layout()
+        self.save(fig, name)
 
     # ---- Monte Carlo statistics ------------------------------------------------------------
 
@@ -163,18 +168,9 @@ class Plotter:
             scale, unit, title, axes = DISPLAY[b]
             rms = g[f"rms/{b}"][()] * scale
             m3 = g[f"mean_3sigma/{b}"][()] * scale
-            fig, ax = plt.subplots(3, 1, sharex=True, figsize=(8, 7.5))
-            for j in range(3):
-                a = ax[j]
-                a.plot(t, rms[:, j], color="tab:blue", lw=1, label="Monte Carlo RMS error")
-                a.plot(t, m3[:, j], "r--", lw=1, label="mean 3σ (filter P)")
-                a.set_ylabel(f"{axes[j]} [{unit}]")
-                a.grid(True, alpha=0.3)
-            ax[0].legend(fontsize=8, loc="upper right")
-            ax[-1].set_xlabel("time [s]")
-            self.suptitle(fig, f"{title}: RMS over {nruns} runs vs mean 3σ")
-            fig.tight_layout()
-            self.save(fig, f"mc_{b}")
+            self.three_axes(t, [(rms, "Monte Carlo RMS error", dict(color="tab:blue")),
+                                (m3, "mean 3σ (filter P)", dict(ls="--", color="r"))],
+                            axes, unit, f"{title}: RMS over {nruns} runs vs mean 3σ", f"mc_{b}")
 
     @staticmethod
     def chi2_axes(a, t, grp, name):
