@@ -38,7 +38,9 @@ add_library(navmc_aircraft
   aircraft/f16_model.cpp
   aircraft/f16_trim.cpp
   aircraft/dryden.cpp
-  aircraft/vibration.cpp)
+  aircraft/vibration.cpp
+  aircraft/six_dof.cpp
+  aircraft/flight_trim.cpp)
 target_link_libraries(navmc_aircraft PUBLIC navmc_earth)
 navmc_target_options(navmc_aircraft)
 

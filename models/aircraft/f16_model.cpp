@@ -187,36 +187,33 @@ void Params::validate() const {
   require(finite(h_eng_kgm2ps), "h_eng_kgm2ps", h_eng_kgm2ps, "must be finite");
 }
 
-Derivative derivative(const State& xs, const Controls& us, const Params& ps) {
+namespace {
+
+/// The book's coefficients, forces and moments in book units (ft, lbf, deg) for the air-relative
+/// speed vt [ft/s], angles [rad], body rates [rad/s] and altitude [ft].
+struct BookLoads {
+  double ax = 0, ay = 0, az = 0;        ///< [ft/s^2] specific force, body axes
+  double roll = 0, pitch = 0, yaw = 0;  ///< [ft lbf] moments
+  double pow_dot = 0, cpow = 0, thrust = 0;
+  book::Adc air;
+};
+
+BookLoads book_loads(double vt, double alpha_rad, double beta_rad, double p, double q, double r, double alt,
+                     double power_pct, const Controls& us, const Params& ps) {
   using namespace data;
-  // ---- SI -> book units, once ----
-  const double vt = xs.vt_mps / kFt_m;            // [ft/s]
-  const double alt = xs.h_m / kFt_m;              // [ft]
-  const double alpha_deg = xs.alpha_rad * kDegPerRad;
-  const double beta_deg = xs.beta_rad * kDegPerRad;
+  const double alpha_deg = alpha_rad * kDegPerRad;
+  const double beta_deg = beta_rad * kDegPerRad;
   const double el = us.elevator_rad * kDegPerRad;   // [deg]
   const double ail = us.aileron_rad * kDegPerRad;   // [deg]
   const double rdr = us.rudder_rad * kDegPerRad;    // [deg]
   const double rm = kSlug_kg / ps.mass_kg;          // [1/slug]
-  const double jx = ps.jx_kgm2 / kSlugFt2_kgm2, jy = ps.jy_kgm2 / kSlugFt2_kgm2;
-  const double jz = ps.jz_kgm2 / kSlugFt2_kgm2, jxz = ps.jxz_kgm2 / kSlugFt2_kgm2;
-  const double heng = ps.h_eng_kgm2ps / kSlugFt2_kgm2;  // [slug ft^2/s]
-  const double p = xs.p_rps, q = xs.q_rps, r = xs.r_rps;
-  const double g = kG0_ftps2;
 
-  // Inertia combinations (book: XPQ, XQR, ZPQ, YPR, GAM)
-  const double jxz2 = jxz * jxz;
-  const double xpq = jxz * (jx - jy + jz);
-  const double gam = jx * jz - jxz2;
-  const double xqr = jz * (jz - jy) + jxz2;
-  const double zpq = (jx - jy) * jx + jxz2;
-  const double ypr = jz - jx;
-
+  BookLoads o;
   // ---- atmosphere and engine ----
-  const book::Adc air = book::adc(vt, alt);
-  const double cpow = book::tgear(us.throttle);
-  const double pow_dot = book::pdot(xs.power_pct, cpow);
-  const double thrust = book::thrust_lbf(xs.power_pct, alt, air.mach);  // [lbf]
+  o.air = book::adc(vt, alt);
+  o.cpow = book::tgear(us.throttle);
+  o.pow_dot = book::pdot(power_pct, o.cpow);
+  o.thrust = book::thrust_lbf(power_pct, alt, o.air.mach);  // [lbf]
 
   // ---- aerodynamic coefficients (book units: deg) ----
   double cxt = book::cx(alpha_deg, el);
@@ -243,6 +240,67 @@ Derivative derivative(const State& xs, const Controls& us, const Params& ps) {
   cmt += cq * d(kDampCmq) + czt * (kXcgRef - ps.xcg);
   cnt += b2v * (d(kDampCnr) * r + d(kDampCnp) * p) - cyt * (kXcgRef - ps.xcg) * kCbar_ft / kB_ft;
 
+  const double qs = o.air.qbar_psf * kS_ft2;
+  const double qsb = qs * kB_ft;
+  const double rmqs = rm * qs;
+  o.ax = rm * (qs * cxt + o.thrust);  // [ft/s^2] specific force, body x
+  o.ay = rmqs * cyt;
+  o.az = rmqs * czt;
+  o.roll = qsb * clt;
+  o.pitch = qs * kCbar_ft * cmt;
+  o.yaw = qsb * cnt;
+  return o;
+}
+
+}  // namespace
+
+Loads loads(const Vec3& v_air_b, const Vec3& omega_air_b, double h_m, double power_pct, const Controls& u,
+            const Params& params) {
+  const double vt_m = v_air_b.norm();
+  const double alpha = std::atan2(v_air_b.z(), v_air_b.x());
+  const double beta = std::asin(v_air_b.y() / vt_m);
+  const BookLoads b = book_loads(vt_m / kFt_m, alpha, beta, omega_air_b.x(), omega_air_b.y(), omega_air_b.z(),
+                                 h_m / kFt_m, power_pct, u, params);
+  Loads o;
+  o.f_b_mps2 = Vec3(b.ax, b.ay, b.az) * kFt_m;
+  o.moment_b_nm = Vec3(b.roll, b.pitch, b.yaw) * (kLbf_N * kFt_m);
+  o.power_dot = b.pow_dot;
+  o.power_cmd_pct = b.cpow;
+  o.thrust_n = b.thrust * kLbf_N;
+  o.mach = b.air.mach;
+  o.qbar_pa = b.air.qbar_psf * kPsf_Pa;
+  o.vt_mps = vt_m;
+  o.alpha_rad = alpha;
+  o.beta_rad = beta;
+  return o;
+}
+
+Derivative derivative(const State& xs, const Controls& us, const Params& ps) {
+  using namespace data;
+  // ---- SI -> book units, once ----
+  const double vt = xs.vt_mps / kFt_m;            // [ft/s]
+  const double alt = xs.h_m / kFt_m;              // [ft]
+  const double jx = ps.jx_kgm2 / kSlugFt2_kgm2, jy = ps.jy_kgm2 / kSlugFt2_kgm2;
+  const double jz = ps.jz_kgm2 / kSlugFt2_kgm2, jxz = ps.jxz_kgm2 / kSlugFt2_kgm2;
+  const double heng = ps.h_eng_kgm2ps / kSlugFt2_kgm2;  // [slug ft^2/s]
+  const double p = xs.p_rps, q = xs.q_rps, r = xs.r_rps;
+  const double g = kG0_ftps2;
+
+  // Inertia combinations (book: XPQ, XQR, ZPQ, YPR, GAM)
+  const double jxz2 = jxz * jxz;
+  const double xpq = jxz * (jx - jy + jz);
+  const double gam = jx * jz - jxz2;
+  const double xqr = jz * (jz - jy) + jxz2;
+  const double zpq = (jx - jy) * jx + jxz2;
+  const double ypr = jz - jx;
+
+  const BookLoads b = book_loads(vt, xs.alpha_rad, xs.beta_rad, p, q, r, alt, xs.power_pct, us, ps);
+  const book::Adc& air = b.air;
+  const double thrust = b.thrust;
+  const double cpow = b.cpow;
+  const double pow_dot = b.pow_dot;
+  const double ax = b.ax, ay = b.ay, az = b.az;
+
   // ---- force equations (body axes, then wind-axis variables) ----
   const double cbta = std::cos(xs.beta_rad);
   const double u = vt * std::cos(xs.alpha_rad) * cbta;
@@ -251,14 +309,8 @@ Derivative derivative(const State& xs, const Controls& us, const Params& ps) {
   const double sth = std::sin(xs.theta_rad), cth = std::cos(xs.theta_rad);
   const double sph = std::sin(xs.phi_rad), cph = std::cos(xs.phi_rad);
   const double spsi = std::sin(xs.psi_rad), cpsi = std::cos(xs.psi_rad);
-  const double qs = air.qbar_psf * kS_ft2;
-  const double qsb = qs * kB_ft;
-  const double rmqs = rm * qs;
   const double gcth = g * cth;
   const double qsph = q * sph;
-  const double ax = rm * (qs * cxt + thrust);  // [ft/s^2] specific force, body x
-  const double ay = rmqs * cyt;
-  const double az = rmqs * czt;
   const double udot = r * v - q * w - g * sth + ax;
   const double vdot = p * w - r * u + gcth * sph + ay;
   const double wdot = q * u - p * v + gcth * cph + az;
@@ -277,9 +329,7 @@ Derivative derivative(const State& xs, const Controls& us, const Params& ps) {
   xd.psi_rad = (qsph + r * cph) / cth;
 
   // moments
-  const double roll = qsb * clt;
-  const double pitch = qs * kCbar_ft * cmt;
-  const double yaw = qsb * cnt;
+  const double roll = b.roll, pitch = b.pitch, yaw = b.yaw;
   const double pq = p * q, qr = q * r, qhx = q * heng;
   xd.p_rps = (xpq * pq - xqr * qr + jz * roll + jxz * (yaw + qhx)) / gam;
   xd.q_rps = (ypr * p * r - jxz * (p * p - r * r) + pitch - r * heng) / jy;

@@ -100,6 +100,27 @@ struct Derivative {
   double power_cmd_pct = 0.0;  ///< [%] commanded power TGEAR(throttle)
 };
 
+/// The forces and moments of the book's model at the CG, for a rigid body whose equations are
+/// written elsewhere (six_dof.hpp): the same tables, build-up, engine and ADC as derivative().
+struct Loads {
+  Vec3 f_b_mps2 = Vec3::Zero();   ///< [m/s^2] specific force (aero + thrust) / mass, body axes
+  Vec3 moment_b_nm = Vec3::Zero();///< [N m] aerodynamic moment about the CG (roll, pitch, yaw), body axes
+  double power_dot = 0.0;         ///< [%/s] dP/dt
+  double power_cmd_pct = 0.0;     ///< [%] TGEAR(throttle)
+  double thrust_n = 0.0;          ///< [N]
+  double mach = 0.0;              ///< [-]
+  double qbar_pa = 0.0;           ///< [Pa]
+  double vt_mps = 0.0;            ///< [m/s] |v_air_b|
+  double alpha_rad = 0.0;         ///< [rad] atan2(w, u)
+  double beta_rad = 0.0;          ///< [rad] asin(v / V_T)
+};
+
+/// The loads at air-relative velocity v_air_b [m/s] (body axes, |v| > 0, u != 0 or w != 0),
+/// body rate relative to the air omega_air_b [rad/s], altitude h_m [m] and engine power
+/// [%]. No heap allocation.
+Loads loads(const Vec3& v_air_b_mps, const Vec3& omega_air_b_rps, double h_m, double power_pct,
+            const Controls& u, const Params& params);
+
 /// The book's state-derivative subroutine F. No heap allocation; does not validate `params`
 /// (call Params::validate() once). Requires vt_mps > 0 and cos(theta) != 0, cos(alpha) cos(beta)
 /// != 0 (the equations divide by them); results are non-finite otherwise.

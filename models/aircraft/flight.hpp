@@ -1,0 +1,111 @@
+#pragma once
+/// @file flight.hpp
+/// One flight of the 6-DOF F-16: trim (still air, then in the steady wind), waypoint guidance
+/// and autopilot, steady wind plus Dryden turbulence, integrated with RK4 at the dynamics
+/// rate, and the truth of the centre of gravity at the truth rate by the RK4 dense output
+/// (six_dof.hpp) — the paper's §2.5 simulator.
+///
+/// Order of a dynamics step k (t_k = k h, h = 1 / dynamics_rate_hz):
+///  1. the gust of step k: DrydenTurbulence::step(V_T at t_k, h_agl at t_k) → linear gusts in
+///     NED (through the body attitude at t_k, gust_to_body and C_b_n) and rotary gusts in body
+///     axes; w_n = steady wind + linear gust; both are held over the step;
+///  2. the air data at t_k in that air, and the autopilot's controls, held over the step;
+///  3. one RK4 step of the 6-DOF equations; the truth samples in [t_k, t_k+1) come from its
+///     dense output (truth_rate_hz must be a whole multiple of dynamics_rate_hz).
+/// The turbulence stream is (seed, run, wind, instance 0): a flight is a pure function of the
+/// configuration, the seed and the run.
+///
+/// Trim (the paper's order): first the book trim in still air (f16::trim) at the start's
+/// airspeed, height and flight-path angle (relative to the air), wings level; then the steady
+/// state in the wind: a steady uniform wind leaves the air-relative motion unchanged, so the
+/// same controls and aerodynamic angles hold, the heading is turned by the wind-correction
+/// angle so that the ground track is the start's course (sin WCA = −w_cross / V_h with
+/// V_h = V_T cos γ), and the Earth-relative velocity is the air velocity plus the wind.
+/// The residual of that steady state on the WGS-84 model (the Earth-rate and transport terms
+/// the flat-Earth trim leaves out, ≈ 2 ω_ie V ≈ 0.03 m/s² at 200 m/s) is reported; the
+/// autopilot's integrators absorb it.
+
+#include <cstdint>
+#include <vector>
+
+#include "aircraft/autopilot.hpp"
+#include "aircraft/dryden.hpp"
+#include "aircraft/f16_trim.hpp"
+#include "aircraft/six_dof.hpp"
+#include "aircraft/truth.hpp"
+#include "core/time.hpp"
+
+namespace navmc::aircraft {
+
+struct FlightStart {
+  earth::Lla pos;               ///< [rad, rad, m] geodetic start of the CG
+  double course_rad = 0.0;      ///< [rad] ground track from north, east positive
+  double airspeed_mps = 200.0;  ///< [m/s] true airspeed
+  double gamma_rad = 0.0;       ///< [rad] air-relative flight-path angle, climb positive
+};
+
+struct WindConfig {
+  Vec3 steady_n_mps = Vec3::Zero();  ///< [m/s] air velocity relative to the Earth, NED (a wind from the west is [0, +w, 0])
+  DrydenConfig turbulence;           ///< level off = no turbulence
+  double ground_height_m = 0.0;      ///< [m] terrain height above the ellipsoid (h_agl = h − this)
+};
+
+struct FlightConfig {
+  FlightStart start;
+  std::vector<Waypoint> route;
+  WindConfig wind;
+  f16::Params params;              ///< book mass properties and xcg (0.35)
+  AutopilotConfig autopilot;
+  double dynamics_rate_hz = 50.0;  ///< [Hz] RK4 rate, a divisor of truth_rate_hz
+  double truth_rate_hz = 100.0;    ///< [Hz] truth (IMU) sample rate
+
+  /// Throws ConfigError naming the field (`start.airspeed_mps`, `route[2].pos`, `dynamics_rate_hz`, ...).
+  void validate() const;
+};
+
+/// The two trims of the paper's order.
+struct WindTrim {
+  f16::TrimResult still_air;       ///< the book trim at the start (no wind)
+  RigidBodyState initial;          ///< the steady state in the wind, at the start
+  f16::Controls controls;          ///< its controls (= still_air.u)
+  double heading_rad = 0.0;        ///< [rad] body heading (course + wind-correction angle)
+  double wind_correction_rad = 0.0;///< [rad]
+  double ground_speed_mps = 0.0;   ///< [m/s]
+  /// [-] book-weighted cost (f16_trim.hpp) of the 6-DOF rates of `initial` in the steady wind:
+  /// V_T', α', β' from the air-relative motion, p', q', r' as ω_ib_b'.
+  double residual = 0.0;
+};
+
+/// The steady state at `start` in the steady wind (see the file notes). Throws f16::TrimError
+/// for an untrimmable start, ConfigError for a bad field.
+WindTrim trim_in_wind(const FlightStart& start, const Vec3& wind_n, const f16::Params& params);
+
+/// One row of the dynamics-rate log (at t_k, before the step).
+struct FlightLogRow {
+  double t_s = 0.0;
+  f16::Controls controls;
+  double vt_mps = 0.0, alpha_rad = 0.0, beta_rad = 0.0, an_g = 0.0;
+  Vec3 euler_rad = Vec3::Zero();   ///< [rad] roll, pitch, yaw
+  Vec3 gust_n_mps = Vec3::Zero();  ///< [m/s] the linear gust, NED
+};
+
+struct FlightResult {
+  WindTrim trim;
+  std::vector<TruthSample> body;         ///< the CG at the truth rate, k = 0 … N
+  std::vector<double> w_gust_mps;        ///< [m/s] vertical gust (body z) held at each truth sample (vibration input), N + 1
+  std::vector<FlightLogRow> log;         ///< one row per dynamics step
+  std::vector<WaypointPass> passes;
+  ControlUsage usage;
+  bool route_complete = false;
+};
+
+/// Flies `duration` (a whole number of dynamics steps, > 0). Throws ConfigError (bad
+/// configuration), f16::TrimError (untrimmable start) or ModelError-like std::runtime_error
+/// naming the time if the flight leaves the model's domain (V_T ≤ 0, non-finite state).
+FlightResult fly(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::uint64_t run);
+
+/// The paper's §2.6 route (Seoul, 10,000 ft, gentle climb, left/right weave, north): the start
+/// and the waypoints (see flight.cpp for the numbers and their reading of the paper's Fig. 11).
+FlightConfig paper_route();
+
+}  // namespace navmc::aircraft
