@@ -545,7 +545,8 @@ TEST(SensorMount, PositionOffsetIsTheLeverArmInNed) {
   // lat/lon ≈ 1.1e-16 rad · 6.4e6 m ≈ 7e-10 m; the sensor goes ECEF → LLA and the check goes
   // back to ECEF for both points, so a few 1e-9 m (measured up to 1.7e-9 m).
   constexpr double kPosTol_m = 5e-9;
-  for (const Vec3& l : {Vec3(6.2, 0.0, 0.4), Vec3(-12.0, 3.0, -1.5), Vec3(0.0, 0.0, 25.0)}) {
+  // (The last lever arm, 900 m, is near the 1 km limit of the small-offset series in sensor_pva.)
+  for (const Vec3& l : {Vec3(6.2, 0.0, 0.4), Vec3(-12.0, 3.0, -1.5), Vec3(0.0, 0.0, 25.0), Vec3(600.0, -500.0, 400.0)}) {
     for (const att::Euler321 e : {att::Euler321{0.0, 0.0, 0.0}, att::Euler321{0.5, -0.3, 2.0},
                                   att::Euler321{-1.2, 1.4, -2.5}}) {
       earth::Pva b;

@@ -85,16 +85,17 @@ Vec3 omega_nb_b_of(const RigidBodyState& x) {
 RigidBodyRates six_dof_rates(const RigidBodyState& x, const f16::Controls& u, const AirMotion& air,
                              const f16::Params& params) {
   const EarthTerms e = earth_terms(x.pos, x.v_eb_n);
-  const Quat q_n_b = x.q_b_n.conjugate();
-  const Vec3 omega_ie_b = q_n_b * e.omega_ie_n;
-  const Vec3 omega_en_b = q_n_b * e.omega_en_n;
+  // One rotation matrix for the four resolutions (the stage quaternions are unit to O(h^5)).
+  const Mat3 C_b_n = x.q_b_n.toRotationMatrix();
+  const Vec3 omega_ie_b = C_b_n.transpose() * e.omega_ie_n;
+  const Vec3 omega_en_b = C_b_n.transpose() * e.omega_en_n;
   const Vec3 omega_eb_b = x.omega_ib_b - omega_ie_b;
-  const Vec3 v_air_b = q_n_b * (x.v_eb_n - air.wind_n);
+  const Vec3 v_air_b = C_b_n.transpose() * (x.v_eb_n - air.wind_n);
   const f16::Loads l = f16::loads(v_air_b, omega_eb_b - air.omega_gust_b, x.pos.h, x.power_pct, u, params);
 
   RigidBodyRates r;
   r.lla_dot = Vec3(x.v_eb_n.x() / e.rn_h, x.v_eb_n.y() / (e.re_h * e.cos_lat), -x.v_eb_n.z());
-  r.a_eb_n = x.q_b_n * l.f_b_mps2 + e.g_n - (2.0 * e.omega_ie_n + e.omega_en_n).cross(x.v_eb_n);
+  r.a_eb_n = C_b_n * l.f_b_mps2 + e.g_n - (2.0 * e.omega_ie_n + e.omega_en_n).cross(x.v_eb_n);
   r.omega_nb_b = omega_eb_b - omega_en_b;
   r.q_dot = quat_rate(x.q_b_n, r.omega_nb_b);
   r.omega_dot_ib_b = angular_acceleration(x.omega_ib_b, l.moment_b_nm, params);

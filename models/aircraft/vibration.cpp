@@ -8,10 +8,15 @@
 
 namespace navmc::aircraft {
 
+/// [1/(m s)] Vertical-gust forcing of the first bending mode: 0.5 ω² per m/s, so that the
+/// quasi-static gust load of a 1 m/s vertical gust bends the nose by 0.5 of the mode's random
+/// RMS (0.75 mm) — an assumption like the rest of the preset.
+constexpr double kNoseBendingGustGain = 0.5 * (2.0 * 3.14159265358979323846 * 7.0) * (2.0 * 3.14159265358979323846 * 7.0);
+
 VibrationConfig VibrationConfig::nose_preset() {
   VibrationConfig c;
   c.num_modes = 3;
-  c.modes[0] = {7.0, 0.03, Vec3(0.0, 0.0, 1.5e-3), Vec3(0.0, 0.3e-3, 0.0), 0.0};
+  c.modes[0] = {7.0, 0.03, Vec3(0.0, 0.0, 1.5e-3), Vec3(0.0, 0.3e-3, 0.0), kNoseBendingGustGain};
   c.modes[1] = {9.0, 0.03, Vec3(0.0, 1.0e-3, 0.0), Vec3(0.0, 0.0, 0.2e-3), 0.0};
   c.modes[2] = {23.0, 0.05, Vec3(0.0, 0.0, 0.3e-3), Vec3::Zero(), 0.0};
   return c;

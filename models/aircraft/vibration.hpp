@@ -53,7 +53,8 @@ struct VibrationConfig {
 
   /// A nose-cone preset for a fighter (assumption, not from the paper, whose Fig. 10 shows the
   /// displacement but gives no numbers): first fuselage vertical bending at 7 Hz (ζ 0.03,
-  /// 1.5 mm RMS vertical, 0.3 mrad pitch), lateral bending at 9 Hz (ζ 0.03, 1 mm, 0.2 mrad yaw),
+  /// 1.5 mm RMS vertical, 0.3 mrad pitch; also forced by the vertical gust with the gain
+  /// 0.5 ω² per m/s, a 1 m/s gust's quasi-static load bending it by 0.75 mm), lateral bending at 9 Hz (ζ 0.03, 1 mm, 0.2 mrad yaw),
   /// a radome/local mode at 23 Hz (ζ 0.05, 0.3 mm vertical).
   static VibrationConfig nose_preset();
   /// Throws ConfigError naming `modes[i].<field>` unless 0 <= num_modes <= kMaxModes, each

@@ -4,6 +4,7 @@
 
 #include "core/attitude.hpp"
 #include "core/error.hpp"
+#include "earth/wgs84.hpp"
 
 namespace navmc::nav {
 namespace {
@@ -30,6 +31,46 @@ Vec3 omega_eb_b(const earth::Pva& body, const Vec3& omega_nb_b) {
   return omega_nb_b + body.q_b_n.conjugate() * earth::omega_en_n(body.pos, body.v_eb_n);
 }
 
+namespace {
+
+struct SinCos {
+  double s = 0.0, c = 1.0;
+};
+
+/// sin and cos of x + d from those of x, for |d| < 2e-4 rad (a lever arm under 1 km on the
+/// Earth): the series of sin d and cos d to d^5 and d^4 leave < 1e-24.
+SinCos add_small(const SinCos& x, double d) {
+  const double d2 = d * d;
+  const double sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+  const double cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0);
+  return {x.s * cd + x.c * sd, x.c * cd - x.s * sd};
+}
+
+/// C_n_e from the sines and cosines of latitude and longitude.
+Mat3 C_n_e_of(const SinCos& lat, const SinCos& lon) {
+  Mat3 C;  // columns: north, east, down in ECEF
+  C << -lat.s * lon.c, -lon.s, -lat.c * lon.c,
+       -lat.s * lon.s, lon.c, -lat.c * lon.s,
+       lat.c, 0.0, -lat.s;
+  return C;
+}
+
+/// ECEF position and the radii of curvature at (lat, lon, h) from the sines and cosines.
+struct Geodetic {
+  Vec3 r_e;
+  double rn = 0.0, re = 0.0;  ///< [m] R_N and R_E (without h)
+};
+Geodetic geodetic(const SinCos& lat, const SinCos& lon, double h) {
+  const double inv_d = 1.0 / std::sqrt(1.0 - wgs84::kE2 * lat.s * lat.s);
+  Geodetic g;
+  g.re = wgs84::kA_m * inv_d;
+  g.rn = wgs84::kA_m * (1.0 - wgs84::kE2) * inv_d * inv_d * inv_d;
+  g.r_e = Vec3((g.re + h) * lat.c * lon.c, (g.re + h) * lat.c * lon.s, (g.re * (1.0 - wgs84::kE2) + h) * lat.s);
+  return g;
+}
+
+}  // namespace
+
 earth::Pva sensor_pva(const earth::Pva& body, const Vec3& omega_nb_b, const SensorMount& m) {
   earth::Pva s;
   if (m.lever_arm_b.isZero(0.0)) {
@@ -38,14 +79,38 @@ earth::Pva sensor_pva(const earth::Pva& body, const Vec3& omega_nb_b, const Sens
     s.q_b_n = (body.q_b_n * m.q_s_b).normalized();
     return s;
   }
-  const Mat3 C_n_e_b = earth::C_n_e(body.pos.lat, body.pos.lon);
-  const Vec3 l_n = body.q_b_n * m.lever_arm_b;                           // C_b_n l_b
-  // Position, exact through ECEF: r_es_e = r_eb_e + C_n_e C_b_n l_b.
-  s.pos = earth::lla_from_ecef(earth::ecef_from_lla(body.pos) + C_n_e_b * l_n);
-  // Velocity in n(b): v_eb_n + C_b_n (ω_eb_b × l_b).
-  const Vec3 v_nb = body.v_eb_n + body.q_b_n * omega_eb_b(body, omega_nb_b).cross(m.lever_arm_b);
+  // Position, exact through ECEF: r_es_e = r_eb_e + C_n_e C_b_n l_b. The geodetic coordinates
+  // of r_es_e are found from the curvilinear small-offset map (error ~|l|^2/R ~ 1e-5 m) and one
+  // correction with the same map at that estimate (error ~1e-5 |l|/R, below 1e-15 m); this
+  // needs two sincos instead of the closed-form inversion's cbrt, five square roots and two
+  // atan2 (a quarter of the cost, tests/nav_sources_test.cpp compares it with GeographicLib).
+  const SinCos lat_b{std::sin(body.pos.lat), std::cos(body.pos.lat)};
+  const SinCos lon_b{std::sin(body.pos.lon), std::cos(body.pos.lon)};
+  const Geodetic gb = geodetic(lat_b, lon_b, body.pos.h);
+  const Mat3 C_n_e_b = C_n_e_of(lat_b, lon_b);
+  const Mat3 C_b_n = body.q_b_n.toRotationMatrix();
+  const Vec3 l_n = C_b_n * m.lever_arm_b;
+  const Vec3 r_s = gb.r_e + C_n_e_b * l_n;
+  double dlat = l_n.x() / (gb.rn + body.pos.h);
+  double dlon = l_n.y() / ((gb.re + body.pos.h) * lat_b.c);
+  double h_s = body.pos.h - l_n.z();
+  {
+    const SinCos lat_s = add_small(lat_b, dlat), lon_s = add_small(lon_b, dlon);
+    const Geodetic gs = geodetic(lat_s, lon_s, h_s);
+    const Vec3 d_n = C_n_e_of(lat_s, lon_s).transpose() * (r_s - gs.r_e);
+    dlat += d_n.x() / (gs.rn + h_s);
+    dlon += d_n.y() / ((gs.re + h_s) * lat_s.c);
+    h_s -= d_n.z();
+  }
+  s.pos = {body.pos.lat + dlat, body.pos.lon + dlon, h_s};
+  // Velocity in n(b): v_eb_n + C_b_n (ω_eb_b × l_b), ω_eb_b = ω_nb_b + C_n_b ω_en_n.
+  const double re_h = gb.re + body.pos.h;
+  const Vec3 w_en(body.v_eb_n.y() / re_h, -body.v_eb_n.x() / (gb.rn + body.pos.h),
+                  -body.v_eb_n.y() * lat_b.s / (lat_b.c * re_h));
+  const Vec3 w_eb_b = omega_nb_b + C_b_n.transpose() * w_en;
+  const Vec3 v_nb = body.v_eb_n + C_b_n * w_eb_b.cross(m.lever_arm_b);
   // n(b) → n(s): C_n(b)_n(s) = C_e_n(s) C_n_e(b), a rotation of ~|l|/R.
-  const Mat3 C_nb_ns = earth::C_e_n(s.pos.lat, s.pos.lon) * C_n_e_b;
+  const Mat3 C_nb_ns = C_n_e_of(add_small(lat_b, dlat), add_small(lon_b, dlon)).transpose() * C_n_e_b;
   s.v_eb_n = C_nb_ns * v_nb;
   s.q_b_n = (att::quat_from_dcm(C_nb_ns) * body.q_b_n * m.q_s_b).normalized();
   return s;

@@ -3,6 +3,9 @@
 // - one F-16 model evaluation (the book's state derivative: tables, engine, atmosphere, forces
 //   and moments) at the 502 ft/s trim;
 // - one fixed-step RK4 step of the 13 states (four evaluations and the state updates);
+// - one evaluation of the 6-DOF equations over WGS-84 (loads, Earth terms, Euler equation)
+//   and one RK4 step of them (four evaluations, the stages kept for the dense output), and
+//   one dense-output sample;
 // - one Dryden turbulence step (moderate, 10,000 ft, 150 m/s) and one vibration step of the
 //   nose preset (three modes).
 
@@ -11,6 +14,7 @@
 #include "aircraft/dryden.hpp"
 #include "aircraft/f16_model.hpp"
 #include "aircraft/f16_trim.hpp"
+#include "aircraft/six_dof.hpp"
 #include "aircraft/vibration.hpp"
 
 namespace {
@@ -60,6 +64,64 @@ void BM_AircraftF16Rk4Step(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_AircraftF16Rk4Step);
+
+RigidBodyState six_dof_start(const f16::TrimResult& t) {
+  RigidBodyState x;
+  x.pos = {0.6556, 2.2162, 3048.0};
+  x.v_eb_n = Vec3(t.x.vt_mps, 0.0, 0.0);
+  x.q_b_n = Quat(Eigen::AngleAxisd(t.x.theta_rad, Vec3::UnitY()));
+  x.v_eb_n = x.q_b_n * t.xdot.v_b_mps;
+  x.power_pct = t.x.power_pct;
+  return x;
+}
+
+void BM_AircraftSixDofRates(benchmark::State& state) {
+  const f16::TrimResult t = trimmed();
+  const f16::Params p;
+  RigidBodyState x = six_dof_start(t);
+  const AirMotion air;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(six_dof_rates(x, t.u, air, p));
+    x.omega_ib_b.x() += 1e-15;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AircraftSixDofRates);
+
+void BM_AircraftSixDofRk4Step(benchmark::State& state) {
+  const f16::TrimResult t = trimmed();
+  const f16::Params p;
+  const RigidBodyState x0 = six_dof_start(t);
+  RigidBodyState x = x0;
+  const AirMotion air;
+  SixDofStep st;
+  std::int64_t n = 0;
+  for (auto _ : state) {
+    st.step(x, t.u, air, p, 0.02);
+    benchmark::DoNotOptimize(x);
+    if (++n % 1000 == 0) x = x0;  // stay near the trim (the open-loop airframe diverges slowly)
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AircraftSixDofRk4Step);
+
+void BM_AircraftSixDofDenseSample(benchmark::State& state) {
+  const f16::TrimResult t = trimmed();
+  const f16::Params p;
+  RigidBodyState x = six_dof_start(t), y;
+  SixDofStep st;
+  st.step(x, t.u, AirMotion{}, p, 0.02);
+  RigidBodyRates r;
+  double theta = 0.25;
+  for (auto _ : state) {
+    st.dense(theta, y, r);
+    benchmark::DoNotOptimize(y);
+    benchmark::DoNotOptimize(r);
+    theta = theta > 0.9 ? 0.25 : theta + 0.25;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AircraftSixDofDenseSample);
 
 void BM_AircraftDrydenStep(benchmark::State& state) {
   DrydenConfig c;
