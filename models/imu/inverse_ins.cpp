@@ -4,6 +4,16 @@
 
 namespace navmc::imu {
 
+namespace {
+
+/// (I + [c×])⁻¹ b in closed form: (I + [c×])⁻¹ = (I − [c×] + c cᵀ) / (1 + |c|²), which
+/// follows from [c×]² = c cᵀ − |c|² I (every matrix this algorithm inverts has that form).
+Vec3 solve_i_plus_skew(const Vec3& c, const Vec3& b) {
+  return (b - c.cross(b) + c.dot(b) * c) / (1.0 + c.squaredNorm());
+}
+
+}  // namespace
+
 InverseIns::InverseIns(const nav::StrapdownConfig& cfg, const earth::Pva& initial)
     : coning_sculling_(cfg.coning_sculling), mirror_(nav::make_strapdown_state(initial)) {}
 
@@ -19,7 +29,7 @@ nav::ImuIncrement InverseIns::step(const earth::Pva& next_in, double dt) {
   const Vec3 zeta = 0.5 * (s.now.omega_in_n + e1.omega_in_n) * dt;
   const Vec3 phi = att::rotvec_from_quat(s.pva.q_b_n.conjugate() * att::quat_from_rotvec(zeta) * next.q_b_n);
   if (coning_sculling_) {
-    inc.dtheta_ib_b = (Mat3::Identity() + att::skew(prev.dtheta_ib_b) / 12.0).partialPivLu().solve(phi);
+    inc.dtheta_ib_b = solve_i_plus_skew(prev.dtheta_ib_b / 12.0, phi);
   } else {
     inc.dtheta_ib_b = phi;
   }
@@ -27,14 +37,14 @@ nav::ImuIncrement InverseIns::step(const earth::Pva& next_in, double dt) {
   // Velocity: Δv_sf_n, back to b(k), then undo rotation compensation and sculling.
   const Vec3 zeta_v = nav::detail::velocity_frame_rotation(s, dt);
   const Vec3 dv_sf_n = next.v_eb_n - s.pva.v_eb_n - nav::detail::gravity_coriolis_mid(s) * dt;
-  const Vec3 dv_sf_n0 = (Mat3::Identity() - 0.5 * att::skew(zeta_v)).partialPivLu().solve(dv_sf_n);
+  const Vec3 dv_sf_n0 = solve_i_plus_skew(-0.5 * zeta_v, dv_sf_n);
   Vec3 rhs = s.pva.q_b_n.conjugate() * dv_sf_n0;
-  Mat3 A = Mat3::Identity() + 0.5 * att::skew(inc.dtheta_ib_b);
+  Vec3 c = 0.5 * inc.dtheta_ib_b;
   if (coning_sculling_) {
-    A += att::skew(prev.dtheta_ib_b) / 12.0;
+    c += prev.dtheta_ib_b / 12.0;
     rhs -= prev.dv_ib_b.cross(inc.dtheta_ib_b) / 12.0;
   }
-  inc.dv_ib_b = A.partialPivLu().solve(rhs);
+  inc.dv_ib_b = solve_i_plus_skew(c, rhs);
 
   nav::advance_history(mirror_, next, e1, inc);
   return inc;
