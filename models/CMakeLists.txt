@@ -40,6 +40,8 @@ add_library(navmc_aircraft
   aircraft/dryden.cpp
   aircraft/vibration.cpp
   aircraft/six_dof.cpp
+  aircraft/autopilot.cpp
+  aircraft/flight.cpp
   aircraft/flight_trim.cpp)
 target_link_libraries(navmc_aircraft PUBLIC navmc_earth)
 navmc_target_options(navmc_aircraft)

@@ -136,6 +136,7 @@ navmc_add_test(f16_test SOURCES f16_test.cpp LIBS navmc_aircraft)
 navmc_add_test(dryden_test SOURCES dryden_test.cpp LIBS navmc_aircraft Boost::headers)
 navmc_add_test(vibration_test SOURCES vibration_test.cpp LIBS navmc_aircraft)
 navmc_add_test(six_dof_test SOURCES six_dof_test.cpp LIBS navmc_aircraft navmc_imu)
+navmc_add_test(autopilot_test SOURCES autopilot_test.cpp LIBS navmc_aircraft)
 # navmc aircraft trim: the book's Table 3.6-3 case in JSON with the issue's keys, and an
 # untrimmable request exits 2 naming the saturated control.
 add_test(NAME cli_aircraft_trim_json

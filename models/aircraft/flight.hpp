@@ -92,7 +92,9 @@ struct FlightLogRow {
 struct FlightResult {
   WindTrim trim;
   std::vector<TruthSample> body;         ///< the CG at the truth rate, k = 0 … N
-  std::vector<double> w_gust_mps;        ///< [m/s] vertical gust (body z) held at each truth sample (vibration input), N + 1
+  /// [m/s] vertical gust (body z) at each truth sample, the vibration input, N + 1: the
+  /// gusts of the dynamics steps joined linearly.
+  std::vector<double> w_gust_mps;
   std::vector<FlightLogRow> log;         ///< one row per dynamics step
   std::vector<WaypointPass> passes;
   ControlUsage usage;

@@ -112,7 +112,12 @@ earth::Pva sensor_pva(const earth::Pva& body, const Vec3& omega_nb_b, const Sens
   // n(b) → n(s): C_n(b)_n(s) = C_e_n(s) C_n_e(b), a rotation of ~|l|/R.
   const Mat3 C_nb_ns = C_n_e_of(add_small(lat_b, dlat), add_small(lon_b, dlon)).transpose() * C_n_e_b;
   s.v_eb_n = C_nb_ns * v_nb;
-  s.q_b_n = (att::quat_from_dcm(C_nb_ns) * body.q_b_n * m.q_s_b).normalized();
+  // Its quaternion: a rotation of ~1e-6 rad, so w = ½ sqrt(1 + trace) is well conditioned.
+  const double w = 0.5 * std::sqrt(1.0 + C_nb_ns.trace());
+  const double f = 0.25 / w;
+  const Quat q_nb_ns(w, f * (C_nb_ns(2, 1) - C_nb_ns(1, 2)), f * (C_nb_ns(0, 2) - C_nb_ns(2, 0)),
+                     f * (C_nb_ns(1, 0) - C_nb_ns(0, 1)));
+  s.q_b_n = (q_nb_ns * body.q_b_n * m.q_s_b).normalized();
   return s;
 }
 

@@ -6,6 +6,10 @@
 // - one evaluation of the 6-DOF equations over WGS-84 (loads, Earth terms, Euler equation)
 //   and one RK4 step of them (four evaluations, the stages kept for the dense output), and
 //   one dense-output sample;
+// - the paper case's truth for both sensors, 100 s at 100 Hz: the 6-DOF flight of the paper
+//   route (trims, autopilot, 10 m/s westerly, light turbulence) at the dynamics rate given as
+//   the argument, the CG truth (the EGI) by the dense output, and the radar IMU's truth through
+//   its mount with the nose vibration; "WithInverseIns" adds both IMUs' true increments;
 // - one Dryden turbulence step (moderate, 10,000 ft, 150 m/s) and one vibration step of the
 //   nose preset (three modes).
 
@@ -14,7 +18,10 @@
 #include "aircraft/dryden.hpp"
 #include "aircraft/f16_model.hpp"
 #include "aircraft/f16_trim.hpp"
+#include "aircraft/flight.hpp"
 #include "aircraft/six_dof.hpp"
+#include "imu/inverse_ins.hpp"
+#include "nav/sensor_mount.hpp"
 #include "aircraft/vibration.hpp"
 
 namespace {
@@ -122,6 +129,63 @@ void BM_AircraftSixDofDenseSample(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_AircraftSixDofDenseSample);
+
+FlightConfig paper_case_flight(double dynamics_rate_hz) {
+  FlightConfig c = paper_route();
+  c.wind.steady_n_mps = Vec3(0.0, 10.0, 0.0);
+  c.wind.turbulence.level = DrydenConfig::Level::light;
+  c.dynamics_rate_hz = dynamics_rate_hz;
+  c.truth_rate_hz = 100.0;
+  return c;
+}
+
+/// The radar IMU's truth: rigid mount plus the nose vibration (as engine::make_sensor_truth).
+std::vector<earth::Pva> radar_truth(const FlightResult& f, StructuralVibration& vib) {
+  nav::SensorMount mount;
+  mount.lever_arm_b = Vec3(6.2, 0.0, 0.4);
+  mount.q_s_b = Quat(Eigen::AngleAxisd(0.0174533, Vec3::UnitZ()) * Eigen::AngleAxisd(0.0523599, Vec3::UnitY()));
+  std::vector<earth::Pva> out;
+  out.reserve(f.body.size());
+  for (std::size_t k = 0; k < f.body.size(); ++k) {
+    const TruthSample& s = f.body[k];
+    const VibrationSample v = vib.step(f.w_gust_mps[k]);
+    nav::SensorMount m = mount;
+    m.lever_arm_b += v.d_m;
+    const double angle = v.theta_rad.norm();
+    if (angle > 0.0) m.q_s_b = Quat(Eigen::AngleAxisd(angle, v.theta_rad / angle)) * mount.q_s_b;
+    earth::Pva p = nav::sensor_pva(s.pva, s.omega_nb_b, m);
+    p.v_eb_n += s.pva.q_b_n * v.v_mps;
+    out.push_back(p);
+  }
+  return out;
+}
+
+void paper_case_truth(benchmark::State& state, bool with_inverse_ins) {
+  const FlightConfig c = paper_case_flight(static_cast<double>(state.range(0)));
+  const Ticks duration = 100'000'000'000;
+  std::uint64_t run = 0;
+  for (auto _ : state) {
+    const FlightResult f = fly(c, duration, 1, run);
+    StructuralVibration vib(VibrationConfig::nose_preset(), 0.01, 1, run, 1);
+    const std::vector<earth::Pva> radar = radar_truth(f, vib);
+    benchmark::DoNotOptimize(radar.back());
+    if (with_inverse_ins) {
+      std::vector<earth::Pva> body;
+      body.reserve(f.body.size());
+      for (const TruthSample& s : f.body) body.push_back(s.pva);
+      benchmark::DoNotOptimize(imu::inverse_ins({}, body, 0.01).back());
+      benchmark::DoNotOptimize(imu::inverse_ins({}, radar, 0.01).back());
+    }
+    ++run;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(std::to_string(state.range(0)) + " Hz dynamics");
+}
+
+void BM_AircraftPaperCaseTruth(benchmark::State& state) { paper_case_truth(state, false); }
+BENCHMARK(BM_AircraftPaperCaseTruth)->Arg(20)->Arg(25)->Arg(50)->Unit(benchmark::kMillisecond);
+void BM_AircraftPaperCaseTruthWithInverseIns(benchmark::State& state) { paper_case_truth(state, true); }
+BENCHMARK(BM_AircraftPaperCaseTruthWithInverseIns)->Arg(25)->Unit(benchmark::kMillisecond);
 
 void BM_AircraftDrydenStep(benchmark::State& state) {
   DrydenConfig c;

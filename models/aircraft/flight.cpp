@@ -1,0 +1,178 @@
+/// @file flight.cpp
+/// One flight of the 6-DOF F-16 (see flight.hpp).
+
+#include "aircraft/flight.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/attitude.hpp"
+#include "core/error.hpp"
+#include "earth/earth.hpp"
+
+namespace navmc::aircraft {
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+bool finite3(const Vec3& v) { return v.allFinite(); }
+
+}  // namespace
+
+void FlightConfig::validate() const {
+  require(std::isfinite(start.pos.lat) && std::fabs(start.pos.lat) < 89.0 * kDeg, "start.pos.lat", start.pos.lat,
+          "must be a latitude within 89 deg of the equator [rad]");
+  require(std::isfinite(start.pos.lon), "start.pos.lon", start.pos.lon, "must be finite [rad]");
+  require(std::isfinite(start.pos.h) && start.pos.h >= -500.0 && start.pos.h <= 15240.0, "start.pos.h", start.pos.h,
+          "must be in [-500, 15240] m (the engine tables' altitudes)");
+  require(std::isfinite(start.course_rad), "start.course_rad", start.course_rad, "must be finite");
+  require(std::isfinite(start.airspeed_mps) && start.airspeed_mps > 0.0 && start.airspeed_mps <= 1000.0,
+          "start.airspeed_mps", start.airspeed_mps, "must be in (0, 1000] m/s");
+  require(std::isfinite(start.gamma_rad) && std::fabs(start.gamma_rad) < 60.0 * kDeg, "start.gamma_rad",
+          start.gamma_rad, "must be within 60 deg of level");
+  require(!route.empty(), "route", route.size(), "must have at least one waypoint");
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    const std::string f = "route[" + std::to_string(i) + "]";
+    const Waypoint& w = route[i];
+    require(std::isfinite(w.pos.lat) && std::fabs(w.pos.lat) < 89.0 * kDeg, f + ".pos.lat", w.pos.lat,
+            "must be a latitude within 89 deg of the equator [rad]");
+    require(std::isfinite(w.pos.lon), f + ".pos.lon", w.pos.lon, "must be finite [rad]");
+    require(std::isfinite(w.pos.h) && w.pos.h >= -500.0 && w.pos.h <= 15240.0, f + ".pos.h", w.pos.h,
+            "must be in [-500, 15240] m");
+    require(std::isfinite(w.airspeed_mps) && w.airspeed_mps > 50.0 && w.airspeed_mps <= 1000.0,
+            f + ".airspeed_mps", w.airspeed_mps, "must be in (50, 1000] m/s");
+  }
+  require(finite3(wind.steady_n_mps) && wind.steady_n_mps.norm() < 0.5 * start.airspeed_mps, "wind.steady_n_mps",
+          wind.steady_n_mps.norm(), "must be finite and slower than half the start airspeed");
+  require(std::isfinite(wind.ground_height_m), "wind.ground_height_m", wind.ground_height_m, "must be finite");
+  wind.turbulence.validate();
+  params.validate();
+  autopilot.validate();
+  require(std::isfinite(dynamics_rate_hz) && dynamics_rate_hz >= 10.0 && dynamics_rate_hz <= 1000.0,
+          "dynamics_rate_hz", dynamics_rate_hz, "must be in [10, 1000] Hz");
+  require(std::isfinite(truth_rate_hz) && truth_rate_hz > 0.0 && truth_rate_hz <= 10000.0, "truth_rate_hz",
+          truth_rate_hz, "must be in (0, 10000] Hz");
+  const double ratio = truth_rate_hz / dynamics_rate_hz;
+  require(ratio >= 1.0 && std::fabs(ratio - std::round(ratio)) < 1e-9, "dynamics_rate_hz", dynamics_rate_hz,
+          "must divide truth_rate_hz (the truth samples are the dense output of whole steps)");
+  const double step_ns = 1e9 / dynamics_rate_hz;
+  require(std::fabs(step_ns - std::round(step_ns)) < 1e-6, "dynamics_rate_hz", dynamics_rate_hz,
+          "must give a whole number of nanoseconds per step");
+}
+
+FlightResult fly(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::uint64_t run) {
+  cfg.validate();
+  const Ticks step = static_cast<Ticks>(std::llround(1e9 / cfg.dynamics_rate_hz));
+  const int sub = static_cast<int>(std::llround(cfg.truth_rate_hz / cfg.dynamics_rate_hz));
+  const Ticks truth_period = step / sub;
+  require(duration > 0 && duration % step == 0, "duration_ns", duration,
+          "must be > 0 and a whole number of dynamics steps");
+  require(step % sub == 0, "truth_rate_hz", cfg.truth_rate_hz, "must give a whole number of ns per truth sample");
+  const double h = to_seconds(step);
+  const std::int64_t steps = duration / step;
+
+  FlightResult out;
+  out.trim = trim_in_wind(cfg.start, cfg.wind.steady_n_mps, cfg.params);
+  RigidBodyState x = out.trim.initial;
+  Autopilot ap(cfg.autopilot, cfg.route, x, out.trim.controls);
+  DrydenTurbulence turb(cfg.wind.turbulence, h, seed, run, 0);
+  const Vec3& w0 = cfg.wind.steady_n_mps;
+  // The mean-wind axes of the low-altitude turbulence: along the mean wind, or with none, along
+  // the current heading (dryden.hpp).
+  const bool has_wind = std::hypot(w0.x(), w0.y()) > 0.0;
+  const double mean_wind_az = std::atan2(w0.y(), w0.x());
+
+  const std::size_t n_truth = static_cast<std::size_t>(steps * sub) + 1;
+  out.body.reserve(n_truth);
+  out.w_gust_mps.reserve(static_cast<std::size_t>(steps));
+  out.log.reserve(static_cast<std::size_t>(steps));
+  SixDofStep st;
+  double an_g = six_dof_rates(x, out.trim.controls, AirMotion{w0, Vec3::Zero()}, cfg.params).an_g;
+  RigidBodyState xs;
+  RigidBodyRates rs;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    const double t = to_seconds(k * step);
+    AirMotion air;
+    air.wind_n = w0;
+    const AirData still = air_data(x, air);
+    const DrydenGust g = turb.step(still.vt_mps, x.pos.h - cfg.wind.ground_height_m);
+    const Mat3 C_b_n = x.q_b_n.toRotationMatrix();
+    const Mat3 C_n_b = C_b_n.transpose();
+    const double wind_az = has_wind ? mean_wind_az : std::atan2(C_b_n(1, 0), C_b_n(0, 0));
+    const Vec3 v_gust_b = gust_to_body(g.v_gust_t_mps, g.low_altitude_weight, C_n_b, wind_az);
+    air.wind_n = w0 + C_b_n * v_gust_b;
+    air.omega_gust_b = gust_to_body(g.omega_gust_t_rps, g.low_altitude_weight, C_n_b, wind_az);
+    const AirData ad = air_data(x, air);
+    const f16::Controls u = ap.step(t, x, ad, an_g, h);
+
+    FlightLogRow row;
+    row.t_s = t;
+    row.controls = u;
+    row.vt_mps = ad.vt_mps;
+    row.alpha_rad = ad.alpha_rad;
+    row.beta_rad = ad.beta_rad;
+    row.an_g = an_g;
+    const att::Euler321 e = att::euler_from_quat(x.q_b_n);
+    row.euler_rad = Vec3(e.roll, e.pitch, e.yaw);
+    row.gust_n_mps = C_b_n * v_gust_b;
+    out.log.push_back(row);
+
+    st.step(x, u, air, cfg.params, h);
+    an_g = st.k1().an_g;
+    if (!(x.v_eb_n.allFinite() && x.omega_ib_b.allFinite() && std::isfinite(x.pos.h) && st.k1().vt_mps > 1.0)) {
+      std::ostringstream m;
+      m << "6-DOF flight left the model's domain at t = " << t << " s (airspeed " << st.k1().vt_mps
+        << " m/s, height " << x.pos.h << " m)";
+      throw std::runtime_error(m.str());
+    }
+    for (int j = 0; j < sub; ++j) {
+      st.dense(static_cast<double>(j) / sub, xs, rs);
+      out.body.push_back(truth_sample(k * step + j * truth_period, xs, rs));
+    }
+    out.w_gust_mps.push_back(v_gust_b.z());  // one per step here; spread to the truth rate below
+  }
+  st.dense(1.0, xs, rs);
+  out.body.push_back(truth_sample(steps * step, xs, rs));
+  // The vibration input at the truth rate: the step gusts joined linearly (not held: a held
+  // gust would put its steps' 25-50 Hz content into the structural modes).
+  std::vector<double> w_step = std::move(out.w_gust_mps);
+  out.w_gust_mps.assign(n_truth, 0.0);
+  for (std::int64_t k = 0; k < steps; ++k) {
+    const double a = w_step[static_cast<std::size_t>(k)];
+    const double b = k + 1 < steps ? w_step[static_cast<std::size_t>(k + 1)] : a;
+    for (int j = 0; j < sub; ++j)
+      out.w_gust_mps[static_cast<std::size_t>(k * sub + j)] = a + (b - a) * static_cast<double>(j) / sub;
+  }
+  out.w_gust_mps.back() = w_step.empty() ? 0.0 : w_step.back();
+  out.passes = ap.passes();
+  out.usage = ap.usage();
+  out.route_complete = ap.route_complete();
+  return out;
+}
+
+FlightConfig paper_route() {
+  FlightConfig c;
+  c.start.pos = {37.5665 * kDeg, 126.9780 * kDeg, 3048.0};
+  c.start.course_rad = 0.0;
+  c.start.airspeed_mps = 200.0;
+  c.start.gamma_rad = 0.0;
+  // North and east offsets [m] from the start and heights above it: the track of the kinematic
+  // paper_weave_north sampled every 4 km (a one-sided weave: east 0, -341 m, 0, -341 m, 0, the
+  // ±10 deg heading swings of its S-weave), its gentle 1.5 deg climb of ~470 m, then north.
+  // The paper's Fig. 11 gives no numbers; this reading keeps the autopilot's bank near 26 deg
+  // (its limit is 45), and the last point is passed at about 98 s, inside the paper's 100 s.
+  struct Point { double north_m, east_m, dh_m; };
+  const Point pts[] = {{2000.0, 0.0, 26.0},      {6000.0, -341.0, 131.0}, {10000.0, 0.0, 236.0},
+                       {14000.0, -341.0, 340.0}, {18000.0, 0.0, 445.0},   {19500.0, 0.0, 465.0}};
+  for (const Point& p : pts) {
+    Waypoint w;
+    w.pos = earth::lla_plus_ned(c.start.pos, Vec3(p.north_m, p.east_m, -p.dh_m));
+    w.airspeed_mps = 200.0;
+    c.route.push_back(w);
+  }
+  return c;
+}
+
+}  // namespace navmc::aircraft
