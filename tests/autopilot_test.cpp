@@ -372,9 +372,10 @@ TEST(AutopilotHotPath, StepDoesNotAllocateEvenWhenItRecordsAPass) {
   const AirMotion air;
   const double h = 1.0 / c.dynamics_rate_hz;
   double an_g = 1.0;
-  // WHEN 20 s are flown (the first waypoint, 2.5 km ahead, is crossed at ~12.5 s)
+  // WHEN 20 s are flown (the first waypoint, 2 km ahead, is crossed at ~10 s; the second at ~30 s)
   const long long before = test::allocations();
-  for (int k = 0; k < 1000; ++k) {
+  const int steps = static_cast<int>(std::lround(20.0 / h));
+  for (int k = 0; k < steps; ++k) {
     const f16::Controls u = ap.step(k * h, x, air_data(x, air), an_g, h);
     st.step(x, u, air, c.params, h);
     an_g = st.k1().an_g;

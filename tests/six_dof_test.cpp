@@ -24,6 +24,7 @@
 #include "aircraft/flight.hpp"
 #include "aircraft/six_dof.hpp"
 #include "core/attitude.hpp"
+#include "core/error.hpp"
 #include "earth/earth.hpp"
 
 namespace {
@@ -350,6 +351,79 @@ TEST(FlightTrim, UntrimmableStartIsATypedError) {
   ac::FlightStart s = seoul_start();
   s.airspeed_mps = 40.0;
   EXPECT_THROW(ac::trim_in_wind(s, Vec3::Zero(), f16::Params{}), f16::TrimError);
+}
+
+}  // namespace
+
+namespace {
+
+double max_pos_diff(const ac::FlightResult& a, const ac::FlightResult& b) {
+  double d = 0.0;
+  for (std::size_t k = 0; k < a.body.size(); ++k)
+    d = std::max(d, navmc::earth::ned_offset(a.body[k].pva.pos, b.body[k].pva.pos).norm());
+  return d;
+}
+
+TEST(Flight, RungeKuttaAtTheDynamicsRateIsAccurateToATenthOfAMillimetre) {
+  // The paper route in moderate turbulence, autopilot and gusts at 25 Hz, truth at 400 Hz:
+  // one RK4 step per autopilot step against 16 (the controls and the air held the same), so
+  // the difference is the integration error alone.
+  ac::FlightConfig c = ac::paper_route();
+  c.wind.turbulence.level = ac::DrydenConfig::Level::moderate;
+  c.dynamics_rate_hz = 25.0;
+  c.truth_rate_hz = 400.0;
+  c.integration_substeps = 16;
+  const navmc::Ticks T = 100'000'000'000;
+  const ac::FlightResult ref = ac::fly(c, T, 7, 3);
+  c.integration_substeps = 1;
+  const ac::FlightResult f = ac::fly(c, T, 7, 3);
+  ASSERT_EQ(f.body.size(), ref.body.size());
+  double dv = 0.0, da = 0.0, dw = 0.0;
+  for (std::size_t k = 0; k < f.body.size(); ++k) {
+    dv = std::max(dv, (f.body[k].pva.v_eb_n - ref.body[k].pva.v_eb_n).norm());
+    da = std::max(da, navmc::att::angle_between(f.body[k].pva.q_b_n, ref.body[k].pva.q_b_n));
+    dw = std::max(dw, (f.body[k].omega_nb_b - ref.body[k].omega_nb_b).norm());
+  }
+  const double dp = max_pos_diff(f, ref);
+  std::printf("RK4 at 25 Hz vs 400 Hz over the 100 s route, moderate turbulence: max |dp| %.2e m, |dv| %.2e m/s, "
+              "attitude %.2e rad, |d omega_nb| %.2e rad/s (dense output between the 25 Hz steps)\n", dp, dv, da, dw);
+  EXPECT_LT(dp, 1e-4);
+  EXPECT_LT(dv, 1e-4);
+  EXPECT_LT(da, 1e-5);
+  EXPECT_LT(dw, 1e-3);
+  EXPECT_TRUE(f.route_complete);
+}
+
+TEST(Flight, ReusedBuffersAndNoLogGiveTheSameTruthBitForBit) {
+  ac::FlightConfig c = ac::paper_route();
+  c.wind.turbulence.level = ac::DrydenConfig::Level::light;
+  const navmc::Ticks T = 20'000'000'000;
+  const ac::FlightResult a = ac::fly(c, T, 1, 5);
+  ac::FlightResult b = ac::fly(c, T, 1, 9);  // another run first: b's buffers are in use
+  ac::fly_into(c, T, 1, 5, b, ac::FlyOptions{false});
+  ASSERT_EQ(a.body.size(), b.body.size());
+  EXPECT_TRUE(b.log.empty());
+  EXPECT_EQ(a.log.size(), 500u);
+  for (std::size_t k = 0; k < a.body.size(); ++k) {
+    ASSERT_EQ(a.body[k].pva.pos.lat, b.body[k].pva.pos.lat) << k;
+    ASSERT_EQ(a.body[k].pva.v_eb_n, b.body[k].pva.v_eb_n) << k;
+    ASSERT_EQ(a.body[k].omega_nb_b, b.body[k].omega_nb_b) << k;
+    ASSERT_EQ(a.w_gust_mps[k], b.w_gust_mps[k]) << k;
+  }
+  // another run is another flight
+  const ac::FlightResult c9 = ac::fly(c, T, 1, 9);
+  EXPECT_GT(max_pos_diff(a, c9), 0.01);
+}
+
+TEST(Flight, BadSubstepsNameTheField) {
+  ac::FlightConfig c = ac::paper_route();
+  c.integration_substeps = 3;  // 100 / 25 = 4 truth samples per step
+  try {
+    c.validate();
+    FAIL() << "no error";
+  } catch (const navmc::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("integration_substeps"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

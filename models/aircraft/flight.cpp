@@ -57,12 +57,23 @@ void FlightConfig::validate() const {
   const double ratio = truth_rate_hz / dynamics_rate_hz;
   require(ratio >= 1.0 && std::fabs(ratio - std::round(ratio)) < 1e-9, "dynamics_rate_hz", dynamics_rate_hz,
           "must divide truth_rate_hz (the truth samples are the dense output of whole steps)");
+  require(integration_substeps >= 1 && integration_substeps <= 16 &&
+              static_cast<long long>(std::round(ratio)) % integration_substeps == 0,
+          "integration_substeps", integration_substeps,
+          "must be in [1, 16] and divide truth_rate_hz / dynamics_rate_hz");
   const double step_ns = 1e9 / dynamics_rate_hz;
   require(std::fabs(step_ns - std::round(step_ns)) < 1e-6, "dynamics_rate_hz", dynamics_rate_hz,
           "must give a whole number of nanoseconds per step");
 }
 
 FlightResult fly(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::uint64_t run) {
+  FlightResult out;
+  fly_into(cfg, duration, seed, run, out);
+  return out;
+}
+
+void fly_into(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::uint64_t run, FlightResult& out,
+              const FlyOptions& options) {
   cfg.validate();
   const Ticks step = static_cast<Ticks>(std::llround(1e9 / cfg.dynamics_rate_hz));
   const int sub = static_cast<int>(std::llround(cfg.truth_rate_hz / cfg.dynamics_rate_hz));
@@ -72,8 +83,14 @@ FlightResult fly(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, st
   require(step % sub == 0, "truth_rate_hz", cfg.truth_rate_hz, "must give a whole number of ns per truth sample");
   const double h = to_seconds(step);
   const std::int64_t steps = duration / step;
+  const int n_int = cfg.integration_substeps;
+  const int sub_int = sub / n_int;  // truth samples per RK4 step
+  const double h_int = h / n_int;
 
-  FlightResult out;
+  out.body.clear();
+  out.w_gust_mps.clear();
+  out.log.clear();
+  out.passes.clear();
   out.trim = trim_in_wind(cfg.start, cfg.wind.steady_n_mps, cfg.params);
   RigidBodyState x = out.trim.initial;
   Autopilot ap(cfg.autopilot, cfg.route, x, out.trim.controls);
@@ -86,8 +103,8 @@ FlightResult fly(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, st
 
   const std::size_t n_truth = static_cast<std::size_t>(steps * sub) + 1;
   out.body.reserve(n_truth);
-  out.w_gust_mps.reserve(static_cast<std::size_t>(steps));
-  out.log.reserve(static_cast<std::size_t>(steps));
+  out.w_gust_mps.assign(n_truth, 0.0);
+  if (options.keep_log) out.log.reserve(static_cast<std::size_t>(steps));
   SixDofStep st;
   double an_g = six_dof_rates(x, out.trim.controls, AirMotion{w0, Vec3::Zero()}, cfg.params).an_g;
   RigidBodyState xs;
@@ -107,49 +124,50 @@ FlightResult fly(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, st
     const AirData ad = air_data(x, air);
     const f16::Controls u = ap.step(t, x, ad, an_g, h);
 
-    FlightLogRow row;
-    row.t_s = t;
-    row.controls = u;
-    row.vt_mps = ad.vt_mps;
-    row.alpha_rad = ad.alpha_rad;
-    row.beta_rad = ad.beta_rad;
-    row.an_g = an_g;
-    const att::Euler321 e = att::euler_from_quat(x.q_b_n);
-    row.euler_rad = Vec3(e.roll, e.pitch, e.yaw);
-    row.gust_n_mps = C_b_n * v_gust_b;
-    out.log.push_back(row);
+    if (options.keep_log) {
+      FlightLogRow row;
+      row.t_s = t;
+      row.controls = u;
+      row.vt_mps = ad.vt_mps;
+      row.alpha_rad = ad.alpha_rad;
+      row.beta_rad = ad.beta_rad;
+      row.an_g = an_g;
+      const att::Euler321 e = att::euler_from_quat(x.q_b_n);
+      row.euler_rad = Vec3(e.roll, e.pitch, e.yaw);
+      row.gust_n_mps = C_b_n * v_gust_b;
+      out.log.push_back(row);
+    }
 
-    st.step(x, u, air, cfg.params, h);
-    an_g = st.k1().an_g;
-    if (!(x.v_eb_n.allFinite() && x.omega_ib_b.allFinite() && std::isfinite(x.pos.h) && st.k1().vt_mps > 1.0)) {
-      std::ostringstream m;
-      m << "6-DOF flight left the model's domain at t = " << t << " s (airspeed " << st.k1().vt_mps
-        << " m/s, height " << x.pos.h << " m)";
-      throw std::runtime_error(m.str());
+    for (int i = 0; i < n_int; ++i) {
+      st.step(x, u, air, cfg.params, h_int);
+      if (i == 0) an_g = st.k1().an_g;
+      if (!(x.v_eb_n.allFinite() && x.omega_ib_b.allFinite() && std::isfinite(x.pos.h) && st.k1().vt_mps > 1.0)) {
+        std::ostringstream m;
+        m << "6-DOF flight left the model's domain at t = " << t << " s (airspeed " << st.k1().vt_mps
+          << " m/s, height " << x.pos.h << " m)";
+        throw std::runtime_error(m.str());
+      }
+      for (int j = 0; j < sub_int; ++j) {
+        st.dense(static_cast<double>(j) / sub_int, xs, rs);
+        out.body.push_back(truth_sample(k * step + (i * sub_int + j) * truth_period, xs, rs));
+      }
     }
-    for (int j = 0; j < sub; ++j) {
-      st.dense(static_cast<double>(j) / sub, xs, rs);
-      out.body.push_back(truth_sample(k * step + j * truth_period, xs, rs));
-    }
-    out.w_gust_mps.push_back(v_gust_b.z());  // one per step here; spread to the truth rate below
+    out.w_gust_mps[static_cast<std::size_t>(k * sub)] = v_gust_b.z();  // spread to the truth rate below
   }
   st.dense(1.0, xs, rs);
   out.body.push_back(truth_sample(steps * step, xs, rs));
   // The vibration input at the truth rate: the step gusts joined linearly (not held: a held
   // gust would put its steps' 25-50 Hz content into the structural modes).
-  std::vector<double> w_step = std::move(out.w_gust_mps);
-  out.w_gust_mps.assign(n_truth, 0.0);
   for (std::int64_t k = 0; k < steps; ++k) {
-    const double a = w_step[static_cast<std::size_t>(k)];
-    const double b = k + 1 < steps ? w_step[static_cast<std::size_t>(k + 1)] : a;
-    for (int j = 0; j < sub; ++j)
-      out.w_gust_mps[static_cast<std::size_t>(k * sub + j)] = a + (b - a) * static_cast<double>(j) / sub;
+    const std::size_t i0 = static_cast<std::size_t>(k * sub);
+    const double a = out.w_gust_mps[i0];
+    const double b = k + 1 < steps ? out.w_gust_mps[i0 + static_cast<std::size_t>(sub)] : a;
+    for (int j = 1; j < sub; ++j) out.w_gust_mps[i0 + static_cast<std::size_t>(j)] = a + (b - a) * j / sub;
   }
-  out.w_gust_mps.back() = w_step.empty() ? 0.0 : w_step.back();
+  out.w_gust_mps.back() = out.w_gust_mps[n_truth - 1 - static_cast<std::size_t>(sub)];
   out.passes = ap.passes();
   out.usage = ap.usage();
   out.route_complete = ap.route_complete();
-  return out;
 }
 
 FlightConfig paper_route() {

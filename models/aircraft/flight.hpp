@@ -10,8 +10,9 @@
 ///     NED (through the body attitude at t_k, gust_to_body and C_b_n) and rotary gusts in body
 ///     axes; w_n = steady wind + linear gust; both are held over the step;
 ///  2. the air data at t_k in that air, and the autopilot's controls, held over the step;
-///  3. one RK4 step of the 6-DOF equations; the truth samples in [t_k, t_k+1) come from its
-///     dense output (truth_rate_hz must be a whole multiple of dynamics_rate_hz).
+///  3. integration_substeps RK4 steps of the 6-DOF equations over [t_k, t_k+1); the truth
+///     samples in it come from their dense output (truth_rate_hz must be a whole multiple of
+///     dynamics_rate_hz × integration_substeps).
 /// The turbulence stream is (seed, run, wind, instance 0): a flight is a pure function of the
 /// configuration, the seed and the run.
 ///
@@ -56,7 +57,10 @@ struct FlightConfig {
   WindConfig wind;
   f16::Params params;              ///< book mass properties and xcg (0.35)
   AutopilotConfig autopilot;
-  double dynamics_rate_hz = 50.0;  ///< [Hz] RK4 rate, a divisor of truth_rate_hz
+  double dynamics_rate_hz = 25.0;  ///< [Hz] rate of the autopilot and the gusts, a divisor of truth_rate_hz
+  /// RK4 steps per dynamics step, in [1, 16], dividing truth_rate_hz / dynamics_rate_hz: the
+  /// controls and the air are held over all of them (1 = one RK4 step per autopilot step).
+  int integration_substeps = 1;
   double truth_rate_hz = 100.0;    ///< [Hz] truth (IMU) sample rate
 
   /// Throws ConfigError naming the field (`start.airspeed_mps`, `route[2].pos`, `dynamics_rate_hz`, ...).
@@ -105,6 +109,14 @@ struct FlightResult {
 /// configuration), f16::TrimError (untrimmable start) or ModelError-like std::runtime_error
 /// naming the time if the flight leaves the model's domain (V_T ≤ 0, non-finite state).
 FlightResult fly(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::uint64_t run);
+
+struct FlyOptions {
+  bool keep_log = true;  ///< fill FlightResult::log (a campaign run does not need it)
+};
+/// The same into `out`, whose vectors keep their capacity (a caller flying many runs reuses
+/// one FlightResult and allocates nothing after the first).
+void fly_into(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::uint64_t run, FlightResult& out,
+              const FlyOptions& options = {});
 
 /// The paper's §2.6 route (Seoul, 10,000 ft, gentle climb, left/right weave, north): the start
 /// and the waypoints (see flight.cpp for the numbers and their reading of the paper's Fig. 11).

@@ -9,7 +9,9 @@
 // - the paper case's truth for both sensors, 100 s at 100 Hz: the 6-DOF flight of the paper
 //   route (trims, autopilot, 10 m/s westerly, light turbulence) at the dynamics rate given as
 //   the argument, the CG truth (the EGI) by the dense output, and the radar IMU's truth through
-//   its mount with the nose vibration; "WithInverseIns" adds both IMUs' true increments;
+//   its mount with the nose vibration, into buffers kept from the previous run (FreshBuffers:
+//   new ones each run, the page faults included); "WithInverseIns" adds both IMUs' true
+//   increments;
 // - one Dryden turbulence step (moderate, 10,000 ft, 150 m/s) and one vibration step of the
 //   nose preset (three modes).
 
@@ -140,11 +142,11 @@ FlightConfig paper_case_flight(double dynamics_rate_hz) {
 }
 
 /// The radar IMU's truth: rigid mount plus the nose vibration (as engine::make_sensor_truth).
-std::vector<earth::Pva> radar_truth(const FlightResult& f, StructuralVibration& vib) {
+void radar_truth(const FlightResult& f, StructuralVibration& vib, std::vector<earth::Pva>& out) {
   nav::SensorMount mount;
   mount.lever_arm_b = Vec3(6.2, 0.0, 0.4);
   mount.q_s_b = Quat(Eigen::AngleAxisd(0.0174533, Vec3::UnitZ()) * Eigen::AngleAxisd(0.0523599, Vec3::UnitY()));
-  std::vector<earth::Pva> out;
+  out.clear();
   out.reserve(f.body.size());
   for (std::size_t k = 0; k < f.body.size(); ++k) {
     const TruthSample& s = f.body[k];
@@ -157,24 +159,33 @@ std::vector<earth::Pva> radar_truth(const FlightResult& f, StructuralVibration& 
     p.v_eb_n += s.pva.q_b_n * v.v_mps;
     out.push_back(p);
   }
-  return out;
 }
 
-void paper_case_truth(benchmark::State& state, bool with_inverse_ins) {
+enum class Buffers { reused, fresh };
+
+void paper_case_truth(benchmark::State& state, Buffers buffers, bool with_inverse_ins) {
   const FlightConfig c = paper_case_flight(static_cast<double>(state.range(0)));
   const Ticks duration = 100'000'000'000;
   std::uint64_t run = 0;
+  FlightResult f;
+  std::vector<earth::Pva> radar, body;
+  std::vector<nav::ImuIncrement> inc_body, inc_radar;
   for (auto _ : state) {
-    const FlightResult f = fly(c, duration, 1, run);
+    if (buffers == Buffers::fresh) {
+      f = FlightResult{};
+      radar = {};
+    }
+    fly_into(c, duration, 1, run, f, FlyOptions{false});
     StructuralVibration vib(VibrationConfig::nose_preset(), 0.01, 1, run, 1);
-    const std::vector<earth::Pva> radar = radar_truth(f, vib);
+    radar_truth(f, vib, radar);
     benchmark::DoNotOptimize(radar.back());
     if (with_inverse_ins) {
-      std::vector<earth::Pva> body;
-      body.reserve(f.body.size());
+      body.clear();
       for (const TruthSample& s : f.body) body.push_back(s.pva);
-      benchmark::DoNotOptimize(imu::inverse_ins({}, body, 0.01).back());
-      benchmark::DoNotOptimize(imu::inverse_ins({}, radar, 0.01).back());
+      inc_body = imu::inverse_ins({}, body, 0.01);
+      inc_radar = imu::inverse_ins({}, radar, 0.01);
+      benchmark::DoNotOptimize(inc_body.back());
+      benchmark::DoNotOptimize(inc_radar.back());
     }
     ++run;
   }
@@ -182,9 +193,11 @@ void paper_case_truth(benchmark::State& state, bool with_inverse_ins) {
   state.SetLabel(std::to_string(state.range(0)) + " Hz dynamics");
 }
 
-void BM_AircraftPaperCaseTruth(benchmark::State& state) { paper_case_truth(state, false); }
+void BM_AircraftPaperCaseTruth(benchmark::State& state) { paper_case_truth(state, Buffers::reused, false); }
 BENCHMARK(BM_AircraftPaperCaseTruth)->Arg(20)->Arg(25)->Arg(50)->Unit(benchmark::kMillisecond);
-void BM_AircraftPaperCaseTruthWithInverseIns(benchmark::State& state) { paper_case_truth(state, true); }
+void BM_AircraftPaperCaseTruthFreshBuffers(benchmark::State& state) { paper_case_truth(state, Buffers::fresh, false); }
+BENCHMARK(BM_AircraftPaperCaseTruthFreshBuffers)->Arg(25)->Unit(benchmark::kMillisecond);
+void BM_AircraftPaperCaseTruthWithInverseIns(benchmark::State& state) { paper_case_truth(state, Buffers::reused, true); }
 BENCHMARK(BM_AircraftPaperCaseTruthWithInverseIns)->Arg(25)->Unit(benchmark::kMillisecond);
 
 void BM_AircraftDrydenStep(benchmark::State& state) {
