@@ -216,22 +216,26 @@ BookLoads book_loads(double vt, double alpha_rad, double beta_rad, double p, dou
   o.thrust = book::thrust_lbf(power_pct, alt, o.air.mach);  // [lbf]
 
   // ---- aerodynamic coefficients (book units: deg) ----
-  double cxt = book::cx(alpha_deg, el);
+  // The book's functions CX ... DNDR, with each axis bracketed once for all tables (the same
+  // arithmetic as book::cx etc., so the same numbers bit for bit).
+  const Bracket ba = alpha_bracket(alpha_deg);
+  const Bracket be = elevator_bracket(el);
+  const Bracket bab = abs_beta_bracket(beta_deg);
+  const Bracket bb = beta_bracket(beta_deg);
+  const double sb = sign_of(beta_deg);
+  double cxt = interp2(kCx, ba, be);
   double cyt = book::cy(beta_deg, ail, rdr);
   double czt = book::cz(alpha_deg, beta_deg, el);
   const double dail = ail / kAileronNorm_deg;
   const double drdr = rdr / kRudderNorm_deg;
-  double clt = book::cl(alpha_deg, beta_deg) + book::dlda(alpha_deg, beta_deg) * dail +
-               book::dldr(alpha_deg, beta_deg) * drdr;
-  double cmt = book::cm(alpha_deg, el);
-  double cnt = book::cn(alpha_deg, beta_deg) + book::dnda(alpha_deg, beta_deg) * dail +
-               book::dndr(alpha_deg, beta_deg) * drdr;
+  double clt = interp2(kCl, ba, bab) * sb + interp2(kDlda, ba, bb) * dail + interp2(kDldr, ba, bb) * drdr;
+  double cmt = interp2(kCm, ba, be);
+  double cnt = interp2(kCn, ba, bab) * sb + interp2(kDnda, ba, bb) * dail + interp2(kDndr, ba, bb) * drdr;
 
   // damping
   const double tvt = 0.5 / vt;
   const double b2v = kB_ft * tvt;
   const double cq = kCbar_ft * q * tvt;
-  const Bracket ba = alpha_bracket(alpha_deg);
   auto d = [&](std::size_t i) { return kDamp[ba.k][i] + ba.w * (kDamp[ba.l][i] - kDamp[ba.k][i]); };
   cxt += cq * d(kDampCxq);
   cyt += b2v * (d(kDampCyr) * r + d(kDampCyp) * p);

@@ -113,8 +113,8 @@ void fly_into(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::
     const double t = to_seconds(k * step);
     AirMotion air;
     air.wind_n = w0;
-    const AirData still = air_data(x, air);
-    const DrydenGust g = turb.step(still.vt_mps, x.pos.h - cfg.wind.ground_height_m);
+    const double vt_steady = (x.v_eb_n - w0).norm();  // airspeed in the steady wind, for the gust filters
+    const DrydenGust g = turb.step(vt_steady, x.pos.h - cfg.wind.ground_height_m);
     const Mat3 C_b_n = x.q_b_n.toRotationMatrix();
     const Mat3 C_n_b = C_b_n.transpose();
     const double wind_az = has_wind ? mean_wind_az : std::atan2(C_b_n(1, 0), C_b_n(0, 0));
