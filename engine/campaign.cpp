@@ -22,12 +22,15 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <utility>
 
+#include "aircraft/f16_trim.hpp"
 #include "core/error.hpp"
 #include "core/time.hpp"
+#include "earth/earth.hpp"
 #include "engine/toml_reader.hpp"
 #include "gnss/broadcast.hpp"
 #include "gnss/builtin_constellation.hpp"
@@ -49,7 +52,12 @@ constexpr double kMaxLeverArm_m = 1000.0;
 constexpr std::int64_t kDefaultEpoch_ns = 1'614'038'400LL * kTicksPerSecond;
 
 const std::vector<std::string> kSamplingNames = {"monte_carlo", "latin_hypercube", "grid"};
+const std::vector<std::string> kTruthNames = {"kinematic", "aircraft_6dof"};
 const std::vector<std::string> kRouteNames = {"paper_weave_north", "closure_2g", "legs"};
+const std::vector<std::string> kSixDofRouteNames = {"paper_route", "waypoints"};
+/// [s] the 6-DOF truth's default duration: the paper's 100 s (its routes have no length of
+/// their own: the autopilot flies on after the last waypoint).
+constexpr double kSixDofDefaultDuration_s = 100.0;
 const std::vector<std::string> kHeadingNames = {"hold", "turn", "weave"};
 const std::vector<std::string> kEgiModeNames = {"statistical", "loosely_coupled"};
 const std::vector<std::string> kGnssSourceNames = {"satellites", "gauss_markov"};
@@ -368,29 +376,66 @@ void read_imu(Section s, ImuSpec& imu) {
 
 /// Everything read in phase 1 that the cross-key rules of phase 3 need to point at.
 struct Readers {
-  Section root, campaign, scenario, start, radar_imu, egi, gnss, record, dispersions;
-  std::vector<Section> legs;
+  Section root, campaign, scenario, start, wind, radar_imu, egi, gnss, record, dispersions;
+  std::vector<Section> legs, waypoints;
   Section filters_radar, filters_egi;
   bool explicit_legs = false;
+  bool explicit_waypoints = false;
   std::string alt_key = "alt_ft";  ///< the altitude key the file used (or would use)
+  std::vector<std::string> waypoint_alt_keys;  ///< the same per waypoint
 };
 
-void read_start(Section& s, aircraft::KinematicStart& start, std::string& alt_key) {
-  if (s.has("lat_deg")) start.pos.lat = s.r.number("lat_deg", Range::in_range(-90.0, 90.0)) * kDeg_rad;
-  if (s.has("lon_deg")) start.pos.lon = s.r.number("lon_deg", Range::in_range(-180.0, 180.0)) * kDeg_rad;
+/// The altitude of a start or a waypoint: `alt_ft` or `alt_m` (not both); `required` makes
+/// alt_ft the missing key's name when neither is given.
+void read_alt(Section& s, double& h_m, std::string& alt_key, bool required) {
   if (s.has("alt_ft") && s.has("alt_m")) s.fail("alt_m", "give the altitude once: alt_ft or alt_m, not both");
-  if (s.has("alt_ft")) start.pos.h = s.r.number("alt_ft") * kFt_m;
   if (s.has("alt_m")) {
-    start.pos.h = s.r.number("alt_m");
+    h_m = s.r.number("alt_m");
     alt_key = "alt_m";
+  } else if (s.has("alt_ft") || required) {
+    h_m = s.r.number("alt_ft") * kFt_m;
+    alt_key = "alt_ft";
   }
-  if (s.has("heading_deg")) start.heading_rad = s.r.number("heading_deg", Range::in_range(-360.0, 360.0)) * kDeg_rad;
-  if (s.has("speed_mps")) start.speed_mps = s.r.number("speed_mps", Range::positive());
-  if (s.has("gamma_deg")) start.gamma_rad = s.r.number("gamma_deg", Range::in_range(-90.0, 90.0)) * kDeg_rad;
+  for (const char* k : {"alt_ft", "alt_m"}) (void)s.r.number(k, 0.0);  // known here
+}
+
+/// `[scenario.start]` of either truth. The kinematic start's speed is over the ground
+/// (`speed_mps`), the 6-DOF start's is the true airspeed it trims at (`airspeed_mps`); each
+/// rejects the other's. `heading_deg` is the ground track for both (the 6-DOF body heading
+/// differs from it by the wind-correction angle).
+void read_start(Section& s, ScenarioSpec& sc, std::string& alt_key) {
+  const bool six = sc.is_six_dof();
+  if (six && s.has("speed_mps")) {
+    s.fail("speed_mps", "is the kinematic truth's speed over the ground; the 6-DOF start (truth = \"aircraft_6dof\") "
+                        "takes airspeed_mps, the true airspeed it is trimmed at");
+  }
+  if (!six && s.has("airspeed_mps")) {
+    s.fail("airspeed_mps", "is used with truth = \"aircraft_6dof\" only (the kinematic start takes speed_mps, "
+                           "the speed over the ground)");
+  }
+  earth::Lla& pos = six ? sc.six_dof.flight.start.pos : sc.trajectory.start.pos;
+  double& heading = six ? sc.six_dof.flight.start.course_rad : sc.trajectory.start.heading_rad;
+  double& gamma = six ? sc.six_dof.flight.start.gamma_rad : sc.trajectory.start.gamma_rad;
+  if (s.has("lat_deg")) pos.lat = s.r.number("lat_deg", Range::in_range(-90.0, 90.0)) * kDeg_rad;
+  if (s.has("lon_deg")) pos.lon = s.r.number("lon_deg", Range::in_range(-180.0, 180.0)) * kDeg_rad;
+  read_alt(s, pos.h, alt_key, false);
+  if (s.has("heading_deg")) heading = s.r.number("heading_deg", Range::in_range(-360.0, 360.0)) * kDeg_rad;
+  const char* speed_key = six ? "airspeed_mps" : "speed_mps";
+  double& speed = six ? sc.six_dof.flight.start.airspeed_mps : sc.trajectory.start.speed_mps;
+  if (s.has(speed_key)) speed = s.r.number(speed_key, Range::positive());
+  if (s.has("gamma_deg")) gamma = s.r.number("gamma_deg", Range::in_range(-90.0, 90.0)) * kDeg_rad;
   // Mark the keys asked even when absent, so that finish() lists them as known here.
-  for (const char* k : {"lat_deg", "lon_deg", "alt_ft", "alt_m", "heading_deg", "speed_mps", "gamma_deg"}) {
-    (void)s.r.number(k, 0.0);
-  }
+  for (const char* k : {"lat_deg", "lon_deg", "heading_deg", speed_key, "gamma_deg"}) (void)s.r.number(k, 0.0);
+}
+
+/// One `[[scenario.waypoints]]` table (every key required).
+aircraft::Waypoint read_waypoint(Section& s, std::string& alt_key) {
+  aircraft::Waypoint w;
+  w.pos.lat = s.r.number("lat_deg", Range::in_range(-90.0, 90.0)) * kDeg_rad;
+  w.pos.lon = s.r.number("lon_deg", Range::in_range(-180.0, 180.0)) * kDeg_rad;
+  read_alt(s, w.pos.h, alt_key, true);
+  w.airspeed_mps = s.r.number("airspeed_mps", Range::positive());
+  return w;
 }
 
 /// The file's key of each Leg field (degrees where the struct has radians).
@@ -443,28 +488,86 @@ aircraft::Leg read_leg(Section& s) {
   return L;
 }
 
+/// `[scenario.wind]` and the airframe keys of the 6-DOF truth.
+void read_six_dof(Readers& rd, ScenarioSpec& sc) {
+  Section& s = rd.scenario;
+  SixDofSpec& d = sc.six_dof;
+  d.flight.dynamics_rate_hz = s.r.number("dynamics_rate_hz", d.flight.dynamics_rate_hz, Range::positive());
+  (void)rate_period(s, "dynamics_rate_hz", d.flight.dynamics_rate_hz);
+  d.flight.integration_substeps =
+      static_cast<int>(s.r.integer("integration_substeps", d.flight.integration_substeps, Range::in_range(1, 16)));
+  d.flight.params.xcg = s.r.number("xcg", d.flight.params.xcg, Range::in_range(0.0, 1.0));
+  rd.wind = s.sub("wind");
+  Section& w = rd.wind;
+  d.wind_speed_mps = w.r.number("speed_mps", 0.0, Range::non_negative());
+  d.wind_from_rad = w.r.number("from_deg", 0.0, Range::in_range(-360.0, 360.0)) * kDeg_rad;
+  aircraft::DrydenConfig& t = d.flight.wind.turbulence;
+  const std::string level = w.r.choice("turbulence", turbulence_level_names(), "off");
+  t.level = static_cast<aircraft::DrydenConfig::Level>(
+      std::find(turbulence_level_names().begin(), turbulence_level_names().end(), level) -
+      turbulence_level_names().begin());
+  const std::string spec = w.r.choice("turbulence_spec", turbulence_spec_names(), "mil_f_8785c");
+  t.spec = spec == "mil_hdbk_1797" ? aircraft::DrydenConfig::Spec::mil_hdbk_1797
+                                   : aircraft::DrydenConfig::Spec::mil_f_8785c;
+  d.flight.wind.ground_height_m = w.r.number("ground_height_m", 0.0);
+}
+
 void read_scenario(Readers& rd, ScenarioSpec& sc) {
   Section& s = rd.scenario;
-  sc.truth = s.r.choice("truth", {"kinematic", "aircraft_6dof"}, sc.truth);
-  if (sc.truth == "aircraft_6dof") s.fail("truth", "not available yet (issue: 6-DOF truth); use \"kinematic\"");
-  sc.route = s.r.choice("route", kRouteNames, sc.route);
+  sc.truth = s.r.choice("truth", kTruthNames, sc.truth);
+  const bool six = sc.is_six_dof();
+  const std::vector<std::string>& routes = six ? kSixDofRouteNames : kRouteNames;
+  std::vector<std::string> all_routes = kRouteNames;
+  all_routes.insert(all_routes.end(), kSixDofRouteNames.begin(), kSixDofRouteNames.end());
+  sc.route = s.r.choice("route", all_routes, six ? "paper_route" : sc.route);
+  if (std::find(routes.begin(), routes.end(), sc.route) == routes.end()) {
+    s.fail("route", "\"" + sc.route + "\" is a route of truth = \"" + (six ? "kinematic" : "aircraft_6dof") +
+                        "\"; truth = \"" + sc.truth + "\" flies: " + list_text(routes));
+  }
   rd.explicit_legs = sc.route == "legs";
+  rd.explicit_waypoints = sc.route == "waypoints";
+  const bool explicit_route = rd.explicit_legs || rd.explicit_waypoints;
+
+  // Keys of the other truth source are mistakes, not silently ignored settings.
+  const auto six_dof_only = [&](const char* key, const std::string& why) {
+    if (!six && s.has(key)) s.fail(key, "is used with truth = \"aircraft_6dof\" only (" + why + ")");
+  };
+  six_dof_only("waypoints", "the kinematic truth flies [[scenario.legs]]");
+  six_dof_only("wind", "the kinematic truth moves relative to the Earth, through no air mass");
+  six_dof_only("dynamics_rate_hz", "the autopilot's and the gusts' rate of the 6-DOF flight");
+  six_dof_only("integration_substeps", "RK4 steps of the 6-DOF equations per dynamics step");
+  six_dof_only("xcg", "the F-16's centre of gravity");
+  if (six && s.has("legs")) {
+    s.fail("legs",
+           "is used with truth = \"kinematic\" only (the 6-DOF truth's autopilot flies [[scenario.waypoints]])");
+  }
+
   if (sc.route == "paper_weave_north") sc.trajectory = aircraft::paper_weave_north();
   if (sc.route == "closure_2g") sc.trajectory = aircraft::closure_2g();
+  if (six) {
+    // The preset's start, route, airframe, autopilot and rates; explicit waypoints replace its route.
+    sc.six_dof.flight = aircraft::paper_route();
+    sc.six_dof.route_origin = sc.six_dof.flight.start;
+    sc.six_dof.route_relative = !rd.explicit_waypoints;
+    if (rd.explicit_waypoints) sc.six_dof.flight.route.clear();
+  }
 
-  if (rd.explicit_legs && !s.has("start")) {
-    s.fail("start", "is required with route = \"legs\" (lat_deg, lon_deg, alt_ft or alt_m, heading_deg, speed_mps)");
+  if (explicit_route && !s.has("start")) {
+    s.fail("start", six ? "is required with route = \"waypoints\" (lat_deg, lon_deg, alt_ft or alt_m, heading_deg, "
+                          "airspeed_mps)"
+                        : "is required with route = \"legs\" (lat_deg, lon_deg, alt_ft or alt_m, heading_deg, "
+                          "speed_mps)");
   }
   rd.start = s.sub("start");
-  if (rd.explicit_legs) {
-    for (const char* k : {"lat_deg", "lon_deg", "heading_deg", "speed_mps"}) {
+  if (explicit_route) {
+    for (const char* k : {"lat_deg", "lon_deg", "heading_deg", six ? "airspeed_mps" : "speed_mps"}) {
       if (!rd.start.has(k)) (void)rd.start.r.number(k);  // "required key is missing"
     }
     if (!rd.start.has("alt_ft") && !rd.start.has("alt_m")) (void)rd.start.r.number("alt_ft");
   }
-  read_start(rd.start, sc.trajectory.start, rd.alt_key);
+  read_start(rd.start, sc, rd.alt_key);
 
-  if (!rd.explicit_legs && s.has("legs")) {
+  if (!six && !rd.explicit_legs && s.has("legs")) {
     s.fail("legs", "is used with route = \"legs\" only (route = \"" + sc.route + "\" is a preset)");
   }
   if (rd.explicit_legs && !s.has("legs")) s.fail("legs", "is required with route = \"legs\": give [[scenario.legs]]");
@@ -473,10 +576,24 @@ void read_scenario(Readers& rd, ScenarioSpec& sc) {
     sc.trajectory.legs.clear();
     for (Section& leg : rd.legs) sc.trajectory.legs.push_back(read_leg(leg));
   }
+  if (six && !rd.explicit_waypoints && s.has("waypoints")) {
+    s.fail("waypoints", "is used with route = \"waypoints\" only (route = \"" + sc.route + "\" is a preset)");
+  }
+  if (rd.explicit_waypoints && !s.has("waypoints")) {
+    s.fail("waypoints", "is required with route = \"waypoints\": give [[scenario.waypoints]]");
+  }
+  if (rd.explicit_waypoints) {
+    rd.waypoints = s.subs("waypoints");
+    for (Section& w : rd.waypoints) {
+      rd.waypoint_alt_keys.push_back("alt_ft");
+      sc.six_dof.flight.route.push_back(read_waypoint(w, rd.waypoint_alt_keys.back()));
+    }
+  }
 
   sc.truth_rate_hz = s.r.number("truth_rate_hz", sc.truth_rate_hz, Range::positive());
   (void)rate_period(s, "truth_rate_hz", sc.truth_rate_hz);
-  sc.duration_s = s.r.number("duration_s", 0.0, Range::positive());  // 0: the route's length, set in phase 3
+  sc.duration_s = s.r.number("duration_s", 0.0, Range::positive());  // 0: the default, set in phase 3
+  if (six) read_six_dof(rd, sc);
 
   sc.epoch_ns = kDefaultEpoch_ns;
   if (const toml::node* n = s.node("epoch")) {
@@ -653,7 +770,8 @@ struct ParsedDispersion {
 };
 
 /// Reads one [dispersions] entry (phase 1: types, kinds against the target, options).
-ParsedDispersion read_dispersion(Section& ds, const std::string& target, SamplingMethod sampling) {
+ParsedDispersion read_dispersion(Section& ds, const std::string& target, SamplingMethod sampling,
+                                 const std::string& truth) {
   const auto [prefix, base_view] = split_prefix(target);
   const std::string base(base_view);
   const TargetInfo* info = find_base(base);
@@ -662,6 +780,10 @@ ParsedDispersion read_dispersion(Section& ds, const std::string& target, Samplin
     for (const TargetInfo& t : dispersion_targets()) known.push_back(t.target);
     ds.fail(target, "unknown dispersion target (known: " + list_text(known) +
                         "; sensors.* also as truth.sensors.* or filter.sensors.*)");
+  }
+  if (!info->truth_only.empty() && info->truth_only != truth) {
+    ds.fail(target, "applies to truth = \"" + info->truth_only + "\" only (this campaign's scenario.truth is \"" +
+                        truth + "\")");
   }
   if (prefix != Prefix::none && !info->prefixable) {
     ds.fail(target, "takes no truth./filter. prefix: only sensors.* targets have a truth and a filter side (\"" +
@@ -847,7 +969,91 @@ ParsedDispersion read_dispersion(Section& ds, const std::string& target, Samplin
   rd.scenario.fail("route", "the flight is not feasible: " + detail);
 }
 
-void check_scenario(Readers& rd, ScenarioSpec& sc) {
+/// The file's key of a FlightConfig field (flight.hpp's validate() names), and whether the
+/// file's unit differs from the model's SI one.
+std::pair<std::string, bool> six_dof_key(const Readers& rd, const std::string& f) {
+  const std::pair<const char*, std::string> start_keys[] = {
+      {"start.pos.lat", "lat_deg"},        {"start.pos.lon", "lon_deg"},           {"start.pos.h", rd.alt_key},
+      {"start.course_rad", "heading_deg"}, {"start.airspeed_mps", "airspeed_mps"}, {"start.gamma_rad", "gamma_deg"}};
+  for (const auto& [field, key] : start_keys) {
+    if (f == field) return {"scenario.start." + key, key != "airspeed_mps" && key != "alt_m"};
+  }
+  if (f.starts_with("route[")) {
+    const std::size_t close = f.find(']');
+    std::size_t i = 0;
+    const auto r = std::from_chars(f.data() + 6, f.data() + std::min(close, f.size()), i);
+    if (rd.explicit_waypoints && r.ec == std::errc{} && close != std::string::npos && i < rd.waypoints.size()) {
+      const std::string name = close + 2 <= f.size() ? f.substr(close + 2) : "";
+      const std::string at = "scenario.waypoints[" + std::to_string(i) + "].";
+      if (name == "pos.lat") return {at + "lat_deg", true};
+      if (name == "pos.lon") return {at + "lon_deg", true};
+      if (name == "pos.h") return {at + rd.waypoint_alt_keys[i], rd.waypoint_alt_keys[i] != "alt_m"};
+      if (name == "airspeed_mps") return {at + "airspeed_mps", false};
+    }
+    return {"scenario.route", false};
+  }
+  if (f == "route") return {rd.explicit_waypoints ? "scenario.waypoints" : "scenario.route", false};
+  if (f == "wind.steady_n_mps") return {"scenario.wind.speed_mps", true};
+  if (f == "wind.ground_height_m") return {"scenario.wind.ground_height_m", false};
+  if (f.starts_with("dryden.")) return {"scenario.wind.turbulence", true};
+  if (f == "xcg") return {"scenario.xcg", false};
+  if (f == "dynamics_rate_hz") return {"scenario.dynamics_rate_hz", false};
+  if (f == "integration_substeps") return {"scenario.integration_substeps", false};
+  if (f == "truth_rate_hz") return {"scenario.truth_rate_hz", false};
+  return {"scenario.truth", true};  // the preset airframe or autopilot: not set by the file
+}
+
+/// Phase 3 of the 6-DOF truth: rates and duration, the model's validation of the flight,
+/// and the trim at the start (an untrimmable start is the file's mistake, found here rather
+/// than in every run).
+void check_six_dof(Readers& rd, const toml::table& root, const std::string& file, ScenarioSpec& sc) {
+  Section& s = rd.scenario;
+  const double dyn_hz = sc.six_dof.flight.dynamics_rate_hz;
+  const Ticks truth_period = period_from_rate_hz(sc.truth_rate_hz, "truth_rate_hz");
+  const Ticks step = period_from_rate_hz(dyn_hz, "dynamics_rate_hz");
+  if (step % truth_period != 0) {
+    s.fail("dynamics_rate_hz", "must divide truth_rate_hz = " + num(sc.truth_rate_hz) +
+                                   " Hz (the truth samples are the dense output of whole dynamics steps) (got " +
+                                   num(dyn_hz) + ")");
+  }
+  if (sc.duration_s == 0.0) sc.duration_s = kSixDofDefaultDuration_s;
+  Ticks duration = 0;
+  try {
+    duration = ticks_from_seconds(sc.duration_s, "duration_s");
+  } catch (const ConfigError& e) {
+    s.fail("duration_s", e.rule() + " (got " + e.value() + ")");
+  }
+  if (duration % step != 0) {
+    s.fail("duration_s", "must be a whole number of dynamics steps (" + num(to_seconds(step)) + " s at " +
+                             num(dyn_hz) + " Hz) (got " + num(sc.duration_s) + ")");
+  }
+  const aircraft::FlightConfig cfg = flight_config(sc);
+  const auto fail_field = [&](const ConfigError& e) {
+    const auto [key, si] = six_dof_key(rd, e.field());
+    fail_config(root, file, key, si ? ConfigError(e.field(), e.field() + " = " + e.value() + " in SI", e.rule()) : e);
+  };
+  try {
+    cfg.validate();
+  } catch (const ConfigError& e) {
+    fail_field(e);
+  }
+  try {
+    (void)aircraft::trim_in_wind(cfg.start, cfg.wind.steady_n_mps, cfg.params);
+  } catch (const aircraft::f16::TrimError& e) {
+    fail_config(root, file, "scenario.start.airspeed_mps",
+                ConfigError("start", "airspeed " + num(cfg.start.airspeed_mps) + " m/s at " + num(cfg.start.pos.h) +
+                                         " m, xcg " + num(cfg.params.xcg),
+                            std::string("the F-16 cannot be trimmed at this start: ") + e.what()));
+  } catch (const ConfigError& e) {
+    fail_field(e);
+  }
+}
+
+void check_scenario(Readers& rd, const toml::table& root, const std::string& file, ScenarioSpec& sc) {
+  if (sc.is_six_dof()) {
+    check_six_dof(rd, root, file, sc);
+    return;
+  }
   Ticks length = 0;
   try {
     length = aircraft::KinematicTrajectory(sc.trajectory).duration();
@@ -1095,6 +1301,87 @@ void line(std::ostringstream& os, const std::string& key, const std::string& val
 
 std::string bool_text(bool b) { return b ? "true" : "false"; }
 
+/// The kinematic truth's start and legs.
+void describe_kinematic(std::ostringstream& os, const ScenarioSpec& sc) {
+  const aircraft::KinematicStart& st = sc.trajectory.start;
+  os << "\n[scenario.start]\n";
+  line(os, "lat_rad", num(st.pos.lat), "rad (" + deg_note(st.pos.lat) + ")");
+  line(os, "lon_rad", num(st.pos.lon), "rad (" + deg_note(st.pos.lon) + ")");
+  line(os, "alt_m", num(st.pos.h), "m above the WGS-84 ellipsoid (" + note(st.pos.h / kFt_m) + " ft)");
+  line(os, "heading_rad", num(st.heading_rad), "rad (" + deg_note(st.heading_rad) + ")");
+  line(os, "speed_mps", num(st.speed_mps), "m/s");
+  line(os, "gamma_rad", num(st.gamma_rad), "rad (" + deg_note(st.gamma_rad) + ")");
+  for (std::size_t i = 0; i < sc.trajectory.legs.size(); ++i) {
+    const aircraft::Leg& L = sc.trajectory.legs[i];
+    os << "\n[[scenario.legs]]  # " << i << "\n";
+    line(os, "duration_s", num(L.duration_s), L.duration_s == 0.0 ? "s (0 = the turn's own length)" : "s");
+    line(os, "heading", quoted(kHeadingNames[static_cast<std::size_t>(L.heading)]));
+    if (L.heading == aircraft::HeadingManeuver::turn) {
+      line(os, "heading_change_rad", num(L.heading_change_rad),
+           "rad (" + deg_note(L.heading_change_rad) + "), > 0 right");
+      if (L.turn_rate_rps) {
+        line(os, "turn_rate_rps", num(*L.turn_rate_rps), "rad/s (" + deg_note(*L.turn_rate_rps) + "/s)");
+      }
+      if (L.bank_rad) line(os, "bank_rad", num(*L.bank_rad), "rad (" + deg_note(*L.bank_rad) + ")");
+      line(os, "ramp_s", num(L.ramp_s), "s");
+    }
+    if (L.heading == aircraft::HeadingManeuver::weave) {
+      line(os, "weave_amplitude_rad", num(L.weave_amplitude_rad),
+           "rad (" + deg_note(L.weave_amplitude_rad) + "), > 0 right first");
+      line(os, "weave_period_s", num(L.weave_period_s), "s");
+    }
+    if (L.gamma_rad) {
+      line(os, "gamma_rad", num(*L.gamma_rad), "rad (" + deg_note(*L.gamma_rad) + ")");
+      line(os, "gamma_ramp_s", num(L.gamma_ramp_s), "s (0 = the whole leg)");
+    }
+    if (L.speed_mps) {
+      line(os, "speed_mps", num(*L.speed_mps), "m/s");
+      line(os, "speed_ramp_s", num(L.speed_ramp_s), "s (0 = the whole leg)");
+    }
+  }
+}
+
+/// The 6-DOF truth's scalar keys of [scenario].
+void describe_six_dof(std::ostringstream& os, const ScenarioSpec& sc) {
+  const aircraft::FlightConfig f = flight_config(sc);
+  line(os, "dynamics_rate_hz", num(f.dynamics_rate_hz), "Hz, autopilot and gust rate of the 6-DOF flight");
+  line(os, "integration_substeps", std::to_string(f.integration_substeps),
+       "RK4 steps per dynamics step (" + num(f.dynamics_rate_hz * f.integration_substeps) + " Hz)");
+  line(os, "xcg", num(f.params.xcg), "1, centre of gravity, fraction of the mean chord");
+}
+
+/// The 6-DOF truth's start, waypoints (as flown: a relative route moved with its start) and wind.
+void describe_six_dof_route(std::ostringstream& os, const ScenarioSpec& sc) {
+  const aircraft::FlightConfig f = flight_config(sc);
+  const aircraft::FlightStart& st = f.start;
+  os << "\n[scenario.start]\n";
+  line(os, "lat_rad", num(st.pos.lat), "rad (" + deg_note(st.pos.lat) + ")");
+  line(os, "lon_rad", num(st.pos.lon), "rad (" + deg_note(st.pos.lon) + ")");
+  line(os, "alt_m", num(st.pos.h), "m above the WGS-84 ellipsoid (" + note(st.pos.h / kFt_m) + " ft)");
+  line(os, "heading_rad", num(st.course_rad), "rad (" + deg_note(st.course_rad) + "), ground track");
+  line(os, "airspeed_mps", num(st.airspeed_mps), "m/s, true airspeed of the trim");
+  line(os, "gamma_rad", num(st.gamma_rad), "rad (" + deg_note(st.gamma_rad) + "), air-relative flight path");
+  for (std::size_t i = 0; i < f.route.size(); ++i) {
+    const aircraft::Waypoint& w = f.route[i];
+    os << "\n[[scenario.waypoints]]  # " << i
+       << (sc.six_dof.route_relative ? " (of the preset, relative to the start)" : "") << "\n";
+    line(os, "lat_rad", num(w.pos.lat), "rad (" + deg_note(w.pos.lat) + ")");
+    line(os, "lon_rad", num(w.pos.lon), "rad (" + deg_note(w.pos.lon) + ")");
+    line(os, "alt_m", num(w.pos.h), "m (" + note(w.pos.h / kFt_m) + " ft)");
+    line(os, "airspeed_mps", num(w.airspeed_mps), "m/s, commanded on the leg to this point");
+  }
+  os << "\n[scenario.wind]\n";
+  line(os, "speed_mps", num(sc.six_dof.wind_speed_mps), "m/s, steady");
+  line(os, "from_rad", num(sc.six_dof.wind_from_rad), "rad (" + deg_note(sc.six_dof.wind_from_rad) + "), blowing from");
+  line(os, "steady_n_mps", vec_text(f.wind.steady_n_mps), "m/s, the air's velocity N, E, D");
+  const aircraft::DrydenConfig& t = f.wind.turbulence;
+  line(os, "turbulence", quoted(turbulence_level_names()[static_cast<std::size_t>(t.level)]),
+       t.level == aircraft::DrydenConfig::Level::off ? "no turbulence" : "Dryden, drawn per run");
+  line(os, "turbulence_spec", quoted(turbulence_spec_names()[static_cast<std::size_t>(t.spec)]));
+  line(os, "ground_height_m", num(f.wind.ground_height_m), "m above the ellipsoid (turbulence height above ground)");
+}
+
+
 void describe_sensors(std::ostringstream& os, const std::string& prefix, const SensorSpec& s) {
   os << "\n[" << prefix << "sensors.radar_imu]\n";
   line(os, "grade", quoted(s.radar_imu.grade));
@@ -1301,6 +1588,14 @@ void apply_one(RunSetup& s, const TargetInfo& info, Prefix prefix, const Sampled
       sn.gnss.validate();
       e.validate();
     });
+  } else if (b.starts_with("scenario.start.") && s.scenario.is_six_dof()) {
+    aircraft::FlightStart& st = s.scenario.six_dof.flight.start;
+    if (b == "scenario.start.lat_deg") st.pos.lat = x * kDeg_rad;
+    if (b == "scenario.start.lon_deg") st.pos.lon = x * kDeg_rad;
+    if (b == "scenario.start.alt_ft") st.pos.h = x * kFt_m;
+    if (b == "scenario.start.heading_deg") st.course_rad = x * kDeg_rad;
+    if (b == "scenario.start.airspeed_mps") st.airspeed_mps = x;
+    flight_config(s.scenario).validate();
   } else if (b.starts_with("scenario.start.")) {
     aircraft::KinematicStart& st = s.scenario.trajectory.start;
     if (b == "scenario.start.lat_deg") st.pos.lat = x * kDeg_rad;
@@ -1309,6 +1604,24 @@ void apply_one(RunSetup& s, const TargetInfo& info, Prefix prefix, const Sampled
     if (b == "scenario.start.heading_deg") st.heading_rad = x * kDeg_rad;
     if (b == "scenario.start.speed_mps") st.speed_mps = x;
     s.scenario.trajectory.validate();
+  } else if (b.starts_with("scenario.wind.") || b == "scenario.xcg") {
+    SixDofSpec& d = s.scenario.six_dof;
+    if (b == "scenario.wind.speed_mps") {
+      require(std::isfinite(x) && x >= 0.0, "speed_mps", x, "must be finite and >= 0 m/s");
+      d.wind_speed_mps = x;
+    }
+    if (b == "scenario.wind.from_deg") {
+      require(std::isfinite(x), "from_deg", x, "must be finite");
+      d.wind_from_rad = x * kDeg_rad;
+    }
+    if (b == "scenario.wind.turbulence") {
+      const auto& names = turbulence_level_names();
+      const auto it = std::find(names.begin(), names.end(), v.label);
+      require(it != names.end(), "turbulence", v.label, "must be off, light, moderate or severe");
+      d.flight.wind.turbulence.level = static_cast<aircraft::DrydenConfig::Level>(it - names.begin());
+    }
+    if (b == "scenario.xcg") d.flight.params.xcg = x;
+    flight_config(s.scenario).validate();
   } else if (b == "scenario.epoch") {
     s.scenario.epoch_ns = v.time_ns;
   } else if (b.starts_with("filters.")) {
@@ -1342,13 +1655,55 @@ void apply_one(RunSetup& s, const TargetInfo& info, Prefix prefix, const Sampled
 
 // ---- public API ----------------------------------------------------------------------------
 
+Vec3 wind_from_direction_n(double speed_mps, double from_rad) {
+  return Vec3(-speed_mps * std::cos(from_rad), -speed_mps * std::sin(from_rad), 0.0);
+}
+
+aircraft::FlightConfig flight_config(const ScenarioSpec& sc) {
+  const SixDofSpec& d = sc.six_dof;
+  aircraft::FlightConfig f = d.flight;
+  f.wind.steady_n_mps = wind_from_direction_n(d.wind_speed_mps, d.wind_from_rad);
+  f.truth_rate_hz = sc.truth_rate_hz;
+  const aircraft::FlightStart& o = d.route_origin;
+  const bool moved = f.start.pos.lat != o.pos.lat || f.start.pos.lon != o.pos.lon || f.start.pos.h != o.pos.h ||
+                     f.start.course_rad != o.course_rad;
+  if (d.route_relative && moved) {
+    // Each waypoint's offset from the preset's start, in the curvilinear metres the preset was
+    // built with (earth::lla_plus_ned, inverted exactly), turned by the change of course and
+    // laid off from the new start.
+    const earth::Radii R = earth::radii(o.pos.lat);
+    const double turn = f.start.course_rad - o.course_rad;
+    const double c = std::cos(turn), sn = std::sin(turn);
+    for (aircraft::Waypoint& w : f.route) {
+      const Vec3 off((w.pos.lat - o.pos.lat) * (R.meridian + o.pos.h),
+                     std::remainder(w.pos.lon - o.pos.lon, 2.0 * std::numbers::pi) * (R.transverse + o.pos.h) *
+                         std::cos(o.pos.lat),
+                     -(w.pos.h - o.pos.h));
+      w.pos = earth::lla_plus_ned(f.start.pos, Vec3(c * off.x() - sn * off.y(), sn * off.x() + c * off.y(), off.z()));
+    }
+  }
+  return f;
+}
+
+const std::vector<std::string>& turbulence_level_names() {
+  static const std::vector<std::string> kNames = {"off", "light", "moderate", "severe"};
+  return kNames;
+}
+
+const std::vector<std::string>& turbulence_spec_names() {
+  static const std::vector<std::string> kNames = {"mil_f_8785c", "mil_hdbk_1797"};
+  return kNames;
+}
+
 const std::vector<TargetInfo>& dispersion_targets() {
   static const std::vector<TargetInfo> kTargets = [] {
     const std::vector<std::string> presets = preset_names();
     const auto t = [](std::string target, TargetKind kind, std::string units, bool prefixable = false,
-                      bool trajectory = false, std::vector<std::string> options = {}) {
-      return TargetInfo{std::move(target), kind, std::move(units), prefixable, trajectory, std::move(options)};
+                      bool trajectory = false, std::vector<std::string> options = {}, std::string truth_only = {}) {
+      return TargetInfo{std::move(target), kind,      std::move(units), prefixable, trajectory, std::move(options),
+                        std::move(truth_only)};
     };
+    const std::string six = "aircraft_6dof";
     const TargetKind num = TargetKind::number, vec = TargetKind::vec3;
     std::vector<TargetInfo> v = {
         t("sensors.radar_imu.grade", TargetKind::preset, "", true, false, presets),
@@ -1380,7 +1735,12 @@ const std::vector<TargetInfo>& dispersion_targets() {
         t("scenario.start.lon_deg", num, "degree", false, true),
         t("scenario.start.alt_ft", num, "ft", false, true),
         t("scenario.start.heading_deg", num, "degree", false, true),
-        t("scenario.start.speed_mps", num, "m/s", false, true),
+        t("scenario.start.speed_mps", num, "m/s", false, true, {}, "kinematic"),
+        t("scenario.start.airspeed_mps", num, "m/s", false, true, {}, six),
+        t("scenario.wind.speed_mps", num, "m/s", false, true, {}, six),
+        t("scenario.wind.from_deg", num, "degree", false, true, {}, six),
+        t("scenario.wind.turbulence", TargetKind::preset, "", false, true, turbulence_level_names(), six),
+        t("scenario.xcg", num, "1", false, true, {}, six),
         t("scenario.epoch", TargetKind::time, "ns"),
     };
     for (const char* f : {"radar", "egi"}) {
@@ -1485,7 +1845,7 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     rd.dispersions = rd.root.sub("dispersions");
     std::vector<ParsedDispersion> parsed;
     for (const std::string& target : rd.dispersions.r.keys()) {
-      parsed.push_back(read_dispersion(rd.dispersions, target, c.sampling));
+      parsed.push_back(read_dispersion(rd.dispersions, target, c.sampling, c.nominal.scenario.truth));
       c.dispersions.push_back(parsed.back().d);
     }
 
@@ -1493,7 +1853,7 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     rd.root.r.finish();
 
     // Phase 3: rules between keys.
-    check_scenario(rd, c.nominal.scenario);
+    check_scenario(rd, root, file, c.nominal.scenario);
     check_models(root, file, c.nominal.truth);
     check_rates(rd, c);
     check_dispersions(rd, root, file, parsed, c);
@@ -1505,6 +1865,10 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
 }
 
 bool trajectory_shared(const Campaign& campaign) {
+  const ScenarioSpec& sc = campaign.nominal.scenario;
+  if (sc.is_six_dof() && sc.six_dof.flight.wind.turbulence.level != aircraft::DrydenConfig::Level::off) {
+    return false;  // the turbulence stream is the run's own (seed, run)
+  }
   return std::none_of(campaign.dispersions.begin(), campaign.dispersions.end(), [](const Dispersion& d) {
     const TargetInfo* t = find_target(d.target);
     return t && t->changes_trajectory;
@@ -1570,43 +1934,10 @@ std::string describe(const Campaign& c) {
   line(os, "route", quoted(sc.route));
   line(os, "duration_s", num(sc.duration_s), "s");
   line(os, "truth_rate_hz", num(sc.truth_rate_hz), "Hz, truth and IMU sample rate");
+  if (sc.is_six_dof()) describe_six_dof(os, sc);
   line(os, "epoch", format_epoch_utc(sc.epoch_ns), std::to_string(sc.epoch_ns) + " ns since 1970-01-01T00:00:00Z");
-  const aircraft::KinematicStart& st = sc.trajectory.start;
-  os << "\n[scenario.start]\n";
-  line(os, "lat_rad", num(st.pos.lat), "rad (" + deg_note(st.pos.lat) + ")");
-  line(os, "lon_rad", num(st.pos.lon), "rad (" + deg_note(st.pos.lon) + ")");
-  line(os, "alt_m", num(st.pos.h), "m above the WGS-84 ellipsoid (" + note(st.pos.h / kFt_m) + " ft)");
-  line(os, "heading_rad", num(st.heading_rad), "rad (" + deg_note(st.heading_rad) + ")");
-  line(os, "speed_mps", num(st.speed_mps), "m/s");
-  line(os, "gamma_rad", num(st.gamma_rad), "rad (" + deg_note(st.gamma_rad) + ")");
-  for (std::size_t i = 0; i < sc.trajectory.legs.size(); ++i) {
-    const aircraft::Leg& L = sc.trajectory.legs[i];
-    os << "\n[[scenario.legs]]  # " << i << "\n";
-    line(os, "duration_s", num(L.duration_s), L.duration_s == 0.0 ? "s (0 = the turn's own length)" : "s");
-    line(os, "heading", quoted(kHeadingNames[static_cast<std::size_t>(L.heading)]));
-    if (L.heading == aircraft::HeadingManeuver::turn) {
-      line(os, "heading_change_rad", num(L.heading_change_rad),
-           "rad (" + deg_note(L.heading_change_rad) + "), > 0 right");
-      if (L.turn_rate_rps) {
-        line(os, "turn_rate_rps", num(*L.turn_rate_rps), "rad/s (" + deg_note(*L.turn_rate_rps) + "/s)");
-      }
-      if (L.bank_rad) line(os, "bank_rad", num(*L.bank_rad), "rad (" + deg_note(*L.bank_rad) + ")");
-      line(os, "ramp_s", num(L.ramp_s), "s");
-    }
-    if (L.heading == aircraft::HeadingManeuver::weave) {
-      line(os, "weave_amplitude_rad", num(L.weave_amplitude_rad),
-           "rad (" + deg_note(L.weave_amplitude_rad) + "), > 0 right first");
-      line(os, "weave_period_s", num(L.weave_period_s), "s");
-    }
-    if (L.gamma_rad) {
-      line(os, "gamma_rad", num(*L.gamma_rad), "rad (" + deg_note(*L.gamma_rad) + ")");
-      line(os, "gamma_ramp_s", num(L.gamma_ramp_s), "s (0 = the whole leg)");
-    }
-    if (L.speed_mps) {
-      line(os, "speed_mps", num(*L.speed_mps), "m/s");
-      line(os, "speed_ramp_s", num(L.speed_ramp_s), "s (0 = the whole leg)");
-    }
-  }
+  if (sc.is_six_dof()) describe_six_dof_route(os, sc);
+  if (!sc.is_six_dof()) describe_kinematic(os, sc);
 
   // Truth and assumption agree unless the campaign was built otherwise in code.
   std::ostringstream truth, assumed;

@@ -31,6 +31,7 @@
 #include <string_view>
 #include <vector>
 
+#include "aircraft/flight.hpp"
 #include "aircraft/kinematic_trajectory.hpp"
 #include "core/types.hpp"
 #include "engine/dispersion.hpp"
@@ -41,18 +42,56 @@
 
 namespace navmc::engine {
 
+/// The 6-DOF truth's settings (`scenario.truth = "aircraft_6dof"`; unused by the kinematic
+/// truth). The wind is kept as the file gives it (speed and the direction it blows from);
+/// flight_config() turns it into the model's NED vector.
+struct SixDofSpec {
+  /// Start, route, turbulence (level, spec), ground height, mass properties (xcg) and
+  /// dynamics rate, resolved (SI; the parser starts from aircraft::paper_route()).
+  /// `wind.steady_n_mps` and `truth_rate_hz` are set by flight_config(), from the fields
+  /// below and the scenario.
+  aircraft::FlightConfig flight;
+  /// The preset route's waypoints are offsets from its start (`route = "paper_route"`): a
+  /// start moved or turned (in the file or by a dispersion) moves and turns them with it.
+  /// False for explicit `[[scenario.waypoints]]`, which stay where they are.
+  bool route_relative = true;
+  aircraft::FlightStart route_origin;  ///< the start the relative waypoints were given from
+  double wind_speed_mps = 0.0;  ///< [m/s] steady wind speed (`scenario.wind.speed_mps`)
+  /// [rad] meteorological direction: where the wind blows FROM, clockwise from north (a
+  /// westerly is 270°, blowing toward the east).
+  double wind_from_rad = 0.0;
+};
+
 /// The flight.
 struct ScenarioSpec {
-  std::string truth = "kinematic";  ///< truth source; only "kinematic" until the 6-DOF model lands
-  std::string route = "paper_weave_north";  ///< preset name, or "legs" for explicit [[scenario.legs]]
-  aircraft::KinematicTrajectoryConfig trajectory;  ///< start and legs, resolved (SI)
-  double duration_s = 0.0;       ///< [s] simulated length, > 0 and ≤ the route's length
+  std::string truth = "kinematic";  ///< truth source: "kinematic" or "aircraft_6dof"
+  /// preset name ("paper_weave_north", "closure_2g"; 6-DOF: "paper_route"), or explicit
+  /// "legs" (kinematic [[scenario.legs]]) / "waypoints" (6-DOF [[scenario.waypoints]])
+  std::string route = "paper_weave_north";
+  aircraft::KinematicTrajectoryConfig trajectory;  ///< kinematic truth: start and legs, resolved (SI)
+  SixDofSpec six_dof;            ///< 6-DOF truth: start, waypoints, wind, airframe
+  double duration_s = 0.0;       ///< [s] simulated length, > 0 (kinematic: ≤ the route's length)
   double truth_rate_hz = 100.0;  ///< [Hz] truth sample rate = IMU rate of both IMUs
   /// [ns since 1970-01-01T00:00:00Z, UTC] epoch of the flight's start (`scenario.epoch`).
   /// Recorded with each run; it places the flight among the satellites (the satellite GNSS
-  /// source works in GPS time = UTC + leap seconds). The kinematic truth does not depend on it.
+  /// source works in GPS time = UTC + leap seconds). Neither truth depends on it.
   std::int64_t epoch_ns = 0;
+
+  bool is_six_dof() const { return truth == "aircraft_6dof"; }
 };
+
+/// [m/s] The NED air velocity of a steady wind of `speed_mps` blowing FROM `from_rad`
+/// (clockwise from north): −speed · [cos from, sin from, 0] (a westerly, 270°, is [0, +speed, 0]).
+Vec3 wind_from_direction_n(double speed_mps, double from_rad);
+
+/// The 6-DOF model's configuration of a scenario: `six_dof.flight` with the steady wind from
+/// the speed and direction, the scenario's truth rate, and, for a relative route whose start
+/// was moved or turned, the waypoints moved with it. Does not validate.
+aircraft::FlightConfig flight_config(const ScenarioSpec& scenario);
+
+/// The turbulence severities and specifications as the file spells them, in enum order.
+const std::vector<std::string>& turbulence_level_names();
+const std::vector<std::string>& turbulence_spec_names();
 
 /// One IMU: its grade preset and whether the triad's mounting misalignment is simulated
 /// (neither filter has states for it, so the default leaves it out, as in the paper).
@@ -188,10 +227,13 @@ struct TargetInfo {
   TargetKind kind = TargetKind::number;
   std::string units;   ///< UDUNITS spelling of the sampled value ("m", "degree", "1", "ns")
   bool prefixable = false;  ///< true for sensors.*: truth./filter. prefixes allowed
-  /// true if the target changes the body truth trajectory (scenario.*): such a campaign
-  /// cannot share the truth between runs.
+  /// true if the target changes the body truth trajectory (scenario.start.*, scenario.wind.*,
+  /// scenario.xcg): such a campaign cannot share the truth between runs.
   bool changes_trajectory = false;
   std::vector<std::string> options;  ///< preset targets: the allowed strings
+  /// The truth source the target applies to ("kinematic", "aircraft_6dof"), or "" for both;
+  /// a campaign with the other truth rejects it.
+  std::string truth_only;
 };
 
 /// Every target a dispersion may name (without prefixes).
@@ -205,7 +247,8 @@ const TargetInfo* find_target(std::string_view target);
 /// that run as failed.
 RunSetup apply_sample(const Campaign& campaign, const std::vector<SampledValue>& sample);
 
-/// True if no dispersion of the campaign changes the body truth trajectory.
+/// True if every run flies the same body truth: no dispersion changes the trajectory, and
+/// (6-DOF) there is no turbulence, whose stream is the run's own.
 bool trajectory_shared(const Campaign& campaign);
 /// True if, in addition, the radar IMU's true mount (lever arm and mounting) is the same in
 /// every run, so the radar IMU's true increments can be shared too.

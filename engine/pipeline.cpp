@@ -7,6 +7,7 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 
 #include "aircraft/kinematic_trajectory.hpp"
 #include "aircraft/vibration.hpp"
@@ -210,7 +211,9 @@ nav::EgiOutput egi_output_from_filter(const nav::InsFilter& f) {
 void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const SharedTruth& shared,
               const RunOptions& options, RunResult& r, Ticks& sim_time) {
   const std::uint64_t seed = c.seed;
-  std::shared_ptr<const BodyTruth> body = shared.body ? shared.body : make_body_truth(setup.scenario);
+  if (!shared.failure.empty()) throw std::runtime_error(shared.failure);
+  std::shared_ptr<const BodyTruth> body = shared.body ? shared.body : make_body_truth(setup.scenario, seed, run);
+  r.flight = body->flight;
   std::shared_ptr<const SensorTruth> sensors =
       shared.sensors ? shared.sensors : make_sensor_truth(*body, setup.truth, seed, run);
   const Ticks dt = body->period;
@@ -338,18 +341,53 @@ const char* to_string(RunStatus s) {
 
 std::int64_t record_epochs(Ticks duration, Ticks record_period) { return duration / record_period; }
 
-std::shared_ptr<const BodyTruth> make_body_truth(const ScenarioSpec& scenario) {
-  require(scenario.truth == "kinematic", "scenario.truth", scenario.truth, "only \"kinematic\" is available");
+FlightSummary summarize_flight(const aircraft::FlightResult& f) {
+  FlightSummary s;
+  s.flown = true;
+  for (const aircraft::WaypointPass& p : f.passes) {
+    const double lat = std::abs(p.lateral_m), ver = std::abs(p.vertical_m);
+    s.max_lateral_miss_m = std::isnan(s.max_lateral_miss_m) ? lat : std::max(s.max_lateral_miss_m, lat);
+    s.max_vertical_miss_m = std::isnan(s.max_vertical_miss_m) ? ver : std::max(s.max_vertical_miss_m, ver);
+  }
+  s.waypoints_passed = static_cast<std::int64_t>(f.passes.size());
+  s.route_complete = f.route_complete;
+  s.saturated_steps = static_cast<std::int64_t>(f.usage.saturated_steps);
+  s.trim_residual = f.trim.residual;
+  return s;
+}
+
+std::shared_ptr<const BodyTruth> make_body_truth(const ScenarioSpec& scenario, std::uint64_t seed, std::uint64_t run,
+                                                 aircraft::FlightResult* flight) {
+  require(scenario.truth == "kinematic" || scenario.is_six_dof(), "scenario.truth", scenario.truth,
+          "must be \"kinematic\" or \"aircraft_6dof\"");
   auto out = std::make_shared<BodyTruth>();
   out->period = period_from_rate_hz(scenario.truth_rate_hz, "scenario.truth_rate_hz");
-  const aircraft::KinematicTrajectory traj(scenario.trajectory);
   const Ticks duration = ticks_from_seconds(scenario.duration_s, "scenario.duration_s");
-  require(duration > 0 && duration <= traj.duration(), "scenario.duration_s", scenario.duration_s,
-          "must be > 0 and no longer than the route");
-  require(duration % out->period == 0, "scenario.duration_s", scenario.duration_s,
-          "must be a whole number of truth periods");
-  out->body = traj.sample(out->period);
-  out->body.resize(static_cast<std::size_t>(duration / out->period) + 1);
+  if (scenario.is_six_dof()) {
+    aircraft::FlightResult f;
+    aircraft::FlyOptions options;
+    options.keep_log = flight != nullptr;  // a campaign run needs the truth, not the log
+    aircraft::fly_into(flight_config(scenario), duration, seed, run, f, options);
+    require(f.body.size() >= 2 && f.body[1].t - f.body[0].t == out->period, "scenario.truth_rate_hz",
+            scenario.truth_rate_hz, "must be the 6-DOF flight's truth rate");
+    out->flight = summarize_flight(f);
+    if (flight) {
+      out->body = f.body;
+      out->w_gust_mps = f.w_gust_mps;
+      *flight = std::move(f);
+    } else {
+      out->body = std::move(f.body);
+      out->w_gust_mps = std::move(f.w_gust_mps);
+    }
+  } else {
+    const aircraft::KinematicTrajectory traj(scenario.trajectory);
+    require(duration > 0 && duration <= traj.duration(), "scenario.duration_s", scenario.duration_s,
+            "must be > 0 and no longer than the route");
+    require(duration % out->period == 0, "scenario.duration_s", scenario.duration_s,
+            "must be a whole number of truth periods");
+    out->body = traj.sample(out->period);
+    out->body.resize(static_cast<std::size_t>(duration / out->period) + 1);
+  }
   std::vector<earth::Pva> pva;
   pva.reserve(out->body.size());
   for (const auto& s : out->body) pva.push_back(s.pva);
@@ -369,8 +407,10 @@ std::shared_ptr<const SensorTruth> make_sensor_truth(const BodyTruth& body, cons
     require(truth_sensors.radar_vibration == "nose", "sensors.radar_imu.vibration", truth_sensors.radar_vibration,
             "must be \"off\" or \"nose\"");
     aircraft::StructuralVibration vib(aircraft::VibrationConfig::nose_preset(), to_seconds(body.period), seed, run, 1);
-    for (const auto& s : body.body) {
-      const aircraft::VibrationSample v = vib.step();
+    for (std::size_t k = 0; k < body.body.size(); ++k) {
+      const aircraft::TruthSample& s = body.body[k];
+      // The vertical gust at sample k drives the step from k (turbulence buffeting).
+      const aircraft::VibrationSample v = vib.step(k < body.w_gust_mps.size() ? body.w_gust_mps[k] : 0.0);
       nav::SensorMount m = mount;
       m.lever_arm_b = mount.lever_arm_b + v.d_m;
       // The station's small rotation (body axes) applied after the mounting rotation.
@@ -389,8 +429,13 @@ std::shared_ptr<const SensorTruth> make_sensor_truth(const BodyTruth& body, cons
 SharedTruth make_shared_truth(const Campaign& campaign) {
   SharedTruth s;
   if (!trajectory_shared(campaign)) return s;
-  s.body = make_body_truth(campaign.nominal.scenario);
-  if (radar_truth_shared(campaign)) s.sensors = make_sensor_truth(*s.body, campaign.nominal.truth);
+  try {
+    s.body = make_body_truth(campaign.nominal.scenario, campaign.seed, 0);
+    if (radar_truth_shared(campaign)) s.sensors = make_sensor_truth(*s.body, campaign.nominal.truth);
+  } catch (const std::exception& e) {
+    s = SharedTruth{};
+    s.failure = e.what();
+  }
   return s;
 }
 

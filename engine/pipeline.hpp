@@ -2,11 +2,16 @@
 /// @file pipeline.hpp
 /// One run of a campaign, end to end: truth → IMUs → EGI → radar filter → analysis.
 ///
-///  1. Truth. The body (EGI reference point) trajectory from the kinematic generator at the
-///     truth rate; the radar IMU's trajectory through its true mount (lever arm and mounting,
-///     nav::sensor_pva); the true increments of each IMU by the inverse INS. These depend on
-///     the scenario and the true mounts only, so the runner computes them once and shares
-///     them (read-only) across runs when no dispersion changes them (`Truth`).
+///  1. Truth. The body (EGI reference point = the centre of gravity) trajectory at the truth
+///     rate, from the kinematic generator or from one flight of the 6-DOF F-16
+///     (aircraft::fly: trim, autopilot, wind and Dryden turbulence); the radar IMU's trajectory
+///     through its true mount (lever arm and mounting, nav::sensor_pva), with the structural
+///     vibration at the station when it is on (driven by the flight's vertical gust); the true
+///     increments of each IMU by the inverse INS. Without turbulence, vibration or dispersions
+///     of the scenario or the true mount these are the same in every run, so the runner builds
+///     them once and shares them (read-only, `SharedTruth`); turbulence is drawn from the
+///     run's own stream (seed, run), so a turbulent flight is flown per run. A flight that
+///     fails (an untrimmable start, a flight out of the model's domain) is a failed run.
 ///  2. Sensors. Each IMU's errors (imu::ImuErrorModel, instance 0 = EGI IMU, 1 = radar IMU)
 ///     from its true grade. The EGI is either statistical (truth + Table 1 errors with the
 ///     true σ, reporting the assumed σ) or loosely coupled: its own 21-state filter on the
@@ -33,10 +38,12 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "aircraft/flight.hpp"
 #include "aircraft/truth.hpp"
 #include "analysis/consistency.hpp"
 #include "core/time.hpp"
@@ -47,11 +54,28 @@
 
 namespace navmc::engine {
 
+/// What a 6-DOF flight did, reduced to the per-run figures the results file keeps.
+struct FlightSummary {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  bool flown = false;                   ///< the truth came from a 6-DOF flight (false: kinematic, or it failed)
+  double max_lateral_miss_m = kNaN;     ///< [m] max |lateral miss| over the waypoint passes (NaN: none passed)
+  double max_vertical_miss_m = kNaN;    ///< [m] max |vertical miss| over them
+  std::int64_t waypoints_passed = 0;    ///< [-]
+  bool route_complete = false;          ///< every waypoint passed
+  std::int64_t saturated_steps = 0;     ///< [-] dynamics steps with a control clipped to its range
+  double trim_residual = kNaN;          ///< [-] WindTrim::residual, the steady state's cost at the start
+};
+FlightSummary summarize_flight(const aircraft::FlightResult& flight);
+
 /// The true motion shared by runs (read-only once built).
 struct BodyTruth {
   Ticks period = 0;                             ///< [ns] truth sample period (= IMU period)
   std::vector<aircraft::TruthSample> body;      ///< k = 0 … N (N periods)
   std::vector<nav::ImuIncrement> egi_imu;       ///< true increments of the EGI IMU (at the body), N
+  /// [m/s] vertical gust (body z) at each truth sample, N + 1 (6-DOF; empty: still air), the
+  /// structural vibration's turbulence input (FlightResult::w_gust_mps).
+  std::vector<double> w_gust_mps;
+  FlightSummary flight;                         ///< the 6-DOF flight's figures (flown = false otherwise)
 };
 struct SensorTruth {
   std::vector<earth::Pva> radar;                ///< the radar IMU's true PVA, k = 0 … N
@@ -65,15 +89,21 @@ imu::ImuErrorConfig imu_errors(const ImuSpec& spec, const std::string& field);
 /// notes) and its tuning.
 nav::InsFilterConfig filter_config(const ImuSpec& assumed_imu, const FilterSpec& tuning, const std::string& field);
 
-/// Builds the body truth of a scenario (throws ConfigError for an infeasible one).
-std::shared_ptr<const BodyTruth> make_body_truth(const ScenarioSpec& scenario);
-/// Builds the radar IMU's truth through the true mount of `truth_sensors`.
+/// Builds the body truth of a scenario: the kinematic trajectory, or the 6-DOF flight of
+/// flight_config(scenario) with the turbulence stream of (seed, run) (the kinematic truth
+/// ignores both). Throws ConfigError for an infeasible scenario, aircraft::f16::TrimError for
+/// an untrimmable start, std::runtime_error for a flight that leaves the model's domain. If
+/// `flight` is not null (6-DOF only) it receives the whole flight (log, passes, trim).
+std::shared_ptr<const BodyTruth> make_body_truth(const ScenarioSpec& scenario, std::uint64_t seed = 0,
+                                                 std::uint64_t run = 0, aircraft::FlightResult* flight = nullptr);
 /// The radar IMU's truth: the body truth through the radar's true mount (lever arm and
 /// mounting), plus, when `truth_sensors.radar_vibration` is not "off", the structural vibration
 /// at the station (a translation added to the lever arm, a small rotation composed with the
 /// mounting, its velocity added to the sensor's; models/aircraft/vibration.hpp), drawn from the
-/// run's vibration stream (seed, run). The increments come from the inverse INS of that PVA
-/// sequence, so inverse INS then strapdown reproduces it (vibration included).
+/// run's vibration stream (seed, run) and driven at each truth sample by the body truth's
+/// vertical gust (StructuralVibration::step(w_gust); zero in still air). The increments come
+/// from the inverse INS of that PVA sequence, so inverse INS then strapdown reproduces it
+/// (vibration included).
 std::shared_ptr<const SensorTruth> make_sensor_truth(const BodyTruth& body, const SensorSpec& truth_sensors,
                                                      std::uint64_t seed = 0, std::uint64_t run = 0);
 
@@ -130,12 +160,18 @@ struct RunResult {
     double mean_satellites = 0.0;     ///< [-] satellites used, mean over the solutions (NaN: none; 0: not modelled)
     double mean_pdop = 0.0;           ///< [-] PDOP, mean over the solutions (NaN: none; 0: not modelled)
   } gnss;
+  /// The 6-DOF flight of the run (flown = false with the kinematic truth, or when the flight
+  /// itself failed). Kept when the filter diverges: it is the truth's, not the filter's.
+  FlightSummary flight;
 };
 
 /// Truth a runner may share between runs; null members are built per run.
 struct SharedTruth {
   std::shared_ptr<const BodyTruth> body;
   std::shared_ptr<const SensorTruth> sensors;
+  /// Not empty if the truth every run shares could not be built (e.g. the 6-DOF flight left
+  /// the model's domain): every run then fails with this reason.
+  std::string failure;
 };
 
 struct RunOptions {
@@ -152,7 +188,8 @@ RunResult run_one(const Campaign& campaign, const DispersionSampler& sampler, st
 RunResult run_setup(const Campaign& campaign, const RunSetup& setup, std::vector<SampledValue> sample,
                     std::uint64_t run, const SharedTruth& shared, const RunOptions& options = {});
 
-/// The truth a campaign can share (built here; empty members where dispersions change it).
+/// The truth a campaign can share (built here; empty members where dispersions or the
+/// turbulence change it). Never throws for the truth's own failure (see SharedTruth::failure).
 SharedTruth make_shared_truth(const Campaign& campaign);
 
 }  // namespace navmc::engine

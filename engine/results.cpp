@@ -184,6 +184,12 @@ struct ResultsWriter::Impl {
   Column<std::int64_t>* gnss_outages = nullptr;
   Column<double>* gnss_sats = nullptr;
   Column<double>* gnss_pdop = nullptr;
+  Column<double>* flight_lateral = nullptr;  ///< 6-DOF campaigns only
+  Column<double>* flight_vertical = nullptr;
+  Column<std::int64_t>* flight_passed = nullptr;
+  Column<std::uint8_t>* flight_complete = nullptr;
+  Column<std::int64_t>* flight_saturated = nullptr;
+  Column<double>* flight_trim_residual = nullptr;
   Column<double>* wall_time = nullptr;
   std::vector<ColumnBase*> params;  ///< one per dispersion (typed by its target kind)
   std::vector<TargetKind> param_kind;
@@ -285,6 +291,14 @@ void ResultsWriter::Impl::build(bool reopen) {
     gnss_outages = &cols->add<std::int64_t>("runs/gnss/outages", {}, "1", run_cols);
     gnss_sats = &cols->add<double>("runs/gnss/mean_satellites", {}, "1", run_cols);
     gnss_pdop = &cols->add<double>("runs/gnss/mean_pdop", {}, "1", run_cols);
+  }
+  if (c.nominal.scenario.is_six_dof()) {
+    flight_lateral = &cols->add<double>("runs/flight/max_lateral_miss_m", {}, "m", run_cols);
+    flight_vertical = &cols->add<double>("runs/flight/max_vertical_miss_m", {}, "m", run_cols);
+    flight_passed = &cols->add<std::int64_t>("runs/flight/waypoints_passed", {}, "1", run_cols);
+    flight_complete = &cols->add<std::uint8_t>("runs/flight/route_complete", {}, "1", run_cols);
+    flight_saturated = &cols->add<std::int64_t>("runs/flight/saturated_steps", {}, "1", run_cols);
+    flight_trim_residual = &cols->add<double>("runs/flight/trim_residual", {}, "1", run_cols);
   }
   for (const Dispersion& d : c.dispersions) {
     const TargetInfo* info = find_target(d.target);
@@ -491,7 +505,8 @@ std::unique_ptr<ResultsWriter> ResultsWriter::create(const std::filesystem::path
                       "Philox4x64-10 keyed (seed, run index, source, instance); sources: 1 dispersion_sampling, "
                       "2 gyro_noise, 3 accel_noise, 4 gyro_bias_instability, 5 accel_bias_instability, "
                       "6 gyro_rate_random_walk, 7 accel_rate_random_walk, 8 gyro_turn_on, 9 accel_turn_on, "
-                      "10 gnss_pseudorange, 11 gnss_doppler, 15 egi_errors, 16 filter_init; instance 0 = EGI, 1 = radar");
+                      "10 gnss_pseudorange, 11 gnss_doppler, 12 receiver_clock, 13 wind (turbulence), 14 vibration, "
+                      "15 egi_errors, 16 filter_init; instance 0 = EGI, 1 = radar");
   io::write_attribute(f, "status", "running");
   io::write_attribute(f, "runs_committed", std::uint64_t{0});
   io::write_attribute(f, "checkpoint_slot", std::int64_t{-1});
@@ -572,6 +587,14 @@ void ResultsWriter::add(const RunResult& r) {
     m.gnss_outages->push(r.gnss.outages);
     m.gnss_sats->push(r.gnss.mean_satellites);
     m.gnss_pdop->push(r.gnss.mean_pdop);
+  }
+  if (m.flight_lateral) {
+    m.flight_lateral->push(r.flight.max_lateral_miss_m);
+    m.flight_vertical->push(r.flight.max_vertical_miss_m);
+    m.flight_passed->push(r.flight.waypoints_passed);
+    m.flight_complete->push(static_cast<std::uint8_t>(r.flight.route_complete ? 1 : 0));
+    m.flight_saturated->push(r.flight.saturated_steps);
+    m.flight_trim_residual->push(r.flight.trim_residual);
   }
   for (std::size_t i = 0; i < m.params.size(); ++i) {
     const SampledValue& v = r.sample.at(i);

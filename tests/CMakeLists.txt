@@ -145,3 +145,25 @@ add_test(NAME cli_aircraft_trim_json
 add_test(NAME cli_aircraft_untrimmable_exits_2
          COMMAND sh -c "d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; \"$0\" aircraft trim --vt-fps 80 --alt-ft 0 2> \"$d/err\"; rc=$?; cat \"$d/err\"; test $rc -eq 2 && grep -q 'cannot trim' \"$d/err\" && grep -q 'at bound: elevator' \"$d/err\""
                  $<TARGET_FILE:navmc>)
+
+# navmc aircraft fly (the 6-DOF truth of one run): the paper case's run 2 for 20 s writes an HDF5
+# file whose trajectories, flight log, passes and trim an h5py one-liner reads with the JSON's
+# figures; the same run again is the same truth bit for bit, another run another one; an existing
+# output is refused (exit 2) unless --overwrite; a kinematic campaign is refused (exit 2).
+add_test(NAME cli_aircraft_fly_h5_json
+         COMMAND sh -c "set -e; d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; c=\"$2/campaigns/paper_case.toml\"; \"$0\" aircraft fly \"$c\" --run 2 --set scenario.duration_s=20 -o \"$d/a.h5\" --json > \"$d/a.json\"; \"$0\" aircraft fly \"$c\" --run 2 --set scenario.duration_s=20 -o \"$d/b.h5\" > /dev/null; \"$0\" aircraft fly \"$c\" --run 3 --set scenario.duration_s=20 -o \"$d/c.h5\" > /dev/null; \"$1\" -c \"import h5py, json, sys, numpy as np; j = json.load(open(sys.argv[1])); a, b, c = (h5py.File(p, 'r') for p in sys.argv[2:5]); n = a['body/t_s'].shape[0]; assert n == 2001 and a['radar_imu/lat'].shape == (n,) and a['radar_imu/q_b_n'].shape == (n, 4) and a['body/v_eb_n'].shape == (n, 3) and a['body/euler'].shape == (n, 3) and a['radar_imu/imu/dv_ib_b'].shape == (n - 1, 3), list(a['body']); assert a['flight/log/airspeed'].shape == (round(20 * a.attrs['dynamics_rate_hz']),) and j['dynamics_steps'] == a['flight/log/t_s'].shape[0] and abs(a['flight/log/airspeed'][()].mean() - 200) < 2 and a['flight/log/load_factor'].attrs['units'] == '1', a['flight/log/airspeed'][()].mean(); p = a['flight/passes/lateral_miss'][()]; assert len(p) == j['waypoints_passed'] == 1 and abs(abs(p).max() - j['max_lateral_miss_m']) < 1e-12, (p, j); assert a['flight'].attrs['saturated_steps'] == j['saturated_steps'] and a['flight/trim'].attrs['residual'] == j['trim_residual'] and j['wall_time_s'] > 0, j; assert abs(a['flight/trim'].attrs['throttle'] - 0.2359) < 1e-3; assert a.attrs['run'] == 2 and a.attrs['turbulence'] == 'light'; assert all(np.array_equal(a[k][()], b[k][()]) for k in ('body/lat', 'body/h', 'radar_imu/v_eb_n', 'flight/log/elevator')); assert not np.array_equal(a['body/h'][()], c['body/h'][()])\" \"$d/a.json\" \"$d/a.h5\" \"$d/b.h5\" \"$d/c.h5\"; if \"$0\" aircraft fly \"$c\" --set scenario.duration_s=20 -o \"$d/a.h5\" 2> \"$d/err\"; then exit 1; else test $? -eq 2; fi; grep -q 'exists; pass --overwrite' \"$d/err\"; \"$0\" aircraft fly \"$c\" --set scenario.duration_s=20 -o \"$d/a.h5\" --overwrite > /dev/null; if \"$0\" aircraft fly \"$c\" --set scenario.truth=kinematic --set scenario.route=paper_weave_north 2> \"$d/err2\"; then exit 1; fi; cat \"$d/err2\"; grep -q 'scenario.wind' \"$d/err2\"; if \"$0\" aircraft fly \"$2/campaigns/imu_grade_sweep.toml\" 2> \"$d/err3\"; then exit 1; else test $? -eq 2; fi; grep -q 'must be \"aircraft_6dof\"' \"$d/err3\""
+                 $<TARGET_FILE:navmc> ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+# 6-DOF campaign keys: a bad value, or a key of the other truth source, exits 2 naming file:line:col and the key.
+navmc_validate_bad_test(six_dof_turbulence "[campaign]\nname = 'x'\nruns = 2\nseed = 1\n[scenario]\ntruth = 'aircraft_6dof'\n[scenario.wind]\nturbulence = 'strong'"
+                        "bad.toml:8:14: scenario.wind.turbulence: must be one of: off, light, moderate, severe")
+navmc_validate_bad_test(kinematic_wind "[campaign]\nname = 'x'\nruns = 2\nseed = 1\n[scenario.wind]\nspeed_mps = 5.0"
+                        "bad.toml:5:1: scenario.wind: is used with truth = \"aircraft_6dof\" only")
+navmc_validate_bad_test(six_dof_dynamics_rate "[campaign]\nname = 'x'\nruns = 2\nseed = 1\n[scenario]\ntruth = 'aircraft_6dof'\ndynamics_rate_hz = 40"
+                        "bad.toml:7:20: scenario.dynamics_rate_hz: must divide truth_rate_hz = 100 Hz")
+# The paper case's campaign file itself, run by the library (paper_case_test: PaperCaseCampaign.*).
+target_compile_definitions(paper_case_test PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The 6-DOF campaign with dispersed wind, turbulence severity and centre of gravity, shortened:
+# every run ends ok and the results file passes the layout check.
+add_test(NAME cli_run_wind_turbulence_layout
+         COMMAND sh -c "set -e; d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; \"$0\" run \"$2/campaigns/wind_turbulence.toml\" --runs 6 --set scenario.duration_s=30 -o \"$d/w.h5\" -q; \"$1\" \"$2/tests/check_results_layout.py\" \"$d/w.h5\"; \"$0\" summarize \"$d/w.h5\" --json | \"$1\" -c \"import json, sys; d = json.load(sys.stdin); assert d['ok'] == 6, d\""
+                 $<TARGET_FILE:navmc> ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "earth/earth.hpp"
 #include "engine/toml_reader.hpp"
 #include "test_data.hpp"
 #include "test_support.hpp"
@@ -341,9 +342,20 @@ TEST(CampaignDispersions, TargetRegistry) {
   EXPECT_EQ(find_target("sensors.radar_imu.lever_arm"), nullptr);
   for (const TargetInfo& t : dispersion_targets()) {
     EXPECT_EQ(t.prefixable, t.target.starts_with("sensors.")) << t.target;
-    EXPECT_EQ(t.changes_trajectory, t.target.starts_with("scenario.start.")) << t.target;
+    // Every world setting of the flight but its epoch changes the trajectory.
+    EXPECT_EQ(t.changes_trajectory, t.target.starts_with("scenario.") && t.target != "scenario.epoch") << t.target;
     EXPECT_EQ(t.kind == TargetKind::preset, !t.options.empty()) << t.target;
+    // Only the flight's own settings belong to one truth source.
+    if (!t.truth_only.empty()) {
+      EXPECT_TRUE(t.target.starts_with("scenario.")) << t.target;
+    }
   }
+  EXPECT_EQ(find_target("scenario.wind.turbulence")->options,
+            (std::vector<std::string>{"off", "light", "moderate", "severe"}));
+  EXPECT_EQ(find_target("scenario.wind.from_deg")->units, "degree");
+  EXPECT_EQ(find_target("scenario.xcg")->truth_only, "aircraft_6dof");
+  EXPECT_EQ(find_target("scenario.start.speed_mps")->truth_only, "kinematic");
+  EXPECT_EQ(find_target("scenario.start.lat_deg")->truth_only, "");
 }
 
 // ---- apply_sample --------------------------------------------------------------------------------
@@ -553,10 +565,10 @@ TEST(CampaignErrors, UnknownPresetListsThePresets) {
             "must be one of: navigation, tactical_rlg, tactical_mems, industrial_mems, consumer");
 }
 
-TEST(CampaignErrors, SixDofTruthIsNotAvailableYet) {
-  const std::string text = kHead + "[scenario]\ntruth = \"aircraft_6dof\"\n";
-  expect_at(parse_error(text), "test.toml", 6, column_of(text, 6, "\"aircraft_6dof\""), "scenario.truth",
-            "not available yet (issue: 6-DOF truth)");
+TEST(CampaignErrors, UnknownTruthSourceListsTheTwo) {
+  const std::string text = kHead + "[scenario]\ntruth = \"aircraft_3dof\"\n";
+  expect_at(parse_error(text), "test.toml", 6, column_of(text, 6, "\"aircraft_3dof\""), "scenario.truth",
+            "must be one of: kinematic, aircraft_6dof");
 }
 
 TEST(CampaignErrors, NegativeSigmaInADispersion) {
@@ -945,6 +957,293 @@ TEST(CampaignGnss, AFlightOutsideTheFilesDataIsRefusedAtTheEpoch) {
   const CampaignError x = parse_error(kHead + "[sensors.gnss]\ntruth_orbits = \"" + nav.string() + "\"\n");
   EXPECT_EQ(x.key_path(), "sensors.gnss.truth_orbits");
   EXPECT_NE(x.rule().find("not an SP3 file"), std::string::npos) << x.what();
+}
+
+
+// ---- the 6-DOF truth ---------------------------------------------------------------------------
+
+const std::string kSixDof = kHead + "[scenario]\ntruth = \"aircraft_6dof\"\n";  // lines 5-6
+
+TEST(CampaignSixDof, PresetRouteWindAndAirframeKeys) {
+  // GIVEN the 6-DOF truth on its preset route, in a westerly with turbulence
+  const std::string text = kSixDof + R"(dynamics_rate_hz = 25
+integration_substeps = 2
+xcg = 0.3
+[scenario.wind]
+speed_mps = 10.0
+from_deg = 270.0
+turbulence = "moderate"
+turbulence_spec = "mil_hdbk_1797"
+ground_height_m = 120.0
+)";
+  const Campaign c = parse(text);
+  const ScenarioSpec& sc = c.nominal.scenario;
+  // THEN the route defaults to the paper's, the duration to the paper's 100 s
+  EXPECT_TRUE(sc.is_six_dof());
+  EXPECT_EQ(sc.route, "paper_route");
+  EXPECT_DOUBLE_EQ(sc.duration_s, 100.0);
+  const aircraft::FlightConfig f = flight_config(sc);
+  const aircraft::FlightConfig preset = aircraft::paper_route();
+  ASSERT_EQ(f.route.size(), preset.route.size());
+  for (std::size_t i = 0; i < f.route.size(); ++i) {  // the start did not move: the preset bit for bit
+    EXPECT_EQ(f.route[i].pos.lat, preset.route[i].pos.lat) << i;
+    EXPECT_EQ(f.route[i].pos.lon, preset.route[i].pos.lon) << i;
+    EXPECT_EQ(f.route[i].pos.h, preset.route[i].pos.h) << i;
+  }
+  EXPECT_EQ(f.start.airspeed_mps, 200.0);
+  EXPECT_EQ(f.dynamics_rate_hz, 25.0);
+  EXPECT_EQ(f.integration_substeps, 2);
+  EXPECT_EQ(flight_config(parse(kSixDof).nominal.scenario).dynamics_rate_hz, aircraft::FlightConfig{}.dynamics_rate_hz);
+  EXPECT_EQ(f.truth_rate_hz, 100.0);
+  EXPECT_EQ(f.params.xcg, 0.3);
+  // AND a westerly (from 270°) is air moving east
+  EXPECT_NEAR(f.wind.steady_n_mps.x(), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(f.wind.steady_n_mps.y(), 10.0);
+  EXPECT_EQ(f.wind.steady_n_mps.z(), 0.0);
+  EXPECT_DOUBLE_EQ(sc.six_dof.wind_from_rad, 270.0 * kDeg);
+  EXPECT_EQ(f.wind.turbulence.level, aircraft::DrydenConfig::Level::moderate);
+  EXPECT_EQ(f.wind.turbulence.spec, aircraft::DrydenConfig::Spec::mil_hdbk_1797);
+  EXPECT_EQ(f.wind.ground_height_m, 120.0);
+  // AND turbulence (the run's own stream) keeps every run's truth its own; still air shares it
+  EXPECT_FALSE(trajectory_shared(c));
+  EXPECT_FALSE(radar_truth_shared(c));
+  EXPECT_TRUE(trajectory_shared(parse(kSixDof)));
+  EXPECT_TRUE(radar_truth_shared(parse(kSixDof)));
+  // AND the resolved description shows the new keys, and no kinematic legs
+  const std::string d = describe(c);
+  for (const char* key : {"truth = \"aircraft_6dof\"", "route = \"paper_route\"", "dynamics_rate_hz = 25",
+                          "integration_substeps = 2", "xcg = 0.3", "[scenario.start]", "airspeed_mps = 200", "[[scenario.waypoints]]  # 5",
+                          "[scenario.wind]", "speed_mps = 10", "from_rad = 4.71238898038469",
+                          "turbulence = \"moderate\"", "turbulence_spec = \"mil_hdbk_1797\"",
+                          "ground_height_m = 120", "steady_n_mps = [", "body truth trajectory shared by every run: no"}) {
+    EXPECT_NE(d.find(key), std::string::npos) << key << "\n" << d;
+  }
+  EXPECT_EQ(d.find("[[scenario.legs]]"), std::string::npos) << d;
+  EXPECT_EQ(d.find("\nspeed_mps = 200"), std::string::npos) << "the kinematic start's speed\n" << d;
+}
+
+TEST(CampaignSixDof, WindFromTheCompassPoints) {
+  const auto close = [](const Vec3& a, const Vec3& b) { return (a - b).norm() < 1e-12; };
+  EXPECT_TRUE(close(wind_from_direction_n(5.0, 0.0), Vec3(-5.0, 0.0, 0.0)));            // a northerly blows south
+  EXPECT_TRUE(close(wind_from_direction_n(5.0, 90.0 * kDeg), Vec3(0.0, -5.0, 0.0)));    // an easterly blows west
+  EXPECT_TRUE(close(wind_from_direction_n(5.0, 180.0 * kDeg), Vec3(5.0, 0.0, 0.0)));
+  EXPECT_TRUE(close(wind_from_direction_n(5.0, 270.0 * kDeg), Vec3(0.0, 5.0, 0.0)));
+  EXPECT_TRUE(close(wind_from_direction_n(5.0, -90.0 * kDeg), Vec3(0.0, 5.0, 0.0)));
+}
+
+TEST(CampaignSixDof, ExplicitWaypointsInFeetOrMetres) {
+  const std::string text = kSixDof + R"(route = "waypoints"
+start = { lat_deg = 37.0, lon_deg = 127.0, alt_ft = 10000.0, heading_deg = 90.0, airspeed_mps = 180.0, gamma_deg = 1.0 }
+[[scenario.waypoints]]
+lat_deg = 37.0
+lon_deg = 127.1
+alt_m = 3100.0
+airspeed_mps = 190.0
+[[scenario.waypoints]]
+lat_deg = 37.05
+lon_deg = 127.2
+alt_ft = 11000.0
+airspeed_mps = 200.0
+)";
+  const Campaign c = parse(text);
+  const SixDofSpec& d = c.nominal.scenario.six_dof;
+  EXPECT_FALSE(d.route_relative);
+  const aircraft::FlightConfig f = flight_config(c.nominal.scenario);
+  EXPECT_DOUBLE_EQ(f.start.pos.lat, 37.0 * kDeg);
+  EXPECT_DOUBLE_EQ(f.start.pos.lon, 127.0 * kDeg);
+  EXPECT_DOUBLE_EQ(f.start.pos.h, 3048.0);
+  EXPECT_DOUBLE_EQ(f.start.course_rad, 90.0 * kDeg);
+  EXPECT_EQ(f.start.airspeed_mps, 180.0);
+  EXPECT_DOUBLE_EQ(f.start.gamma_rad, 1.0 * kDeg);
+  ASSERT_EQ(f.route.size(), 2u);
+  EXPECT_DOUBLE_EQ(f.route[0].pos.lon, 127.1 * kDeg);
+  EXPECT_EQ(f.route[0].pos.h, 3100.0);
+  EXPECT_EQ(f.route[0].airspeed_mps, 190.0);
+  EXPECT_DOUBLE_EQ(f.route[1].pos.lat, 37.05 * kDeg);
+  EXPECT_DOUBLE_EQ(f.route[1].pos.h, 11000.0 * 0.3048);
+  EXPECT_EQ(f.route[1].airspeed_mps, 200.0);
+  // A moved start leaves explicit waypoints where they are.
+  const Campaign moved = parse(text, {"scenario.start.lat_deg=36.9"});
+  EXPECT_EQ(flight_config(moved.nominal.scenario).route[0].pos.lat, f.route[0].pos.lat);
+}
+
+TEST(CampaignSixDof, APresetRouteMovesAndTurnsWithItsStart) {
+  // GIVEN the paper route started at 45 N 7 E, 1000 m, on course east
+  const std::string text = kSixDof + "start = { lat_deg = 45.0, lon_deg = 7.0, alt_m = 1000.0, heading_deg = 90.0 }\n";
+  const aircraft::FlightConfig f = flight_config(parse(text).nominal.scenario);
+  const aircraft::FlightConfig preset = aircraft::paper_route();
+  // THEN each waypoint keeps its offset from the start, turned by 90°: north becomes east,
+  // east becomes south (the curvilinear metres the preset was laid out in)
+  const earth::Radii R = earth::radii(f.start.pos.lat), R0 = earth::radii(preset.start.pos.lat);
+  for (std::size_t i = 0; i < f.route.size(); ++i) {
+    const auto offset = [](const earth::Lla& from, const earth::Lla& to, const earth::Radii& r) {
+      return Vec3((to.lat - from.lat) * (r.meridian + from.h),
+                  (to.lon - from.lon) * (r.transverse + from.h) * std::cos(from.lat), from.h - to.h);
+    };
+    const Vec3 was = offset(preset.start.pos, preset.route[i].pos, R0);
+    const Vec3 now = offset(f.start.pos, f.route[i].pos, R);
+    EXPECT_NEAR(now.x(), -was.y(), 1e-6) << i;
+    EXPECT_NEAR(now.y(), was.x(), 1e-6) << i;
+    EXPECT_NEAR(now.z(), was.z(), 1e-9) << i;
+  }
+  // AND a dispersed start heading turns it the same way
+  const Campaign c = parse(kSixDof + "[dispersions]\n\"scenario.start.heading_deg\" = { uniform = [0.0, 180.0] }\n");
+  SampledValue east;
+  east.target = "scenario.start.heading_deg";
+  east.values = {90.0};
+  const aircraft::FlightConfig g = flight_config(apply_sample(c, {east}).scenario);
+  const aircraft::FlightConfig h = flight_config(parse(kSixDof + "start = { heading_deg = 90.0 }\n").nominal.scenario);
+  for (std::size_t i = 0; i < g.route.size(); ++i) {
+    EXPECT_EQ(g.route[i].pos.lat, h.route[i].pos.lat) << i;
+    EXPECT_EQ(g.route[i].pos.lon, h.route[i].pos.lon) << i;
+  }
+}
+
+TEST(CampaignSixDof, DispersionsOfTheAirAndTheAirframe) {
+  const Campaign c = parse(kSixDof + R"([dispersions]
+"scenario.wind.speed_mps" = { uniform = [0.0, 20.0] }
+"scenario.wind.from_deg" = { uniform = [0.0, 360.0] }
+"scenario.wind.turbulence" = { choice = ["off", "light", "severe"] }
+"scenario.xcg" = { normal = { mean = 0.35, sigma = 0.01 } }
+"scenario.start.airspeed_mps" = { uniform = [190.0, 210.0] }
+)");
+  EXPECT_FALSE(trajectory_shared(c));
+  const auto v = [](const std::string& target, double x) {
+    SampledValue s;
+    s.target = target;
+    s.values = {x};
+    return s;
+  };
+  SampledValue severe;
+  severe.target = "scenario.wind.turbulence";
+  severe.label = "severe";
+  const RunSetup r = apply_sample(c, {v("scenario.wind.speed_mps", 12.0), v("scenario.wind.from_deg", 180.0), severe,
+                                      v("scenario.xcg", 0.33), v("scenario.start.airspeed_mps", 205.0)});
+  const aircraft::FlightConfig f = flight_config(r.scenario);
+  EXPECT_NEAR((f.wind.steady_n_mps - Vec3(12.0, 0.0, 0.0)).norm(), 0.0, 1e-12);  // from the south: blowing north
+  EXPECT_EQ(f.wind.turbulence.level, aircraft::DrydenConfig::Level::severe);
+  EXPECT_EQ(f.params.xcg, 0.33);
+  EXPECT_EQ(f.start.airspeed_mps, 205.0);
+  // A sampled value the flight cannot take is the run's failure, naming the target.
+  const auto failing = [&](const SampledValue& bad, const std::string& fragment) {
+    try {
+      (void)apply_sample(c, {bad, v("scenario.wind.from_deg", 0.0), severe, v("scenario.xcg", 0.35),
+                             v("scenario.start.airspeed_mps", 200.0)});
+      ADD_FAILURE() << "no ConfigError for " << bad.target;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), "scenario.wind.speed_mps") << e.what();
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  failing(v("scenario.wind.speed_mps", -1.0), "must be finite and >= 0");
+  failing(v("scenario.wind.speed_mps", 150.0), "slower than half the start airspeed");
+}
+
+TEST(CampaignSixDof, KeysOfTheOtherTruthSourceAreErrors) {
+  // Kinematic campaigns reject the 6-DOF keys...
+  const std::string wind = kHead + "[scenario.wind]\nspeed_mps = 5.0\n";
+  expect_at(parse_error(wind), "test.toml", 5, 1, "scenario.wind", "is used with truth = \"aircraft_6dof\" only");
+  const std::string dyn = kHead + "[scenario]\ndynamics_rate_hz = 50\n";
+  expect_at(parse_error(dyn), "test.toml", 6, column_of(dyn, 6, "50"), "scenario.dynamics_rate_hz",
+            "is used with truth = \"aircraft_6dof\" only");
+  const std::string xcg = kHead + "[scenario]\nxcg = 0.3\n";
+  expect_at(parse_error(xcg), "test.toml", 6, column_of(xcg, 6, "0.3"), "scenario.xcg", "aircraft_6dof");
+  const std::string wps = kHead + "[scenario]\n[[scenario.waypoints]]\nlat_deg = 1.0\n";
+  expect_at(parse_error(wps), "test.toml", 6, 1, "scenario.waypoints", "the kinematic truth flies [[scenario.legs]]");
+  const std::string route = kHead + "[scenario]\nroute = \"paper_route\"\n";
+  expect_at(parse_error(route), "test.toml", 6, column_of(route, 6, "\"paper_route\""), "scenario.route",
+            "\"paper_route\" is a route of truth = \"aircraft_6dof\"; truth = \"kinematic\" flies: paper_weave_north, "
+            "closure_2g, legs");
+  const std::string airspeed = kHead + "[scenario.start]\nairspeed_mps = 200.0\n";
+  expect_at(parse_error(airspeed), "test.toml", 6, column_of(airspeed, 6, "200.0"), "scenario.start.airspeed_mps",
+            "is used with truth = \"aircraft_6dof\" only");
+  const std::string disp = kHead + "[dispersions]\n\"scenario.wind.speed_mps\" = { uniform = [0.0, 5.0] }\n";
+  expect_at(parse_error(disp), "test.toml", 6, column_of(disp, 6, "{"), "dispersions.\"scenario.wind.speed_mps\"",
+            "applies to truth = \"aircraft_6dof\" only (this campaign's scenario.truth is \"kinematic\")");
+  // ...and 6-DOF campaigns the kinematic ones.
+  const std::string legs = kSixDof + "[[scenario.legs]]\nduration_s = 10\n";
+  expect_at(parse_error(legs), "test.toml", 7, 1, "scenario.legs", "is used with truth = \"kinematic\" only");
+  const std::string weave = kSixDof + "route = \"paper_weave_north\"\n";
+  expect_at(parse_error(weave), "test.toml", 7, column_of(weave, 7, "\"paper"), "scenario.route",
+            "is a route of truth = \"kinematic\"; truth = \"aircraft_6dof\" flies: paper_route, waypoints");
+  const std::string speed = kSixDof + "start = { speed_mps = 200.0 }\n";
+  expect_at(parse_error(speed), "test.toml", 7, column_of(speed, 7, "200.0"), "scenario.start.speed_mps",
+            "the 6-DOF start (truth = \"aircraft_6dof\") takes airspeed_mps");
+  const std::string kdisp = kSixDof + "[dispersions]\n\"scenario.start.speed_mps\" = { uniform = [190.0, 210.0] }\n";
+  expect_at(parse_error(kdisp), "test.toml", 8, column_of(kdisp, 8, "{"), "dispersions.\"scenario.start.speed_mps\"",
+            "applies to truth = \"kinematic\" only");
+}
+
+TEST(CampaignSixDof, BadValuesAreReportedAtTheirKeys) {
+  const auto at_value = [](const std::string& text, std::uint32_t line, const std::string& needle,
+                           const std::string& key_path, const std::string& rule) {
+    SCOPED_TRACE(key_path);
+    expect_at(parse_error(text), "test.toml", line, column_of(text, line, needle), key_path, rule);
+  };
+  const std::string w = kSixDof + "[scenario.wind]\n";  // keys from line 8
+  at_value(w + "turbulence = \"strong\"\n", 8, "\"strong\"", "scenario.wind.turbulence",
+           "must be one of: off, light, moderate, severe");
+  at_value(w + "turbulence_spec = \"dryden\"\n", 8, "\"dryden\"", "scenario.wind.turbulence_spec",
+           "must be one of: mil_f_8785c, mil_hdbk_1797");
+  at_value(w + "speed_mps = -1.0\n", 8, "-1.0", "scenario.wind.speed_mps", "must be >= 0");
+  at_value(w + "from_deg = 400.0\n", 8, "400.0", "scenario.wind.from_deg", "must be in [-360, 360]");
+  at_value(w + "speed_mps = 150.0\n", 8, "150.0", "scenario.wind.speed_mps",
+           "must be finite and slower than half the start airspeed (got wind.steady_n_mps = 150 in SI)");
+  at_value(w + "gust = 1.0\n", 8, "gust", "scenario.wind.gust", "unknown key (known here: speed_mps, from_deg, "
+                                                                 "turbulence, turbulence_spec, ground_height_m)");
+  at_value(kSixDof + "xcg = 1.5\n", 7, "1.5", "scenario.xcg", "must be in [0, 1]");
+  // 40 Hz steps (25 ms) are not a whole number of 100 Hz truth periods (10 ms)
+  at_value(kSixDof + "dynamics_rate_hz = 40\n", 7, "40", "scenario.dynamics_rate_hz",
+           "must divide truth_rate_hz = 100 Hz (the truth samples are the dense output of whole dynamics steps)");
+  at_value(kSixDof + "dynamics_rate_hz = 200\n", 7, "200", "scenario.dynamics_rate_hz", "must divide truth_rate_hz");
+  at_value(kSixDof + "dynamics_rate_hz = 5\ntruth_rate_hz = 10\n", 7, "5", "scenario.dynamics_rate_hz",
+           "must be in [10, 1000] Hz");
+  at_value(kSixDof + "duration_s = 10.01\n", 7, "10.01", "scenario.duration_s",
+           "must be a whole number of dynamics steps (0.04 s at 25 Hz)");
+  // 3 RK4 steps do not divide the 4 truth samples of a 25 Hz step at 100 Hz
+  at_value(kSixDof + "integration_substeps = 3\n", 7, "3", "scenario.integration_substeps",
+           "must be in [1, 16] and divide truth_rate_hz / dynamics_rate_hz");
+  at_value(kSixDof + "integration_substeps = 32\n", 7, "32", "scenario.integration_substeps", "must be in [1, 16]");
+  at_value(kSixDof + "integration_substeps = 2.0\n", 7, "2.0", "scenario.integration_substeps", "must be an integer");
+  // The start must trim: 40 m/s is below what the F-16 can hold at 10,000 ft (at 60 m/s it
+  // still trims, at 27° angle of attack).
+  at_value(kSixDof + "start = { airspeed_mps = 40.0 }\n", 7, "40.0", "scenario.start.airspeed_mps",
+           "the F-16 cannot be trimmed at this start");
+}
+
+TEST(CampaignSixDof, BadWaypointsAreReportedAtTheirKeys) {
+  const std::string head = kSixDof + "route = \"waypoints\"\n";  // line 7
+  const std::string start =
+      "start = { lat_deg = 37.0, lon_deg = 127.0, alt_m = 3000.0, heading_deg = 0.0, airspeed_mps = 200.0 }\n";
+  const std::string wp = "[[scenario.waypoints]]\nlat_deg = 37.1\nlon_deg = 127.0\nalt_m = 3000.0\n";  // lines 9-12
+  // No start, no waypoints
+  expect_at(parse_error(head), "test.toml", 5, 1, "scenario.start", "is required with route = \"waypoints\"");
+  expect_at(parse_error(head + start), "test.toml", 5, 1, "scenario.waypoints", "is required with route = \"waypoints\"");
+  const std::string no_speed = head + start.substr(0, start.find(", airspeed")) + " }\n" + wp + "airspeed_mps = 200.0\n";
+  expect_at(parse_error(no_speed), "test.toml", 8, column_of(no_speed, 8, "{"), "scenario.start.airspeed_mps",
+            "required key is missing");
+  // A waypoint without its airspeed, with two altitudes, or too slow for the model
+  const CampaignError missing = parse_error(head + start + wp);
+  EXPECT_EQ(missing.key_path(), "scenario.waypoints[0].airspeed_mps") << missing.what();
+  EXPECT_NE(missing.rule().find("required key is missing"), std::string::npos) << missing.what();
+  EXPECT_EQ(missing.line(), 9u) << missing.what();
+  const std::string both = head + start + wp + "alt_ft = 9000.0\nairspeed_mps = 200.0\n";
+  expect_at(parse_error(both), "test.toml", 12, column_of(both, 12, "3000.0"), "scenario.waypoints[0].alt_m",
+            "give the altitude once: alt_ft or alt_m, not both");
+  const std::string slow = head + start + wp + "airspeed_mps = 40.0\n";
+  expect_at(parse_error(slow), "test.toml", 13, column_of(slow, 13, "40.0"), "scenario.waypoints[0].airspeed_mps",
+            "must be in (50, 1000] m/s (got 40)");
+  const std::string high =
+      head + start + "[[scenario.waypoints]]\nlat_deg = 37.1\nlon_deg = 127.0\nalt_m = 20000.0\nairspeed_mps = 200.0\n";
+  expect_at(parse_error(high), "test.toml", 12, column_of(high, 12, "20000.0"), "scenario.waypoints[0].alt_m",
+            "must be in [-500, 15240] m");
+  // Explicit waypoints with the preset route, and an override naming its --set
+  const std::string preset = kSixDof + wp + "airspeed_mps = 200.0\n";
+  expect_at(parse_error(preset), "test.toml", 7, 1, "scenario.waypoints", "is used with route = \"waypoints\" only");
+  expect_at(parse_error(kSixDof, {"scenario.wind.turbulence=gusty"}), "--set[0]", 1, 26, "scenario.wind.turbulence",
+            "must be one of: off, light, moderate, severe");
+  EXPECT_EQ(parse(kSixDof, {"scenario.wind.turbulence=severe"}).nominal.scenario.six_dof.flight.wind.turbulence.level,
+            aircraft::DrydenConfig::Level::severe);
 }
 
 }  // namespace

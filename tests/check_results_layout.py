@@ -262,7 +262,24 @@ class Checker:
             cut(col("runs/gnss/mean_pdop", "<f8", units="1"))
             if fixes is not None and outages is not None and (np.any(fixes < 0) or np.any(outages < 0)):
                 self.bad("/runs/gnss: negative fix or outage counts")
-        self.members("runs", ("index", "status", "reason", "end_time_s", "params", "gnss") + tuple(FILTER_TYPES))
+        if "flight" in self.f.get("runs", {}):  # 6-DOF campaigns
+            lat = cut(col("runs/flight/max_lateral_miss_m", "<f8", units="m"))
+            ver = cut(col("runs/flight/max_vertical_miss_m", "<f8", units="m"))
+            passed = cut(col("runs/flight/waypoints_passed", "<i8", units="1"))
+            done = cut(col("runs/flight/route_complete", "u1", units="1"))
+            sat = cut(col("runs/flight/saturated_steps", "<i8", units="1"))
+            cut(col("runs/flight/trim_residual", "<f8", units="1"))
+            if passed is not None and sat is not None and (np.any(passed < 0) or np.any(sat < 0)):
+                self.bad("/runs/flight: negative waypoint or saturation counts")
+            if done is not None and np.any((done != 0) & (done != 1)):
+                self.bad("/runs/flight/route_complete: values outside {0, 1}")
+            for name, m in (("max_lateral_miss_m", lat), ("max_vertical_miss_m", ver)):
+                if m is not None and passed is not None and np.any(np.isfinite(m) != (passed > 0)):
+                    self.bad(f"/runs/flight/{name}: NaN exactly where no waypoint was passed — violated")
+            self.members("runs/flight", ("max_lateral_miss_m", "max_vertical_miss_m", "waypoints_passed",
+                                         "route_complete", "saturated_steps", "trim_residual"))
+        self.members("runs", ("index", "status", "reason", "end_time_s", "params", "gnss", "flight")
+                     + tuple(FILTER_TYPES))
         self.members("timing", ("wall_time_s",))
         return status, rows
 

@@ -312,5 +312,204 @@ TEST(CampaignEngine, NoseVibrationEntersTheRadarTruthAndClosesThroughTheInverseI
   EXPECT_EQ(gated.status, RunStatus::diverged) << "the untuned filter was expected to reject the vibration";
 }
 
+
+// ---- the 6-DOF truth ------------------------------------------------------------------------------
+
+/// The paper route on the 6-DOF F-16 in a 10 m/s westerly; `turbulence` for the Dryden severity.
+std::string six_dof_text(int runs, const std::string& turbulence, const std::string& extra = "") {
+  return "[campaign]\nname = \"six_dof\"\nruns = " + std::to_string(runs) +
+         "\nseed = 11\n"
+         "[scenario]\ntruth = \"aircraft_6dof\"\nduration_s = 20.0\n"
+         "[scenario.wind]\nspeed_mps = 10.0\nfrom_deg = 270.0\nturbulence = \"" +
+         turbulence +
+         "\"\n"
+         "[sensors.egi]\nrate_hz = 10\n"
+         "[record]\ntimeseries_rate_hz = 1\nfull_timeseries_runs = 2\n" +
+         extra;
+}
+
+/// Bitwise equality of two body truths (every sample's PVA and rates, and the increments).
+bool same_truth(const BodyTruth& a, const BodyTruth& b) {
+  if (a.body.size() != b.body.size() || a.egi_imu.size() != b.egi_imu.size()) return false;
+  for (std::size_t k = 0; k < a.body.size(); ++k) {
+    const aircraft::TruthSample &x = a.body[k], &y = b.body[k];
+    if (x.t != y.t || x.pva.pos.lat != y.pva.pos.lat || x.pva.pos.lon != y.pva.pos.lon || x.pva.pos.h != y.pva.pos.h ||
+        x.pva.v_eb_n != y.pva.v_eb_n || x.pva.q_b_n.coeffs() != y.pva.q_b_n.coeffs() || x.a_eb_n != y.a_eb_n ||
+        x.omega_nb_b != y.omega_nb_b) {
+      return false;
+    }
+  }
+  for (std::size_t k = 0; k < a.egi_imu.size(); ++k) {
+    const nav::ImuIncrement &x = a.egi_imu[k], &y = b.egi_imu[k];
+    if (x.dv_ib_b != y.dv_ib_b || x.dtheta_ib_b != y.dtheta_ib_b) return false;
+  }
+  return a.w_gust_mps == b.w_gust_mps;
+}
+
+TEST(SixDofTruth, CampaignRunsEndToEndWithItsFlightInTheResults) {
+  // GIVEN 6 runs of 20 s on the 6-DOF truth with light turbulence, a lever-arm survey error
+  // and a dispersed (known) mounting of the radar IMU
+  const Campaign c = parse_campaign(
+      six_dof_text(6, "light",
+                   "[dispersions]\n\"truth.sensors.radar_imu.lever_arm_m\" = { normal = { mean = [6.2, 0.0, 0.4], "
+                   "sigma = 0.01 } }\n\"sensors.radar_imu.mount_deg\" = { normal = { mean = [0.0, 3.0, 1.0], "
+                   "sigma = 0.5 } }\n"),
+      "six_dof.toml");
+  EXPECT_FALSE(radar_truth_shared(c));
+  const fs::path out = temp_file("six_dof.h5");
+  // WHEN the campaign runs
+  const CampaignOutcome r = run(c, out, 2);
+  // THEN every run flies, filters and ends ok, and the results carry each run's flight
+  EXPECT_EQ(r.counts.ok, 6u) << "diverged " << r.counts.diverged << " failed " << r.counts.failed;
+  const io::File f = io::File::open_read_only(out);
+  const auto lateral = io::read_dataset<double>(f, "runs/flight/max_lateral_miss_m").data;
+  const auto vertical = io::read_dataset<double>(f, "runs/flight/max_vertical_miss_m").data;
+  const auto passed = io::read_dataset<std::int64_t>(f, "runs/flight/waypoints_passed").data;
+  const auto complete = io::read_dataset<std::uint8_t>(f, "runs/flight/route_complete").data;
+  const auto saturated = io::read_dataset<std::int64_t>(f, "runs/flight/saturated_steps").data;
+  const auto residual = io::read_dataset<double>(f, "runs/flight/trim_residual").data;
+  const auto rms = io::read_dataset<double>(f, "runs/radar/rms/pos").data;
+  ASSERT_EQ(lateral.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    // 20 s at 200 m/s is 4 km: the first waypoint (2.5 km north, on the track) is passed
+    EXPECT_EQ(passed[i], 1) << i;
+    EXPECT_EQ(complete[i], 0) << i;
+    EXPECT_TRUE(std::isfinite(lateral[i]) && lateral[i] < 50.0) << i << ": " << lateral[i];
+    EXPECT_TRUE(std::isfinite(vertical[i]) && vertical[i] < 20.0) << i << ": " << vertical[i];
+    EXPECT_GE(saturated[i], 0) << i;
+    EXPECT_LT(residual[i], 1e-3) << i;
+    EXPECT_LT(rms[i], 5.0) << i;
+    std::printf("6-DOF run %zu: first waypoint missed by %.2f m laterally, %.2f m vertically; %lld saturated steps; "
+                "trim residual %.2e; radar position RMS %.3f m\n",
+                i, lateral[i], vertical[i], static_cast<long long>(saturated[i]), residual[i], rms[i]);
+  }
+  // AND the flights differ (each run draws its own turbulence)
+  EXPECT_NE(lateral[0], lateral[1]);
+}
+
+TEST(SixDofTruth, TurbulenceIsTheRunsOwnAndARerunIsBitIdentical) {
+  const Campaign c = parse_campaign(six_dof_text(8, "moderate"), "six_dof.toml");
+  const ScenarioSpec& sc = c.nominal.scenario;
+  // GIVEN turbulence: nothing is shared between runs
+  EXPECT_FALSE(trajectory_shared(c));
+  const SharedTruth shared = make_shared_truth(c);
+  EXPECT_EQ(shared.body, nullptr);
+  EXPECT_EQ(shared.sensors, nullptr);
+  // THEN the same run flies the same truth, bit for bit, and another run another one
+  const auto a = make_body_truth(sc, c.seed, 3), b = make_body_truth(sc, c.seed, 3);
+  const auto other = make_body_truth(sc, c.seed, 4);
+  EXPECT_TRUE(same_truth(*a, *b));
+  EXPECT_FALSE(same_truth(*a, *other));
+  double max_dh = 0.0;
+  for (std::size_t k = 0; k < a->body.size(); ++k) {
+    max_dh = std::max(max_dh, std::abs(a->body[k].pva.pos.h - other->body[k].pva.pos.h));
+  }
+  std::printf("moderate turbulence: runs 3 and 4 differ by up to %.3f m in height over 20 s\n", max_dh);
+  EXPECT_GT(max_dh, 1e-3);
+  // AND a run repeated (the runner's way, and alone at full rate) reproduces its metrics bit for bit
+  const DispersionSampler sampler = make_sampler(c);
+  const RunResult r1 = run_one(c, sampler, 3, shared);
+  RunOptions full;
+  full.full_rate = true;
+  const RunResult r2 = run_one(c, sampler, 3, SharedTruth{}, full);
+  ASSERT_EQ(r1.status, RunStatus::ok) << r1.reason;
+  EXPECT_EQ(r1.radar.error, r2.radar.error);
+  EXPECT_EQ(r1.radar.sigma, r2.radar.sigma);
+  EXPECT_EQ(std::memcmp(&r1.radar.nees_mean, &r2.radar.nees_mean, sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&r1.flight.max_lateral_miss_m, &r2.flight.max_lateral_miss_m, sizeof(double)), 0);
+  EXPECT_EQ(r1.flight.saturated_steps, r2.flight.saturated_steps);
+  EXPECT_TRUE(r1.flight.flown);
+  const RunResult r4 = run_one(c, sampler, 4, shared);
+  EXPECT_NE(r1.radar.error, r4.radar.error);
+  // AND in still air the truth does not depend on the run, and is shared
+  const Campaign still = parse_campaign(six_dof_text(8, "off"), "still.toml");
+  EXPECT_TRUE(trajectory_shared(still));
+  EXPECT_TRUE(same_truth(*make_body_truth(still.nominal.scenario, still.seed, 0),
+                         *make_body_truth(still.nominal.scenario, still.seed, 5)));
+  const SharedTruth s = make_shared_truth(still);
+  ASSERT_NE(s.body, nullptr) << s.failure;
+  EXPECT_NE(s.sensors, nullptr);
+  EXPECT_TRUE(s.body->flight.flown);
+}
+
+TEST(SixDofTruth, GustDrivenNoseVibrationClosesThroughTheInverseIns) {
+  // GIVEN the paper route's 100 s in moderate turbulence with the nose vibration at the radar IMU
+  const std::string text = six_dof_text(2, "moderate", "[sensors.radar_imu]\nvibration = \"nose\"\n");
+  const Campaign c = parse_campaign(text, "vib6.toml", {"scenario.duration_s=100"});
+  const std::shared_ptr<const BodyTruth> body = make_body_truth(c.nominal.scenario, c.seed, 0);
+  ASSERT_EQ(body->w_gust_mps.size(), body->body.size());
+  double ss_gust = 0.0;
+  for (double w : body->w_gust_mps) ss_gust += w * w;
+  const double gust_rms = std::sqrt(ss_gust / static_cast<double>(body->w_gust_mps.size()));
+  const auto shaking = make_sensor_truth(*body, c.nominal.truth, c.seed, 0);
+  // THEN the gust drives the vibration: the same run in still air at the station (the same
+  // random forcing, no gust input) moves differently
+  BodyTruth calm = *body;
+  calm.w_gust_mps.clear();
+  const auto unforced = make_sensor_truth(calm, c.nominal.truth, c.seed, 0);
+  double ss = 0.0;
+  for (std::size_t k = 0; k < shaking->radar.size(); ++k) {
+    ss += earth::ned_offset(unforced->radar[k].pos, shaking->radar[k].pos).squaredNorm();
+  }
+  const double gust_part = std::sqrt(ss / static_cast<double>(shaking->radar.size()));
+  std::printf("moderate turbulence: vertical gust RMS %.2f m/s, its share of the station's motion %.3f mm RMS\n",
+              gust_rms, gust_part * 1e3);
+  EXPECT_GT(gust_rms, 0.3);
+  EXPECT_GT(gust_part, 1e-5);
+  // AND inverse INS then strapdown reproduces the radar IMU's trajectory over the 100 s
+  nav::StrapdownState s = nav::make_strapdown_state(shaking->radar.front());
+  nav::StrapdownState e = nav::make_strapdown_state(body->body.front().pva);
+  double worst = 0.0, worst_vel = 0.0, worst_body = 0.0;
+  for (std::size_t k = 0; k < shaking->radar_imu.size(); ++k) {
+    nav::strapdown_step({}, s, shaking->radar_imu[k], to_seconds(body->period));
+    nav::strapdown_step({}, e, body->egi_imu[k], to_seconds(body->period));
+    worst = std::max(worst, earth::ned_offset(shaking->radar[k + 1].pos, s.pva.pos).norm());
+    worst_vel = std::max(worst_vel, (shaking->radar[k + 1].v_eb_n - s.pva.v_eb_n).norm());
+    worst_body = std::max(worst_body, earth::ned_offset(body->body[k + 1].pva.pos, e.pva.pos).norm());
+  }
+  std::printf("6-DOF closure, moderate turbulence, nose vibration: radar IMU max position error %.2e m "
+              "(velocity %.2e m/s), CG %.2e m over %zu steps\n",
+              worst, worst_vel, worst_body, shaking->radar_imu.size());
+  EXPECT_LT(worst, 1e-2);  // the issue's bound, 1 cm over 100 s
+  EXPECT_LT(worst_body, 1e-2);
+}
+
+TEST(SixDofTruth, AFailedFlightIsAFailedRunAndTheCampaignGoesOn) {
+  // GIVEN a grid over the start's airspeed: 200 m/s trims, 40 m/s cannot be trimmed at 10,000 ft
+  const std::string text = six_dof_text(2, "off",
+                                        "[dispersions]\n\"scenario.start.airspeed_mps\" = { grid = [200.0, 40.0] }\n") +
+                           "";
+  const Campaign c = parse_campaign(text, "fail6.toml", {"campaign.sampling=\"grid\""});
+  const fs::path out = temp_file("fail6.h5");
+  const CampaignOutcome r = run(c, out, 2);
+  // THEN the second run is recorded as failed with the trim's reason, the first is ok
+  EXPECT_EQ(r.counts.ok, 1u);
+  EXPECT_EQ(r.counts.failed, 1u);
+  const io::File f = io::File::open_read_only(out);
+  const auto status = io::read_dataset<std::uint8_t>(f, "runs/status").data;
+  const auto reason = io::read_dataset<std::string>(f, "runs/reason").data;
+  const auto passed = io::read_dataset<std::int64_t>(f, "runs/flight/waypoints_passed").data;
+  const auto lateral = io::read_dataset<double>(f, "runs/flight/max_lateral_miss_m").data;
+  ASSERT_EQ(status.size(), 2u);
+  EXPECT_EQ(status[0], 0) << reason[0];
+  EXPECT_EQ(status[1], 2);
+  EXPECT_NE(reason[1].find("trim"), std::string::npos) << reason[1];
+  EXPECT_EQ(passed[1], 0);
+  EXPECT_TRUE(std::isnan(lateral[1]));
+  EXPECT_EQ(io::read_attribute_string(f, "status"), "complete");
+  // AND a shared truth that cannot be flown (here: a still-air campaign whose nominal start
+  // was made untrimmable after validation) fails every run with its reason instead of throwing
+  Campaign still = parse_campaign(six_dof_text(2, "off"), "still.toml");
+  still.nominal.scenario.six_dof.flight.start.airspeed_mps = 40.0;
+  ASSERT_TRUE(trajectory_shared(still));
+  const SharedTruth broken = make_shared_truth(still);
+  EXPECT_EQ(broken.body, nullptr);
+  EXPECT_NE(broken.failure.find("trim"), std::string::npos) << broken.failure;
+  const RunResult failed = run_one(still, make_sampler(still), 1, broken);
+  EXPECT_EQ(failed.status, RunStatus::failed);
+  EXPECT_EQ(failed.reason, broken.failure);
+  EXPECT_FALSE(failed.flight.flown);
+}
+
 }  // namespace
 }  // namespace navmc::engine
