@@ -91,6 +91,20 @@ ResultsSummary summarize_results(const std::filesystem::path& path) {
     s.gnss_mean_satellites = mean(rows<double>(f, "runs/gnss/mean_satellites", n));
     s.gnss_mean_pdop = mean(rows<double>(f, "runs/gnss/mean_pdop", n));
   }
+  if (io::exists(f, "runs/flight/max_lateral_miss_m")) {
+    s.has_flight = true;
+    const auto worst = [](const std::vector<double>& v) {
+      double w = std::numeric_limits<double>::quiet_NaN();
+      for (double x : v) {
+        if (std::isfinite(x)) w = std::isnan(w) ? x : std::max(w, x);
+      }
+      return w;
+    };
+    s.flight_max_lateral_miss_m = worst(rows<double>(f, "runs/flight/max_lateral_miss_m", n));
+    s.flight_max_vertical_miss_m = worst(rows<double>(f, "runs/flight/max_vertical_miss_m", n));
+    for (std::uint8_t x : rows<std::uint8_t>(f, "runs/flight/route_complete", n)) s.flight_routes_complete += x;
+    for (std::int64_t x : rows<std::int64_t>(f, "runs/flight/saturated_steps", n)) s.flight_runs_saturated += x > 0;
+  }
   const auto ok_only = [&](std::vector<double> v) {
     std::vector<double> out;
     for (std::size_t i = 0; i < v.size() && i < ok.size(); ++i) {

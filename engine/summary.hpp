@@ -59,6 +59,11 @@ struct ResultsSummary {
   bool has_gnss = false;
   std::int64_t gnss_fixes = 0, gnss_outages = 0;
   double gnss_mean_satellites = 0, gnss_mean_pdop = 0;  ///< means of the per-run means (finite ones)
+  /// The 6-DOF flights (has_flight = false for kinematic campaigns): the worst waypoint misses
+  /// over all runs (NaN if no waypoint was passed), routes completed, runs with any saturation.
+  bool has_flight = false;
+  double flight_max_lateral_miss_m = 0, flight_max_vertical_miss_m = 0;
+  std::int64_t flight_routes_complete = 0, flight_runs_saturated = 0;
 };
 
 /// Reads the summary of a results file; throws io::Hdf5Error for an unreadable file.

@@ -165,5 +165,5 @@ target_compile_definitions(paper_case_test PRIVATE NAVMC_SOURCE_DIR="${PROJECT_S
 # The 6-DOF campaign with dispersed wind, turbulence severity and centre of gravity, shortened:
 # every run ends ok and the results file passes the layout check.
 add_test(NAME cli_run_wind_turbulence_layout
-         COMMAND sh -c "set -e; d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; \"$0\" run \"$2/campaigns/wind_turbulence.toml\" --runs 6 --set scenario.duration_s=30 -o \"$d/w.h5\" -q; \"$1\" \"$2/tests/check_results_layout.py\" \"$d/w.h5\"; \"$0\" summarize \"$d/w.h5\" --json | \"$1\" -c \"import json, sys; d = json.load(sys.stdin); assert d['ok'] == 6, d\""
+         COMMAND sh -c "set -e; d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; \"$0\" run \"$2/campaigns/wind_turbulence.toml\" --runs 6 --set scenario.duration_s=30 -o \"$d/w.h5\" -q; \"$1\" \"$2/tests/check_results_layout.py\" \"$d/w.h5\"; \"$0\" summarize \"$d/w.h5\" --json | \"$1\" -c \"import json, sys; d = json.load(sys.stdin); assert d['ok'] == 6, d; f = d['flight']; assert f['routes_complete'] == 0 and f['max_lateral_miss_m'] is None and 0 <= f['runs_saturated'] <= 6, f\""
                  $<TARGET_FILE:navmc> ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})

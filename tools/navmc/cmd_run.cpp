@@ -109,6 +109,11 @@ std::string summary_text(const engine::ResultsSummary& s) {
     o << "gnss receiver: " << s.gnss_fixes << " fixes, " << s.gnss_outages << " outage epochs; mean satellites "
       << fmt(s.gnss_mean_satellites, "%.2f") << ", mean PDOP " << fmt(s.gnss_mean_pdop, "%.2f") << "\n";
   }
+  if (s.has_flight) {
+    o << "6-DOF flights: " << s.flight_routes_complete << " routes complete; worst waypoint miss "
+      << fmt(s.flight_max_lateral_miss_m, "%.2f") << " m lateral, " << fmt(s.flight_max_vertical_miss_m, "%.2f")
+      << " m vertical; " << s.flight_runs_saturated << " runs with a saturated control\n";
+  }
   for (const engine::FilterSummary& f : s.filters) {
     o << "\n" << f.name << " filter — error over ok runs (RMS over each run's record epochs)\n";
     o << "  block  units   RMS median      mean       p95  final median  max median\n";
@@ -161,6 +166,12 @@ std::string summary_json(const engine::ResultsSummary& s) {
     o << ", \"gnss\": {\"fixes\": " << s.gnss_fixes << ", \"outages\": " << s.gnss_outages
       << ", \"mean_satellites\": " << json_number(s.gnss_mean_satellites)
       << ", \"mean_pdop\": " << json_number(s.gnss_mean_pdop) << "}";
+  }
+  if (s.has_flight) {
+    o << ", \"flight\": {\"routes_complete\": " << s.flight_routes_complete
+      << ", \"max_lateral_miss_m\": " << json_number(s.flight_max_lateral_miss_m)
+      << ", \"max_vertical_miss_m\": " << json_number(s.flight_max_vertical_miss_m)
+      << ", \"runs_saturated\": " << s.flight_runs_saturated << "}";
   }
   o << ", \"first_failures\": [";
   for (std::size_t i = 0; i < s.first_failures.size(); ++i) {
