@@ -1,13 +1,15 @@
-// Cost of one campaign run and of the results writer, on the paper's campaign
-// (campaigns/paper_case.toml: 100 s, 100 Hz IMU, statistical EGI at 50 Hz aiding the radar
+// Cost of one campaign run, on the paper's campaign (campaigns/paper_case.toml: the 6-DOF
+// flight of 100 s in light turbulence, 100 Hz IMU, statistical EGI at 50 Hz aiding the radar
 // filter with position, velocity and attitude, covariance at 10 Hz).
 //   build/tools/bench/navmc_bench --benchmark_filter=Campaign
 //
-// - CampaignRunSharedTruth: one run when the radar IMU's true increments are shared by the
-//   runs (no dispersion of the true lever arm or mounting).
-// - CampaignRunOwnTruth: one run that builds its own radar truth (sensor trajectory through
-//   the dispersed true lever arm, inverse INS), as paper_case.toml's runs do.
-// - CampaignRunEgiAt10Hz: the same with the EGI (and so the radar updates) at 10 Hz.
+// - CampaignRunPaperCase: one run as paper_case.toml's runs are: the turbulence is the run's
+//   own, so each run flies its 6-DOF truth, builds both IMUs' truth (inverse INS) and filters.
+// - With the turbulence off (scenario.wind.turbulence = off) the body truth is shared:
+//   CampaignRunSharedTruth also shares the radar IMU's true increments (no dispersion of its
+//   true lever arm or mounting); CampaignRunOwnTruth builds its own radar truth (the dispersed
+//   true lever arm, inverse INS); CampaignRunEgiAt10Hz is the shared case with the EGI (and so
+//   the radar updates) at 10 Hz.
 
 #include <benchmark/benchmark.h>
 
@@ -32,11 +34,17 @@ const engine::Campaign& paper_case(const std::vector<std::string>& overrides) {
   return it->second;
 }
 
-void run(benchmark::State& state, const engine::Campaign& c, bool share_radar_truth) {
+enum class Truth { as_campaign, shared_body, shared_body_and_radar };
+
+void run(benchmark::State& state, const engine::Campaign& c, Truth truth) {
   const engine::DispersionSampler sampler = engine::make_sampler(c);
   engine::SharedTruth shared;
-  shared.body = engine::make_body_truth(c.nominal.scenario);
-  if (share_radar_truth) shared.sensors = engine::make_sensor_truth(*shared.body, c.nominal.truth);
+  if (truth == Truth::as_campaign) {
+    shared = engine::make_shared_truth(c);
+  } else {
+    shared.body = engine::make_body_truth(c.nominal.scenario, c.seed, 0);
+    if (truth == Truth::shared_body_and_radar) shared.sensors = engine::make_sensor_truth(*shared.body, c.nominal.truth);
+  }
   std::uint64_t run = 0;
   for (auto _ : state) {
     const engine::RunResult r = engine::run_one(c, sampler, run++ % c.runs, shared);
@@ -45,10 +53,15 @@ void run(benchmark::State& state, const engine::Campaign& c, bool share_radar_tr
   }
 }
 
-void CampaignRunSharedTruth(benchmark::State& state) { run(state, paper_case({}), true); }
-void CampaignRunOwnTruth(benchmark::State& state) { run(state, paper_case({}), false); }
-void CampaignRunEgiAt10Hz(benchmark::State& state) { run(state, paper_case({"sensors.egi.rate_hz=10"}), true); }
+const std::string kCalm = "scenario.wind.turbulence=off";
+void CampaignRunPaperCase(benchmark::State& state) { run(state, paper_case({}), Truth::as_campaign); }
+void CampaignRunSharedTruth(benchmark::State& state) { run(state, paper_case({kCalm}), Truth::shared_body_and_radar); }
+void CampaignRunOwnTruth(benchmark::State& state) { run(state, paper_case({kCalm}), Truth::shared_body); }
+void CampaignRunEgiAt10Hz(benchmark::State& state) {
+  run(state, paper_case({kCalm, "sensors.egi.rate_hz=10"}), Truth::shared_body_and_radar);
+}
 
+BENCHMARK(CampaignRunPaperCase)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunSharedTruth)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunOwnTruth)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunEgiAt10Hz)->Unit(benchmark::kMillisecond);
