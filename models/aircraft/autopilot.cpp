@@ -86,10 +86,7 @@ void AutopilotConfig::validate() const {
   require_positive(throttle_per_mps2, "throttle_per_mps2");
 }
 
-Autopilot::Autopilot(const AutopilotConfig& cfg, std::vector<Waypoint> route, const RigidBodyState& x0,
-                     const f16::Controls& trim)
-    : cfg_(cfg), trim_(trim), last_(trim) {
-  cfg_.validate();
+void validate_route(const std::vector<Waypoint>& route) {
   require(!route.empty(), "route", route.size(), "must have at least one waypoint");
   for (std::size_t i = 0; i < route.size(); ++i) {
     const std::string f = "route[" + std::to_string(i) + "]";
@@ -97,10 +94,18 @@ Autopilot::Autopilot(const AutopilotConfig& cfg, std::vector<Waypoint> route, co
     require(std::isfinite(w.pos.lat) && std::fabs(w.pos.lat) < 89.0 * kDeg, f + ".pos.lat", w.pos.lat,
             "must be a latitude within 89 deg of the equator [rad]");
     require(std::isfinite(w.pos.lon), f + ".pos.lon", w.pos.lon, "must be finite [rad]");
-    require(std::isfinite(w.pos.h), f + ".pos.h", w.pos.h, "must be finite [m]");
-    require(std::isfinite(w.airspeed_mps) && w.airspeed_mps > 0.0, f + ".airspeed_mps", w.airspeed_mps,
-            "must be finite and > 0");
+    require(std::isfinite(w.pos.h) && w.pos.h >= -500.0 && w.pos.h <= 15240.0, f + ".pos.h", w.pos.h,
+            "must be in [-500, 15240] m (the engine tables' altitudes)");
+    require(std::isfinite(w.airspeed_mps) && w.airspeed_mps > 50.0 && w.airspeed_mps <= 1000.0,
+            f + ".airspeed_mps", w.airspeed_mps, "must be in (50, 1000] m/s");
   }
+}
+
+Autopilot::Autopilot(const AutopilotConfig& cfg, std::vector<Waypoint> route, const RigidBodyState& x0,
+                     const f16::Controls& trim)
+    : cfg_(cfg), trim_(trim), last_(trim) {
+  cfg_.validate();
+  validate_route(route);
   legs_.resize(route.size());
   for (std::size_t i = 0; i < route.size(); ++i) {
     const earth::Lla& from = i == 0 ? x0.pos : route[i - 1].pos;

@@ -172,6 +172,11 @@ struct WaypointPass {
   double vertical_m = 0.0;   ///< [m] height minus the waypoint's height
 };
 
+/// Throws ConfigError naming `route[i].<field>` unless the route has a waypoint and each has a
+/// finite latitude within 89° of the equator, a finite longitude, a height in [-500, 15240] m
+/// (the engine tables' altitudes) and an airspeed in (50, 1000] m/s.
+void validate_route(const std::vector<Waypoint>& route);
+
 /// Tuning and limits of the guidance and the autopilot (see the file notes for the laws).
 struct AutopilotConfig {
   // ---- limits ----

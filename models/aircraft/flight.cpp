@@ -32,18 +32,7 @@ void FlightConfig::validate() const {
           "start.airspeed_mps", start.airspeed_mps, "must be in (0, 1000] m/s");
   require(std::isfinite(start.gamma_rad) && std::fabs(start.gamma_rad) < 60.0 * kDeg, "start.gamma_rad",
           start.gamma_rad, "must be within 60 deg of level");
-  require(!route.empty(), "route", route.size(), "must have at least one waypoint");
-  for (std::size_t i = 0; i < route.size(); ++i) {
-    const std::string f = "route[" + std::to_string(i) + "]";
-    const Waypoint& w = route[i];
-    require(std::isfinite(w.pos.lat) && std::fabs(w.pos.lat) < 89.0 * kDeg, f + ".pos.lat", w.pos.lat,
-            "must be a latitude within 89 deg of the equator [rad]");
-    require(std::isfinite(w.pos.lon), f + ".pos.lon", w.pos.lon, "must be finite [rad]");
-    require(std::isfinite(w.pos.h) && w.pos.h >= -500.0 && w.pos.h <= 15240.0, f + ".pos.h", w.pos.h,
-            "must be in [-500, 15240] m");
-    require(std::isfinite(w.airspeed_mps) && w.airspeed_mps > 50.0 && w.airspeed_mps <= 1000.0,
-            f + ".airspeed_mps", w.airspeed_mps, "must be in (50, 1000] m/s");
-  }
+  validate_route(route);
   require(finite3(wind.steady_n_mps) && wind.steady_n_mps.norm() < 0.5 * start.airspeed_mps, "wind.steady_n_mps",
           wind.steady_n_mps.norm(), "must be finite and slower than half the start airspeed");
   require(std::isfinite(wind.ground_height_m), "wind.ground_height_m", wind.ground_height_m, "must be finite");
