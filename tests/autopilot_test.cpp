@@ -122,12 +122,12 @@ TEST(AutopilotPaperRoute, SteadyTailwind15mps) {
   expect_route_flown_within_bounds(c, r);
 }
 
-TEST(AutopilotPaperRoute, TwentyFiveHzDynamics) {
-  // GIVEN the paper's route with the dynamics (and autopilot) at 25 Hz instead of 50 Hz
+TEST(AutopilotPaperRoute, FiftyHzDynamics) {
+  // GIVEN the paper's route with the dynamics (and autopilot) at 50 Hz instead of the default 25 Hz
   FlightConfig c = paper_route();
-  c.dynamics_rate_hz = 25.0;
+  c.dynamics_rate_hz = 50.0;
   const FlightResult r = fly(c, seconds(kPaperFlight_s), 1, 0);
-  print_flight("paper route, still air, 25 Hz", r);
+  print_flight("paper route, still air, 50 Hz", r);
   // THEN the same bounds hold: the sampled inner loops are designed for it (autopilot.hpp)
   expect_route_flown_within_bounds(c, r);
 }

@@ -129,14 +129,14 @@
 /// ramp starts or ends.
 ///
 /// ## Measured (Release; tests/autopilot_test.cpp prints these)
-/// paper_route() in still air at 50 Hz: every waypoint within 5.6 m laterally and 0.84 m
-/// vertically, no saturation and no rate limiting, load factor 0.84–1.45. The weave of ±350 m
-/// every 4 km needs 41–45° of bank: the bank reference rides its 45° limit for a few seconds
-/// at each reversal and the flown bank reaches 44.9° (44.96° with a 15 m/s tailwind, whose
-/// misses reach 20 m). With max_bank_rad = 43° the tailwind case misses by 56 m. At 25, 20,
-/// 12.5 and 10 Hz dynamics the same route gives the same figures (≤ 5.4 m, ≤ 0.93 m; tailwind
-/// ≤ 19 m). Moderate Dryden turbulence, seeds 1–8 at 50 Hz: ≤ 11.7 m laterally, ≤ 4.4 m
-/// vertically, no saturation. step() costs ≈ 0.19 µs (one RK4 step of the model ≈ 0.7 µs).
+/// paper_route() (the kinematic weave's track, flight.cpp) at the default 25 Hz: every
+/// waypoint within 2.6 m laterally and 0.84 m vertically in still air, 2.6 / 0.84 m in a 15 m/s
+/// crosswind, 3.1 / 0.90 m in a 15 m/s tailwind; bank ≤ 26° (30° in the tailwind), load factor
+/// 0.88–1.23, no saturation and no rate limiting. At 50 Hz the same. Moderate Dryden turbulence,
+/// seeds 1–5: ≤ 5.5 m laterally, ≤ 3.6 m vertically, no saturation, the gusts taking the load
+/// factor over 0.04–1.81. (An earlier, tighter reading of the route, a ±350 m zigzag, needed
+/// 41–45° of bank and missed by up to 20 m in a tailwind.) step() costs ≈ 0.19 µs (one RK4
+/// step of the model ≈ 0.8 µs).
 ///
 /// ## Limitations
 ///  - A fly-over waypoint must be reachable: one inside the turn circle (V²/(g0 tan φ_max) ≈
