@@ -414,9 +414,7 @@ std::shared_ptr<const SensorTruth> make_sensor_truth(const BodyTruth& body, cons
       nav::SensorMount m = mount;
       m.lever_arm_b = mount.lever_arm_b + v.d_m;
       // The station's small rotation (body axes) applied after the mounting rotation.
-      const double angle = v.theta_rad.norm();
-      const Quat dq = angle > 0.0 ? Quat(Eigen::AngleAxisd(angle, v.theta_rad / angle)) : Quat::Identity();
-      m.q_s_b = dq * mount.q_s_b;
+      m.q_s_b = att::quat_from_rotvec(v.theta_rad) * mount.q_s_b;
       earth::Pva p = nav::sensor_pva(s.pva, s.omega_nb_b, m);
       p.v_eb_n += s.pva.q_b_n * v.v_mps;  // the station's own motion relative to the rigid body
       out->radar.push_back(p);

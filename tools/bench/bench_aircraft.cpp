@@ -21,6 +21,7 @@
 #include "aircraft/f16_model.hpp"
 #include "aircraft/f16_trim.hpp"
 #include "aircraft/flight.hpp"
+#include "core/attitude.hpp"
 #include "aircraft/six_dof.hpp"
 #include "imu/inverse_ins.hpp"
 #include "nav/sensor_mount.hpp"
@@ -153,8 +154,7 @@ void radar_truth(const FlightResult& f, StructuralVibration& vib, std::vector<ea
     const VibrationSample v = vib.step(f.w_gust_mps[k]);
     nav::SensorMount m = mount;
     m.lever_arm_b += v.d_m;
-    const double angle = v.theta_rad.norm();
-    if (angle > 0.0) m.q_s_b = Quat(Eigen::AngleAxisd(angle, v.theta_rad / angle)) * mount.q_s_b;
+    m.q_s_b = att::quat_from_rotvec(v.theta_rad) * mount.q_s_b;
     earth::Pva p = nav::sensor_pva(s.pva, s.omega_nb_b, m);
     p.v_eb_n += s.pva.q_b_n * v.v_mps;
     out.push_back(p);
