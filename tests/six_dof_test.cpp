@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <utility>
 
 #include "aircraft/f16_model.hpp"
 #include "aircraft/f16_trim.hpp"
@@ -318,33 +319,71 @@ TEST(SixDof, SteadyWindChangesNothingRelativeToTheAir) {
   (void)still;
 }
 
+/// The largest change of alpha [rad] and of the attitude relative to NED [rad] over T seconds
+/// of open-loop flight from a trimmed state with its controls held.
+std::pair<double, double> drift_from(const ac::WindTrim& t, const Vec3& wind, double T) {
+  ac::RigidBodyState x = t.initial;
+  ac::SixDofStep st;
+  const ac::AirMotion air{wind, Vec3::Zero()};
+  const double alpha0 = ac::air_data(x, air).alpha_rad;
+  double da = 0.0, datt = 0.0;
+  for (int k = 0; k < static_cast<int>(std::llround(T / 0.02)); ++k) {
+    st.step(x, t.controls, air, f16::Params{}, 0.02);
+    da = std::max(da, std::fabs(ac::air_data(x, air).alpha_rad - alpha0));
+    datt = std::max(datt, navmc::att::angle_between(x.q_b_n, t.initial.q_b_n));
+  }
+  return {da, datt};
+}
+
 TEST(FlightTrim, StillAirThenSteadyWindWithTheCourseAsGroundTrack) {
   const f16::Params params;
+  // 1. still air: the book's trim; on the WGS-84 model its residual is the Earth terms, which
+  // the second stage removes.
   const ac::WindTrim still = ac::trim_in_wind(seoul_start(), Vec3::Zero(), params);
-  std::printf("still air: throttle %.6f elevator %.5f deg alpha %.6f rad; book cost %.2e; WGS-84 residual %.3e\n",
-              still.controls.throttle, still.controls.elevator_rad / kDeg, still.still_air.x.alpha_rad,
-              still.still_air.residual, still.residual);
+  std::printf("still air: book trim throttle %.6f elevator %.5f deg alpha %.6f rad (book cost %.2e); on WGS-84: "
+              "residual of the book trim %.3e, after the second stage %.2e (%d iterations): throttle %.6f "
+              "elevator %.5f deg\n",
+              still.still_air.u.throttle, still.still_air.u.elevator_rad / kDeg, still.still_air.x.alpha_rad,
+              still.still_air.residual, still.still_air_residual, still.residual, still.iterations,
+              still.controls.throttle, still.controls.elevator_rad / kDeg);
   EXPECT_LT(still.still_air.residual, 1e-20);
-  EXPECT_EQ(still.wind_correction_rad, 0.0);
-  EXPECT_NEAR(still.ground_speed_mps, 200.0 * std::cos(0.0), 1e-9);
-  // The Earth terms are what is left: below the book cost of a 0.03 m/s^2 error.
-  EXPECT_LT(still.residual, 1e-3);
+  EXPECT_GT(still.still_air_residual, 1e-8);  // the Earth's rotation and curvature are there
+  EXPECT_LT(still.still_air_residual, 1e-3);
+  EXPECT_LT(still.residual, 1e-20);
+  EXPECT_NEAR(still.ground_speed_mps, 200.0, 1e-3);
+  EXPECT_NEAR(std::atan2(still.initial.v_eb_n.y(), still.initial.v_eb_n.x()), 0.0, 1e-12);
 
-  const Vec3 wind(0.0, 15.0, 0.0);  // from the west
+  // 2. in a 15 m/s westerly: the ground track is the course, the airspeed the requested one.
+  const Vec3 wind(0.0, 15.0, 0.0);
   const ac::WindTrim w = ac::trim_in_wind(seoul_start(), wind, params);
   const double track = std::atan2(w.initial.v_eb_n.y(), w.initial.v_eb_n.x());
-  std::printf("15 m/s from the west: heading %.4f deg (WCA %.4f deg), ground speed %.3f m/s, track %.2e rad, "
-              "residual %.3e\n", w.heading_rad / kDeg, w.wind_correction_rad / kDeg, w.ground_speed_mps, track,
-              w.residual);
-  EXPECT_NEAR(track, 0.0, 1e-12);
-  EXPECT_NEAR(w.wind_correction_rad, -std::asin(15.0 / 200.0), 1e-9);
-  EXPECT_NEAR(w.ground_speed_mps, std::sqrt(200.0 * 200.0 - 15.0 * 15.0), 1e-6);
   const ac::AirData ad = ac::air_data(w.initial, ac::AirMotion{wind, Vec3::Zero()});
+  std::printf("15 m/s from the west: heading %.4f deg (WCA %.4f deg), ground speed %.3f m/s, track %.2e rad, "
+              "alpha %.6f beta %.2e rad, rudder %.4f deg; residual %.2e (book trim there: %.3e)\n",
+              w.heading_rad / kDeg, w.wind_correction_rad / kDeg, w.ground_speed_mps, track, ad.alpha_rad,
+              ad.beta_rad, w.controls.rudder_rad / kDeg, w.residual, w.still_air_residual);
+  EXPECT_NEAR(track, 0.0, 1e-12);
+  EXPECT_NEAR(w.wind_correction_rad, -std::asin(15.0 / 200.0), 1e-5);
+  EXPECT_NEAR(w.ground_speed_mps, std::sqrt(200.0 * 200.0 - 15.0 * 15.0), 1e-3);
   EXPECT_NEAR(ad.vt_mps, 200.0, 1e-9);
-  EXPECT_NEAR(ad.alpha_rad, still.still_air.x.alpha_rad, 1e-12);
-  EXPECT_NEAR(ad.beta_rad, still.still_air.x.beta_rad, 1e-12);
-  EXPECT_EQ(w.controls.elevator_rad, still.controls.elevator_rad);
-  EXPECT_LT(w.residual, 1e-3);
+  EXPECT_NEAR(ad.alpha_rad, still.still_air.x.alpha_rad, 1e-3);
+  EXPECT_NEAR(ad.beta_rad, 0.0, 1e-3);
+  EXPECT_LT(w.residual, 1e-20);
+
+  // 3. it is a steady state: 5 s open loop (the airframe is unstable in pitch, so any residual
+  // grows) moves alpha and the attitude far less than the still-air trim set down in the wind.
+  const auto [da, datt] = drift_from(w, wind, 5.0);
+  // The book's still-air trim set down in the same wind (its angles and controls, the same
+  // wind-corrected heading): the first stage alone.
+  ac::WindTrim unrefined = w;
+  unrefined.controls = w.still_air.u;
+  unrefined.initial.q_b_n = navmc::att::quat_from_euler({0.0, w.still_air.x.theta_rad, w.heading_rad});
+  const auto [da0, datt0] = drift_from(unrefined, wind, 5.0);
+  std::printf("5 s open loop: from the wind trim |d alpha| %.2e rad, attitude %.2e rad; from the still-air trim "
+              "%.2e rad, %.2e rad\n", da, datt, da0, datt0);
+  EXPECT_LT(da, 1e-7);
+  EXPECT_LT(datt, 1e-6);
+  EXPECT_GT(datt0, 10.0 * datt);
 }
 
 TEST(FlightTrim, UntrimmableStartIsATypedError) {

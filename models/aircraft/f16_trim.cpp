@@ -64,9 +64,10 @@ struct Solve {
   int iterations;
 };
 
-Solve levenberg_marquardt(const Problem& pb, Vec6 z, const TrimOptions& opt) {
+template <class Residual>
+Solve levenberg_marquardt(const Residual& residual, Vec6 z, const TrimOptions& opt) {
   z = clamp(z);
-  Vec6 e = pb.residual(z);
+  Vec6 e = residual(z);
   double cost = cost_of(e);
   double lambda = 1e-3;
   int it = 0;
@@ -77,7 +78,7 @@ Solve levenberg_marquardt(const Problem& pb, Vec6 z, const TrimOptions& opt) {
       Vec6 zp = z, zm = z;
       zp[j] += opt.jacobian_step;
       zm[j] -= opt.jacobian_step;
-      jac.col(j) = (pb.residual(zp) - pb.residual(zm)) / (2.0 * opt.jacobian_step);
+      jac.col(j) = (residual(zp) - residual(zm)) / (2.0 * opt.jacobian_step);
     }
     if (!jac.allFinite()) break;
     const Mat6 a = jac.transpose() * jac;
@@ -89,7 +90,7 @@ Solve levenberg_marquardt(const Problem& pb, Vec6 z, const TrimOptions& opt) {
       m.diagonal() += lambda * diag;
       const Vec6 step = m.ldlt().solve(-g);
       const Vec6 z_new = clamp(z + step);
-      const Vec6 e_new = pb.residual(z_new);
+      const Vec6 e_new = residual(z_new);
       const double c_new = cost_of(e_new);
       if (c_new < cost) {
         const double rel_step = (z_new - z).norm();
@@ -209,7 +210,7 @@ TrimResult trim(const TrimRequest& req, const TrimOptions& opt) {
     Vec6 z0 = Vec6::Zero();
     z0[kThrottle] = s[0];
     z0[kAlpha] = s[1];
-    const Solve sol = levenberg_marquardt(pb, z0, opt);
+    const Solve sol = levenberg_marquardt([&](const Vec6& z) { return pb.residual(z); }, z0, opt);
     total_iterations += sol.iterations;
     if (sol.cost < best.cost) best = sol;
     if (best.cost <= opt.max_cost) break;
@@ -234,6 +235,18 @@ TrimResult trim(const TrimRequest& req, const TrimOptions& opt) {
     throw TrimError(os.str(), res);
   }
   return res;
+}
+
+TrimSolution trim_least_squares(const std::function<TrimVector(const TrimVector&)>& weighted_residual,
+                                const TrimVector& start, const TrimOptions& options) {
+  options.validate();
+  const Solve s = levenberg_marquardt(weighted_residual, start, options);
+  TrimSolution out;
+  out.z = s.z;
+  out.cost = s.cost;
+  out.iterations = s.iterations;
+  out.at_bound = bounds_active(s.z);
+  return out;
 }
 
 }  // namespace navmc::aircraft::f16

@@ -29,9 +29,12 @@
 ///  - Success: cost <= TrimOptions::max_cost. Otherwise TrimError with the best cost and the
 ///    variables that ended on a bound: a bad trim is never returned silently.
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include <Eigen/Core>
 
 #include "aircraft/f16_model.hpp"
 
@@ -89,6 +92,21 @@ class TrimError : public std::runtime_error {
 /// Trims the F-16 (mass properties Params{} with xcg from the request). Validates both
 /// arguments; throws ConfigError for a bad field, TrimError if no trim is found.
 TrimResult trim(const TrimRequest& request, const TrimOptions& options = {});
+
+/// The unknowns in trim()'s order [throttle, elevator, alpha, aileron, rudder, beta] (SI).
+using TrimVector = Eigen::Matrix<double, 6, 1>;
+struct TrimSolution {
+  TrimVector z = TrimVector::Zero();
+  double cost = 0.0;     ///< [-] e.e at z
+  int iterations = 0;
+  TrimBoundsActive at_bound;
+};
+/// trim()'s bounded Levenberg-Marquardt for another model of the same unknowns: minimises
+/// e.e of `weighted_residual` (6 weighted rates) from `start`, within the same bounds. Used
+/// by the steady state in a wind on the WGS-84 model (flight.hpp). Does not throw on a poor
+/// minimum: the caller judges the cost.
+TrimSolution trim_least_squares(const std::function<TrimVector(const TrimVector&)>& weighted_residual,
+                                const TrimVector& start, const TrimOptions& options = {});
 
 /// The state the trim constraints build from the unknowns (exposed for tests): power, phi,
 /// theta and p, q, r as in the file comment.

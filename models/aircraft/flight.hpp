@@ -17,14 +17,20 @@
 /// configuration, the seed and the run.
 ///
 /// Trim (the paper's order): first the book trim in still air (f16::trim) at the start's
-/// airspeed, height and flight-path angle (relative to the air), wings level; then the steady
-/// state in the wind: a steady uniform wind leaves the air-relative motion unchanged, so the
-/// same controls and aerodynamic angles hold, the heading is turned by the wind-correction
-/// angle so that the ground track is the start's course (sin WCA = −w_cross / V_h with
-/// V_h = V_T cos γ), and the Earth-relative velocity is the air velocity plus the wind.
-/// The residual of that steady state on the WGS-84 model (the Earth-rate and transport terms
-/// the flat-Earth trim leaves out, ≈ 2 ω_ie V ≈ 0.03 m/s² at 200 m/s) is reported; the
-/// autopilot's integrators absorb it.
+/// airspeed, height and flight-path angle (relative to the air), wings level, on the book's
+/// flat Earth; then, from it, the steady state in the wind on the WGS-84 model, by the same
+/// bounded least squares (f16::trim_least_squares) over the same unknowns and constraints:
+///  - the candidate state of each iterate is wings level with θ from the air-relative flight-path
+///    angle, the heading turned by the wind-correction angle so that the ground track is the
+///    start's course (sin WCA = −w_cross / V_h, V_h the horizontal air speed), the
+///    Earth-relative velocity the air velocity plus the wind, and the body at rest in the local
+///    level frame (ω_ib_b = C_n_b (ω_ie_n + ω_en_n));
+///  - the residuals are its 6-DOF rates with the book's weights: V_T', α', β' of the motion
+///    relative to the air and ω_ib_b'.
+/// The still-air trim leaves on the WGS-84 model the Coriolis and transport accelerations
+/// (≈ 2 ω_ie V ≈ 0.02 m/s² at 200 m/s, a cost of ~1e-6, reported as still_air_residual); the
+/// second stage balances them with a little sideslip, rudder and trim change, to a cost below
+/// 1e-20, or throws f16::TrimError.
 
 #include <cstdint>
 #include <vector>
@@ -69,15 +75,22 @@ struct FlightConfig {
 
 /// The two trims of the paper's order.
 struct WindTrim {
-  f16::TrimResult still_air;       ///< the book trim at the start (no wind)
-  RigidBodyState initial;          ///< the steady state in the wind, at the start
-  f16::Controls controls;          ///< its controls (= still_air.u)
-  double heading_rad = 0.0;        ///< [rad] body heading (course + wind-correction angle)
+  f16::TrimResult still_air;       ///< the book trim at the start (no wind, flat Earth)
+  RigidBodyState initial;          ///< the steady state in the wind on the WGS-84 model, at the start
+  f16::Controls controls;          ///< its controls
+  double alpha_rad = 0.0;          ///< [rad] its angle of attack
+  double beta_rad = 0.0;           ///< [rad] its sideslip (balancing the Coriolis side force)
+  double theta_rad = 0.0;          ///< [rad] its pitch angle
+  double heading_rad = 0.0;        ///< [rad] body heading (course + wind-correction angle − the air track's offset)
   double wind_correction_rad = 0.0;///< [rad]
   double ground_speed_mps = 0.0;   ///< [m/s]
   /// [-] book-weighted cost (f16_trim.hpp) of the 6-DOF rates of `initial` in the steady wind:
   /// V_T', α', β' from the air-relative motion, p', q', r' as ω_ib_b'.
   double residual = 0.0;
+  /// [-] the same cost of the still-air trim's controls and angles in the wind on WGS-84
+  /// (what the second stage removes).
+  double still_air_residual = 0.0;
+  int iterations = 0;              ///< iterations of the second stage
 };
 
 /// The steady state at `start` in the steady wind (see the file notes). Throws f16::TrimError

@@ -272,11 +272,15 @@ void write_flight_h5(const FlyOptions& o, const engine::Campaign& c, const engin
   io::write_attribute(g_trim, "elevator_rad", tr.controls.elevator_rad);
   io::write_attribute(g_trim, "aileron_rad", tr.controls.aileron_rad);
   io::write_attribute(g_trim, "rudder_rad", tr.controls.rudder_rad);
-  io::write_attribute(g_trim, "alpha_rad", tr.still_air.x.alpha_rad);
-  io::write_attribute(g_trim, "beta_rad", tr.still_air.x.beta_rad);
-  io::write_attribute(g_trim, "theta_rad", tr.still_air.x.theta_rad);
-  io::write_attribute(g_trim, "power_pct", tr.still_air.x.power_pct);
+  io::write_attribute(g_trim, "alpha_rad", tr.alpha_rad);
+  io::write_attribute(g_trim, "beta_rad", tr.beta_rad);
+  io::write_attribute(g_trim, "theta_rad", tr.theta_rad);
+  io::write_attribute(g_trim, "power_pct", tr.initial.power_pct);
+  io::write_attribute(g_trim, "still_air_throttle", tr.still_air.u.throttle);
+  io::write_attribute(g_trim, "still_air_elevator_rad", tr.still_air.u.elevator_rad);
+  io::write_attribute(g_trim, "still_air_alpha_rad", tr.still_air.x.alpha_rad);
   io::write_attribute(g_trim, "still_air_residual", tr.still_air.residual);
+  io::write_attribute(g_trim, "still_air_residual_in_the_wind", tr.still_air_residual);
   io::write_attribute(g_trim, "still_air_iterations", static_cast<std::int64_t>(tr.still_air.iterations));
   io::write_attribute(g_trim, "controls_at_bound", tr.still_air.at_bound.describe());
   io::write_attribute(g_trim, "heading_rad", tr.heading_rad);
@@ -339,11 +343,15 @@ int run_fly(const FlyOptions& o) {
               c.name.c_str(), static_cast<unsigned long long>(o.run), static_cast<unsigned long long>(c.seed),
               sc.duration_s, cfg.truth_rate_hz, cfg.dynamics_rate_hz,
               engine::turbulence_level_names()[static_cast<std::size_t>(cfg.wind.turbulence.level)].c_str());
-  std::printf("  trim      throttle %.4f, elevator %.3f deg, alpha %.3f deg (still-air residual %.2e); in the wind "
-              "heading %.3f deg (WCA %.3f deg), ground speed %.2f m/s, residual %.2e\n",
-              tr.controls.throttle, tr.controls.elevator_rad / kDeg, tr.still_air.x.alpha_rad / kDeg,
-              tr.still_air.residual, tr.heading_rad / kDeg, tr.wind_correction_rad / kDeg, tr.ground_speed_mps,
-              tr.residual);
+  std::printf("  trim      still air: throttle %.4f, elevator %.3f deg, alpha %.3f deg (residual %.2e; %.2e on WGS-84 "
+              "in the wind)\n",
+              tr.still_air.u.throttle, tr.still_air.u.elevator_rad / kDeg, tr.still_air.x.alpha_rad / kDeg,
+              tr.still_air.residual, tr.still_air_residual);
+  std::printf("            in the wind on WGS-84: throttle %.4f, elevator %.3f deg, rudder %.3f deg, alpha %.3f deg, "
+              "beta %.4f deg, heading %.3f deg (WCA %.3f deg), ground speed %.2f m/s, residual %.2e\n",
+              tr.controls.throttle, tr.controls.elevator_rad / kDeg, tr.controls.rudder_rad / kDeg,
+              tr.alpha_rad / kDeg, tr.beta_rad / kDeg, tr.heading_rad / kDeg, tr.wind_correction_rad / kDeg,
+              tr.ground_speed_mps, tr.residual);
   std::printf("  route     %lld of %zu waypoints passed%s; max miss: lateral %.2f m, vertical %.2f m\n",
               static_cast<long long>(m.waypoints_passed), cfg.route.size(), m.route_complete ? " (complete)" : "",
               m.max_lateral_miss_m, m.max_vertical_miss_m);
