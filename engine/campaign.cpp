@@ -1003,6 +1003,20 @@ std::pair<std::string, bool> six_dof_key(const Readers& rd, const std::string& f
   return {"scenario.truth", true};  // the preset airframe or autopilot: not set by the file
 }
 
+/// scenario.duration_s must be a whole number of `period` (of `rate_hz`, named `what`).
+void check_whole_periods(Section& s, double duration_s, Ticks period, double rate_hz, const char* what) {
+  Ticks duration = 0;
+  try {
+    duration = ticks_from_seconds(duration_s, "duration_s");
+  } catch (const ConfigError& e) {
+    s.fail("duration_s", e.rule() + " (got " + e.value() + ")");
+  }
+  if (duration % period != 0) {
+    s.fail("duration_s", std::string("must be a whole number of ") + what + " (" + num(to_seconds(period)) +
+                             " s at " + num(rate_hz) + " Hz) (got " + num(duration_s) + ")");
+  }
+}
+
 /// Phase 3 of the 6-DOF truth: rates and duration, the model's validation of the flight,
 /// and the trim at the start (an untrimmable start is the file's mistake, found here rather
 /// than in every run).
@@ -1017,16 +1031,7 @@ void check_six_dof(Readers& rd, const toml::table& root, const std::string& file
                                    num(dyn_hz) + ")");
   }
   if (sc.duration_s == 0.0) sc.duration_s = kSixDofDefaultDuration_s;
-  Ticks duration = 0;
-  try {
-    duration = ticks_from_seconds(sc.duration_s, "duration_s");
-  } catch (const ConfigError& e) {
-    s.fail("duration_s", e.rule() + " (got " + e.value() + ")");
-  }
-  if (duration % step != 0) {
-    s.fail("duration_s", "must be a whole number of dynamics steps (" + num(to_seconds(step)) + " s at " +
-                             num(dyn_hz) + " Hz) (got " + num(sc.duration_s) + ")");
-  }
+  check_whole_periods(s, sc.duration_s, step, dyn_hz, "dynamics steps");
   const aircraft::FlightConfig cfg = flight_config(sc);
   const auto fail_field = [&](const ConfigError& e) {
     const auto [key, si] = six_dof_key(rd, e.field());
@@ -1068,16 +1073,7 @@ void check_scenario(Readers& rd, const toml::table& root, const std::string& fil
   } else if (sc.duration_s > length_s) {
     s.fail("duration_s", "must be <= the route's length " + num(length_s) + " s (got " + num(sc.duration_s) + ")");
   }
-  Ticks duration = 0;
-  try {
-    duration = ticks_from_seconds(sc.duration_s, "duration_s");
-  } catch (const ConfigError& e) {
-    s.fail("duration_s", e.rule() + " (got " + e.value() + ")");
-  }
-  if (duration % truth_period != 0) {
-    s.fail("duration_s", "must be a whole number of truth periods (" + num(to_seconds(truth_period)) + " s at " +
-                             num(sc.truth_rate_hz) + " Hz) (got " + num(sc.duration_s) + ")");
-  }
+  check_whole_periods(s, sc.duration_s, truth_period, sc.truth_rate_hz, "truth periods");
 }
 
 /// `period` (of `key` in `s`) must be a whole multiple of `base` (the rate it must divide).

@@ -411,13 +411,7 @@ std::shared_ptr<const SensorTruth> make_sensor_truth(const BodyTruth& body, cons
       const aircraft::TruthSample& s = body.body[k];
       // The vertical gust at sample k drives the step from k (turbulence buffeting).
       const aircraft::VibrationSample v = vib.step(k < body.w_gust_mps.size() ? body.w_gust_mps[k] : 0.0);
-      nav::SensorMount m = mount;
-      m.lever_arm_b = mount.lever_arm_b + v.d_m;
-      // The station's small rotation (body axes) applied after the mounting rotation.
-      m.q_s_b = att::quat_from_rotvec(v.theta_rad) * mount.q_s_b;
-      earth::Pva p = nav::sensor_pva(s.pva, s.omega_nb_b, m);
-      p.v_eb_n += s.pva.q_b_n * v.v_mps;  // the station's own motion relative to the rigid body
-      out->radar.push_back(p);
+      out->radar.push_back(nav::sensor_pva(s.pva, s.omega_nb_b, mount, v.d_m, v.theta_rad, v.v_mps));
     }
   }
   out->radar_imu = imu::inverse_ins({}, out->radar, to_seconds(body.period));

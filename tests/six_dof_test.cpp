@@ -285,7 +285,6 @@ TEST(SixDof, DenseOutputIsContinuousAndItsDerivativeIsTheRates) {
 TEST(SixDof, SteadyWindChangesNothingRelativeToTheAir) {
   const f16::Params params;
   const Vec3 wind(5.0, 20.0, 0.0);  // [m/s] NED
-  const ac::WindTrim still = ac::trim_in_wind(seoul_start(), Vec3::Zero(), params);
   const ac::WindTrim windy = ac::trim_in_wind(seoul_start(), wind, params);
   // Same air-relative initial state: same attitude as the windy trim, velocity relative to air.
   ac::RigidBodyState a = windy.initial;
@@ -316,7 +315,6 @@ TEST(SixDof, SteadyWindChangesNothingRelativeToTheAir) {
   EXPECT_LT(worst_vt, 0.05);
   EXPECT_LT(worst_att, 1e-3);
   EXPECT_NEAR((drift - wind * 6.0).norm(), 0.0, 0.05);
-  (void)still;
 }
 
 /// The largest change of alpha [rad] and of the attitude relative to NED [rad] over T seconds

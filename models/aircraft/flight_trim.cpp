@@ -56,10 +56,7 @@ bool candidate(const FlightStart& start, const Vec3& wind_n, const f16::TrimRequ
   x.pos = start.pos;
   x.q_b_n = att::quat_from_euler({s.phi_rad, s.theta_rad, heading});
   x.v_eb_n = x.q_b_n * v_air_b + wind_n;
-  const earth::Radii r = earth::radii(x.pos.lat);
-  const Vec3 w_en(x.v_eb_n.y() / (r.transverse + x.pos.h), -x.v_eb_n.x() / (r.meridian + x.pos.h),
-                  -x.v_eb_n.y() * std::tan(x.pos.lat) / (r.transverse + x.pos.h));
-  x.omega_ib_b = x.q_b_n.conjugate() * (earth::omega_ie_n(x.pos.lat) + w_en);
+  x.omega_ib_b = x.q_b_n.conjugate() * (earth::omega_ie_n(x.pos.lat) + earth::omega_en_n(x.pos, x.v_eb_n));
   x.power_pct = s.power_pct;
   return true;
 }

@@ -28,7 +28,7 @@ EarthTerms earth_terms(const earth::Lla& p, const Vec3& v) {
   e.re_h = r.transverse + p.h;
   e.cos_lat = cl;
   e.omega_ie_n = Vec3(wgs84::kOmegaIE_rps * cl, 0.0, -wgs84::kOmegaIE_rps * sl);
-  e.omega_en_n = Vec3(v.y() / e.re_h, -v.x() / e.rn_h, -v.y() * sl / (cl * e.re_h));
+  e.omega_en_n = earth::omega_en_n(v, e.rn_h, e.re_h, sl, cl);
   e.g_n = earth::gravity_n(sl, cl, p.h, r.transverse);
   return e;
 }
@@ -77,11 +77,6 @@ AirData air_data(const RigidBodyState& x, const AirMotion& air) {
   return a;
 }
 
-Vec3 omega_nb_b_of(const RigidBodyState& x) {
-  const EarthTerms e = earth_terms(x.pos, x.v_eb_n);
-  return x.omega_ib_b - x.q_b_n.conjugate() * (e.omega_ie_n + e.omega_en_n);
-}
-
 RigidBodyRates six_dof_rates(const RigidBodyState& x, const f16::Controls& u, const AirMotion& air,
                              const f16::Params& params) {
   const EarthTerms e = earth_terms(x.pos, x.v_eb_n);
@@ -112,10 +107,10 @@ RigidBodyRates six_dof_rates(const RigidBodyState& x, const f16::Controls& u, co
 }
 
 void SixDofStep::step(RigidBodyState& x, const f16::Controls& u, const AirMotion& air, const f16::Params& params,
-                      double h_s, const RigidBodyRates* k1) {
+                      double h_s) {
   x0_ = x;
   h_ = h_s;
-  k_[0] = k1 ? *k1 : six_dof_rates(x, u, air, params);
+  k_[0] = six_dof_rates(x, u, air, params);
   k_[1] = six_dof_rates(add(x, 0.5 * h_s, k_[0]), u, air, params);
   k_[2] = six_dof_rates(add(x, 0.5 * h_s, k_[1]), u, air, params);
   k_[3] = six_dof_rates(add(x, h_s, k_[2]), u, air, params);

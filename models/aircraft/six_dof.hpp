@@ -100,16 +100,11 @@ RigidBodyRates six_dof_rates(const RigidBodyState& x, const f16::Controls& u, co
 /// moment M [N m] about the CG (the book's J with J_xz and engine rotor).
 Vec3 angular_acceleration(const Vec3& omega_ib_b, const Vec3& moment_b_nm, const f16::Params& params);
 
-/// [rad/s] ω_nb_b of a state without the aerodynamics (only the kinematics of the file notes).
-Vec3 omega_nb_b_of(const RigidBodyState& x);
-
 /// One RK4 step of h_s seconds with the controls and air held; keeps the stages for dense().
 class SixDofStep {
  public:
-  /// Advances `x` by h_s (> 0). `k1` may be passed when the caller already evaluated the rates
-  /// at (x, u, air) (it must be exactly those), else it is computed.
-  void step(RigidBodyState& x, const f16::Controls& u, const AirMotion& air, const f16::Params& params,
-            double h_s, const RigidBodyRates* k1 = nullptr);
+  /// Advances `x` by h_s (> 0).
+  void step(RigidBodyState& x, const f16::Controls& u, const AirMotion& air, const f16::Params& params, double h_s);
 
   /// The dense output at θ ∈ [0, 1] of the last step: the state (quaternion normalised) and
   /// its time derivative (lla_dot, a_eb_n, omega_nb_b, omega_dot_ib_b, power_dot; the

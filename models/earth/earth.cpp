@@ -91,6 +91,14 @@ Vec3 omega_en_n(const Lla& p, const Vec3& v) {
   return Vec3(v.y() / re, -v.x() / (R.meridian + p.h), -v.y() * std::tan(p.lat) / re);
 }
 
+Vec3 omega_en_n(const Vec3& v, double meridian_plus_h, double transverse_plus_h, double sin_lat, double cos_lat) {
+  return Vec3(v.y() / transverse_plus_h, -v.x() / meridian_plus_h, -v.y() * sin_lat / (cos_lat * transverse_plus_h));
+}
+
+Vec3 ecef_from_lla(double sL, double cL, double sl, double cl, double h, double RE) {
+  return Vec3((RE + h) * cL * cl, (RE + h) * cL * sl, (RE * (1.0 - wgs84::kE2) + h) * sL);
+}
+
 Vec3 ecef_from_lla(const Lla& p) {
   const double sL = std::sin(p.lat), cL = std::cos(p.lat);
   const double RE = wgs84::kA_m / std::sqrt(1.0 - wgs84::kE2 * sL * sL);
@@ -124,9 +132,9 @@ Lla lla_from_ecef(const Vec3& r) {
   return out;
 }
 
-Mat3 C_n_e(double lat, double lon) {
-  const double sL = std::sin(lat), cL = std::cos(lat);
-  const double sl = std::sin(lon), cl = std::cos(lon);
+Mat3 C_n_e(double lat, double lon) { return C_n_e(std::sin(lat), std::cos(lat), std::sin(lon), std::cos(lon)); }
+
+Mat3 C_n_e(double sL, double cL, double sl, double cl) {
   Mat3 C;  // columns: north, east, down unit vectors in ECEF
   C << -sL * cl, -sl, -cL * cl,
        -sL * sl,  cl, -cL * sl,

@@ -53,15 +53,21 @@ Vec3 omega_ie_n(double lat);
 /// Transport rate omega_en_n [rad/s] (Groves eq. 5.44):
 /// [v_E/(R_E+h), -v_N/(R_N+h), -v_E tan L/(R_E+h)].
 Vec3 omega_en_n(const Lla& p, const Vec3& v_eb_n);
+/// The same from R_N + h, R_E + h and sin, cos of the latitude (for callers that hold them).
+Vec3 omega_en_n(const Vec3& v_eb_n, double meridian_plus_h, double transverse_plus_h, double sin_lat, double cos_lat);
 
 /// Geodetic -> ECEF position [m] (Groves eq. 2.112).
 Vec3 ecef_from_lla(const Lla& p);
+/// The same from sin, cos of latitude and longitude, the height and R_E at the latitude.
+Vec3 ecef_from_lla(double sin_lat, double cos_lat, double sin_lon, double cos_lon, double h, double transverse_radius);
 /// ECEF -> geodetic (Vermeille 2002, closed form, no iteration). Valid for points farther
 /// than ~50 km from the Earth's centre; throws std::domain_error nearer than that.
 Lla lla_from_ecef(const Vec3& r_eb_e);
 
 /// C_n_e: NED -> ECEF rotation at (lat, lon) (Groves eq. 2.150, transposed).
 Mat3 C_n_e(double lat, double lon);
+/// The same from sin and cos of latitude and longitude.
+Mat3 C_n_e(double sin_lat, double cos_lat, double sin_lon, double cos_lon);
 inline Mat3 C_e_n(double lat, double lon) { return C_n_e(lat, lon).transpose(); }
 
 /// ECEF vector -> NED at (lat, lon), and back.

@@ -4,7 +4,6 @@
 
 #include "core/attitude.hpp"
 #include "core/error.hpp"
-#include "earth/wgs84.hpp"
 
 namespace navmc::nav {
 namespace {
@@ -46,26 +45,17 @@ SinCos add_small(const SinCos& x, double d) {
   return {x.s * cd + x.c * sd, x.c * cd - x.s * sd};
 }
 
-/// C_n_e from the sines and cosines of latitude and longitude.
-Mat3 C_n_e_of(const SinCos& lat, const SinCos& lon) {
-  Mat3 C;  // columns: north, east, down in ECEF
-  C << -lat.s * lon.c, -lon.s, -lat.c * lon.c,
-       -lat.s * lon.s, lon.c, -lat.c * lon.s,
-       lat.c, 0.0, -lat.s;
-  return C;
-}
+Mat3 C_n_e_of(const SinCos& lat, const SinCos& lon) { return earth::C_n_e(lat.s, lat.c, lon.s, lon.c); }
 
 /// ECEF position and the radii of curvature at (lat, lon, h) from the sines and cosines.
 struct Geodetic {
   Vec3 r_e;
-  double rn = 0.0, re = 0.0;  ///< [m] R_N and R_E (without h)
+  earth::Radii r;  ///< [m] R_N and R_E (without h)
 };
 Geodetic geodetic(const SinCos& lat, const SinCos& lon, double h) {
-  const double inv_d = 1.0 / std::sqrt(1.0 - wgs84::kE2 * lat.s * lat.s);
   Geodetic g;
-  g.re = wgs84::kA_m * inv_d;
-  g.rn = wgs84::kA_m * (1.0 - wgs84::kE2) * inv_d * inv_d * inv_d;
-  g.r_e = Vec3((g.re + h) * lat.c * lon.c, (g.re + h) * lat.c * lon.s, (g.re * (1.0 - wgs84::kE2) + h) * lat.s);
+  g.r = earth::radii_from_sin(lat.s);
+  g.r_e = earth::ecef_from_lla(lat.s, lat.c, lon.s, lon.c, h, g.r.transverse);
   return g;
 }
 
@@ -91,22 +81,21 @@ earth::Pva sensor_pva(const earth::Pva& body, const Vec3& omega_nb_b, const Sens
   const Mat3 C_b_n = body.q_b_n.toRotationMatrix();
   const Vec3 l_n = C_b_n * m.lever_arm_b;
   const Vec3 r_s = gb.r_e + C_n_e_b * l_n;
-  double dlat = l_n.x() / (gb.rn + body.pos.h);
-  double dlon = l_n.y() / ((gb.re + body.pos.h) * lat_b.c);
+  double dlat = l_n.x() / (gb.r.meridian + body.pos.h);
+  double dlon = l_n.y() / ((gb.r.transverse + body.pos.h) * lat_b.c);
   double h_s = body.pos.h - l_n.z();
   {
     const SinCos lat_s = add_small(lat_b, dlat), lon_s = add_small(lon_b, dlon);
     const Geodetic gs = geodetic(lat_s, lon_s, h_s);
     const Vec3 d_n = C_n_e_of(lat_s, lon_s).transpose() * (r_s - gs.r_e);
-    dlat += d_n.x() / (gs.rn + h_s);
-    dlon += d_n.y() / ((gs.re + h_s) * lat_s.c);
+    dlat += d_n.x() / (gs.r.meridian + h_s);
+    dlon += d_n.y() / ((gs.r.transverse + h_s) * lat_s.c);
     h_s -= d_n.z();
   }
   s.pos = {body.pos.lat + dlat, body.pos.lon + dlon, h_s};
   // Velocity in n(b): v_eb_n + C_b_n (ω_eb_b × l_b), ω_eb_b = ω_nb_b + C_n_b ω_en_n.
-  const double re_h = gb.re + body.pos.h;
-  const Vec3 w_en(body.v_eb_n.y() / re_h, -body.v_eb_n.x() / (gb.rn + body.pos.h),
-                  -body.v_eb_n.y() * lat_b.s / (lat_b.c * re_h));
+  const Vec3 w_en = earth::omega_en_n(body.v_eb_n, gb.r.meridian + body.pos.h, gb.r.transverse + body.pos.h,
+                                      lat_b.s, lat_b.c);
   const Vec3 w_eb_b = omega_nb_b + C_b_n.transpose() * w_en;
   const Vec3 v_nb = body.v_eb_n + C_b_n * w_eb_b.cross(m.lever_arm_b);
   // n(b) → n(s): C_n(b)_n(s) = C_e_n(s) C_n_e(b), a rotation of ~|l|/R.
@@ -119,6 +108,16 @@ earth::Pva sensor_pva(const earth::Pva& body, const Vec3& omega_nb_b, const Sens
                      f * (C_nb_ns(1, 0) - C_nb_ns(0, 1)));
   s.q_b_n = (q_nb_ns * body.q_b_n * m.q_s_b).normalized();
   return s;
+}
+
+earth::Pva sensor_pva(const earth::Pva& body, const Vec3& omega_nb_b, const SensorMount& m, const Vec3& d_b,
+                      const Vec3& theta_b, const Vec3& v_b) {
+  SensorMount moved = m;
+  moved.lever_arm_b = m.lever_arm_b + d_b;
+  moved.q_s_b = att::quat_from_rotvec(theta_b) * m.q_s_b;
+  earth::Pva p = sensor_pva(body, omega_nb_b, moved);
+  p.v_eb_n += body.q_b_n * v_b;  // the station's own motion relative to the rigid body
+  return p;
 }
 
 Vec3 sensor_omega_nb(const earth::Pva& body, const Vec3& omega_nb_b, const SensorMount& m,

@@ -60,6 +60,13 @@ Vec3 omega_eb_b(const earth::Pva& body, const Vec3& omega_nb_b);
 /// q_b_n ⊗ q_s_b.
 earth::Pva sensor_pva(const earth::Pva& body, const Vec3& omega_nb_b, const SensorMount& m);
 
+/// The same for a station that also moves relative to the rigid body (structural vibration):
+/// displaced by d_b [m], turned by the small rotation vector theta_b [rad] (applied after the
+/// mounting, body axes) and moving at v_b [m/s] (body axes, the rate of d_b). The lever arm
+/// becomes l_b + d_b, the mounting exp(theta_b) ⊗ q_s_b, and C_b_n v_b adds to the velocity.
+earth::Pva sensor_pva(const earth::Pva& body, const Vec3& omega_nb_b, const SensorMount& m, const Vec3& d_b,
+                      const Vec3& theta_b, const Vec3& v_b);
+
 /// [rad/s] The sensor frame's rate relative to the NED frame at the sensor, sensor axes:
 /// ω_ns_s = C_b_s ω_ib_b − C_n_s ω_in_n(sensor), with ω_ib_b = ω_nb_b + C_n_b ω_in_n(body).
 /// `sensor` is sensor_pva(body, omega_nb_b, m) (passed in so that it is computed once).

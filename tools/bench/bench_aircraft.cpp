@@ -12,6 +12,8 @@
 //   its mount with the nose vibration, into buffers kept from the previous run (FreshBuffers:
 //   new ones each run, the page faults included); "WithInverseIns" adds both IMUs' true
 //   increments;
+// - one autopilot step (guidance and control laws) and one radar-IMU truth sample
+//   (nav::sensor_pva through the nose mount with a vibration);
 // - one Dryden turbulence step (moderate, 10,000 ft, 150 m/s) and one vibration step of the
 //   nose preset (three modes).
 
@@ -21,7 +23,6 @@
 #include "aircraft/f16_model.hpp"
 #include "aircraft/f16_trim.hpp"
 #include "aircraft/flight.hpp"
-#include "core/attitude.hpp"
 #include "aircraft/six_dof.hpp"
 #include "imu/inverse_ins.hpp"
 #include "nav/sensor_mount.hpp"
@@ -152,12 +153,7 @@ void radar_truth(const FlightResult& f, StructuralVibration& vib, std::vector<ea
   for (std::size_t k = 0; k < f.body.size(); ++k) {
     const TruthSample& s = f.body[k];
     const VibrationSample v = vib.step(f.w_gust_mps[k]);
-    nav::SensorMount m = mount;
-    m.lever_arm_b += v.d_m;
-    m.q_s_b = att::quat_from_rotvec(v.theta_rad) * mount.q_s_b;
-    earth::Pva p = nav::sensor_pva(s.pva, s.omega_nb_b, m);
-    p.v_eb_n += s.pva.q_b_n * v.v_mps;
-    out.push_back(p);
+    out.push_back(nav::sensor_pva(s.pva, s.omega_nb_b, mount, v.d_m, v.theta_rad, v.v_mps));
   }
 }
 
@@ -199,6 +195,53 @@ void BM_AircraftPaperCaseTruthFreshBuffers(benchmark::State& state) { paper_case
 BENCHMARK(BM_AircraftPaperCaseTruthFreshBuffers)->Arg(25)->Unit(benchmark::kMillisecond);
 void BM_AircraftPaperCaseTruthWithInverseIns(benchmark::State& state) { paper_case_truth(state, Buffers::reused, true); }
 BENCHMARK(BM_AircraftPaperCaseTruthWithInverseIns)->Arg(25)->Unit(benchmark::kMillisecond);
+
+void BM_AircraftAutopilotStep(benchmark::State& state) {
+  // The autopilot's guidance and control laws over the paper route's first 20 s, state by state.
+  const FlightConfig c = paper_case_flight(25.0);
+  const FlightResult f = fly(c, 20'000'000'000, 1, 0);
+  Autopilot ap(c.autopilot, c.route, f.trim.initial, f.trim.controls);
+  const double h = 1.0 / c.dynamics_rate_hz;
+  const AirMotion air{c.wind.steady_n_mps, Vec3::Zero()};
+  std::vector<RigidBodyState> states;
+  for (std::size_t k = 0; k + 1 < f.body.size(); k += 4) {
+    RigidBodyState x;
+    x.pos = f.body[k].pva.pos;
+    x.v_eb_n = f.body[k].pva.v_eb_n;
+    x.q_b_n = f.body[k].pva.q_b_n;
+    states.push_back(x);
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const RigidBodyState& x = states[k];
+    benchmark::DoNotOptimize(ap.step(static_cast<double>(k) * h, x, air_data(x, air), 1.0, h));
+    if (++k == states.size()) {
+      k = 0;
+      state.PauseTiming();
+      ap = Autopilot(c.autopilot, c.route, f.trim.initial, f.trim.controls);
+      state.ResumeTiming();
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AircraftAutopilotStep);
+
+void BM_AircraftRadarStationPva(benchmark::State& state) {
+  // One sample of the radar IMU's truth: nav::sensor_pva through the nose mount with a vibration.
+  earth::Pva b;
+  b.pos = {0.6556, 2.2162, 3048.0};
+  b.v_eb_n = Vec3(200.0, 10.0, -5.0);
+  b.q_b_n = Quat(Eigen::AngleAxisd(0.3, Vec3(0.2, 0.5, 0.1).normalized()));
+  nav::SensorMount m;
+  m.lever_arm_b = Vec3(6.2, 0.0, 0.4);
+  const Vec3 w(0.1, 0.02, 0.03), d(0.0, 0.0, 1.5e-3), theta(0.0, 3e-4, 0.0), v(0.0, 0.0, 0.05);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(nav::sensor_pva(b, w, m, d, theta, v));
+    b.pos.lat += 1e-12;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AircraftRadarStationPva);
 
 void BM_AircraftDrydenStep(benchmark::State& state) {
   DrydenConfig c;
