@@ -135,8 +135,8 @@
 /// 0.88–1.23, no saturation and no rate limiting. At 50 Hz the same. Moderate Dryden turbulence,
 /// seeds 1–5: ≤ 5.5 m laterally, ≤ 3.6 m vertically, no saturation, the gusts taking the load
 /// factor over 0.04–1.81. (An earlier, tighter reading of the route, a ±350 m zigzag, needed
-/// 41–45° of bank and missed by up to 20 m in a tailwind.) step() costs ≈ 0.19 µs (one RK4
-/// step of the model ≈ 0.8 µs).
+/// 41–45° of bank and missed by up to 20 m in a tailwind.) step() costs ≈ 0.22 µs
+/// (BM_AircraftAutopilotStep; one RK4 step of the model ≈ 0.7 µs).
 ///
 /// ## Limitations
 ///  - A fly-over waypoint must be reachable: one inside the turn circle (V²/(g0 tan φ_max) ≈
