@@ -15,18 +15,18 @@ void require_probability(double p) {
   require(std::isfinite(p) && p > 0.0 && p < 1.0, "probability", p, "must be in the open interval (0, 1)");
 }
 
-/// The 3-D norm of row k of a 3-column block starting at column c0.
-double row_norm3(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen::Index k, Eigen::Index c0) {
-  return m.block<1, 3>(k, c0).norm();
+/// The norm of row k of a block of `size` columns starting at column c0.
+double row_norm(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen::Index k, Eigen::Index c0, Eigen::Index size) {
+  return size == 3 ? m.block<1, 3>(k, c0).norm() : m.block(k, c0, 1, size).norm();
 }
 
-BlockErrorStats stats_of_block(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen::Index c0) {
+BlockErrorStats stats_of_block(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen::Index c0, Eigen::Index size) {
   CompensatedSum sum_sq;
   double max = 0.0;
   bool any_nan = false;
   double n = 0.0;
   for (Eigen::Index k = 0; k < m.rows(); ++k) {
-    n = row_norm3(m, k, c0);
+    n = row_norm(m, k, c0, size);
     sum_sq.add(n * n);
     if (std::isnan(n)) any_nan = true;
     if (n > max) max = n;
@@ -42,20 +42,37 @@ void check_run(std::int64_t run) { require(run >= 0, "run", run, "must be >= 0")
 
 }  // namespace
 
-std::array<double, kNumBlocks> nees_blocks(const ErrorStateVec& e, const ErrorStateMat& P) {
-  std::array<double, kNumBlocks> out{};
-  for (int b = 0; b < kNumBlocks; ++b) {
-    const Eigen::Matrix<double, kBlockSize, 1> eb = e.segment<kBlockSize>(kBlockSize * b);
-    const Eigen::Matrix<double, kBlockSize, kBlockSize> Pb =
-        P.block<kBlockSize, kBlockSize>(kBlockSize * b, kBlockSize * b);
+void nees_blocks(const Eigen::Ref<const Eigen::VectorXd>& e, const Eigen::Ref<const Eigen::MatrixXd>& P,
+                 const StateLayout& layout, std::span<double> out) {
+  require(out.size() == static_cast<std::size_t>(layout.num_blocks()), "out.size()", out.size(),
+          "must be the layout's number of blocks");
+  for (int b = 0; b < layout.num_blocks(); ++b) {
+    const StateBlock& blk = layout.block(b);
     try {
-      out[static_cast<std::size_t>(b)] = nees<kBlockSize>(eb, Pb);
+      if (blk.size == 3) {  // the common block: fixed-size storage and factorization
+        const Eigen::Matrix<double, 3, 1> eb = e.segment<3>(blk.offset);
+        const Eigen::Matrix<double, 3, 3> Pb = P.block<3, 3>(blk.offset, blk.offset);
+        out[static_cast<std::size_t>(b)] = nees<3>(eb, Pb);
+      } else {
+        out[static_cast<std::size_t>(b)] =
+            nees_dynamic(e.segment(blk.offset, blk.size), P.block(blk.offset, blk.offset, blk.size, blk.size));
+      }
     } catch (const std::domain_error& err) {
-      throw std::domain_error(std::string("nees_blocks: block ") + kBlockNames[static_cast<std::size_t>(b)] +
-                              ": " + err.what());
+      throw std::domain_error("nees_blocks: block " + blk.name + ": " + err.what());
     }
   }
-  return out;
+}
+
+double nees_dynamic(const Eigen::Ref<const Eigen::VectorXd>& e, const Eigen::Ref<const Eigen::MatrixXd>& P) {
+  if (e.size() == kInsErrorStates && P.rows() == kInsErrorStates && P.cols() == kInsErrorStates) {
+    // The inertial error state: fixed-size storage and factorization (the filters' own).
+    const Eigen::Matrix<double, kInsErrorStates, 1> ef = e;
+    const Eigen::Matrix<double, kInsErrorStates, kInsErrorStates> Pf = P;
+    return nees<kInsErrorStates>(ef, Pf);
+  }
+  const Eigen::VectorXd ev = e;
+  const Eigen::MatrixXd Pm = P;
+  return nees<Eigen::Dynamic>(ev, Pm);
 }
 
 ChiSquareBounds average_chi2_bounds(int dof, std::int64_t runs, double probability) {
@@ -99,15 +116,17 @@ ConvergenceResult convergence_time(std::span<const double> t_s, std::span<const 
 
 BlockErrorStats block_error_stats(const Eigen::Ref<const Eigen::MatrixXd>& errors) {
   require(errors.rows() >= 1, "errors.rows()", errors.rows(), "must be >= 1");
-  require(errors.cols() == kBlockSize, "errors.cols()", errors.cols(), "must be 3");
-  return stats_of_block(errors, 0);
+  require(errors.cols() == 3, "errors.cols()", errors.cols(), "must be 3");
+  return stats_of_block(errors, 0, 3);
 }
 
-std::array<BlockErrorStats, kNumBlocks> block_error_stats_all(const Eigen::Ref<const Eigen::MatrixXd>& errors) {
+std::vector<BlockErrorStats> block_error_stats_all(const Eigen::Ref<const Eigen::MatrixXd>& errors,
+                                                   const StateLayout& layout) {
   require(errors.rows() >= 1, "errors.rows()", errors.rows(), "must be >= 1");
-  require(errors.cols() == kNumErrorStates, "errors.cols()", errors.cols(), "must be 21");
-  std::array<BlockErrorStats, kNumBlocks> out;
-  for (int b = 0; b < kNumBlocks; ++b) out[static_cast<std::size_t>(b)] = stats_of_block(errors, kBlockSize * b);
+  require(errors.cols() == layout.dim(), "errors.cols()", errors.cols(), "must be the layout's dimension");
+  std::vector<BlockErrorStats> out;
+  out.reserve(static_cast<std::size_t>(layout.num_blocks()));
+  for (const StateBlock& b : layout.blocks()) out.push_back(stats_of_block(errors, b.offset, b.size));
   return out;
 }
 

@@ -49,20 +49,9 @@
 #include <string>
 #include <vector>
 
+#include "core/state_layout.hpp"
+
 namespace navmc::analysis {
-
-inline constexpr int kNumErrorStates = 21;  ///< the error-state dimension (nav::kNumStates)
-inline constexpr int kBlockSize = 3;        ///< states per block
-inline constexpr int kNumBlocks = 7;        ///< blocks of the 21-state layout above
-/// Block names as they appear in result files, in state order.
-inline constexpr std::array<const char*, kNumBlocks> kBlockNames = {"pos", "vel", "att", "b_a",
-                                                                    "b_g", "s_a", "s_g"};
-/// Their units (UDUNITS spelling), as result files record them.
-inline constexpr std::array<const char*, kNumBlocks> kBlockUnits = {"m", "m/s", "rad", "m/s2",
-                                                                    "rad/s", "1", "1"};
-
-using ErrorStateVec = Eigen::Matrix<double, kNumErrorStates, 1>;
-using ErrorStateMat = Eigen::Matrix<double, kNumErrorStates, kNumErrorStates>;
 
 /// A compensated (Neumaier) running sum. Order-independent up to the final rounding.
 class CompensatedSum {
@@ -107,11 +96,14 @@ double nees(const Eigen::Matrix<double, N, 1>& e, const Eigen::Matrix<double, N,
   return llt.matrixL().solve(e).squaredNorm();
 }
 
-/// Eq. (1) for each 3-state block b of the 21-state layout: e_b ᵀ P_bb⁻¹ e_b, with P_bb the
-/// 3×3 diagonal block of P (cross-block covariances are ignored, as for a marginal).
-/// Each value ~ χ²(3) for a consistent filter. Throws std::domain_error as nees() for any
-/// block whose P_bb is not positive definite.
-std::array<double, kNumBlocks> nees_blocks(const ErrorStateVec& e, const ErrorStateMat& P);
+/// Eq. (1) for each block b of `layout`: e_b ᵀ P_bb⁻¹ e_b, with P_bb the block's diagonal
+/// block of P (cross-block covariances are ignored, as for a marginal); out has one value per
+/// block. Each value ~ χ²(size of b) for a consistent filter. Throws std::domain_error as
+/// nees() for any block whose P_bb is not positive definite, naming the block.
+void nees_blocks(const Eigen::Ref<const Eigen::VectorXd>& e, const Eigen::Ref<const Eigen::MatrixXd>& P,
+                 const StateLayout& layout, std::span<double> out);
+/// Eq. (1) over the whole state, any size.
+double nees_dynamic(const Eigen::Ref<const Eigen::VectorXd>& e, const Eigen::Ref<const Eigen::MatrixXd>& P);
 
 /// Two-sided acceptance region of an averaged χ² statistic, Eq. (2).
 struct ChiSquareBounds {
@@ -148,8 +140,8 @@ struct ConvergenceResult {
 ConvergenceResult convergence_time(std::span<const double> t_s, std::span<const double> error,
                                    std::span<const double> sigma, double threshold);
 
-/// Error summary of one 3-state block over the recorded epochs of one run, from the 3-D
-/// norm ‖e_k‖ of the block's error at each epoch k = 0 … K−1.
+/// Error summary of one block over the recorded epochs of one run, from the norm ‖e_k‖ of
+/// the block's error at each epoch k = 0 … K−1.
 struct BlockErrorStats {
   double rms = 0.0;    ///< [unit] √((1/K) Σ_k ‖e_k‖²)
   double final = 0.0;  ///< [unit] ‖e_{K−1}‖
@@ -160,9 +152,10 @@ struct BlockErrorStats {
 /// `errors.rows()` (≥ 1) or `errors.cols()` (= 3).
 BlockErrorStats block_error_stats(const Eigen::Ref<const Eigen::MatrixXd>& errors);
 
-/// Summaries of the 7 blocks from a run's (epochs × 21) errors, in the layout above.
-/// Throws ConfigError naming `errors.rows()` (≥ 1) or `errors.cols()` (= 21).
-std::array<BlockErrorStats, kNumBlocks> block_error_stats_all(const Eigen::Ref<const Eigen::MatrixXd>& errors);
+/// Summaries of every block of `layout` from a run's (epochs × layout.dim()) errors.
+/// Throws ConfigError naming `errors.rows()` (≥ 1) or `errors.cols()` (≠ layout.dim()).
+std::vector<BlockErrorStats> block_error_stats_all(const Eigen::Ref<const Eigen::MatrixXd>& errors,
+                                                   const StateLayout& layout);
 
 /// Campaign reduction of one scalar χ² statistic at each record epoch, Eq. (2).
 struct EpochChi2Stats {

@@ -12,6 +12,7 @@ add_library(navmc_engine
   imu_allan.cpp
   paper_case.cpp
   pipeline.cpp
+  navigator_factory.cpp
   results.cpp
   runner.cpp
   summary.cpp

@@ -39,6 +39,7 @@
 #include "gnss/measurements.hpp"
 #include "nav/egi_statistical.hpp"
 #include "nav/fix_source.hpp"
+#include "nav/ins_estimator.hpp"
 
 namespace navmc::engine {
 
@@ -137,6 +138,9 @@ struct SensorSpec {
 
 /// Tuning of one navigation filter (the radar's, or the loosely coupled EGI's).
 struct FilterSpec {
+  /// The estimator (`filters.<name>.type`): extended or unscented (nav/estimators.hpp).
+  nav::EstimatorType type = nav::EstimatorType::ekf;
+  nav::UnscentedParams unscented;    ///< `filters.<name>.ukf_alpha|ukf_beta|ukf_kappa` (unscented only)
   double covariance_rate_hz = 10.0;  ///< [Hz] a divisor of the IMU rate
   /// [-] multiplies every assumed process-noise PSD (ARW², VRW², bias random walks); 1 = the
   /// model derived from the assumed IMU grade.

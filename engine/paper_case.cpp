@@ -1,5 +1,7 @@
 #include "engine/paper_case.hpp"
 
+#include "engine/navigator_factory.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -52,7 +54,7 @@ PaperCaseResult run_paper_case(const PaperCaseOptions& o) {
   nc.q_egi_s = radar.q_s_b.conjugate();
   RandomStream init({o.seed, 0, StreamSource::filter_init, 1});
   nav::RadarNavigator rn(nc, nav::perturbed_initial_estimate(truth.front(), fc, init), 0, kImuPeriod);
-  const nav::InsFilter& f = rn.filter();
+  const nav::InsEstimator& f = rn.estimator();
 
   PaperCaseResult r;
   std::array<int, nav::kNumStates> inside{};
@@ -61,14 +63,13 @@ PaperCaseResult run_paper_case(const PaperCaseOptions& o) {
     rn.propagate(imu_model.apply(inc[k]));
     if ((k + 1) % egi_every != 0) continue;
     const nav::EgiOutput out = egi.measure(f.time(), body[k + 1].pva);
-    nav::InnovationRecord rec[3];
-    rn.update(out, rec);
-    nav::FilterTruth t;
+    rn.update(out);
+    nav::NavigatorTruth t;
     t.pva = truth[k + 1];
-    t.accel_bias = imu_model.accel_bias();
-    t.gyro_bias = imu_model.gyro_bias();
-    t.accel_scale = imu_model.turn_on().scale_factor_a;
-    t.gyro_scale = imu_model.turn_on().scale_factor_g;
+    t.b_a = imu_model.accel_bias();
+    t.b_g = imu_model.gyro_bias();
+    t.s_a = imu_model.turn_on().scale_factor_a;
+    t.s_g = imu_model.turn_on().scale_factor_g;
     r.final_error = f.error_against(t);
     r.final_sigma = f.P().diagonal().cwiseSqrt();
     for (int i = 0; i < nav::kNumStates; ++i) inside[i] += std::abs(r.final_error[i]) <= 3.0 * r.final_sigma[i] ? 1 : 0;

@@ -22,32 +22,18 @@
 #include "nav/fix_source.hpp"
 #include "nav/navigators.hpp"
 #include "nav/sensor_mount.hpp"
+#include "engine/navigator_factory.hpp"
 
 namespace navmc::engine {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kStandardGravity = 9.80665;  // [m/s²] for the g-sensitivity (per g) of the gyro bias
 
 nav::SensorMount radar_mount(const SensorSpec& s) {
   nav::SensorMount m;
   m.lever_arm_b = s.radar_lever_arm_m;
   m.q_s_b = att::quat_from_euler({s.radar_mount_rad.x(), s.radar_mount_rad.y(), s.radar_mount_rad.z()});
   return m;
-}
-
-/// The filter's model of a triad's bias: the turn-on part, the flicker generator's total
-/// variance (one Gauss–Markov process per decade, σ_i² = B² ln10/π) and a g-sensitive part as
-/// the initial σ; in-run change as a random walk of PSD B² (conservative: over 100 s it allows
-/// 10·B).
-nav::SensorStateConfig bias_assumption(const imu::TriadErrorConfig& c, double g_part, double psd_scale) {
-  nav::SensorStateConfig s;
-  s.model = nav::SensorStateModel::random_walk;
-  const double decades = std::floor(std::log10(100.0 * c.flicker_tau_max_s / c.flicker_tau_min_s) + 1e-9) + 1.0;
-  const double flicker_var = decades * c.bias_instability * c.bias_instability * std::log(10.0) / std::numbers::pi;
-  s.sigma = std::sqrt(c.bias_repeatability * c.bias_repeatability + flicker_var + g_part * g_part);
-  s.psd = psd_scale * c.bias_instability * c.bias_instability;
-  return s;
 }
 
 }  // namespace
@@ -58,34 +44,15 @@ imu::ImuErrorConfig imu_errors(const ImuSpec& spec, const std::string& field) {
   return c;
 }
 
-nav::InsFilterConfig filter_config(const ImuSpec& assumed_imu, const FilterSpec& f, const std::string& field) {
-  const imu::ImuErrorConfig imu_cfg = imu::grade_preset(assumed_imu.grade, field).config;
-  nav::InsFilterConfig fc;
-  const double k = f.process_noise_scale;
-  fc.noise.gyro_psd = k * imu_cfg.gyro.noise_density * imu_cfg.gyro.noise_density;
-  fc.noise.accel_psd = k * imu_cfg.accel.noise_density * imu_cfg.accel.noise_density;
-  fc.noise.gyro_bias =
-      bias_assumption(imu_cfg.gyro, imu_cfg.gyro_g_sensitivity * kStandardGravity * std::sqrt(3.0), k);
-  fc.noise.accel_bias = bias_assumption(imu_cfg.accel, 0.0, k);
-  fc.noise.gyro_scale.sigma = imu_cfg.gyro.scale_factor;
-  fc.noise.accel_scale.sigma = imu_cfg.accel.scale_factor;
-  fc.covariance_rate_hz = f.covariance_rate_hz;
-  fc.init_sigma_pos_m = f.init_sigma_pos_m;
-  fc.init_sigma_vel_mps = f.init_sigma_vel_mps;
-  fc.init_sigma_att_rad = f.init_sigma_att_rad;
-  fc.gate_probability = f.gate_probability;
-  return fc;
-}
-
 namespace {
 
-nav::FilterTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m) {
-  nav::FilterTruth t;
+nav::NavigatorTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m) {
+  nav::NavigatorTruth t;
   t.pva = pva;
-  t.accel_bias = m.accel_bias();
-  t.gyro_bias = m.gyro_bias();
-  t.accel_scale = m.turn_on().scale_factor_a;
-  t.gyro_scale = m.turn_on().scale_factor_g;
+  t.b_a = m.accel_bias();
+  t.b_g = m.gyro_bias();
+  t.s_a = m.turn_on().scale_factor_a;
+  t.s_g = m.turn_on().scale_factor_g;
   return t;
 }
 
@@ -93,69 +60,71 @@ nav::FilterTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m
 void set_all_nan(FilterRun& f) {
   for (auto& b : f.blocks) b = {kNaN, kNaN, kNaN};
   f.nees_mean = kNaN;
-  f.nees_block_mean.fill(kNaN);
-  f.nis_mean.fill(kNaN);
-  f.sf_accel.fill(analysis::ConvergenceResult{});
-  f.sf_gyro.fill(analysis::ConvergenceResult{});
+  std::fill(f.nees_block_mean.begin(), f.nees_block_mean.end(), kNaN);
+  std::fill(f.nis_mean.begin(), f.nis_mean.end(), kNaN);
+  for (BlockConvergence& c : f.convergence) std::fill(c.axes.begin(), c.axes.end(), analysis::ConvergenceResult{});
 }
 
-/// Records one filter at its record epochs and accumulates its NIS.
+/// Records one navigator at its record epochs and accumulates its NIS.
 class Recorder {
  public:
   Recorder(FilterRun& out, std::int64_t epochs, Ticks record_period, bool full_rate)
-      : out_(out), record_period_(record_period) {
+      : out_(out), record_period_(record_period), n_(out.states()), B_(out.num_blocks()), T_(out.num_types()),
+        e_(n_), P_(n_, n_), nis_(static_cast<std::size_t>(T_)), blocks_(static_cast<std::size_t>(B_)),
+        nis_sum_(static_cast<std::size_t>(T_)) {
     out_.epochs = epochs;
     const auto n = static_cast<std::size_t>(epochs);
-    out_.error.reserve(n * FilterRun::kStates);
-    out_.sigma.reserve(n * FilterRun::kStates);
+    out_.error.reserve(n * static_cast<std::size_t>(n_));
+    out_.sigma.reserve(n * static_cast<std::size_t>(n_));
     out_.nees.reserve(n);
-    out_.nees_block.reserve(n * FilterRun::kBlocks);
-    out_.nis.reserve(n * FilterRun::kTypes);
+    out_.nees_block.reserve(n * static_cast<std::size_t>(B_));
+    out_.nis.reserve(n * static_cast<std::size_t>(T_));
     if (full_rate) out_.full = std::make_unique<FilterRun::Full>();
   }
 
-  /// After the updates `rec[0..n)` at time t of filter f, whose truth is `truth`.
-  void after_update(const nav::InsFilter& f, const nav::FilterTruth& truth, const nav::InnovationRecord* rec,
-                    int n) {
-    std::array<double, FilterRun::kTypes> nis;
-    nis.fill(kNaN);
-    for (int i = 0; i < n; ++i) {
-      const auto type = static_cast<std::size_t>(rec[i].type);
-      nis[type] = rec[i].nis;
-      nis_sum_[type].add(rec[i].nis);
+  /// After the updates `rec` at time t of navigator `nav`, whose truth is `truth`.
+  void after_update(const nav::Navigator& nav, const nav::NavigatorTruth& truth,
+                    std::span<const nav::InnovationRecord> rec) {
+    std::fill(nis_.begin(), nis_.end(), kNaN);
+    for (const nav::InnovationRecord& r : rec) {
+      const auto type = static_cast<std::size_t>(r.type);
+      nis_[type] = r.nis;
+      nis_sum_[type].add(r.nis);
       ++out_.nis_count[type];
     }
-    const Ticks t = f.time();
+    const Ticks t = nav.time();
     const bool record = t % record_period_ == 0 && out_.recorded < out_.epochs;
     if (!record && !out_.full) return;
-    const nav::StateVec e = f.error_against(truth);
-    const nav::StateVec s = f.P().diagonal().cwiseSqrt();
-    const double nees = analysis::nees<nav::kNumStates>(e, f.P());
+    nav.error_against(truth, e_);
+    P_ = nav.covariance();
+    const Eigen::VectorXd s = P_.diagonal().cwiseSqrt();
+    const double nees = analysis::nees_dynamic(e_, P_);
+    analysis::nees_blocks(e_, P_, out_.layout, blocks_);
+    const auto append = [&](std::vector<double>& to, const double* from, int count) {
+      to.insert(to.end(), from, from + count);
+    };
     if (out_.full) {
       FilterRun::Full& full = *out_.full;
-      const auto blocks = analysis::nees_blocks(e, f.P());
-      full.nees_block.insert(full.nees_block.end(), blocks.begin(), blocks.end());
+      append(full.nees_block, blocks_.data(), B_);
       full.t_s.push_back(to_seconds(t));
-      full.error.insert(full.error.end(), e.data(), e.data() + FilterRun::kStates);
-      full.sigma.insert(full.sigma.end(), s.data(), s.data() + FilterRun::kStates);
+      append(full.error, e_.data(), n_);
+      append(full.sigma, s.data(), n_);
       full.nees.push_back(nees);
-      full.nis.insert(full.nis.end(), nis.begin(), nis.end());
+      append(full.nis, nis_.data(), T_);
     }
     if (!record) return;
-    const auto blocks = analysis::nees_blocks(e, f.P());
-    out_.error.insert(out_.error.end(), e.data(), e.data() + FilterRun::kStates);
-    out_.sigma.insert(out_.sigma.end(), s.data(), s.data() + FilterRun::kStates);
+    append(out_.error, e_.data(), n_);
+    append(out_.sigma, s.data(), n_);
     out_.nees.push_back(nees);
-    out_.nees_block.insert(out_.nees_block.end(), blocks.begin(), blocks.end());
-    out_.nis.insert(out_.nis.end(), nis.begin(), nis.end());
+    append(out_.nees_block, blocks_.data(), B_);
+    append(out_.nis, nis_.data(), T_);
     t_s_.push_back(to_seconds(t));
     ++out_.recorded;
   }
 
   /// The per-run metrics of a run that ended ok.
-  void finish(const AnalysisSpec& a) {
-    for (int i = 0; i < FilterRun::kTypes; ++i) {
-      const auto k = static_cast<std::size_t>(i);
+  void finish() {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(T_); ++k) {
       out_.nis_mean[k] = out_.nis_count[k] > 0 ? nis_sum_[k].value() / static_cast<double>(out_.nis_count[k]) : kNaN;
     }
     const auto K = static_cast<std::size_t>(out_.recorded);
@@ -163,28 +132,28 @@ class Recorder {
       set_all_nan(out_);
       return;
     }
-    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, FilterRun::kStates, Eigen::RowMajor>> err(
-        out_.error.data(), out_.recorded, FilterRun::kStates);
-    out_.blocks = analysis::block_error_stats_all(err);
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> err(
+        out_.error.data(), out_.recorded, n_);
+    out_.blocks = analysis::block_error_stats_all(err, out_.layout);
     analysis::CompensatedSum nees;
-    std::array<analysis::CompensatedSum, FilterRun::kBlocks> block;
+    std::vector<analysis::CompensatedSum> block(static_cast<std::size_t>(B_));
     for (std::size_t k = 0; k < K; ++k) {
       nees.add(out_.nees[k]);
-      for (std::size_t b = 0; b < FilterRun::kBlocks; ++b) block[b].add(out_.nees_block[k * FilterRun::kBlocks + b]);
+      for (std::size_t b = 0; b < block.size(); ++b) block[b].add(out_.nees_block[k * block.size() + b]);
     }
     out_.nees_mean = nees.value() / static_cast<double>(K);
-    for (std::size_t b = 0; b < FilterRun::kBlocks; ++b) out_.nees_block_mean[b] = block[b].value() / static_cast<double>(K);
+    for (std::size_t b = 0; b < block.size(); ++b) out_.nees_block_mean[b] = block[b].value() / static_cast<double>(K);
     std::vector<double> e(K), s(K);
-    for (int axis = 0; axis < 3; ++axis) {
-      for (int which = 0; which < 2; ++which) {
-        const int state = (which == 0 ? 15 : 18) + axis;  // δs_a, δs_g
+    const auto n = static_cast<std::size_t>(n_);
+    for (BlockConvergence& c : out_.convergence) {
+      const StateBlock& b = out_.layout.at(c.block);
+      for (int axis = 0; axis < b.size; ++axis) {
+        const auto state = static_cast<std::size_t>(b.offset + axis);
         for (std::size_t k = 0; k < K; ++k) {
-          e[k] = out_.error[k * FilterRun::kStates + static_cast<std::size_t>(state)];
-          s[k] = out_.sigma[k * FilterRun::kStates + static_cast<std::size_t>(state)];
+          e[k] = out_.error[k * n + state];
+          s[k] = out_.sigma[k * n + state];
         }
-        const double threshold = which == 0 ? a.sf_threshold_accel : a.sf_threshold_gyro;
-        (which == 0 ? out_.sf_accel : out_.sf_gyro)[static_cast<std::size_t>(axis)] =
-            analysis::convergence_time(t_s_, e, s, threshold);
+        c.axes[static_cast<std::size_t>(axis)] = analysis::convergence_time(t_s_, e, s, c.threshold);
       }
     }
   }
@@ -192,20 +161,13 @@ class Recorder {
  private:
   FilterRun& out_;
   Ticks record_period_;
-  std::array<analysis::CompensatedSum, FilterRun::kTypes> nis_sum_{};
+  int n_, B_, T_;
+  Eigen::VectorXd e_;
+  Eigen::MatrixXd P_;
+  std::vector<double> nis_, blocks_;  ///< per record, reused
+  std::vector<analysis::CompensatedSum> nis_sum_;
   std::vector<double> t_s_;
 };
-
-nav::EgiOutput egi_output_from_filter(const nav::InsFilter& f) {
-  nav::EgiOutput o;
-  o.t = f.time();
-  o.pva = f.pva();
-  const nav::StateVec s = f.P().diagonal().cwiseSqrt();
-  o.sigma_pos_n = s.segment<3>(0);
-  o.sigma_vel_n = s.segment<3>(3);
-  o.sigma_att_n = s.segment<3>(6);
-  return o;
-}
 
 /// The simulation proper; throws on divergence or bad settings.
 void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const SharedTruth& shared,
@@ -224,31 +186,16 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
   require(record_period % egi_period == 0, "record.timeseries_rate_hz", c.record.timeseries_rate_hz,
           "must divide the EGI rate");
 
-  // The radar IMU and its filter.
+  // The IMUs (instance 0 = EGI IMU, 1 = radar IMU); the EGI IMU runs only under an EGI filter.
   imu::ImuErrorModel radar_imu(imu_errors(setup.truth.radar_imu, "sensors.radar_imu.grade"), seed, run, 1, dt);
-  nav::RadarNavigatorConfig nc;
-  nc.filter = filter_config(setup.assumed.radar_imu, setup.radar_filter, "sensors.radar_imu.grade");
-  nc.r_inflation = setup.radar_filter.r_inflation;
-  nc.use_attitude = setup.radar_filter.use_attitude;
-  const nav::SensorMount assumed_mount = radar_mount(setup.assumed);
-  nc.lever_arm_to_egi_s = assumed_mount.q_s_b.conjugate() * (-assumed_mount.lever_arm_b);
-  nc.q_egi_s = assumed_mount.q_s_b.conjugate();
-  RandomStream radar_init({seed, run, StreamSource::filter_init, 1});
-  nav::RadarNavigator radar(nc, nav::perturbed_initial_estimate(sensors->radar.front(), nc.filter, radar_init), 0, dt);
-  Recorder radar_rec(r.radar, record_epochs(duration, record_period), record_period, options.full_rate);
-
-  // The EGI.
   const bool loosely = setup.truth.egi_mode == SensorSpec::EgiMode::loosely_coupled;
-  std::optional<nav::StatisticalEgi> stat_egi;
   std::optional<imu::ImuErrorModel> egi_imu;
-  std::unique_ptr<nav::FixSource> gnss;
+  // The aiding sources: GNSS fixes at the antenna (an EGI filter's), or the statistical EGI.
+  std::unique_ptr<FixSource> gnss;
   const bool gnss_satellites = setup.truth.gnss_source == SensorSpec::GnssSource::satellites;
-  std::optional<nav::EgiLooselyCoupled> egi_filter;
-  std::optional<Recorder> egi_rec;
+  std::optional<nav::StatisticalEgi> stat_egi;
   nav::SensorMount antenna;
-  Ticks gnss_period = 0;
   if (loosely) {
-    r.has_egi_filter = true;
     egi_imu.emplace(imu_errors(setup.truth.egi_imu, "sensors.egi_imu.grade"), seed, run, 0, dt);
     if (gnss_satellites) {
       gnss::GnssReceiverConfig rc = setup.truth.receiver;
@@ -262,33 +209,44 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
     } else {
       gnss = std::make_unique<nav::GaussMarkovFixSource>(setup.truth.gnss, seed, run, 0);
     }
-    gnss_period = gnss->period();
+    const Ticks gnss_period = gnss->period();
     require(gnss_period % dt == 0, "sensors.gnss.rate_hz", setup.truth.gnss.rate_hz, "must divide the truth rate");
     require(record_period % gnss_period == 0, "record.timeseries_rate_hz", c.record.timeseries_rate_hz,
             "must divide the GNSS rate");
     antenna.lever_arm_b = setup.truth.antenna_lever_arm_m;
-    nav::EgiLooselyCoupledConfig ec;
-    ec.filter = filter_config(setup.assumed.egi_imu, setup.egi_filter, "sensors.egi_imu.grade");
-    ec.antenna_lever_arm_b = setup.assumed.antenna_lever_arm_m;
-    ec.r_inflation = setup.egi_filter.r_inflation;
-    RandomStream egi_init({seed, run, StreamSource::filter_init, 0});
-    egi_filter.emplace(ec, nav::perturbed_initial_estimate(body->body.front().pva, ec.filter, egi_init), 0, dt);
-    egi_rec.emplace(r.egi, record_epochs(duration, record_period), record_period, options.full_rate);
   } else {
     stat_egi.emplace(setup.truth.egi, seed, run);
   }
 
+  // The navigators, in the order they run, each with its recorder.
+  std::vector<NavigatorSlot> slots = make_navigators(setup, seed, run, body->body.front().pva, sensors->radar.front(), dt);
+  const nav::Navigator* egi_navigator = nullptr;
+  r.filters.resize(slots.size());
+  std::vector<Recorder> recorders;
+  recorders.reserve(slots.size());
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    const nav::Navigator& n = *slots[i].navigator;
+    r.filters[i] = make_filter_run(n.name(), n.layout(), n.measurement_types(), c.analysis);
+    recorders.emplace_back(r.filters[i], record_epochs(duration, record_period), record_period, options.full_rate);
+    if (slots[i].imu == ImuSource::egi_imu) egi_navigator = &n;
+  }
+
   double sats_sum = 0.0, pdop_sum = 0.0;  // over the GNSS solutions
   const std::size_t N = sensors->radar_imu.size();
-  nav::InnovationRecord gnss_innov[2], radar_innov[3];  // reused every update
   for (std::size_t k = 0; k < N; ++k) {
     const Ticks t = static_cast<Ticks>(k + 1) * dt;
     const aircraft::TruthSample& ts = body->body[k + 1];
-    if (loosely) {
-      egi_filter->propagate(egi_imu->apply(body->egi_imu[k]));
-      if (t % gnss_period == 0) {
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      NavigatorSlot& slot = slots[i];
+      nav::Navigator& n = *slot.navigator;
+      const bool egi_side = slot.imu == ImuSource::egi_imu;
+      n.propagate(egi_side ? egi_imu->apply(body->egi_imu[k]) : radar_imu.apply(sensors->radar_imu[k]));
+      if (i + 1 == slots.size()) sim_time = t;
+      if (t % slot.aiding_period != 0) continue;
+      nav::AidingMessage message;
+      if (slot.aiding == AidingSource::gnss) {
         const earth::Pva ant = nav::sensor_pva(ts.pva, ts.omega_nb_b, antenna);
-        nav::GnssFix fix = gnss->fix(t, ant.pos, ant.v_eb_n);
+        GnssFix fix = gnss->fix(t, ant.pos, ant.v_eb_n);
         if (!gnss_satellites) {  // the satellite receiver reports its own covariance
           fix.sigma_pos_n = setup.assumed.gnss.sigma_pos_m;  // what the receiver reports
           fix.sigma_vel_n = setup.assumed.gnss.sigma_vel_mps;
@@ -300,35 +258,80 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         } else {
           ++r.gnss.outages;
         }
-        const int n = egi_filter->update(fix, gnss_innov);
-        egi_rec->after_update(egi_filter->filter(), filter_truth(ts.pva, *egi_imu), gnss_innov, n);
+        message = fix;
+      } else if (egi_navigator) {
+        message = egi_navigator->output();
+      } else {
+        EgiOutput out = stat_egi->measure(t, ts.pva);
+        out.sigma_pos_n = setup.assumed.egi.sigma_pos_m;  // what the EGI reports
+        out.sigma_vel_n = setup.assumed.egi.sigma_vel_mps;
+        out.sigma_att_n = setup.assumed.egi.sigma_att_rad;
+        message = out;
       }
+      const std::span<const nav::InnovationRecord> records = n.update(message);
+      recorders[i].after_update(n, egi_side ? filter_truth(ts.pva, *egi_imu) : filter_truth(sensors->radar[k + 1], radar_imu),
+                                records);
     }
-    radar.propagate(radar_imu.apply(sensors->radar_imu[k]));
-    sim_time = t;
-    if (t % egi_period != 0) continue;
-    nav::EgiOutput out;
-    if (loosely) {
-      out = egi_output_from_filter(egi_filter->filter());
-    } else {
-      out = stat_egi->measure(t, ts.pva);
-      out.sigma_pos_n = setup.assumed.egi.sigma_pos_m;  // what the EGI reports
-      out.sigma_vel_n = setup.assumed.egi.sigma_vel_mps;
-      out.sigma_att_n = setup.assumed.egi.sigma_att_rad;
-    }
-    const int n = radar.update(out, radar_innov);
-    radar_rec.after_update(radar.filter(), filter_truth(sensors->radar[k + 1], radar_imu), radar_innov, n);
   }
-  radar_rec.finish(c.analysis);
-  if (egi_rec) egi_rec->finish(c.analysis);
+  for (Recorder& rec : recorders) rec.finish();
   if (loosely) {
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    r.gnss.mean_satellites = r.gnss.fixes > 0 ? sats_sum / static_cast<double>(r.gnss.fixes) : nan;
-    r.gnss.mean_pdop = r.gnss.fixes > 0 ? pdop_sum / static_cast<double>(r.gnss.fixes) : nan;
+    r.gnss.mean_satellites = r.gnss.fixes > 0 ? sats_sum / static_cast<double>(r.gnss.fixes) : kNaN;
+    r.gnss.mean_pdop = r.gnss.fixes > 0 ? pdop_sum / static_cast<double>(r.gnss.fixes) : kNaN;
   }
 }
 
 }  // namespace
+
+FilterRun make_filter_run(const std::string& name, const StateLayout& layout, std::span<const MeasurementTypeInfo> types,
+                          const AnalysisSpec& a) {
+  FilterRun f;
+  f.name = name;
+  f.layout = layout;
+  f.types.assign(types.begin(), types.end());
+  const auto B = static_cast<std::size_t>(layout.num_blocks()), T = types.size();
+  f.blocks.assign(B, {});
+  f.nees_block_mean.assign(B, 0.0);
+  f.nis_mean.assign(T, 0.0);
+  f.nis_count.assign(T, 0);
+  for (const auto& [block, threshold] : convergence_thresholds(a)) {
+    if (const StateBlock* b = layout.find(block)) {
+      f.convergence.push_back(
+          {block, threshold, std::vector<analysis::ConvergenceResult>(static_cast<std::size_t>(b->size))});
+    }
+  }
+  set_all_nan(f);
+  return f;
+}
+
+std::vector<std::pair<std::string, double>> convergence_thresholds(const AnalysisSpec& a) {
+  return {{"s_a", a.sf_threshold_accel}, {"s_g", a.sf_threshold_gyro}};
+}
+
+int FilterRun::type_index(std::string_view type) const {
+  for (std::size_t i = 0; i < types.size(); ++i) {
+    if (types[i].name == type) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+const BlockConvergence* FilterRun::find_convergence(std::string_view block) const {
+  for (const BlockConvergence& c : convergence) {
+    if (c.block == block) return &c;
+  }
+  return nullptr;
+}
+
+const FilterRun* RunResult::find_filter(std::string_view name) const {
+  for (const FilterRun& f : filters) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+const FilterRun& RunResult::filter(std::string_view name) const {
+  if (const FilterRun* f = find_filter(name)) return *f;
+  throw std::out_of_range("run " + std::to_string(run) + " has no filter \"" + std::string(name) + "\"");
+}
 
 const char* to_string(RunStatus s) {
   switch (s) {
@@ -454,8 +457,7 @@ RunResult run_impl(const Campaign& campaign, const RunSetup* setup, std::vector<
     r.reason = e.what();
   }
   if (r.status != RunStatus::ok) {
-    set_all_nan(r.radar);
-    set_all_nan(r.egi);
+    for (FilterRun& f : r.filters) set_all_nan(f);
   }
   r.end_time_s = to_seconds(sim_time);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -40,16 +40,20 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <span>
+#include <string_view>
+#include <utility>
 #include <string>
 #include <vector>
 
 #include "aircraft/flight.hpp"
 #include "aircraft/truth.hpp"
+#include "core/state_layout.hpp"
 #include "analysis/consistency.hpp"
 #include "core/time.hpp"
 #include "engine/campaign.hpp"
 #include "imu/error_model.hpp"
-#include "nav/ins_filter.hpp"
+#include "nav/navigator.hpp"
 #include "nav/strapdown.hpp"
 
 namespace navmc::engine {
@@ -71,7 +75,7 @@ FlightSummary summarize_flight(const aircraft::FlightResult& flight);
 struct BodyTruth {
   Ticks period = 0;                             ///< [ns] truth sample period (= IMU period)
   std::vector<aircraft::TruthSample> body;      ///< k = 0 … N (N periods)
-  std::vector<nav::ImuIncrement> egi_imu;       ///< true increments of the EGI IMU (at the body), N
+  std::vector<ImuIncrement> egi_imu;       ///< true increments of the EGI IMU (at the body), N
   /// [m/s] vertical gust (body z) at each truth sample, N + 1 (6-DOF; empty: still air), the
   /// structural vibration's turbulence input (FlightResult::w_gust_mps).
   std::vector<double> w_gust_mps;
@@ -79,15 +83,12 @@ struct BodyTruth {
 };
 struct SensorTruth {
   std::vector<earth::Pva> radar;                ///< the radar IMU's true PVA, k = 0 … N
-  std::vector<nav::ImuIncrement> radar_imu;     ///< its true increments, N
+  std::vector<ImuIncrement> radar_imu;     ///< its true increments, N
 };
 
 /// The error configuration of one IMU as the world has it: its grade preset, with the
 /// triad misalignment zeroed unless `spec.misalignment`. `field` names the grade in errors.
 imu::ImuErrorConfig imu_errors(const ImuSpec& spec, const std::string& field);
-/// A navigation filter's configuration: the IMU model of the grade it assumes (see the file
-/// notes) and its tuning.
-nav::InsFilterConfig filter_config(const ImuSpec& assumed_imu, const FilterSpec& tuning, const std::string& field);
 
 /// Builds the body truth of a scenario: the kinematic trajectory, or the 6-DOF flight of
 /// flight_config(scenario) with the turbulence stream of (seed, run) (the kinematic truth
@@ -114,34 +115,57 @@ const char* to_string(RunStatus s);
 /// `record_period`).
 std::int64_t record_epochs(Ticks duration, Ticks record_period);
 
-/// The recorded history and the metrics of one filter in one run.
+/// The scale-factor convergence of one block of a filter's layout (one result per state).
+struct BlockConvergence {
+  std::string block;                                 ///< "s_a", "s_g"
+  double threshold = 0.0;                            ///< [block unit] the campaign's threshold
+  std::vector<analysis::ConvergenceResult> axes;     ///< one per state of the block
+};
+/// The blocks whose convergence a campaign measures, with their thresholds (AnalysisSpec):
+/// the accelerometer and gyro scale factors.
+std::vector<std::pair<std::string, double>> convergence_thresholds(const AnalysisSpec& a);
+
+/// The recorded history and the metrics of one filter in one run, laid out as its
+/// navigator's state layout and measurement types say (n states, B blocks, T types).
 struct FilterRun {
-  static constexpr int kStates = nav::kNumStates;
-  static constexpr int kBlocks = analysis::kNumBlocks;
-  static constexpr int kTypes = nav::kNumMeasurementTypes;
+  std::string name;                          ///< the navigator's name ("egi", "radar")
+  StateLayout layout;
+  std::vector<MeasurementTypeInfo> types;
 
   std::int64_t epochs = 0;          ///< record epochs planned (the campaign's grid)
   std::int64_t recorded = 0;        ///< record epochs reached (< epochs if the run ended early)
-  std::vector<double> error;        ///< (recorded × 21) estimate − truth, error-state coordinates
-  std::vector<double> sigma;        ///< (recorded × 21) 1σ from P
+  std::vector<double> error;        ///< (recorded × n) estimate − truth, error-state coordinates
+  std::vector<double> sigma;        ///< (recorded × n) 1σ from P
   std::vector<double> nees;         ///< (recorded) full-state NEES
-  std::vector<double> nees_block;   ///< (recorded × 7) NEES per block
-  std::vector<double> nis;          ///< (recorded × 5) NIS per measurement type at that epoch (NaN if none)
+  std::vector<double> nees_block;   ///< (recorded × B) NEES per block
+  std::vector<double> nis;          ///< (recorded × T) NIS per measurement type at that epoch (NaN if none)
 
   // Metrics (NaN when the run did not end ok).
-  std::array<analysis::BlockErrorStats, kBlocks> blocks{};
-  double nees_mean = 0.0;                        ///< over the record epochs
-  std::array<double, kBlocks> nees_block_mean{};
-  std::array<double, kTypes> nis_mean{};         ///< over every update of that type (NaN if none)
-  std::array<std::int64_t, kTypes> nis_count{};  ///< updates of that type
-  std::array<analysis::ConvergenceResult, 3> sf_accel{}, sf_gyro{};
+  std::vector<analysis::BlockErrorStats> blocks;  ///< B
+  double nees_mean = 0.0;                         ///< over the record epochs
+  std::vector<double> nees_block_mean;            ///< B
+  std::vector<double> nis_mean;                   ///< T, over every update of that type (NaN if none)
+  std::vector<std::int64_t> nis_count;            ///< T, updates of that type
+  std::vector<BlockConvergence> convergence;      ///< the layout's blocks of convergence_thresholds()
 
   /// Full-rate history (rerun only): every aiding update.
   struct Full {
     std::vector<double> t_s, error, sigma, nees, nees_block, nis;  ///< as above, one row per update
   };
   std::unique_ptr<Full> full;
+
+  int states() const { return layout.dim(); }
+  int num_blocks() const { return layout.num_blocks(); }
+  int num_types() const { return static_cast<int>(types.size()); }
+  /// Index of a measurement type by name (−1 if the filter has none).
+  int type_index(std::string_view type) const;
+  const BlockConvergence* find_convergence(std::string_view block) const;
 };
+
+/// A FilterRun laid out for a navigator (its name, layout and measurement types), with the
+/// convergence blocks of `analysis` that its layout has, every metric NaN and no history.
+FilterRun make_filter_run(const std::string& name, const StateLayout& layout,
+                          std::span<const MeasurementTypeInfo> types, const AnalysisSpec& analysis);
 
 struct RunResult {
   std::uint64_t run = 0;
@@ -150,9 +174,12 @@ struct RunResult {
   double end_time_s = 0.0;            ///< [s] simulated time reached (the divergence time if diverged)
   double wall_time_s = 0.0;           ///< [s] wall-clock cost of the run
   std::vector<SampledValue> sample;   ///< the sampled dispersions
-  FilterRun radar;
-  bool has_egi_filter = false;        ///< loosely coupled EGI: its filter is recorded too
-  FilterRun egi;
+  /// Every navigator of the run, in the order the pipeline runs them (an EGI filter before
+  /// the radar filter it aids).
+  std::vector<FilterRun> filters;
+  const FilterRun* find_filter(std::string_view name) const;
+  /// The filter of that name; throws std::out_of_range if the run has none.
+  const FilterRun& filter(std::string_view name) const;
   /// The loosely coupled EGI's GNSS receiver over the run (zero otherwise).
   struct GnssStats {
     std::int64_t fixes = 0;           ///< [-] epochs with a solution

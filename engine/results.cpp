@@ -9,13 +9,13 @@
 
 #include "core/error.hpp"
 #include "engine/io/hdf5.hpp"
+#include "engine/navigator_factory.hpp"
 
 namespace navmc::engine {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kFormat = "navmc-results 1";
-using analysis::kBlockUnits;
 
 using Clock = std::chrono::steady_clock;
 
@@ -120,39 +120,34 @@ class Columns {
 // ---- Per-filter layout --------------------------------------------------------------------------
 
 struct FilterColumns {
-  std::string name;            ///< "radar" or "egi"
-  std::vector<int> types;      ///< measurement types this filter updates with
+  NavigatorPlan plan;          ///< name, layout, measurement types, aiding period
   std::int64_t epochs = 0;     ///< record epochs
   std::int64_t series_epochs = 0;  ///< epochs per /timeseries row
   std::vector<double> t_s;     ///< record epoch times
   std::vector<double> series_t_s;
+  FilterRun missing;           ///< what a run that never started this filter stores (NaN metrics)
 
-  // /runs/<f>/...
+  // /runs/<f>/... (one per block, per type, per convergence block)
   Column<double>* nees_mean = nullptr;
-  std::array<Column<double>*, analysis::kNumBlocks> nees_block_mean{}, rms{}, final_{}, max{};
+  std::vector<Column<double>*> nees_block_mean, rms, final_, max;
   std::vector<Column<double>*> nis_mean;
   std::vector<Column<std::int64_t>*> nis_count;
-  std::array<Column<double>*, 2> conv_cov_s{}, conv_err_s{};  // s_a, s_g
-  std::array<Column<std::uint8_t>*, 2> conv_cov{}, conv_err{};
+  std::vector<Column<double>*> conv_cov_s, conv_err_s;
+  std::vector<Column<std::uint8_t>*> conv_cov, conv_err;
   // /timeseries/<f>/...
   Column<std::uint64_t>* ts_run = nullptr;
-  std::array<Column<double>*, analysis::kNumBlocks> ts_error{}, ts_sigma{}, ts_nees_block{};
+  std::vector<Column<double>*> ts_error, ts_sigma, ts_nees_block;
   Column<double>* ts_nees = nullptr;
   std::vector<Column<double>*> ts_nis;
 
   // Statistics.
-  std::vector<analysis::EpochAccumulator> acc;  ///< [0] full NEES, [1..7] blocks, then one per type
+  std::vector<analysis::EpochAccumulator> acc;  ///< [0] full NEES, [1..B] blocks, then one per type
   std::unique_ptr<analysis::ErrorEnvelopeAccumulator> env;
+
+  const std::string& name() const { return plan.name; }
+  const StateLayout& layout() const { return plan.layout; }
+  std::size_t num_blocks() const { return static_cast<std::size_t>(plan.layout.num_blocks()); }
 };
-
-std::vector<int> filter_types(const std::string& name) {
-  if (name == "egi") return {static_cast<int>(nav::MeasurementType::gnss_position),
-                             static_cast<int>(nav::MeasurementType::gnss_velocity)};
-  return {static_cast<int>(nav::MeasurementType::egi_position), static_cast<int>(nav::MeasurementType::egi_velocity),
-          static_cast<int>(nav::MeasurementType::egi_attitude)};
-}
-
-std::string short_type(int t) { return nav::to_string(static_cast<nav::MeasurementType>(t)); }
 
 }  // namespace
 
@@ -211,6 +206,34 @@ namespace {
 
 Ticks period_of(double rate_hz, const char* field) { return period_from_rate_hz(rate_hz, field); }
 
+/// /layout/<filter>: the navigator's state layout and measurement types, in state order,
+/// so a reader (navmc summarize, h5py) needs no knowledge of the filter.
+void write_layout(const io::File& file, const NavigatorPlan& plan) {
+  const io::Group g = io::Group::create(file, "layout/" + plan.name);
+  std::vector<std::string> names, units, type_names, type_units;
+  std::vector<std::int64_t> offsets, sizes, dims;
+  for (const StateBlock& b : plan.layout.blocks()) {
+    names.push_back(b.name);
+    units.push_back(b.unit);
+    offsets.push_back(b.offset);
+    sizes.push_back(b.size);
+  }
+  for (const MeasurementTypeInfo& t : plan.types) {
+    type_names.push_back(t.name);
+    type_units.push_back(t.unit);
+    dims.push_back(t.dim);
+  }
+  io::write_dataset(g, "block", std::span<const std::string>(names));
+  io::write_dataset(g, "block_offset", std::span<const std::int64_t>(offsets), {}, "1");
+  io::write_dataset(g, "block_size", std::span<const std::int64_t>(sizes), {}, "1");
+  io::write_dataset(g, "block_unit", std::span<const std::string>(units));
+  io::write_dataset(g, "measurement_type", std::span<const std::string>(type_names));
+  io::write_dataset(g, "measurement_dim", std::span<const std::int64_t>(dims), {}, "1");
+  io::write_dataset(g, "measurement_unit", std::span<const std::string>(type_units));
+  io::write_attribute(g, "states", static_cast<std::int64_t>(plan.layout.dim()));
+  io::write_attribute(g, "aiding_period_s", to_seconds(plan.aiding_period));
+}
+
 void chi2_group(const io::Group& parent, const std::string& name, const analysis::EpochChi2Stats& s) {
   const io::Group g = io::Group::create(parent, name);
   io::write_dataset(g, "average", std::span<const double>(s.average), {}, "1");
@@ -236,46 +259,43 @@ void chi2_group(const io::Group& parent, const std::string& name, const analysis
 }  // namespace
 
 void ResultsWriter::Impl::add_filter_columns(FilterColumns& f) {
-  const std::string r = "runs/" + f.name + "/";
+  const std::string r = "runs/" + f.name() + "/";
   f.nees_mean = &cols->add<double>(r + "nees_mean", {}, "1", run_cols);
-  for (int b = 0; b < analysis::kNumBlocks; ++b) {
-    const std::string blk = analysis::kBlockNames[static_cast<std::size_t>(b)];
-    const std::string u = kBlockUnits[static_cast<std::size_t>(b)];
-    const auto i = static_cast<std::size_t>(b);
-    f.nees_block_mean[i] = &cols->add<double>(r + "nees_block_mean/" + blk, {}, "1", run_cols);
-    f.rms[i] = &cols->add<double>(r + "rms/" + blk, {}, u, run_cols);
-    f.final_[i] = &cols->add<double>(r + "final/" + blk, {}, u, run_cols);
-    f.max[i] = &cols->add<double>(r + "max/" + blk, {}, u, run_cols);
+  for (const StateBlock& b : f.layout().blocks()) {
+    f.nees_block_mean.push_back(&cols->add<double>(r + "nees_block_mean/" + b.name, {}, "1", run_cols));
+    f.rms.push_back(&cols->add<double>(r + "rms/" + b.name, {}, b.unit, run_cols));
+    f.final_.push_back(&cols->add<double>(r + "final/" + b.name, {}, b.unit, run_cols));
+    f.max.push_back(&cols->add<double>(r + "max/" + b.name, {}, b.unit, run_cols));
   }
-  for (int t : f.types) {
-    f.nis_mean.push_back(&cols->add<double>(r + "nis_mean/" + short_type(t), {}, "1", run_cols));
-    f.nis_count.push_back(&cols->add<std::int64_t>(r + "nis_count/" + short_type(t), {}, "1", run_cols));
+  for (const MeasurementTypeInfo& t : f.plan.types) {
+    f.nis_mean.push_back(&cols->add<double>(r + "nis_mean/" + t.name, {}, "1", run_cols));
+    f.nis_count.push_back(&cols->add<std::int64_t>(r + "nis_count/" + t.name, {}, "1", run_cols));
   }
-  for (int w = 0; w < 2; ++w) {
-    const std::string blk = w == 0 ? "s_a" : "s_g";
-    const auto i = static_cast<std::size_t>(w);
-    f.conv_cov_s[i] = &cols->add<double>(r + "convergence/" + blk + "/by_covariance_s", {3}, "s", run_cols);
-    f.conv_err_s[i] = &cols->add<double>(r + "convergence/" + blk + "/by_error_s", {3}, "s", run_cols);
-    f.conv_cov[i] = &cols->add<std::uint8_t>(r + "convergence/" + blk + "/converged_by_covariance", {3}, "1", run_cols);
-    f.conv_err[i] = &cols->add<std::uint8_t>(r + "convergence/" + blk + "/converged_by_error", {3}, "1", run_cols);
+  for (const BlockConvergence& c : f.missing.convergence) {
+    const std::string p = r + "convergence/" + c.block + "/";
+    const io::Dims n = {c.axes.size()};
+    f.conv_cov_s.push_back(&cols->add<double>(p + "by_covariance_s", n, "s", run_cols));
+    f.conv_err_s.push_back(&cols->add<double>(p + "by_error_s", n, "s", run_cols));
+    f.conv_cov.push_back(&cols->add<std::uint8_t>(p + "converged_by_covariance", n, "1", run_cols));
+    f.conv_err.push_back(&cols->add<std::uint8_t>(p + "converged_by_error", n, "1", run_cols));
   }
-  const std::string s = "timeseries/" + f.name + "/";
+  const std::string s = "timeseries/" + f.name() + "/";
   const auto T = static_cast<std::size_t>(f.series_epochs);
   f.ts_run = &cols->add<std::uint64_t>(s + "run", {}, "1", series_cols);
-  for (int b = 0; b < analysis::kNumBlocks; ++b) {
-    const std::string blk = analysis::kBlockNames[static_cast<std::size_t>(b)];
-    const std::string u = kBlockUnits[static_cast<std::size_t>(b)];
-    const auto i = static_cast<std::size_t>(b);
-    f.ts_error[i] = &cols->add<double>(s + "error/" + blk, {T, 3}, u, series_cols);
-    f.ts_sigma[i] = &cols->add<double>(s + "sigma/" + blk, {T, 3}, u, series_cols);
-    f.ts_nees_block[i] = &cols->add<double>(s + "nees_block/" + blk, {T}, "1", series_cols);
+  for (const StateBlock& b : f.layout().blocks()) {
+    const auto n = static_cast<std::size_t>(b.size);
+    f.ts_error.push_back(&cols->add<double>(s + "error/" + b.name, {T, n}, b.unit, series_cols));
+    f.ts_sigma.push_back(&cols->add<double>(s + "sigma/" + b.name, {T, n}, b.unit, series_cols));
+    f.ts_nees_block.push_back(&cols->add<double>(s + "nees_block/" + b.name, {T}, "1", series_cols));
   }
   f.ts_nees = &cols->add<double>(s + "nees", {T}, "1", series_cols);
-  for (int t : f.types) f.ts_nis.push_back(&cols->add<double>(s + "nis/" + short_type(t), {T}, "1", series_cols));
+  for (const MeasurementTypeInfo& t : f.plan.types) {
+    f.ts_nis.push_back(&cols->add<double>(s + "nis/" + t.name, {T}, "1", series_cols));
+  }
 
   f.acc.clear();
-  for (int i = 0; i < 1 + analysis::kNumBlocks + static_cast<int>(f.types.size()); ++i) f.acc.emplace_back(f.epochs);
-  f.env = std::make_unique<analysis::ErrorEnvelopeAccumulator>(f.epochs, nav::kNumStates);
+  for (std::size_t i = 0; i < 1 + f.num_blocks() + f.plan.types.size(); ++i) f.acc.emplace_back(f.epochs);
+  f.env = std::make_unique<analysis::ErrorEnvelopeAccumulator>(f.epochs, f.layout().dim());
 }
 
 void ResultsWriter::Impl::build(bool reopen) {
@@ -327,24 +347,28 @@ void ResultsWriter::Impl::build(bool reopen) {
 
   const Ticks record = period_of(c.record.timeseries_rate_hz, "record.timeseries_rate_hz");
   const Ticks duration = ticks_from_seconds(c.nominal.scenario.duration_s, "scenario.duration_s");
-  const bool loosely = c.nominal.truth.egi_mode == SensorSpec::EgiMode::loosely_coupled;
-  std::vector<std::pair<std::string, Ticks>> list = {{"radar", period_of(c.nominal.truth.egi.rate_hz, "sensors.egi.rate_hz")}};
-  if (loosely) list.emplace_back("egi", period_of(c.nominal.truth.gnss.rate_hz, "sensors.gnss.rate_hz"));
+  const std::vector<NavigatorPlan> plans = navigator_plans(c);
   filters.clear();
-  filters.reserve(list.size());
-  for (const auto& [name, aiding] : list) {
+  filters.reserve(plans.size());
+  for (const NavigatorPlan& plan : plans) {
     FilterColumns& f = filters.emplace_back();
-    f.name = name;
-    f.types = filter_types(name);
+    f.plan = plan;
+    f.missing = make_filter_run(plan.name, plan.layout, plan.types, c.analysis);
     f.epochs = record_epochs(duration, record);
     for (std::int64_t k = 0; k < f.epochs; ++k) f.t_s.push_back(to_seconds((k + 1) * record));
-    const Ticks sp = series == Series::full_rate ? aiding : record;
+    const Ticks sp = series == Series::full_rate ? plan.aiding_period : record;
     f.series_epochs = duration / sp;
     for (std::int64_t k = 0; k < f.series_epochs; ++k) f.series_t_s.push_back(to_seconds((k + 1) * sp));
     add_filter_columns(f);
     if (!reopen) {
-      io::write_dataset(file, "timeseries/" + name + "/t_s", std::span<const double>(f.series_t_s), {}, "s");
+      io::write_dataset(file, "timeseries/" + plan.name + "/t_s", std::span<const double>(f.series_t_s), {}, "s");
+      write_layout(file, plan);
     }
+  }
+  if (!reopen) {
+    std::string names;
+    for (const NavigatorPlan& p : plans) names += (names.empty() ? "" : " ") + p.name;
+    io::write_attribute(io::Group::open(file, "layout"), "filters", names);
   }
 }
 
@@ -391,8 +415,8 @@ void ResultsWriter::Impl::restore_state(const std::vector<double>& d, const std:
       a = analysis::EpochAccumulator::from_state(st);
     }
     analysis::ErrorEnvelopeAccumulator::State st;
-    st.states = nav::kNumStates;
-    st.sums = take_d(6 * E * nav::kNumStates);
+    st.states = f.layout().dim();
+    st.sums = take_d(6 * E * static_cast<std::size_t>(st.states));
     st.count = take_n(E);
     st.last_run = take_n(E);
     f.env = std::make_unique<analysis::ErrorEnvelopeAccumulator>(analysis::ErrorEnvelopeAccumulator::from_state(st));
@@ -431,35 +455,38 @@ void ResultsWriter::Impl::write_checkpoint() {
 }
 
 void ResultsWriter::Impl::write_filter_stats(const io::Group& parent, const FilterColumns& f) const {
-  const io::Group g = io::Group::create(parent, f.name);
+  const io::Group g = io::Group::create(parent, f.name());
   const double p = campaign->analysis.chi2_probability;
+  const StateLayout& layout = f.layout();
   io::write_dataset(g, "t_s", std::span<const double>(f.t_s), {}, "s");
-  chi2_group(g, "anees", f.acc[0].finalize(nav::kNumStates, p));
+  chi2_group(g, "anees", f.acc[0].finalize(layout.dim(), p));
   const io::Group blocks = io::Group::create(g, "anees_block");
-  for (int b = 0; b < analysis::kNumBlocks; ++b) {
-    chi2_group(blocks, analysis::kBlockNames[static_cast<std::size_t>(b)],
-               f.acc[static_cast<std::size_t>(1 + b)].finalize(analysis::kBlockSize, p));
+  for (int b = 0; b < layout.num_blocks(); ++b) {
+    chi2_group(blocks, layout.block(b).name, f.acc[static_cast<std::size_t>(1 + b)].finalize(layout.block(b).size, p));
   }
   const io::Group nis = io::Group::create(g, "anis");
-  for (std::size_t i = 0; i < f.types.size(); ++i) {
-    chi2_group(nis, short_type(f.types[i]), f.acc[1 + analysis::kNumBlocks + i].finalize(3, p));
+  for (std::size_t i = 0; i < f.plan.types.size(); ++i) {
+    chi2_group(nis, f.plan.types[i].name, f.acc[1 + f.num_blocks() + i].finalize(f.plan.types[i].dim, p));
   }
   const analysis::ErrorEnvelope env = f.env->finalize();
   io::write_dataset(g, "runs", std::span<const std::int64_t>(env.runs), {}, "1");
   const auto E = static_cast<std::size_t>(f.epochs);
-  std::vector<double> buf(E * 3);
-  const auto block_of = [&](const Eigen::MatrixXd& m, int b, double scale) {
+  std::vector<double> buf;
+  const auto block_of = [&](const Eigen::MatrixXd& m, const StateBlock& b, double scale) {
+    const auto n = static_cast<std::size_t>(b.size);
+    buf.resize(E * n);
     for (std::size_t k = 0; k < E; ++k) {
-      for (int j = 0; j < 3; ++j) buf[k * 3 + static_cast<std::size_t>(j)] = scale * m(static_cast<Eigen::Index>(k), 3 * b + j);
+      for (std::size_t j = 0; j < n; ++j) {
+        buf[k * n + j] = scale * m(static_cast<Eigen::Index>(k), b.offset + static_cast<Eigen::Index>(j));
+      }
     }
     return std::span<const double>(buf);
   };
-  for (int b = 0; b < analysis::kNumBlocks; ++b) {
-    const std::string blk = analysis::kBlockNames[static_cast<std::size_t>(b)];
-    const std::string u = kBlockUnits[static_cast<std::size_t>(b)];
-    io::write_dataset(g, "rms/" + blk, block_of(env.rms, b, 1.0), {E, 3}, u);
-    io::write_dataset(g, "mean_error/" + blk, block_of(env.mean_error, b, 1.0), {E, 3}, u);
-    io::write_dataset(g, "mean_3sigma/" + blk, block_of(env.mean_sigma, b, 3.0), {E, 3}, u);
+  for (const StateBlock& b : layout.blocks()) {
+    const io::Dims dims = {E, static_cast<std::size_t>(b.size)};
+    io::write_dataset(g, "rms/" + b.name, block_of(env.rms, b, 1.0), dims, b.unit);
+    io::write_dataset(g, "mean_error/" + b.name, block_of(env.mean_error, b, 1.0), dims, b.unit);
+    io::write_dataset(g, "mean_3sigma/" + b.name, block_of(env.mean_sigma, b, 3.0), dims, b.unit);
   }
 }
 
@@ -608,33 +635,39 @@ void ResultsWriter::add(const RunResult& r) {
   const bool keep = m.kept < m.keep_limit && (m.series == Series::full_rate || r.run < m.keep_limit);
   const bool ok = r.status == RunStatus::ok;
   for (FilterColumns& f : m.filters) {
-    const FilterRun& fr = f.name == "egi" ? r.egi : r.radar;
+    const FilterRun* found = r.find_filter(f.name());
+    const FilterRun& fr = found ? *found : f.missing;
+    if (!(fr.layout == f.layout()) || fr.types.size() != f.plan.types.size()) {
+      throw std::logic_error("ResultsWriter::add: run " + std::to_string(r.run) + " filter " + f.name() +
+                             " has another state layout or measurement types than the campaign's");
+    }
+    const StateLayout& layout = f.layout();
+    const auto n = static_cast<std::size_t>(layout.dim()), B = f.num_blocks(), NT = f.plan.types.size();
     f.nees_mean->push(fr.nees_mean);
-    for (std::size_t b = 0; b < analysis::kNumBlocks; ++b) {
+    for (std::size_t b = 0; b < B; ++b) {
       f.nees_block_mean[b]->push(fr.nees_block_mean[b]);
       f.rms[b]->push(fr.blocks[b].rms);
       f.final_[b]->push(fr.blocks[b].final);
       f.max[b]->push(fr.blocks[b].max);
     }
-    for (std::size_t i = 0; i < f.types.size(); ++i) {
-      const auto t = static_cast<std::size_t>(f.types[i]);
-      f.nis_mean[i]->push(fr.nis_mean[t]);
-      f.nis_count[i]->push(fr.nis_count[t]);
+    for (std::size_t i = 0; i < NT; ++i) {
+      f.nis_mean[i]->push(fr.nis_mean[i]);
+      f.nis_count[i]->push(fr.nis_count[i]);
     }
-    for (std::size_t w = 0; w < 2; ++w) {
-      const auto& sf = w == 0 ? fr.sf_accel : fr.sf_gyro;
-      double cs[3], es[3];
-      std::uint8_t cf[3], ef[3];
-      for (std::size_t a = 0; a < 3; ++a) {
-        cs[a] = sf[a].by_covariance_s;
-        es[a] = sf[a].by_error_s;
-        cf[a] = sf[a].converged_by_covariance ? 1 : 0;
-        ef[a] = sf[a].converged_by_error ? 1 : 0;
+    for (std::size_t w = 0; w < f.conv_cov.size(); ++w) {
+      const std::vector<analysis::ConvergenceResult>& axes = fr.convergence.at(w).axes;
+      std::vector<double> cs(axes.size()), es(axes.size());
+      std::vector<std::uint8_t> cf(axes.size()), ef(axes.size());
+      for (std::size_t a = 0; a < axes.size(); ++a) {
+        cs[a] = axes[a].by_covariance_s;
+        es[a] = axes[a].by_error_s;
+        cf[a] = axes[a].converged_by_covariance ? 1 : 0;
+        ef[a] = axes[a].converged_by_error ? 1 : 0;
       }
-      f.conv_cov_s[w]->push(cs);
-      f.conv_err_s[w]->push(es);
-      f.conv_cov[w]->push(cf);
-      f.conv_err[w]->push(ef);
+      f.conv_cov_s[w]->push(std::span<const double>(cs));
+      f.conv_err_s[w]->push(std::span<const double>(es));
+      f.conv_cov[w]->push(std::span<const std::uint8_t>(cf));
+      f.conv_err[w]->push(std::span<const std::uint8_t>(ef));
     }
     if (keep) {
       const bool full = m.series == Series::full_rate && fr.full;
@@ -646,26 +679,28 @@ void ResultsWriter::add(const RunResult& r) {
       const auto T = static_cast<std::size_t>(f.series_epochs);
       const std::size_t have = std::min(T, nees.size());
       f.ts_run->push(r.run);
-      std::vector<double> row(T * 3);
-      for (std::size_t b = 0; b < analysis::kNumBlocks; ++b) {
+      std::vector<double> row;
+      for (std::size_t b = 0; b < B; ++b) {
+        const StateBlock& blk = layout.block(static_cast<int>(b));
+        const auto size = static_cast<std::size_t>(blk.size), o = static_cast<std::size_t>(blk.offset);
         for (int which = 0; which < 2; ++which) {
           const std::vector<double>& src = which == 0 ? err : sig;
-          std::fill(row.begin(), row.end(), kNaN);
+          row.assign(T * size, kNaN);
           for (std::size_t k = 0; k < have; ++k) {
-            for (std::size_t j = 0; j < 3; ++j) row[k * 3 + j] = src[k * nav::kNumStates + 3 * b + j];
+            for (std::size_t j = 0; j < size; ++j) row[k * size + j] = src[k * n + o + j];
           }
           (which == 0 ? f.ts_error[b] : f.ts_sigma[b])->push(std::span<const double>(row));
         }
         std::vector<double> v(T, kNaN);
-        for (std::size_t k = 0; k < have; ++k) v[k] = nb[k * analysis::kNumBlocks + b];
+        for (std::size_t k = 0; k < have; ++k) v[k] = nb[k * B + b];
         f.ts_nees_block[b]->push(std::span<const double>(v));
       }
       std::vector<double> v(T, kNaN);
       for (std::size_t k = 0; k < have; ++k) v[k] = nees[k];
       f.ts_nees->push(std::span<const double>(v));
-      for (std::size_t i = 0; i < f.types.size(); ++i) {
+      for (std::size_t i = 0; i < NT; ++i) {
         std::fill(v.begin(), v.end(), kNaN);
-        for (std::size_t k = 0; k < have; ++k) v[k] = nis[k * nav::kNumMeasurementTypes + static_cast<std::size_t>(f.types[i])];
+        for (std::size_t k = 0; k < have; ++k) v[k] = nis[k * NT + i];
         f.ts_nis[i]->push(std::span<const double>(v));
       }
     }
@@ -674,19 +709,19 @@ void ResultsWriter::add(const RunResult& r) {
       const auto K = static_cast<std::size_t>(fr.recorded);
       f.acc[0].add_run(run, std::span<const double>(fr.nees.data(), K));
       std::vector<double> v(K);
-      for (std::size_t b = 0; b < analysis::kNumBlocks; ++b) {
-        for (std::size_t k = 0; k < K; ++k) v[k] = fr.nees_block[k * analysis::kNumBlocks + b];
+      for (std::size_t b = 0; b < B; ++b) {
+        for (std::size_t k = 0; k < K; ++k) v[k] = fr.nees_block[k * B + b];
         f.acc[1 + b].add_run(run, v);
       }
-      for (std::size_t i = 0; i < f.types.size(); ++i) {
+      for (std::size_t i = 0; i < NT; ++i) {
         for (std::size_t k = 0; k < K; ++k) {
-          const double x = fr.nis[k * nav::kNumMeasurementTypes + static_cast<std::size_t>(f.types[i])];
-          if (std::isfinite(x)) f.acc[1 + analysis::kNumBlocks + i].add(run, static_cast<std::int64_t>(k), x);
+          const double x = fr.nis[k * NT + i];
+          if (std::isfinite(x)) f.acc[1 + B + i].add(run, static_cast<std::int64_t>(k), x);
         }
       }
-      using RowMat = Eigen::Matrix<double, Eigen::Dynamic, nav::kNumStates, Eigen::RowMajor>;
-      const Eigen::Map<const RowMat> e(fr.error.data(), fr.recorded, nav::kNumStates);
-      const Eigen::Map<const RowMat> s(fr.sigma.data(), fr.recorded, nav::kNumStates);
+      using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+      const Eigen::Map<const RowMat> e(fr.error.data(), fr.recorded, layout.dim());
+      const Eigen::Map<const RowMat> s(fr.sigma.data(), fr.recorded, layout.dim());
       f.env->add_run(run, e, s);
     }
   }

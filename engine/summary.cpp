@@ -112,15 +112,27 @@ ResultsSummary summarize_results(const std::filesystem::path& path) {
     }
     return out;
   };
-  for (const std::string name : {"radar", "egi"}) {
-    if (!io::exists(f, "runs/" + name)) continue;
+  const auto words = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::size_t i = 0;
+    while (i < text.size()) {
+      const std::size_t j = std::min(text.find(' ', i), text.size());
+      if (j > i) out.push_back(text.substr(i, j - i));
+      i = j + 1;
+    }
+    return out;
+  };
+  for (const std::string& name : words(io::read_attribute_string(io::Group::open(f, "layout"), "filters"))) {
+    const std::string lay = "layout/" + name + "/";
+    const std::vector<std::string> block_names = io::read_dataset<std::string>(f, lay + "block").data;
+    const std::vector<std::string> block_units = io::read_dataset<std::string>(f, lay + "block_unit").data;
     FilterSummary fs;
     fs.name = name;
     const std::string r = "runs/" + name + "/";
-    for (std::size_t b = 0; b < analysis::kNumBlocks; ++b) {
+    for (std::size_t b = 0; b < block_names.size(); ++b) {
       BlockSummary bs;
-      bs.block = analysis::kBlockNames[b];
-      bs.units = analysis::kBlockUnits[b];
+      bs.block = block_names[b];
+      bs.units = block_units.at(b);
       const auto rms = ok_only(rows<double>(f, r + "rms/" + bs.block, n));
       bs.rms_median = quantile(rms, 0.5);
       bs.rms_mean = mean(rms);
@@ -130,19 +142,25 @@ ResultsSummary summarize_results(const std::filesystem::path& path) {
       fs.blocks.push_back(bs);
     }
     fs.nees_mean_median = quantile(ok_only(rows<double>(f, r + "nees_mean", n)), 0.5);
-    for (const std::string st : {"s_a", "s_g"}) {
+    const std::vector<std::string> converging =
+        io::exists(f, r + "convergence") ? io::child_names(io::Group::open(f, r + "convergence"))
+                                         : std::vector<std::string>{};
+    for (const std::string& st : block_names) {
+      if (std::find(converging.begin(), converging.end(), st) == converging.end()) continue;
       const std::string c = r + "convergence/" + st + "/";
+      const io::Dataset cov_ds = io::Dataset::open(f, c + "by_covariance_s");
+      const std::size_t axes = cov_ds.dims().size() > 1 ? cov_ds.dims()[1] : 1;
       const auto cov_s = rows<double>(f, c + "by_covariance_s", n);
       const auto err_s = rows<double>(f, c + "by_error_s", n);
-      for (int a = 0; a < 3; ++a) {
+      for (std::size_t a = 0; a < axes; ++a) {
         ConvergenceSummary cs;
         cs.state = st;
-        cs.axis = a;
+        cs.axis = static_cast<int>(a);
         std::vector<double> tc, te;
         for (std::size_t i = 0; i < ok.size(); ++i) {
           if (!ok[i]) continue;
-          tc.push_back(cov_s[3 * i + static_cast<std::size_t>(a)]);
-          te.push_back(err_s[3 * i + static_cast<std::size_t>(a)]);
+          tc.push_back(cov_s[axes * i + a]);
+          te.push_back(err_s[axes * i + a]);
         }
         const auto fraction = [](const std::vector<double>& v) {
           if (v.empty()) return kNaN;
@@ -160,8 +178,8 @@ ResultsSummary summarize_results(const std::filesystem::path& path) {
     fs.has_stats = io::exists(f, st + "/anees");
     if (fs.has_stats) {
       fs.anees = chi2(f, st + "/anees", "anees");
-      for (const char* b : analysis::kBlockNames) fs.anees_block.push_back(chi2(f, st + "/anees_block/" + b, b));
-      for (const std::string& t : io::child_names(io::Group::open(f, st + "/anis"))) {
+      for (const std::string& b : block_names) fs.anees_block.push_back(chi2(f, st + "/anees_block/" + b, b));
+      for (const std::string& t : io::read_dataset<std::string>(f, lay + "measurement_type").data) {
         fs.anis.push_back(chi2(f, st + "/anis/" + t, t));
       }
     }

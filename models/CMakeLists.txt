@@ -4,7 +4,8 @@
 add_library(navmc_core
   core/time.cpp
   core/attitude.cpp
-  core/random.cpp)
+  core/random.cpp
+  core/state_layout.cpp)
 target_include_directories(navmc_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(navmc_core PUBLIC Eigen3::Eigen Random123::Random123)
 navmc_target_options(navmc_core)
@@ -17,7 +18,12 @@ navmc_target_options(navmc_earth)
 add_library(navmc_nav
   nav/strapdown.cpp
   nav/error_state.cpp
+  nav/nav_state.cpp
+  nav/measurement.cpp
+  nav/ins_estimator.cpp
   nav/ins_filter.cpp
+  nav/ins_ukf.cpp
+  nav/estimators.cpp
   nav/navigators.cpp
   nav/sensor_mount.cpp
   nav/fix_source.cpp

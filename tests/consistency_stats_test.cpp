@@ -37,6 +37,22 @@ using navmc::StreamKey;
 using navmc::StreamSource;
 using navmc::test::expect_config_error;
 using namespace navmc::analysis;
+using navmc::kInsErrorStates;
+
+// The inertial error layout these tests exercise (the analysis takes any layout).
+using ErrorStateVec = Eigen::Matrix<double, kInsErrorStates, 1>;
+using ErrorStateMat = Eigen::Matrix<double, kInsErrorStates, kInsErrorStates>;
+const navmc::StateLayout& kLayout = navmc::ins_error_layout();
+const int kNumBlocks = kLayout.num_blocks();
+const char* block_name(int b) { return kLayout.block(b).name.c_str(); }
+std::vector<double> nees_blocks(const ErrorStateVec& e, const ErrorStateMat& P) {
+  std::vector<double> out(static_cast<std::size_t>(kNumBlocks));
+  navmc::analysis::nees_blocks(e, P, kLayout, out);
+  return out;
+}
+std::vector<BlockErrorStats> block_error_stats_all(const Eigen::MatrixXd& errors) {
+  return navmc::analysis::block_error_stats_all(errors, kLayout);
+}
 
 constexpr std::uint64_t kSeed = 542;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -93,16 +109,16 @@ TEST(NeesBlocks, UsesOnlyEachDiagonalBlock) {
   }
   // THEN block b's NEES is (e_b,x / s)² = 1 for even b and 4 for odd b
   const auto nb = nees_blocks(e, P);
-  for (int b = 0; b < kNumBlocks; ++b) EXPECT_NEAR(nb[b], b % 2 == 0 ? 1.0 : 4.0, kHandTol) << kBlockNames[b];
+  for (int b = 0; b < kNumBlocks; ++b) EXPECT_NEAR(nb[b], b % 2 == 0 ? 1.0 : 4.0, kHandTol) << block_name(b);
   // AND the full NEES of the block-diagonal P is their sum
-  EXPECT_NEAR(nees<kNumErrorStates>(e, P), 4 * 1.0 + 3 * 4.0, kHandTol);
+  EXPECT_NEAR(nees<kInsErrorStates>(e, P), 4 * 1.0 + 3 * 4.0, kHandTol);
   // WHEN pos_x and vel_x are correlated (ρ = 0.5)
   P(0, 3) = P(3, 0) = 0.5 * 1.0 * 2.0;
   const auto nb2 = nees_blocks(e, P);
-  for (int b = 0; b < kNumBlocks; ++b) EXPECT_EQ(nb2[b], nb[b]) << kBlockNames[b];
+  for (int b = 0; b < kNumBlocks; ++b) EXPECT_EQ(nb2[b], nb[b]) << block_name(b);
   // THEN the full NEES changes: the (pos_x, vel_x) pair (1, 4) with σ (1, 2), ρ = 0.5 gives
   // (z₁² − 2ρ z₁ z₂ + z₂²)/(1 − ρ²) with z = (1, 2): (1 − 2 + 4)/0.75 = 4, instead of 1 + 4 = 5
-  EXPECT_NEAR(nees<kNumErrorStates>(e, P), 16.0 - 5.0 + 4.0, kHandTol);
+  EXPECT_NEAR(nees<kInsErrorStates>(e, P), 16.0 - 5.0 + 4.0, kHandTol);
   // AND a block that is not positive definite is named
   P(20, 20) = -1.0;
   try {
@@ -124,7 +140,8 @@ TEST(Nees, GaussianErrorsHaveChiSquareMeanOverBadlyScaledCovariance) {
   for (int i = 0; i < 21; ++i)
     for (int j = 0; j < 21; ++j) A(i, j) = rs.normal();
   const ErrorStateMat P0 = A * A.transpose() / 21.0 + 0.5 * ErrorStateMat::Identity();
-  const std::array<double, kNumBlocks> block_scale = {3.0, 0.1, 1e-3, 1e-3, 1e-5, 1e-4, 1e-5};
+  const std::vector<double> block_scale = {3.0, 0.1, 1e-3, 1e-3, 1e-5, 1e-4, 1e-5};  // one per block
+  ASSERT_EQ(block_scale.size(), static_cast<std::size_t>(kNumBlocks));
   ErrorStateVec s;
   for (int b = 0; b < kNumBlocks; ++b) s.segment<3>(3 * b).setConstant(block_scale[b]);
   const ErrorStateMat P = s.asDiagonal() * P0 * s.asDiagonal();
@@ -132,13 +149,13 @@ TEST(Nees, GaussianErrorsHaveChiSquareMeanOverBadlyScaledCovariance) {
   const ErrorStateMat root = s.asDiagonal() * eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().asDiagonal();
 
   double sum_full = 0.0, sum_inflated = 0.0;
-  std::array<double, kNumBlocks> sum_block{};
+  std::vector<double> sum_block(static_cast<std::size_t>(kNumBlocks));
   for (int n = 0; n < kDraws; ++n) {
     ErrorStateVec z;
     for (int i = 0; i < 21; ++i) z(i) = rs.normal();
     const ErrorStateVec e = root * z;
-    sum_full += nees<kNumErrorStates>(e, P);
-    sum_inflated += nees<kNumErrorStates>(ErrorStateVec(1.1 * e), P);
+    sum_full += nees<kInsErrorStates>(e, P);
+    sum_inflated += nees<kInsErrorStates>(ErrorStateVec(1.1 * e), P);
     const auto nb = nees_blocks(e, P);
     for (int b = 0; b < kNumBlocks; ++b) sum_block[b] += nb[b];
   }
@@ -151,8 +168,8 @@ TEST(Nees, GaussianErrorsHaveChiSquareMeanOverBadlyScaledCovariance) {
   const double se_block = std::sqrt(2.0 * 3 / kDraws);
   for (int b = 0; b < kNumBlocks; ++b) {
     const double m = sum_block[b] / kDraws;
-    std::printf("  block %s mean NEES %.4f (dof 3, SE %.4f)\n", kBlockNames[b], m, se_block);
-    EXPECT_NEAR(m, 3.0, kMeanBoundSe * se_block) << kBlockNames[b];
+    std::printf("  block %s mean NEES %.4f (dof 3, SE %.4f)\n", block_name(b), m, se_block);
+    EXPECT_NEAR(m, 3.0, kMeanBoundSe * se_block) << block_name(b);
   }
   // AND errors 10 % larger than P says (mean 21·1.21 = 25.4, ~215 SE away) are detected
   EXPECT_GT(sum_inflated / kDraws, 21.0 + kMeanBoundSe * se_full);
@@ -435,13 +452,13 @@ TEST(BlockErrorStats, HandMadeSeries) {
   EXPECT_EQ(s.final, 1.0);
   EXPECT_EQ(s.max, 5.0);
   // AND the 21-column form gives block b the same figures scaled by (b + 1)
-  Eigen::MatrixXd all(3, kNumErrorStates);
+  Eigen::MatrixXd all(3, kInsErrorStates);
   for (int b = 0; b < kNumBlocks; ++b) all.middleCols(3 * b, 3) = (b + 1.0) * e;
   const auto sa = block_error_stats_all(all);
   for (int b = 0; b < kNumBlocks; ++b) {
-    EXPECT_NEAR(sa[b].rms, (b + 1) * std::sqrt(26.0 / 3.0), kHandTol) << kBlockNames[b];
-    EXPECT_EQ(sa[b].final, b + 1.0) << kBlockNames[b];
-    EXPECT_EQ(sa[b].max, 5.0 * (b + 1)) << kBlockNames[b];
+    EXPECT_NEAR(sa[b].rms, (b + 1) * std::sqrt(26.0 / 3.0), kHandTol) << block_name(b);
+    EXPECT_EQ(sa[b].final, b + 1.0) << block_name(b);
+    EXPECT_EQ(sa[b].max, 5.0 * (b + 1)) << block_name(b);
   }
   // AND a NaN is not hidden by the max
   e(1, 0) = kNaN;

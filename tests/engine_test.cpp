@@ -144,20 +144,21 @@ TEST(CampaignEngine, RunAloneAtFullRateReproducesItsMetrics) {
   const RunResult b = run_one(c, sampler, 7, SharedTruth{}, full);  // truth rebuilt, not shared
   // THEN the metrics and recorded series are bit-identical, and the full series has every update
   ASSERT_EQ(a.status, RunStatus::ok) << a.reason;
-  EXPECT_EQ(std::memcmp(&a.radar.nees_mean, &b.radar.nees_mean, sizeof(double)), 0);
-  EXPECT_EQ(a.radar.error, b.radar.error);
-  EXPECT_EQ(a.radar.sigma, b.radar.sigma);
-  for (std::size_t i = 0; i < analysis::kNumBlocks; ++i) {
-    EXPECT_EQ(a.radar.blocks[i].rms, b.radar.blocks[i].rms);
-    EXPECT_EQ(a.radar.blocks[i].max, b.radar.blocks[i].max);
+  EXPECT_EQ(std::memcmp(&a.filter("radar").nees_mean, &b.filter("radar").nees_mean, sizeof(double)), 0);
+  EXPECT_EQ(a.filter("radar").error, b.filter("radar").error);
+  EXPECT_EQ(a.filter("radar").sigma, b.filter("radar").sigma);
+  for (std::size_t i = 0; i < a.filter("radar").blocks.size(); ++i) {
+    EXPECT_EQ(a.filter("radar").blocks[i].rms, b.filter("radar").blocks[i].rms);
+    EXPECT_EQ(a.filter("radar").blocks[i].max, b.filter("radar").blocks[i].max);
   }
-  ASSERT_TRUE(b.radar.full);
-  EXPECT_EQ(b.radar.full->t_s.size(), 200u);  // 20 s at 10 Hz
-  EXPECT_EQ(a.radar.recorded, 20);
+  ASSERT_TRUE(b.filter("radar").full);
+  EXPECT_EQ(b.filter("radar").full->t_s.size(), 200u);  // 20 s at 10 Hz
+  EXPECT_EQ(a.filter("radar").recorded, 20);
   // AND the full series at the record epochs equals the recorded one
   for (std::size_t k = 0; k < 20; ++k) {
-    for (std::size_t i = 0; i < nav::kNumStates; ++i) {
-      EXPECT_EQ(b.radar.full->error[(10 * k + 9) * nav::kNumStates + i], a.radar.error[k * nav::kNumStates + i]);
+    const auto n = static_cast<std::size_t>(a.filter("radar").states());
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(b.filter("radar").full->error[(10 * k + 9) * n + i], a.filter("radar").error[k * n + i]);
     }
   }
 }
@@ -247,10 +248,10 @@ TEST(CampaignEngine, SatelliteGnssEgiRunsAndTheEpochPlacesItAmongTheSatellites) 
     EXPECT_LT(r.gnss.mean_pdop, 6.0);
     pdop.push_back(r.gnss.mean_pdop);
     // AND the EGI filter's position error is of the budget's size (15 m per satellite × PDOP)
-    EXPECT_LT(r.egi.blocks[0].rms, 200.0);
+    EXPECT_LT(r.filter("egi").blocks[0].rms, 200.0);
     // AND a rerun is bit-identical
     const RunResult again = run_one(c, sampler, run, SharedTruth{});
-    EXPECT_EQ(again.egi.error, r.egi.error);
+    EXPECT_EQ(again.filter("egi").error, r.filter("egi").error);
     EXPECT_EQ(again.gnss.mean_pdop, r.gnss.mean_pdop);
   }
   // AND different epochs give different geometries
@@ -269,7 +270,7 @@ TEST(CampaignEngine, NoSatellitesInViewIsAnOutageTheEgiCoastsThrough) {
   EXPECT_EQ(r.gnss.fixes, 0);
   EXPECT_EQ(r.gnss.outages, 10);
   EXPECT_TRUE(std::isnan(r.gnss.mean_pdop));
-  EXPECT_EQ(r.egi.nis_count[0], 0);
+  EXPECT_EQ(r.filter("egi").nis_count[0], 0);
 }
 
 
@@ -413,14 +414,14 @@ TEST(SixDofTruth, TurbulenceIsTheRunsOwnAndARerunIsBitIdentical) {
   full.full_rate = true;
   const RunResult r2 = run_one(c, sampler, 3, SharedTruth{}, full);
   ASSERT_EQ(r1.status, RunStatus::ok) << r1.reason;
-  EXPECT_EQ(r1.radar.error, r2.radar.error);
-  EXPECT_EQ(r1.radar.sigma, r2.radar.sigma);
-  EXPECT_EQ(std::memcmp(&r1.radar.nees_mean, &r2.radar.nees_mean, sizeof(double)), 0);
+  EXPECT_EQ(r1.filter("radar").error, r2.filter("radar").error);
+  EXPECT_EQ(r1.filter("radar").sigma, r2.filter("radar").sigma);
+  EXPECT_EQ(std::memcmp(&r1.filter("radar").nees_mean, &r2.filter("radar").nees_mean, sizeof(double)), 0);
   EXPECT_EQ(std::memcmp(&r1.flight.max_lateral_miss_m, &r2.flight.max_lateral_miss_m, sizeof(double)), 0);
   EXPECT_EQ(r1.flight.saturated_steps, r2.flight.saturated_steps);
   EXPECT_TRUE(r1.flight.flown);
   const RunResult r4 = run_one(c, sampler, 4, shared);
-  EXPECT_NE(r1.radar.error, r4.radar.error);
+  EXPECT_NE(r1.filter("radar").error, r4.filter("radar").error);
   // AND in still air the truth does not depend on the run, and is shared
   const Campaign still = parse_campaign(six_dof_text(8, "off"), "still.toml");
   EXPECT_TRUE(trajectory_shared(still));

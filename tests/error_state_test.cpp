@@ -20,37 +20,11 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-/// Truth and estimate of everything the 21 states describe.
-struct FullState {
-  earth::Pva pva;
-  Vec3 b_a = Vec3::Zero(), b_g = Vec3::Zero(), s_a = Vec3::Zero(), s_g = Vec3::Zero();
-};
-
-/// x ⊞ δx with the filter's conventions (estimate = truth ⊞ error).
-FullState plus(const FullState& x, const StateVec& d) {
-  FullState y = x;
-  y.pva.pos = earth::lla_plus_ned(x.pva.pos, d.segment<3>(kIdxP));
-  y.pva.v_eb_n += d.segment<3>(kIdxV);
-  y.pva.q_b_n = (att::quat_from_rotvec(d.segment<3>(kIdxPsi)) * x.pva.q_b_n).normalized();
-  y.b_a += d.segment<3>(kIdxBa);
-  y.b_g += d.segment<3>(kIdxBg);
-  y.s_a += d.segment<3>(kIdxSa);
-  y.s_g += d.segment<3>(kIdxSg);
-  return y;
-}
-
-/// est ⊟ truth.
-StateVec minus(const FullState& est, const FullState& truth) {
-  StateVec d;
-  d.segment<3>(kIdxP) = position_error_n(est.pva.pos, truth.pva.pos);
-  d.segment<3>(kIdxV) = est.pva.v_eb_n - truth.pva.v_eb_n;
-  d.segment<3>(kIdxPsi) = attitude_error_n(est.pva.q_b_n, truth.pva.q_b_n);
-  d.segment<3>(kIdxBa) = est.b_a - truth.b_a;
-  d.segment<3>(kIdxBg) = est.b_g - truth.b_g;
-  d.segment<3>(kIdxSa) = est.s_a - truth.s_a;
-  d.segment<3>(kIdxSg) = est.s_g - truth.s_g;
-  return d;
-}
+/// Truth and estimate of everything the 21 states describe (nav_state.hpp), with the
+/// filter's ⊞ (retract) and ⊟ (local): estimate = truth ⊞ error.
+using FullState = InsState;
+FullState plus(const FullState& x, const StateVec& d) { return retract(x, d); }
+StateVec minus(const FullState& est, const FullState& truth) { return local(est, truth); }
 
 struct Scenario {
   FullState truth;
@@ -198,6 +172,22 @@ TEST(CovariancePropagation, BlockedFormEqualsDenseForm) {
   EXPECT_LT((P - dense).cwiseAbs().maxCoeff(), 1e-13 * dense.cwiseAbs().maxCoeff());
 }
 
+/// A measurement model's ν and H at a state.
+struct Linearized {
+  Vec3 nu;
+  Eigen::Matrix<double, 3, kNumStates> H;
+};
+Linearized linearized(const MeasurementModel& model, const FullState& x) {
+  Linearized m;
+  model.linearize(x, m.nu, m.H);
+  return m;
+}
+Vec3 nu_at(const MeasurementModel& model, const FullState& x) {
+  Vec3 nu;
+  model.innovation(x, nu);
+  return nu;
+}
+
 /// Numerical ∂ν/∂δx by central differences of a measurement function of the estimate.
 template <class Fn>
 Eigen::Matrix<double, 3, kNumStates> numerical_H(const FullState& truth, Fn nu_of) {
@@ -231,8 +221,9 @@ const Vec3 kLever_b(-6.2, 0.3, -0.4);
 TEST(MeasurementJacobian, PositionThroughTheLeverArm) {
   const Scenario sc = scenario();
   const earth::Lla z = lever_arm_position(sc.truth.pva, kLever_b);  // error-free measurement
-  const auto nu_of = [&](const FullState& est) { return position_measurement(est.pva, kLever_b, z).nu; };
-  const Linearized3 m = position_measurement(sc.truth.pva, kLever_b, z);
+  const PositionAtLeverArm model(kLever_b, z);
+  const auto nu_of = [&](const FullState& est) { return nu_at(model, est); };
+  const Linearized m = linearized(model, sc.truth);
   EXPECT_LT(m.nu.norm(), 1e-6);  // at the truth the innovation vanishes
   const auto Hn = numerical_H(sc.truth, nu_of);
   const double w = worst_column_error(Hn, m.H);
@@ -248,14 +239,14 @@ TEST(MeasurementJacobian, VelocityThroughTheLeverArmWithRotation) {
   const Scenario sc = scenario();
   // The IMU measures ω̃ = (1 + s_g) ω + b_g; the estimate corrects it with its own b̂_g, ŝ_g.
   const Vec3 w_meas = (Vec3::Ones() + sc.truth.s_g).cwiseProduct(sc.w_b) + sc.truth.b_g;
-  const auto corrected = [&](const FullState& est) {
-    return Vec3((w_meas - est.b_g).cwiseQuotient(Vec3::Ones() + est.s_g));
+  const auto corrected = [&](FullState est) {
+    est.omega_ib_b = (w_meas - est.b_g).cwiseQuotient(Vec3::Ones() + est.s_g);
+    return est;
   };
   const Vec3 z = lever_arm_velocity(sc.truth.pva, sc.w_b, kLever_b);
-  const auto nu_of = [&](const FullState& est) {
-    return velocity_measurement(est.pva, corrected(est), kLever_b, z).nu;
-  };
-  const Linearized3 m = velocity_measurement(sc.truth.pva, corrected(sc.truth), kLever_b, z);
+  const VelocityAtLeverArm model(kLever_b, z);
+  const auto nu_of = [&](const FullState& est) { return nu_at(model, corrected(est)); };
+  const Linearized m = linearized(model, corrected(sc.truth));
   EXPECT_LT(m.nu.norm(), 1e-12);
   const double w = worst_column_error(numerical_H(sc.truth, nu_of), m.H);
   std::printf("velocity H vs finite differences: worst %.3e\n", w);
@@ -268,8 +259,9 @@ TEST(MeasurementJacobian, AttitudeThroughTheMounting) {
   const Scenario sc = scenario();
   const Quat q_m_b = att::quat_from_euler({0.5 * kDeg, -1.0 * kDeg, 180.0 * kDeg});  // mounted backwards
   const Quat z = sc.truth.pva.q_b_n * q_m_b;
-  const auto nu_of = [&](const FullState& est) { return attitude_measurement(est.pva, q_m_b, z).nu; };
-  const Linearized3 m = attitude_measurement(sc.truth.pva, q_m_b, z);
+  const AttitudeOfMountedUnit model(q_m_b, z);
+  const auto nu_of = [&](const FullState& est) { return nu_at(model, est); };
+  const Linearized m = linearized(model, sc.truth);
   EXPECT_LT(m.nu.norm(), 1e-12);
   const double w = worst_column_error(numerical_H(sc.truth, nu_of), m.H);
   std::printf("attitude H vs finite differences: worst %.3e\n", w);
@@ -317,14 +309,16 @@ TEST(FilterDivergence, InnovationBeyondItsGateThrows) {
   const earth::Lla far = earth::lla_plus_ned(sc.truth.pva.pos, Vec3(1000.0, 0.0, 0.0));
   // THEN it is a divergence naming the measurement type, and a close fix is accepted
   try {
-    f.update_position(MeasurementType::gnss_position, far, Vec3::Zero(), R);
+    InnovationRecord r;
+    f.update(PositionAtLeverArm(Vec3::Zero(), far), R, 0, "gnss_position", r);
     FAIL() << "gate not applied";
   } catch (const DivergenceError& e) {
     EXPECT_NE(e.reason().find("gnss_position"), std::string::npos) << e.reason();
     EXPECT_NE(e.reason().find("gate"), std::string::npos) << e.reason();
   }
   const earth::Lla near = earth::lla_plus_ned(sc.truth.pva.pos, Vec3(3.0, -2.0, 1.0));
-  const InnovationRecord r = f.update_position(MeasurementType::gnss_position, near, Vec3::Zero(), R);
+  InnovationRecord r;
+  f.update(PositionAtLeverArm(Vec3::Zero(), near), R, 0, "gnss_position", r);
   EXPECT_EQ(r.m, 3);
   EXPECT_GT(r.nis, 0.0);
   EXPECT_LT(r.nis, 10.0);

@@ -29,8 +29,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstdlib>
 #include <numbers>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -151,36 +152,41 @@ MatchedImu matched_imu(double arw_dph_rt, double vrw_mps_rth, double gyro_bias_d
   return m;
 }
 
-nav::FilterTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m) {
-  nav::FilterTruth t;
+nav::NavigatorTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m) {
+  nav::NavigatorTruth t;
   t.pva = pva;
-  t.accel_bias = m.turn_on().bias_repeatability_a;
-  t.gyro_bias = m.turn_on().bias_repeatability_g;
-  t.accel_scale = m.turn_on().scale_factor_a;
-  t.gyro_scale = m.turn_on().scale_factor_g;
+  t.b_a = m.turn_on().bias_repeatability_a;
+  t.b_g = m.turn_on().bias_repeatability_g;
+  t.s_a = m.turn_on().scale_factor_a;
+  t.s_g = m.turn_on().scale_factor_g;
   return t;
 }
 
-/// NEES/NIS accumulated over runs at each recorded epoch (analysis/consistency).
+/// NEES/NIS accumulated over runs at each recorded epoch (analysis/consistency), laid out as
+/// the navigator says.
 struct Consistency {
-  static constexpr int kBlocks = analysis::kNumBlocks;
   int epochs = 0;
+  StateLayout layout;
+  std::vector<MeasurementTypeInfo> types;
   analysis::EpochAccumulator nees_full;
   std::vector<analysis::EpochAccumulator> nees_block;
   std::vector<analysis::EpochAccumulator> nis;
-  std::array<int, nav::kNumMeasurementTypes> nis_dim{};
 
-  explicit Consistency(int n)
-      : epochs(n), nees_full(n), nees_block(kBlocks, analysis::EpochAccumulator(n)),
-        nis(nav::kNumMeasurementTypes, analysis::EpochAccumulator(n)) {}
-  void add_nees(int run, int k, const nav::StateVec& e, const nav::StateMat& P) {
-    nees_full.add(run, k, analysis::nees<nav::kNumStates>(e, P));
-    const std::array<double, kBlocks> b = analysis::nees_blocks(e, P);
-    for (int i = 0; i < kBlocks; ++i) nees_block[i].add(run, k, b[i]);
+  Consistency(int n, const nav::Navigator& nav)
+      : epochs(n), layout(nav.layout()), types(nav.measurement_types().begin(), nav.measurement_types().end()),
+        nees_full(n), nees_block(static_cast<std::size_t>(layout.num_blocks()), analysis::EpochAccumulator(n)),
+        nis(types.size(), analysis::EpochAccumulator(n)) {}
+  void add_nees(int run, int k, const nav::Navigator& nav, const nav::NavigatorTruth& truth) {
+    Eigen::VectorXd e(layout.dim());
+    nav.error_against(truth, e);
+    const Eigen::MatrixXd P = nav.covariance();
+    nees_full.add(run, k, analysis::nees_dynamic(e, P));
+    std::vector<double> b(static_cast<std::size_t>(layout.num_blocks()));
+    analysis::nees_blocks(e, P, layout, b);
+    for (std::size_t i = 0; i < b.size(); ++i) nees_block[i].add(run, k, b[i]);
   }
-  void add_nis(int run, const nav::InnovationRecord& r, int k) {
-    nis[static_cast<int>(r.type)].add(run, k, r.nis);
-    nis_dim[static_cast<int>(r.type)] = r.m;
+  void add_nis(int run, std::span<const nav::InnovationRecord> records, int k) {
+    for (const nav::InnovationRecord& r : records) nis[static_cast<std::size_t>(r.type)].add(run, k, r.nis);
   }
 };
 
@@ -191,34 +197,36 @@ double mean_of(const std::vector<double>& v) {
 }
 
 void report_and_check(const char* filter, const Consistency& c) {
-  const auto full = c.nees_full.finalize(nav::kNumStates, kNisBound);
-  const auto full3 = c.nees_full.finalize(nav::kNumStates, kNeesBound);
-  std::printf("%s: ANEES full mean %.2f (n = 21): inside 95 %% bounds %.2f..%.2f at %.1f %%, 99.9 %% bounds "
+  const auto full = c.nees_full.finalize(c.layout.dim(), kNisBound);
+  const auto full3 = c.nees_full.finalize(c.layout.dim(), kNeesBound);
+  std::printf("%s: ANEES full mean %.2f (n = %d): inside 95 %% bounds %.2f..%.2f at %.1f %%, 99.9 %% bounds "
               "%.2f..%.2f at %.1f %% of %d epochs\n",
-              filter, mean_of(full.average), full.lo[0], full.hi[0], 100.0 * full.fraction_inside, full3.lo[0],
-              full3.hi[0], 100.0 * full3.fraction_inside, c.epochs);
+              filter, mean_of(full.average), c.layout.dim(), full.lo[0], full.hi[0], 100.0 * full.fraction_inside,
+              full3.lo[0], full3.hi[0], 100.0 * full3.fraction_inside, c.epochs);
   EXPECT_GE(full3.fraction_inside, kRequiredFraction) << filter << " full-state ANEES";
-  for (int b = 0; b < Consistency::kBlocks; ++b) {
-    const auto st = c.nees_block[b].finalize(3, kNisBound);
-    const auto st3 = c.nees_block[b].finalize(3, kNeesBound);
+  for (int b = 0; b < c.layout.num_blocks(); ++b) {
+    const StateBlock& blk = c.layout.block(b);
+    const auto st = c.nees_block[static_cast<std::size_t>(b)].finalize(blk.size, kNisBound);
+    const auto st3 = c.nees_block[static_cast<std::size_t>(b)].finalize(blk.size, kNeesBound);
     std::printf("%s:   ANEES %-3s mean %.2f: inside 95 %% bounds %.2f..%.2f at %.1f %%, 99.9 %% bounds %.2f..%.2f at "
                 "%.1f %%\n",
-                filter, analysis::kBlockNames[b], mean_of(st.average), st.lo[0], st.hi[0], 100.0 * st.fraction_inside,
+                filter, blk.name.c_str(), mean_of(st.average), st.lo[0], st.hi[0], 100.0 * st.fraction_inside,
                 st3.lo[0], st3.hi[0], 100.0 * st3.fraction_inside);
-    EXPECT_GE(st3.fraction_inside, kRequiredFraction) << filter << " ANEES block " << analysis::kBlockNames[b];
+    EXPECT_GE(st3.fraction_inside, kRequiredFraction) << filter << " ANEES block " << blk.name;
   }
-  for (int t = 0; t < nav::kNumMeasurementTypes; ++t) {
-    if (c.nis_dim[t] == 0) continue;
-    const auto st = c.nis[t].finalize(c.nis_dim[t], kNisBound);
+  for (std::size_t t = 0; t < c.types.size(); ++t) {
+    const MeasurementTypeInfo& type = c.types[t];
+    const auto st = c.nis[t].finalize(type.dim, kNisBound);
+    if (st.epochs_with_data == 0) continue;
     std::printf("%s:   ANIS %-14s mean %.2f (m = %d, bounds %.2f..%.2f), inside at %.1f %% of %lld epochs\n", filter,
-                nav::to_string(static_cast<nav::MeasurementType>(t)), mean_of(st.average), c.nis_dim[t], st.lo[0],
-                st.hi[0], 100.0 * st.fraction_inside, static_cast<long long>(st.epochs_with_data));
-    EXPECT_GE(st.fraction_inside, kRequiredFraction) << filter << " ANIS "
-                                                     << nav::to_string(static_cast<nav::MeasurementType>(t));
+                type.name.c_str(), mean_of(st.average), type.dim, st.lo[0], st.hi[0], 100.0 * st.fraction_inside,
+                static_cast<long long>(st.epochs_with_data));
+    EXPECT_GE(st.fraction_inside, kRequiredFraction) << filter << " ANIS " << type.name;
   }
 }
 
-TEST(FilterConsistency, LooselyCoupledEgiMatchedModel) {
+/// The loosely coupled EGI's matched-model campaign with the given estimator.
+void egi_matched_model(nav::EstimatorType type, const char* label) {
   // GIVEN the EGI's IMU at the airframe reference point (HG1700-class noise, 10 °/h and
   // 1 mg constant biases, 500 ppm scale factors) and 1 Hz GNSS fixes with white errors at an
   // antenna 1.5 m above and 2 m aft of the IMU
@@ -232,9 +240,10 @@ TEST(FilterConsistency, LooselyCoupledEgiMatchedModel) {
   nav::GaussMarkovFixConfig fix_cfg;  // white errors (τ = 0), 1 Hz
   nav::EgiLooselyCoupledConfig egi_cfg;
   egi_cfg.filter = mi.filter;
+  egi_cfg.filter.type = type;
   egi_cfg.antenna_lever_arm_b = antenna.lever_arm_b;
   const int epochs = static_cast<int>(inc.size() / 100);
-  Consistency c(epochs);
+  std::optional<Consistency> c;
   // WHEN 100 seeded runs fly it
   for (int r = 0; r < kRuns; ++r) {
     imu::ImuErrorModel imu_model(mi.truth, kSeed, r, 0, kImuPeriod);
@@ -242,23 +251,23 @@ TEST(FilterConsistency, LooselyCoupledEgiMatchedModel) {
     RandomStream init({kSeed, static_cast<std::uint64_t>(r), StreamSource::filter_init, 0});
     nav::EgiLooselyCoupled egi(egi_cfg, nav::perturbed_initial_estimate(truth.front(), mi.filter, init), 0,
                                kImuPeriod);
+    if (!c) c.emplace(epochs, egi);
     for (std::size_t k = 0; k < inc.size(); ++k) {
       egi.propagate(imu_model.apply(inc[k]));
       if ((k + 1) % 100 != 0) continue;
       const int e = static_cast<int>((k + 1) / 100) - 1;
       const aircraft::TruthSample& ts = fl.body[k + 1];
       const earth::Pva ant = nav::sensor_pva(ts.pva, ts.omega_nb_b, antenna);
-      nav::InnovationRecord rec[2];
-      const int n = egi.update(gnss.fix(egi.filter().time(), ant.pos, ant.v_eb_n), rec);
-      for (int i = 0; i < n; ++i) c.add_nis(r, rec[i], e);
-      c.add_nees(r, e, egi.filter().error_against(filter_truth(ts.pva, imu_model)), egi.filter().P());
+      c->add_nis(r, egi.update(gnss.fix(egi.time(), ant.pos, ant.v_eb_n)), e);
+      c->add_nees(r, e, egi, filter_truth(ts.pva, imu_model));
     }
   }
   // THEN its ANEES and ANIS stay inside the 95 % bounds at ≥ 90 % of the epochs
-  report_and_check("EGI loosely coupled", c);
+  report_and_check(label, *c);
 }
 
-TEST(FilterConsistency, RadarIntegratedNavigationMatchedModel) {
+/// The radar integrated navigation's matched-model campaign with the given estimator.
+void radar_matched_model(nav::EstimatorType type, const char* label) {
   // GIVEN the radar's IMU in the nose (6.2 m ahead of and 0.4 m below the EGI, mounted
   // turned by 3° in pitch and 1° in yaw; STIM300-class noise, 10 °/h and 1 mg constant
   // biases, 500 ppm scale factors) and the statistical EGI per Table 1 with white errors at
@@ -276,27 +285,45 @@ TEST(FilterConsistency, RadarIntegratedNavigationMatchedModel) {
   // The EGI seen from the radar IMU: lever arm in radar axes, EGI axes → radar axes.
   nav::RadarNavigatorConfig nav_cfg;
   nav_cfg.filter = mi.filter;
+  nav_cfg.filter.type = type;
   nav_cfg.lever_arm_to_egi_s = radar.q_s_b.conjugate() * (-radar.lever_arm_b);
   nav_cfg.q_egi_s = radar.q_s_b.conjugate();
   const int epochs = static_cast<int>(inc.size() / 100);
-  Consistency c(epochs);
+  std::optional<Consistency> c;
   for (int r = 0; r < kRuns; ++r) {
     imu::ImuErrorModel imu_model(mi.truth, kSeed, r, 1, kImuPeriod);
     nav::StatisticalEgi egi(egi_cfg, kSeed, r);
     RandomStream init({kSeed, static_cast<std::uint64_t>(r), StreamSource::filter_init, 1});
     nav::RadarNavigator rn(nav_cfg, nav::perturbed_initial_estimate(truth.front(), mi.filter, init), 0, kImuPeriod);
+    if (!c) c.emplace(epochs, rn);
     for (std::size_t k = 0; k < inc.size(); ++k) {
       rn.propagate(imu_model.apply(inc[k]));
       if ((k + 1) % 10 != 0) continue;
-      nav::InnovationRecord rec[3];
-      const int n = rn.update(egi.measure(rn.filter().time(), fl.body[k + 1].pva), rec);
+      const auto records = rn.update(egi.measure(rn.time(), fl.body[k + 1].pva));
       if ((k + 1) % 100 != 0) continue;  // recorded at 1 Hz
       const int e = static_cast<int>((k + 1) / 100) - 1;
-      for (int i = 0; i < n; ++i) c.add_nis(r, rec[i], e);
-      c.add_nees(r, e, rn.filter().error_against(filter_truth(truth[k + 1], imu_model)), rn.filter().P());
+      c->add_nis(r, records, e);
+      c->add_nees(r, e, rn, filter_truth(truth[k + 1], imu_model));
     }
   }
-  report_and_check("radar integrated", c);
+  report_and_check(label, *c);
+}
+
+TEST(FilterConsistency, LooselyCoupledEgiMatchedModel) {
+  egi_matched_model(nav::EstimatorType::ekf, "EGI loosely coupled (EKF)");
+}
+
+TEST(FilterConsistency, RadarIntegratedNavigationMatchedModel) {
+  radar_matched_model(nav::EstimatorType::ekf, "radar integrated (EKF)");
+}
+
+// The unscented filter on the same campaigns, under the same bounds.
+TEST(FilterConsistency, LooselyCoupledEgiMatchedModelUnscented) {
+  egi_matched_model(nav::EstimatorType::ukf, "EGI loosely coupled (UKF)");
+}
+
+TEST(FilterConsistency, RadarIntegratedNavigationMatchedModelUnscented) {
+  radar_matched_model(nav::EstimatorType::ukf, "radar integrated (UKF)");
 }
 
 }  // namespace

@@ -17,9 +17,9 @@ namespace {
 constexpr Ticks k100Hz = 10'000'000;
 constexpr double kDt = 0.01;
 
-nav::ImuIncrement constant_motion() {
+ImuIncrement constant_motion() {
   // A constant rotation rate and specific force, as in a steady manoeuvre.
-  nav::ImuIncrement in;
+  ImuIncrement in;
   in.dtheta_ib_b = Vec3(0.3, -0.2, 0.5) * kDt;      // [rad/s]·dt
   in.dv_ib_b = Vec3(1.5, -0.7, -9.81) * kDt;        // [m/s²]·dt
   return in;
@@ -50,8 +50,8 @@ TEST(ImuErrorModel, MisalignmentAndScaleFactorFollowEq18To20) {
   ASSERT_GT(t.misalignment_g_rad.norm(), 0.0);
   ASSERT_GT(t.scale_factor_a.norm(), 0.0);
   // WHEN a constant rate and specific force pass through it
-  const nav::ImuIncrement in = constant_motion();
-  const nav::ImuIncrement out = m.apply(in);
+  const ImuIncrement in = constant_motion();
+  const ImuIncrement out = m.apply(in);
   // THEN the output is exactly C_m C_s x (eq. 18 without noise terms)
   const Vec3 want_g = eq19_dcm(t.misalignment_g_rad) *
                       (Mat3::Identity() + Mat3(t.scale_factor_g.asDiagonal())) * in.dtheta_ib_b;
@@ -67,9 +67,9 @@ TEST(ImuErrorModel, MisalignmentAndScaleFactorFollowEq18To20) {
 
 TEST(ImuErrorModel, ZeroConfigIsTransparent) {
   ImuErrorModel m(ImuErrorConfig{}, 1, 0, 0, k100Hz);
-  const nav::ImuIncrement in = constant_motion();
+  const ImuIncrement in = constant_motion();
   for (int k = 0; k < 10; ++k) {
-    const nav::ImuIncrement out = m.apply(in);
+    const ImuIncrement out = m.apply(in);
     EXPECT_EQ(out.dtheta_ib_b, in.dtheta_ib_b);
     EXPECT_EQ(out.dv_ib_b, in.dv_ib_b);
   }
@@ -80,7 +80,7 @@ TEST(ImuErrorModel, TurnOnBiasIsConstantWithinARunAndHasItsSigmaAcrossRuns) {
   ImuErrorConfig cfg;
   const double sigma = 1.0 * std::numbers::pi / 180.0 / 3600.0;
   cfg.gyro.bias_repeatability = sigma;
-  const nav::ImuIncrement in = constant_motion();
+  const ImuIncrement in = constant_motion();
   // WHEN 2000 runs are drawn
   constexpr int kRuns = 2000;
   double sum2 = 0.0;
@@ -104,11 +104,11 @@ TEST(ImuErrorModel, WhiteNoisePerSampleSigmaIsDensityTimesRootDt) {
   cfg.gyro.noise_density = 0.15 * std::numbers::pi / 180.0 / 60.0;
   cfg.accel.noise_density = 0.06 / 60.0;
   ImuErrorModel m(cfg, 5, 0, 0, k100Hz);
-  const nav::ImuIncrement in = constant_motion();
+  const ImuIncrement in = constant_motion();
   constexpr int kN = 200'000;
   Vec3 s2g = Vec3::Zero(), s2a = Vec3::Zero();
   for (int k = 0; k < kN; ++k) {
-    const nav::ImuIncrement out = m.apply(in);
+    const ImuIncrement out = m.apply(in);
     s2g += (out.dtheta_ib_b - in.dtheta_ib_b).cwiseAbs2();
     s2a += (out.dv_ib_b - in.dv_ib_b).cwiseAbs2();
   }
@@ -123,10 +123,10 @@ TEST(ImuErrorModel, WhiteNoisePerSampleSigmaIsDensityTimesRootDt) {
 TEST(ImuErrorModel, SameSeedIsBitIdenticalAndInstancesDiffer) {
   const ImuErrorConfig cfg = grade_preset("consumer").config;
   ImuErrorModel a(cfg, 42, 9, 1, k100Hz), b(cfg, 42, 9, 1, k100Hz), c(cfg, 42, 9, 2, k100Hz);
-  const nav::ImuIncrement in = constant_motion();
+  const ImuIncrement in = constant_motion();
   bool differs = false;
   for (int k = 0; k < 1000; ++k) {
-    const nav::ImuIncrement oa = a.apply(in), ob = b.apply(in), oc = c.apply(in);
+    const ImuIncrement oa = a.apply(in), ob = b.apply(in), oc = c.apply(in);
     ASSERT_EQ(oa.dtheta_ib_b, ob.dtheta_ib_b) << k;
     ASSERT_EQ(oa.dv_ib_b, ob.dv_ib_b) << k;
     differs = differs || oa.dtheta_ib_b != oc.dtheta_ib_b;
@@ -140,11 +140,11 @@ TEST(ImuErrorModel, NoiseSourcesAreUncorrelated) {
   cfg.gyro.noise_density = 1e-4;
   cfg.accel.noise_density = 1e-3;
   ImuErrorModel m(cfg, 3, 1, 0, k100Hz);
-  const nav::ImuIncrement in = constant_motion();
+  const ImuIncrement in = constant_motion();
   constexpr int kN = 1'000'000;
   double sg = 0, sa = 0, sgg = 0, saa = 0, sga = 0;
   for (int k = 0; k < kN; ++k) {
-    const nav::ImuIncrement o = m.apply(in);
+    const ImuIncrement o = m.apply(in);
     const double g = o.dtheta_ib_b.x() - in.dtheta_ib_b.x();
     const double a = o.dv_ib_b.x() - in.dv_ib_b.x();
     sg += g; sa += a; sgg += g * g; saa += a * a; sga += g * a;
@@ -162,10 +162,10 @@ TEST(ImuErrorModel, QuantizationKeepsTheResidual) {
   cfg.gyro.quantization = 2e-3;
   ImuErrorModel m(cfg, 1, 0, 0, k100Hz);
   const double lsb = 2e-3 * kDt;
-  const nav::ImuIncrement in = constant_motion();
+  const ImuIncrement in = constant_motion();
   Vec3 sum_in = Vec3::Zero(), sum_out = Vec3::Zero();
   for (int k = 0; k < 10'000; ++k) {
-    const nav::ImuIncrement o = m.apply(in);
+    const ImuIncrement o = m.apply(in);
     for (int i = 0; i < 3; ++i) {
       EXPECT_NEAR(o.dtheta_ib_b[i] / lsb, std::round(o.dtheta_ib_b[i] / lsb), 1e-6);
     }
@@ -179,8 +179,8 @@ TEST(ImuErrorModel, GSensitiveBiasFollowsSpecificForce) {
   ImuErrorConfig cfg;
   cfg.gyro_g_sensitivity = 1e-5;
   ImuErrorModel m(cfg, 2, 0, 0, k100Hz);
-  const nav::ImuIncrement in = constant_motion();
-  const nav::ImuIncrement o = m.apply(in);
+  const ImuIncrement in = constant_motion();
+  const ImuIncrement o = m.apply(in);
   const Vec3 want = m.turn_on().G * (in.dv_ib_b / kDt) * kDt;
   EXPECT_LT((o.dtheta_ib_b - in.dtheta_ib_b - want).norm(), 1e-18);
   EXPECT_GT(m.turn_on().G.norm(), 0.0);

@@ -67,12 +67,12 @@ TEST(PaperCaseCampaign, SixDofFlightsFollowTheRouteAndTheRadarFilterBeatsTheEgi)
     EXPECT_LT(r.flight.max_lateral_miss_m, kLateralTol_m) << run;
     EXPECT_LT(r.flight.max_vertical_miss_m, kVerticalTol_m) << run;
     EXPECT_EQ(r.flight.saturated_steps, 0) << run;
-    EXPECT_LT(r.radar.blocks[0].rms, 2.6) << run;
-    EXPECT_LT(r.radar.nees_mean, 2.0 * nav::kNumStates) << run;
+    EXPECT_LT(r.filter("radar").blocks[0].rms, 2.6) << run;
+    EXPECT_LT(r.filter("radar").nees_mean, 2.0 * r.filter("radar").states()) << run;
     std::printf("paper_case.toml run %llu: waypoints missed by <= %.2f m laterally, %.2f m vertically; radar "
                 "position RMS %.3f m, mean NEES %.1f; %.0f ms\n",
                 static_cast<unsigned long long>(run), r.flight.max_lateral_miss_m, r.flight.max_vertical_miss_m,
-                r.radar.blocks[0].rms, r.radar.nees_mean, 1e3 * r.wall_time_s);
+                r.filter("radar").blocks[0].rms, r.filter("radar").nees_mean, 1e3 * r.wall_time_s);
   }
 }
 

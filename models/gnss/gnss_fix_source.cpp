@@ -17,13 +17,13 @@ SatelliteFixSource::SatelliteFixSource(const GnssReceiverConfig& truth_cfg, cons
   if (!receiver_) throw ConfigError("constellation", "(none)", "the receiver needs an ephemeris source");
 }
 
-nav::GnssFix SatelliteFixSource::fix(Ticks t, const earth::Lla& true_pos, const Vec3& true_v_n) {
+GnssFix SatelliteFixSource::fix(Ticks t, const earth::Lla& true_pos, const Vec3& true_v_n) {
   const Vec3 r_e = earth::ecef_from_lla(true_pos);
   const Vec3 v_e = earth::C_n_e(true_pos.lat, true_pos.lon) * true_v_n;
   const ObservationEpoch& ep = gen_.generate(GpsTime{epoch_.ns + t}, r_e, v_e);
   last_epoch_ = &ep;
   last_ = solve_pvt(ep, *receiver_, pvt_, last_r_);
-  nav::GnssFix f;
+  GnssFix f;
   f.t = t;
   f.num_sats = last_.num_sats;
   f.valid = last_.valid();

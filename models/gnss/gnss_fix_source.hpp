@@ -18,11 +18,11 @@
 
 #include "gnss/measurements.hpp"
 #include "gnss/pvt.hpp"
-#include "nav/fix_source.hpp"
+#include "messages/messages.hpp"
 
 namespace navmc::gnss {
 
-class SatelliteFixSource : public nav::FixSource {
+class SatelliteFixSource : public FixSource {
  public:
   /// `truth_cfg` drives the measurements (true budget, clock, mask, atmosphere); `pvt_cfg`
   /// is the receiver's (assumed budget, corrections). Validates both (ConfigError).
@@ -31,7 +31,7 @@ class SatelliteFixSource : public nav::FixSource {
                      GpsTime epoch, std::uint64_t seed, std::uint64_t run, std::uint32_t instance = 0);
 
   Ticks period() const override { return period_; }
-  nav::GnssFix fix(Ticks t, const earth::Lla& true_pos, const Vec3& true_v_n) override;
+  GnssFix fix(Ticks t, const earth::Lla& true_pos, const Vec3& true_v_n) override;
 
   /// The last epoch's measurements and solution.
   const ObservationEpoch& last_epoch() const { return *last_epoch_; }

@@ -192,8 +192,8 @@ inline void quantize(Vec3& x, Vec3& residual, double lsb) {
 
 }  // namespace
 
-nav::ImuIncrement ImuErrorModel::apply(const nav::ImuIncrement& truth) {
-  nav::ImuIncrement out;
+ImuIncrement ImuErrorModel::apply(const ImuIncrement& truth) {
+  ImuIncrement out;
   Vec3 gyro_const = turn_on_.bias_repeatability_g;
   if (cfg_.gyro_g_sensitivity > 0.0) gyro_const += turn_on_.G * (truth.dv_ib_b / dt_);
   out.dtheta_ib_b = triad(turn_on_.M_g, truth.dtheta_ib_b, gyro_const, flicker_g_, gyro_bi_, rrw_g_, gyro_rrw_,

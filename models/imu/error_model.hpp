@@ -39,7 +39,7 @@
 #include "core/random.hpp"
 #include "core/time.hpp"
 #include "core/types.hpp"
-#include "nav/strapdown.hpp"
+#include "messages/messages.hpp"
 
 namespace navmc::imu {
 
@@ -124,7 +124,7 @@ class ImuErrorModel {
                 std::uint32_t instance, Ticks period);
 
   /// The measured increments over one sample interval given the true ones.
-  nav::ImuIncrement apply(const nav::ImuIncrement& truth);
+  ImuIncrement apply(const ImuIncrement& truth);
 
   const TurnOnErrors& turn_on() const { return turn_on_; }
   /// [rad/s] total gyro bias in effect in the last sample (repeatability + instability +

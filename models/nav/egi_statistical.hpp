@@ -33,6 +33,7 @@
 #include "core/time.hpp"
 #include "core/types.hpp"
 #include "earth/pva.hpp"
+#include "messages/messages.hpp"
 #include "nav/gauss_markov.hpp"
 
 namespace navmc::nav {
@@ -55,14 +56,7 @@ struct StatisticalEgiConfig {
   void validate() const;
 };
 
-/// One EGI navigation output.
-struct EgiOutput {
-  Ticks t = 0;                      ///< [ns] time of validity
-  earth::Pva pva;                   ///< EGI position, velocity v_eb_n, attitude q_b_n (EGI reference point)
-  Vec3 sigma_pos_n = Vec3::Zero();  ///< [m] reported 1σ position error per NED axis
-  Vec3 sigma_vel_n = Vec3::Zero();  ///< [m/s] reported 1σ velocity error per NED axis
-  Vec3 sigma_att_n = Vec3::Zero();  ///< [rad] reported 1σ attitude error per NED rotation-vector axis
-};
+using navmc::EgiOutput;
 
 class StatisticalEgi {
  public:

@@ -35,12 +35,13 @@
 
 #include <Eigen/Core>
 
+#include "core/state_layout.hpp"
 #include "core/types.hpp"
 #include "earth/pva.hpp"
 
 namespace navmc::nav {
 
-inline constexpr int kNumStates = 21;
+inline constexpr int kNumStates = kInsErrorStates;  ///< ins_error_layout().dim()
 inline constexpr int kIdxP = 0, kIdxV = 3, kIdxPsi = 6, kIdxBa = 9, kIdxBg = 12, kIdxSa = 15, kIdxSg = 18;
 
 using StateVec = Eigen::Matrix<double, kNumStates, 1>;

@@ -22,6 +22,7 @@
 #include <cstdint>
 
 #include "core/random.hpp"
+#include "messages/messages.hpp"
 #include "core/time.hpp"
 #include "core/types.hpp"
 #include "earth/earth.hpp"
@@ -29,27 +30,8 @@
 
 namespace navmc::nav {
 
-/// One GNSS position/velocity solution.
-struct GnssFix {
-  Ticks t = 0;                         ///< [ns] time of validity
-  earth::Lla pos;                      ///< [rad, rad, m] antenna position
-  Vec3 v_n = Vec3::Zero();             ///< [m/s] antenna velocity relative to the Earth, NED
-  Vec3 sigma_pos_n = Vec3::Zero();     ///< [m] 1σ of the position error per NED axis (reported)
-  Vec3 sigma_vel_n = Vec3::Zero();     ///< [m/s] 1σ of the velocity error per NED axis (reported)
-  int num_sats = 0;                    ///< [-] satellites used; 0 = not modelled by the source
-  double pdop = 0.0;                   ///< [-] position dilution of precision; 0 = not modelled
-  bool valid = true;                   ///< [-] false when the receiver has no solution
-};
-
-class FixSource {
- public:
-  virtual ~FixSource() = default;
-  /// [ns] interval between fixes.
-  virtual Ticks period() const = 0;
-  /// The fix at time t given the true antenna position and velocity. Called once per
-  /// period, in time order (a source with correlated errors advances one step per call).
-  virtual GnssFix fix(Ticks t, const earth::Lla& true_pos, const Vec3& true_v_n) = 0;
-};
+using navmc::FixSource;
+using navmc::GnssFix;
 
 struct GaussMarkovFixConfig {
   /// [m] 1σ position error per NED axis. Assumption (not from the paper): a single-frequency

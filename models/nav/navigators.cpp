@@ -3,17 +3,53 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "nav/estimators.hpp"
 
 namespace navmc::nav {
 namespace {
 
-Mat3 covariance(const Vec3& sigma, double inflation) { return inflation * Mat3(sigma.cwiseAbs2().asDiagonal()); }
+Mat3 noise_covariance(const Vec3& sigma, double inflation) { return inflation * Mat3(sigma.cwiseAbs2().asDiagonal()); }
 
 void require_inflation(double r) {
   require(std::isfinite(r) && r > 0.0, "r_inflation", r, "must be a positive factor");
 }
 
+template <class T>
+const T& message_as(const AidingMessage& m, const std::string& navigator, const char* kind) {
+  const T* p = std::get_if<T>(&m);
+  require(p != nullptr, navigator + ".aiding", m.index(), (std::string("must be a ") + kind + " message").c_str());
+  return *p;
+}
+
 }  // namespace
+
+EgiOutput Navigator::output() const {
+  const InsState& x = solution();
+  const Eigen::Ref<const Eigen::MatrixXd> P = covariance();
+  const StateLayout& l = layout();
+  const auto sigma = [&](const char* block) {
+    const int o = l.at(block).offset;
+    return Vec3(std::sqrt(P(o, o)), std::sqrt(P(o + 1, o + 1)), std::sqrt(P(o + 2, o + 2)));
+  };
+  EgiOutput o;
+  o.t = time();
+  o.pva = x.pva;
+  o.sigma_pos_n = sigma("pos");
+  o.sigma_vel_n = sigma("vel");
+  o.sigma_att_n = sigma("att");
+  return o;
+}
+
+InsNavigator::InsNavigator(std::string name, std::vector<MeasurementTypeInfo> types, const InsFilterConfig& filter,
+                           const earth::Pva& initial, Ticks t0, Ticks imu_period)
+    : name_(std::move(name)), types_(std::move(types)),
+      estimator_(make_ins_estimator(filter, initial, t0, imu_period)), records_(types_.size()) {}
+
+void InsNavigator::update_with(int type, const MeasurementModel& model, const Mat3& R) {
+  estimator_->update(model, R, type, types_[static_cast<std::size_t>(type)].name,
+                     records_[static_cast<std::size_t>(used_)]);
+  ++used_;
+}
 
 void EgiLooselyCoupledConfig::validate(Ticks imu_period) const {
   filter.validate(imu_period);
@@ -24,15 +60,19 @@ void EgiLooselyCoupledConfig::validate(Ticks imu_period) const {
 
 EgiLooselyCoupled::EgiLooselyCoupled(const EgiLooselyCoupledConfig& cfg, const earth::Pva& initial, Ticks t0,
                                      Ticks imu_period)
-    : cfg_(cfg), filter_((cfg.validate(imu_period), cfg.filter), initial, t0, imu_period) {}
+    : InsNavigator("egi", {{"gnss_position", 3, "m"}, {"gnss_velocity", 3, "m/s"}},
+                   (cfg.validate(imu_period), cfg.filter), initial, t0, imu_period),
+      cfg_(cfg) {}
 
-int EgiLooselyCoupled::update(const GnssFix& fix, InnovationRecord out[2]) {
-  if (!fix.valid) return 0;
-  out[0] = filter_.update_position(MeasurementType::gnss_position, fix.pos, cfg_.antenna_lever_arm_b,
-                                   covariance(fix.sigma_pos_n, cfg_.r_inflation));
-  out[1] = filter_.update_velocity(MeasurementType::gnss_velocity, fix.v_n, cfg_.antenna_lever_arm_b,
-                                   covariance(fix.sigma_vel_n, cfg_.r_inflation));
-  return 2;
+std::span<const InnovationRecord> EgiLooselyCoupled::update(const AidingMessage& message) {
+  const GnssFix& fix = message_as<GnssFix>(message, name(), "GNSS fix");
+  begin_message();
+  if (!fix.valid) return records();
+  update_with(gnss_position, PositionAtLeverArm(cfg_.antenna_lever_arm_b, fix.pos),
+              noise_covariance(fix.sigma_pos_n, cfg_.r_inflation));
+  update_with(gnss_velocity, VelocityAtLeverArm(cfg_.antenna_lever_arm_b, fix.v_n),
+              noise_covariance(fix.sigma_vel_n, cfg_.r_inflation));
+  return records();
 }
 
 void RadarNavigatorConfig::validate(Ticks imu_period) const {
@@ -45,17 +85,22 @@ void RadarNavigatorConfig::validate(Ticks imu_period) const {
 
 RadarNavigator::RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva& initial, Ticks t0,
                                Ticks imu_period)
-    : cfg_(cfg), filter_((cfg.validate(imu_period), cfg.filter), initial, t0, imu_period) {}
+    : InsNavigator("radar", {{"egi_position", 3, "m"}, {"egi_velocity", 3, "m/s"}, {"egi_attitude", 3, "rad"}},
+                   (cfg.validate(imu_period), cfg.filter), initial, t0, imu_period),
+      cfg_(cfg) {}
 
-int RadarNavigator::update(const EgiOutput& egi, InnovationRecord out[3]) {
-  out[0] = filter_.update_position(MeasurementType::egi_position, egi.pva.pos, cfg_.lever_arm_to_egi_s,
-                                   covariance(egi.sigma_pos_n, cfg_.r_inflation));
-  out[1] = filter_.update_velocity(MeasurementType::egi_velocity, egi.pva.v_eb_n, cfg_.lever_arm_to_egi_s,
-                                   covariance(egi.sigma_vel_n, cfg_.r_inflation));
-  if (!cfg_.use_attitude) return 2;
-  out[2] = filter_.update_attitude(MeasurementType::egi_attitude, egi.pva.q_b_n, cfg_.q_egi_s,
-                                   covariance(egi.sigma_att_n, cfg_.r_inflation));
-  return 3;
+std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& message) {
+  const EgiOutput& egi = message_as<EgiOutput>(message, name(), "EGI output");
+  begin_message();
+  update_with(egi_position, PositionAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.pos),
+              noise_covariance(egi.sigma_pos_n, cfg_.r_inflation));
+  update_with(egi_velocity, VelocityAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.v_eb_n),
+              noise_covariance(egi.sigma_vel_n, cfg_.r_inflation));
+  if (cfg_.use_attitude) {
+    update_with(egi_attitude, AttitudeOfMountedUnit(cfg_.q_egi_s, egi.pva.q_b_n),
+                noise_covariance(egi.sigma_att_n, cfg_.r_inflation));
+  }
+  return records();
 }
 
 }  // namespace navmc::nav

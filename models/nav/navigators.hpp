@@ -1,6 +1,8 @@
 #pragma once
 /// @file navigators.hpp
-/// The two navigation systems under analysis, each a 21-state InsFilter with its aiding:
+/// The two navigation systems under analysis, each a Navigator (navigator.hpp) over an
+/// estimator of the 21-state inertial error model (extended or unscented, chosen by
+/// InsFilterConfig::type, estimators.hpp):
 ///  - EgiLooselyCoupled (paper §2.3, eq. 26): the EGI's IMU aided by GNSS position and
 ///    velocity fixes at the antenna, through the antenna lever arm.
 ///  - RadarNavigator (paper §2.4, eq. 27–29): the radar's IMU aided by the EGI's position,
@@ -10,11 +12,47 @@
 /// The lever arms and mountings here are the filters' own assumptions, configured apart from
 /// the truth's (a campaign disperses the truth and keeps these nominal).
 
+#include <memory>
+#include <vector>
+
 #include "nav/egi_statistical.hpp"
 #include "nav/fix_source.hpp"
-#include "nav/ins_filter.hpp"
+#include "nav/ins_estimator.hpp"
+#include "nav/navigator.hpp"
 
 namespace navmc::nav {
+
+/// What the inertial navigators share: their estimator, the 21-state layout, their records.
+class InsNavigator : public Navigator {
+ public:
+  const std::string& name() const override { return name_; }
+  const StateLayout& layout() const override { return ins_error_layout(); }
+  std::span<const MeasurementTypeInfo> measurement_types() const override { return types_; }
+  void propagate(const ImuIncrement& measured) override { estimator_->propagate(measured); }
+  Ticks time() const override { return estimator_->time(); }
+  const InsState& solution() const override { return estimator_->state(); }
+  Eigen::Ref<const Eigen::MatrixXd> covariance() const override { return estimator_->P(); }
+  void error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const override {
+    e = estimator_->error_against(truth);
+  }
+  const InsEstimator& estimator() const { return *estimator_; }
+
+ protected:
+  InsNavigator(std::string name, std::vector<MeasurementTypeInfo> types, const InsFilterConfig& filter,
+               const earth::Pva& initial, Ticks t0, Ticks imu_period);
+  /// Updates with measurement type `type` into the next record.
+  void update_with(int type, const MeasurementModel& model, const Mat3& R);
+  /// Starts a message: no records yet.
+  void begin_message() { used_ = 0; }
+  std::span<const InnovationRecord> records() const { return {records_.data(), static_cast<std::size_t>(used_)}; }
+
+ private:
+  std::string name_;
+  std::vector<MeasurementTypeInfo> types_;
+  std::unique_ptr<InsEstimator> estimator_;
+  std::vector<InnovationRecord> records_;  ///< one per type, reused every message
+  int used_ = 0;
+};
 
 struct EgiLooselyCoupledConfig {
   InsFilterConfig filter;
@@ -23,18 +61,16 @@ struct EgiLooselyCoupledConfig {
   void validate(Ticks imu_period) const;
 };
 
-class EgiLooselyCoupled {
+class EgiLooselyCoupled final : public InsNavigator {
  public:
+  /// Measurement types, in record order.
+  enum Type : int { gnss_position = 0, gnss_velocity = 1 };
   EgiLooselyCoupled(const EgiLooselyCoupledConfig& cfg, const earth::Pva& initial, Ticks t0, Ticks imu_period);
-  void propagate(const ImuIncrement& measured) { filter_.propagate(measured); }
-  /// Position and velocity updates from one fix (skipped when the fix is invalid: an outage).
-  /// Returns the number of updates made (0 or 2); their records go to `out[0..1]`.
-  int update(const GnssFix& fix, InnovationRecord out[2]);
-  const InsFilter& filter() const { return filter_; }
+  /// Position and velocity updates from one GnssFix (none when the fix is invalid: an outage).
+  std::span<const InnovationRecord> update(const AidingMessage& message) override;
 
  private:
   EgiLooselyCoupledConfig cfg_;
-  InsFilter filter_;
 };
 
 struct RadarNavigatorConfig {
@@ -46,18 +82,15 @@ struct RadarNavigatorConfig {
   void validate(Ticks imu_period) const;
 };
 
-class RadarNavigator {
+class RadarNavigator final : public InsNavigator {
  public:
+  enum Type : int { egi_position = 0, egi_velocity = 1, egi_attitude = 2 };
   RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva& initial, Ticks t0, Ticks imu_period);
-  void propagate(const ImuIncrement& measured) { filter_.propagate(measured); }
-  /// Position, velocity and (optionally) attitude updates from one EGI output. Returns the
-  /// number of updates made; their records go to `out[0..2]`.
-  int update(const EgiOutput& egi, InnovationRecord out[3]);
-  const InsFilter& filter() const { return filter_; }
+  /// Position, velocity and (optionally) attitude updates from one EgiOutput.
+  std::span<const InnovationRecord> update(const AidingMessage& message) override;
 
  private:
   RadarNavigatorConfig cfg_;
-  InsFilter filter_;
 };
 
 }  // namespace navmc::nav

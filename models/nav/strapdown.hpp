@@ -38,14 +38,11 @@
 
 #include "core/types.hpp"
 #include "earth/pva.hpp"
+#include "messages/messages.hpp"
 
 namespace navmc::nav {
 
-/// IMU output over one sample interval (what an integrating IMU delivers).
-struct ImuIncrement {
-  Vec3 dtheta_ib_b = Vec3::Zero();  ///< [rad] ∫ω_ib_b dt over the interval
-  Vec3 dv_ib_b = Vec3::Zero();      ///< [m/s] ∫f_ib_b dt over the interval, body axes
-};
+using navmc::ImuIncrement;
 
 enum class VerticalChannel {
   free,    ///< pure inertial h and v_D

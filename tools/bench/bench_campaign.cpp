@@ -49,7 +49,7 @@ void run(benchmark::State& state, const engine::Campaign& c, Truth truth) {
   for (auto _ : state) {
     const engine::RunResult r = engine::run_one(c, sampler, run++ % c.runs, shared);
     if (r.status != engine::RunStatus::ok) state.SkipWithError(r.reason.c_str());
-    benchmark::DoNotOptimize(r.radar.nees_mean);
+    benchmark::DoNotOptimize(r.filter("radar").nees_mean);
   }
 }
 

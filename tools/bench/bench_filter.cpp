@@ -1,5 +1,5 @@
 // Cost of one 21-state navigation filter over a 100 s run: 100 Hz IMU, 1 Hz GNSS position
-// and velocity fixes, covariance propagated at 10 Hz or 100 Hz.
+// and velocity fixes, covariance propagated at 10 Hz or 100 Hz; extended (0) or unscented (1).
 //   build/tools/bench/navmc_bench --benchmark_filter=Filter
 
 #include <benchmark/benchmark.h>
@@ -11,7 +11,7 @@
 #include "imu/grades.hpp"
 #include "imu/inverse_ins.hpp"
 #include "nav/fix_source.hpp"
-#include "nav/ins_filter.hpp"
+#include "nav/estimators.hpp"
 
 namespace {
 
@@ -46,6 +46,7 @@ void BM_FilterRun100s(benchmark::State& state) {
   const Inputs& in = inputs();
   nav::InsFilterConfig cfg;
   cfg.covariance_rate_hz = static_cast<double>(state.range(0));
+  cfg.type = state.range(1) == 0 ? nav::EstimatorType::ekf : nav::EstimatorType::ukf;
   cfg.noise.gyro_psd = 1e-9;
   cfg.noise.accel_psd = 1e-6;
   cfg.noise.gyro_bias.sigma = 5e-6;
@@ -55,19 +56,22 @@ void BM_FilterRun100s(benchmark::State& state) {
   cfg.gate_probability = 0.0;
   const Mat3 Rp = Vec3(2.25, 2.25, 9.0).asDiagonal(), Rv = Vec3(2.5e-3, 2.5e-3, 1e-2).asDiagonal();
   for (auto _ : state) {
-    nav::InsFilter f(cfg, in.start, 0, 10'000'000);
+    const std::unique_ptr<nav::InsEstimator> f = nav::make_ins_estimator(cfg, in.start, 0, 10'000'000);
+    nav::InnovationRecord rec;
     for (std::size_t k = 0; k < in.imu.size(); ++k) {
-      f.propagate(in.imu[k]);
+      f->propagate(in.imu[k]);
       if ((k + 1) % 100 == 0) {
         const nav::GnssFix& z = in.fixes[(k + 1) / 100 - 1];
-        benchmark::DoNotOptimize(f.update_position(nav::MeasurementType::gnss_position, z.pos, Vec3::Zero(), Rp));
-        benchmark::DoNotOptimize(f.update_velocity(nav::MeasurementType::gnss_velocity, z.v_n, Vec3::Zero(), Rv));
+        f->update(nav::PositionAtLeverArm(Vec3::Zero(), z.pos), Rp, 0, "gnss_position", rec);
+        benchmark::DoNotOptimize(rec.nis);
+        f->update(nav::VelocityAtLeverArm(Vec3::Zero(), z.v_n), Rv, 1, "gnss_velocity", rec);
+        benchmark::DoNotOptimize(rec.nis);
       }
     }
-    benchmark::DoNotOptimize(f.P());
+    benchmark::DoNotOptimize(f->P());
   }
-  state.SetLabel("covariance at " + std::to_string(state.range(0)) + " Hz");
+  state.SetLabel(std::string(nav::to_string(cfg.type)) + ", covariance at " + std::to_string(state.range(0)) + " Hz");
 }
-BENCHMARK(BM_FilterRun100s)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FilterRun100s)->Args({10, 0})->Args({100, 0})->Args({10, 1})->Unit(benchmark::kMillisecond);
 
 }  // namespace

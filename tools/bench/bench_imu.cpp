@@ -13,11 +13,11 @@ using namespace navmc;
 void BM_ImuErrorModel(benchmark::State& state, const char* grade) {
   const imu::ImuErrorConfig& cfg = imu::grade_preset(grade).config;
   imu::ImuErrorModel m(cfg, 1, 0, 0, 10'000'000);
-  nav::ImuIncrement in;
+  ImuIncrement in;
   in.dtheta_ib_b = Vec3(3e-3, -2e-3, 5e-3);
   in.dv_ib_b = Vec3(0.015, -0.007, -0.0981);
   for (auto _ : state) {
-    nav::ImuIncrement out = m.apply(in);
+    ImuIncrement out = m.apply(in);
     benchmark::DoNotOptimize(out);
   }
   state.SetItemsProcessed(state.iterations());

@@ -1,0 +1,107 @@
+#include "engine/navigator_factory.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "core/attitude.hpp"
+#include "core/random.hpp"
+#include "core/units.hpp"
+#include "imu/grades.hpp"
+#include "nav/navigators.hpp"
+#include "nav/sensor_mount.hpp"
+
+namespace navmc::engine {
+namespace {
+
+/// The filter's model of a triad's bias: the turn-on part, the flicker generator's total
+/// variance (one Gauss–Markov process per decade, σ_i² = B² ln10/π) and a g-sensitive part as
+/// the initial σ; in-run change as a random walk of PSD B² (conservative: over 100 s it allows
+/// 10·B).
+nav::SensorStateConfig bias_assumption(const imu::TriadErrorConfig& c, double g_part, double psd_scale) {
+  nav::SensorStateConfig s;
+  s.model = nav::SensorStateModel::random_walk;
+  const double decades = std::floor(std::log10(100.0 * c.flicker_tau_max_s / c.flicker_tau_min_s) + 1e-9) + 1.0;
+  const double flicker_var = decades * c.bias_instability * c.bias_instability * std::log(10.0) / std::numbers::pi;
+  s.sigma = std::sqrt(c.bias_repeatability * c.bias_repeatability + flicker_var + g_part * g_part);
+  s.psd = psd_scale * c.bias_instability * c.bias_instability;
+  return s;
+}
+
+nav::SensorMount radar_mount(const SensorSpec& s) {
+  nav::SensorMount m;
+  m.lever_arm_b = s.radar_lever_arm_m;
+  m.q_s_b = att::quat_from_euler({s.radar_mount_rad.x(), s.radar_mount_rad.y(), s.radar_mount_rad.z()});
+  return m;
+}
+
+bool egi_filter_flies(const RunSetup& setup) { return setup.truth.egi_mode == SensorSpec::EgiMode::loosely_coupled; }
+
+}  // namespace
+
+nav::InsFilterConfig filter_config(const ImuSpec& assumed_imu, const FilterSpec& f, const std::string& field) {
+  const imu::ImuErrorConfig imu_cfg = imu::grade_preset(assumed_imu.grade, field).config;
+  nav::InsFilterConfig fc;
+  fc.type = f.type;
+  fc.unscented = f.unscented;
+  const double k = f.process_noise_scale;
+  fc.noise.gyro_psd = k * imu_cfg.gyro.noise_density * imu_cfg.gyro.noise_density;
+  fc.noise.accel_psd = k * imu_cfg.accel.noise_density * imu_cfg.accel.noise_density;
+  fc.noise.gyro_bias =
+      bias_assumption(imu_cfg.gyro, imu_cfg.gyro_g_sensitivity * units::kStandardGravity * std::sqrt(3.0), k);
+  fc.noise.accel_bias = bias_assumption(imu_cfg.accel, 0.0, k);
+  fc.noise.gyro_scale.sigma = imu_cfg.gyro.scale_factor;
+  fc.noise.accel_scale.sigma = imu_cfg.accel.scale_factor;
+  fc.covariance_rate_hz = f.covariance_rate_hz;
+  fc.init_sigma_pos_m = f.init_sigma_pos_m;
+  fc.init_sigma_vel_mps = f.init_sigma_vel_mps;
+  fc.init_sigma_att_rad = f.init_sigma_att_rad;
+  fc.gate_probability = f.gate_probability;
+  return fc;
+}
+
+std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t seed, std::uint64_t run,
+                                           const earth::Pva& egi_truth0, const earth::Pva& radar_truth0,
+                                           Ticks imu_period) {
+  std::vector<NavigatorSlot> out;
+  if (egi_filter_flies(setup)) {
+    nav::EgiLooselyCoupledConfig ec;
+    ec.filter = filter_config(setup.assumed.egi_imu, setup.egi_filter, "sensors.egi_imu.grade");
+    ec.antenna_lever_arm_b = setup.assumed.antenna_lever_arm_m;
+    ec.r_inflation = setup.egi_filter.r_inflation;
+    RandomStream init({seed, run, StreamSource::filter_init, 0});
+    NavigatorSlot& s = out.emplace_back();
+    s.navigator = std::make_unique<nav::EgiLooselyCoupled>(
+        ec, nav::perturbed_initial_estimate(egi_truth0, ec.filter, init), 0, imu_period);
+    s.imu = ImuSource::egi_imu;
+    s.aiding = AidingSource::gnss;
+    s.aiding_period = period_from_rate_hz(setup.truth.gnss.rate_hz, "sensors.gnss.rate_hz");
+  }
+  nav::RadarNavigatorConfig nc;
+  nc.filter = filter_config(setup.assumed.radar_imu, setup.radar_filter, "sensors.radar_imu.grade");
+  nc.r_inflation = setup.radar_filter.r_inflation;
+  nc.use_attitude = setup.radar_filter.use_attitude;
+  const nav::SensorMount assumed_mount = radar_mount(setup.assumed);
+  nc.lever_arm_to_egi_s = assumed_mount.q_s_b.conjugate() * (-assumed_mount.lever_arm_b);
+  nc.q_egi_s = assumed_mount.q_s_b.conjugate();
+  RandomStream init({seed, run, StreamSource::filter_init, 1});
+  NavigatorSlot& s = out.emplace_back();
+  s.navigator = std::make_unique<nav::RadarNavigator>(
+      nc, nav::perturbed_initial_estimate(radar_truth0, nc.filter, init), 0, imu_period);
+  s.imu = ImuSource::radar_imu;
+  s.aiding = AidingSource::egi;
+  s.aiding_period = period_from_rate_hz(setup.truth.egi.rate_hz, "sensors.egi.rate_hz");
+  return out;
+}
+
+std::vector<NavigatorPlan> navigator_plans(const Campaign& c) {
+  const Ticks imu_period = period_from_rate_hz(c.nominal.scenario.truth_rate_hz, "scenario.truth_rate_hz");
+  std::vector<NavigatorPlan> plans;
+  for (const NavigatorSlot& s : make_navigators(c.nominal, c.seed, 0, earth::Pva{}, earth::Pva{}, imu_period)) {
+    const nav::Navigator& n = *s.navigator;
+    plans.push_back({n.name(), n.layout(), {n.measurement_types().begin(), n.measurement_types().end()},
+                     s.aiding_period});
+  }
+  return plans;
+}
+
+}  // namespace navmc::engine

@@ -1,0 +1,67 @@
+#pragma once
+/// @file navigator_factory.hpp
+/// The one place a run's navigators are built from the campaign's settings: which filters
+/// exist (the radar's always; the EGI's own filter when the EGI is loosely coupled), which
+/// estimator each runs (`filters.<name>.type`, nav/estimators.hpp), their tuning from the
+/// assumed IMU grade (see filter_config()), their assumed lever arms and mountings, their
+/// initial errors (each from its own filter_init stream), which IMU drives each and what
+/// aids it. The pipeline iterates what this builds; the results writer lays out its file
+/// from navigator_plans(), which describes the same navigators without running anything.
+///
+/// The filters assume the IMU model of the *assumed* grade: white-noise PSDs from ARW/VRW;
+/// biases as a random walk whose initial σ covers the turn-on bias, the flicker generator's
+/// total variance and (gyro) the g-sensitivity; scale factors as random constants with the
+/// grade's σ; all PSDs times the filter's process_noise_scale.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/state_layout.hpp"
+#include "core/time.hpp"
+#include "engine/campaign.hpp"
+#include "nav/ins_estimator.hpp"
+#include "nav/navigator.hpp"
+
+namespace navmc::engine {
+
+/// The IMU whose increments drive a navigator.
+enum class ImuSource : std::uint8_t { egi_imu, radar_imu };
+/// What aids it.
+enum class AidingSource : std::uint8_t {
+  gnss,  ///< the EGI's GNSS fixes at the antenna
+  egi,   ///< the EGI's navigation output (statistical, or the EGI navigator's)
+};
+
+/// A navigator of one run with its wiring.
+struct NavigatorSlot {
+  std::unique_ptr<nav::Navigator> navigator;
+  ImuSource imu = ImuSource::radar_imu;
+  AidingSource aiding = AidingSource::egi;
+  Ticks aiding_period = 0;  ///< [ns] interval of its aiding messages
+};
+
+/// What the results file needs to know of a navigator before any run.
+struct NavigatorPlan {
+  std::string name;
+  StateLayout layout;
+  std::vector<MeasurementTypeInfo> types;
+  Ticks aiding_period = 0;  ///< [ns]
+};
+
+/// The navigators of one run of `setup`, in the order they run (a navigator is aided only by
+/// those before it). `egi_truth0` and `radar_truth0` are the true initial PVA of the EGI
+/// reference point and of the radar IMU. Throws ConfigError for invalid settings.
+std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t seed, std::uint64_t run,
+                                           const earth::Pva& egi_truth0, const earth::Pva& radar_truth0,
+                                           Ticks imu_period);
+
+/// The navigators every run of `campaign` has (built for its nominal setup), in run order.
+std::vector<NavigatorPlan> navigator_plans(const Campaign& campaign);
+
+/// A navigation filter's configuration: the IMU model of the grade it assumes (see the file
+/// notes) and its tuning. `field` names the grade in errors.
+nav::InsFilterConfig filter_config(const ImuSpec& assumed_imu, const FilterSpec& tuning, const std::string& field);
+
+}  // namespace navmc::engine

@@ -1,0 +1,150 @@
+#pragma once
+/// @file ins_estimator.hpp
+/// What every estimator of the 21-state inertial error model offers (error_state.hpp):
+/// the extended filter (ins_filter.hpp) and the unscented one (ins_ukf.hpp). Both run the
+/// closed-loop error-state scheme: strapdown on IMU increments corrected with the estimated
+/// sensor states, a covariance brought forward at its own rate, measurement updates whose
+/// estimated error is fed back into the navigation state (x ⊞ (−δx̂), nav_state.hpp) and the
+/// sensor corrections, then reset to zero.
+/// Divergence (non-finite state or covariance, a covariance that is not positive definite,
+/// an innovation beyond its gate) throws DivergenceError with the time and the reason.
+
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "core/random.hpp"
+#include "core/time.hpp"
+#include "nav/error_state.hpp"
+#include "nav/measurement.hpp"
+#include "nav/nav_state.hpp"
+#include "nav/strapdown.hpp"
+#include "nav/unscented.hpp"
+
+namespace navmc::nav {
+
+/// A filter's run ended: the state or covariance stopped being meaningful.
+class DivergenceError : public std::runtime_error {
+ public:
+  DivergenceError(Ticks t, const std::string& reason)
+      : std::runtime_error("filter diverged at t = " + std::to_string(to_seconds(t)) + " s: " + reason),
+        t_(t), reason_(reason) {}
+  Ticks time() const noexcept { return t_; }
+  const std::string& reason() const noexcept { return reason_; }
+
+ private:
+  Ticks t_;
+  std::string reason_;
+};
+
+/// The estimator's algorithm.
+enum class EstimatorType : std::uint8_t {
+  ekf,  ///< extended: covariance by the linearized error dynamics, updates by the Jacobian H
+  ukf,  ///< unscented: sigma points on the error state through the mechanization and the measurement
+};
+const char* to_string(EstimatorType t);
+
+struct InsFilterConfig {
+  EstimatorType type = EstimatorType::ekf;
+  StrapdownConfig strapdown;
+  ProcessNoise noise;                            ///< the IMU and sensor-state models the filter assumes
+  double covariance_rate_hz = 10.0;              ///< [Hz] covariance propagation rate (a divisor of the IMU rate)
+  Vec3 init_sigma_pos_m = Vec3::Constant(5.0);   ///< [m] initial 1σ NED
+  Vec3 init_sigma_vel_mps = Vec3::Constant(0.5); ///< [m/s]
+  Vec3 init_sigma_att_rad = Vec3::Constant(1e-3);///< [rad]
+  /// An innovation whose NIS exceeds the χ²(m) quantile at 1 − this probability is a
+  /// divergence (0 disables the gate).
+  double gate_probability = 1e-9;
+  UnscentedParams unscented;                     ///< the unscented filter's sigma-point spread (ukf only)
+
+  void validate(Ticks imu_period) const;
+  /// The initial covariance: the initial σ of the navigation states, the sensor models' σ.
+  StateMat initial_covariance() const;
+};
+
+class InsEstimator {
+ public:
+  virtual ~InsEstimator() = default;
+
+  /// One IMU interval: corrects the increments, integrates, propagates the covariance when due.
+  virtual void propagate(const ImuIncrement& measured) = 0;
+  /// One update with `model` and its noise covariance R (model.dim() square). `type` and
+  /// `type_name` label the record and any divergence message.
+  virtual void update(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
+                      std::string_view type_name, InnovationRecord& out) = 0;
+  /// Brings the covariance to the current time (done automatically before updates).
+  virtual void flush_covariance() = 0;
+
+  virtual Ticks time() const = 0;
+  virtual const InsState& state() const = 0;
+  virtual const StateMat& P() const = 0;
+
+  const earth::Pva& pva() const { return state().pva; }
+  /// The error of the estimate against `truth` in the error-state coordinates: x̂ ⊟ truth.
+  StateVec error_against(const InsState& truth) const { return local(state(), truth); }
+};
+
+/// The NIS gate of every measurement dimension 1 … kMaxMeasurementDim (index m).
+class NisGate {
+ public:
+  explicit NisGate(double gate_probability);
+  double operator[](int m) const { return gate_[static_cast<std::size_t>(m)]; }
+
+ private:
+  std::array<double, kMaxMeasurementDim + 1> gate_{};
+};
+
+/// An initial estimate: truth plus errors drawn with the configured initial σ (from
+/// `stream`); the sensor states start at zero and their true values are the caller's.
+earth::Pva perturbed_initial_estimate(const earth::Pva& truth, const InsFilterConfig& cfg, RandomStream& stream);
+
+}  // namespace navmc::nav
+
+namespace navmc::nav {
+
+// Pieces both estimators share (ins_estimator.cpp).
+
+/// Throws DivergenceError (at t, "... after `where`") for a non-finite or non-positive
+/// variance or a non-finite state.
+void check_covariance_and_state(const StateMat& P, const InsState& x, Ticks t, std::string_view where);
+/// Throws ConfigError for a measurement of m rows outside [1, kMaxMeasurementDim] or an R not m × m.
+void require_measurement_dim(int m, const Eigen::Ref<const Eigen::MatrixXd>& R, std::string_view type_name);
+/// The attitude reset after feeding back δx̂: P ← G P Gᵀ on the attitude rows and columns,
+/// G = I − ½[δψ̂×] (the error after the reset is log(exp(−δψ̂) exp(δψ))).
+void reset_attitude_covariance(const StateVec& dx, StateMat& P);
+/// One IMU interval of a state and its mechanization: the measured increments corrected with
+/// the state's sensor estimates, (Δ − b·dt)/(1 + s) per axis, then the strapdown step;
+/// x.pva follows the mechanization and x.f_ib_b, x.omega_ib_b are the corrected rates.
+void mechanize(const StrapdownConfig& cfg, const ImuIncrement& measured, double dt, InsState& x,
+               StrapdownState& mech);
+
+/// The mechanization's quantities over one covariance interval, averaged for its dynamics.
+class CovarianceInterval {
+ public:
+  /// After each IMU step of the estimate x.
+  void add(const InsState& x) {
+    sum_f_ += x.f_ib_b;
+    sum_w_ += x.omega_ib_b;
+    ++steps_;
+  }
+  int steps() const { return steps_; }
+  /// The dynamics point at the interval's end: the estimate x with the interval-mean rates.
+  DynamicsPoint point(const InsState& x) const;
+  void reset() {
+    steps_ = 0;
+    sum_f_.setZero();
+    sum_w_.setZero();
+  }
+
+ private:
+  int steps_ = 0;
+  Vec3 sum_f_ = Vec3::Zero(), sum_w_ = Vec3::Zero();
+};
+
+/// After the mechanization's PVA was corrected: its epoch terms follow, and its history moves
+/// with them so the mid-interval extrapolation sees no jump.
+void follow_corrected_state(StrapdownState& mech);
+
+}  // namespace navmc::nav

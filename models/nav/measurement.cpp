@@ -1,0 +1,60 @@
+#include "nav/measurement.hpp"
+
+#include "core/attitude.hpp"
+#include "earth/earth.hpp"
+
+namespace navmc::nav {
+
+earth::Lla lever_arm_position(const earth::Pva& p, const Vec3& lever_b) {
+  const Vec3 r_e = earth::ecef_from_lla(p.pos) + earth::C_n_e(p.pos.lat, p.pos.lon) * (p.q_b_n * lever_b);
+  return earth::lla_from_ecef(r_e);
+}
+
+Vec3 lever_arm_velocity(const earth::Pva& p, const Vec3& omega_ib_b, const Vec3& lever_b) {
+  const Mat3 C = p.q_b_n.toRotationMatrix();
+  const Vec3 w_eb = omega_ib_b - C.transpose() * earth::omega_ie_n(p.pos.lat);
+  return p.v_eb_n + C * w_eb.cross(lever_b);
+}
+
+void PositionAtLeverArm::innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const {
+  nu = earth::ned_offset(lever_arm_position(x.pva, lever_b_), z_);
+}
+
+void PositionAtLeverArm::linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu,
+                                   Eigen::Ref<Eigen::MatrixXd> H) const {
+  const Mat3 C = x.pva.q_b_n.toRotationMatrix();
+  innovation(x, nu);
+  H.setZero();
+  H.block<3, 3>(0, kIdxP) = -Mat3::Identity();
+  H.block<3, 3>(0, kIdxPsi) = att::skew(C * lever_b_);
+}
+
+void VelocityAtLeverArm::innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const {
+  nu = z_n_ - lever_arm_velocity(x.pva, x.omega_ib_b, lever_b_);
+}
+
+void VelocityAtLeverArm::linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu,
+                                   Eigen::Ref<Eigen::MatrixXd> H) const {
+  const Mat3 C = x.pva.q_b_n.toRotationMatrix();
+  const Vec3 w_eb = x.omega_ib_b - C.transpose() * earth::omega_ie_n(x.pva.pos.lat);
+  innovation(x, nu);
+  H.setZero();
+  H.block<3, 3>(0, kIdxV) = -Mat3::Identity();
+  H.block<3, 3>(0, kIdxPsi) = att::skew(C * w_eb.cross(lever_b_));
+  const Mat3 ClX = C * att::skew(lever_b_);
+  H.block<3, 3>(0, kIdxBg) = -ClX;
+  H.block<3, 3>(0, kIdxSg) = -ClX * x.omega_ib_b.asDiagonal();
+}
+
+void AttitudeOfMountedUnit::innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const {
+  nu = att::rotvec_from_quat(z_ * (x.pva.q_b_n * q_m_b_).conjugate());
+}
+
+void AttitudeOfMountedUnit::linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu,
+                                      Eigen::Ref<Eigen::MatrixXd> H) const {
+  innovation(x, nu);
+  H.setZero();
+  H.block<3, 3>(0, kIdxPsi) = -Mat3::Identity();
+}
+
+}  // namespace navmc::nav

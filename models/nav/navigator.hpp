@@ -1,0 +1,59 @@
+#pragma once
+/// @file navigator.hpp
+/// A navigation system under analysis, as the run pipeline, the analysis and the results
+/// writer see it: it propagates on the increments of its IMU, updates on aiding messages
+/// (returning one innovation record per measurement it used), and reports its error state's
+/// layout, its aiding measurement types, its covariance and its error against the truth in
+/// its own error-state coordinates. The pipeline iterates the navigators a factory built
+/// (engine/navigator_factory.hpp); nothing downstream knows a filter's size or its types.
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "messages/messages.hpp"
+#include "core/state_layout.hpp"
+#include "nav/measurement.hpp"
+#include "nav/nav_state.hpp"
+
+namespace navmc::nav {
+
+/// What a navigator may be aided by.
+using AidingMessage = std::variant<GnssFix, EgiOutput>;
+
+/// What the truth says about a navigator's states (errors are taken against it).
+using NavigatorTruth = InsState;
+
+class Navigator {
+ public:
+  virtual ~Navigator() = default;
+
+  /// Its name in result files ("egi", "radar").
+  virtual const std::string& name() const = 0;
+  virtual const StateLayout& layout() const = 0;
+  virtual std::span<const MeasurementTypeInfo> measurement_types() const = 0;
+
+  /// One interval of its IMU (the measured increments).
+  virtual void propagate(const ImuIncrement& measured) = 0;
+  /// The updates one aiding message gives (none for an invalid fix); the records stay valid
+  /// until the next update. Throws ConfigError for a message of a kind it does not take.
+  virtual std::span<const InnovationRecord> update(const AidingMessage& message) = 0;
+
+  virtual Ticks time() const = 0;
+  /// The navigation solution (position, velocity, attitude and the sensor estimates).
+  virtual const InsState& solution() const = 0;
+  /// Its error-state covariance (layout().dim() square).
+  virtual Eigen::Ref<const Eigen::MatrixXd> covariance() const = 0;
+  /// Its error against the truth (layout().dim() rows): estimate ⊟ truth.
+  virtual void error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const = 0;
+
+  /// Its output as an aiding source (an EGI's navigation message): the solution with the 1σ
+  /// of its position, velocity and attitude blocks.
+  EgiOutput output() const;
+};
+
+}  // namespace navmc::nav
