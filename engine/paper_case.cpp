@@ -16,11 +16,10 @@
 #include "nav/egi_statistical.hpp"
 #include "nav/navigators.hpp"
 #include "nav/sensor_mount.hpp"
+#include "core/units.hpp"
 
 namespace navmc::engine {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr Ticks kImuPeriod = 10'000'000;  // 100 Hz
 
 }  // namespace
@@ -32,7 +31,7 @@ PaperCaseResult run_paper_case(const PaperCaseOptions& o) {
   // neither filter has states for it.
   nav::SensorMount radar;
   radar.lever_arm_b = Vec3(6.2, 0.0, 0.4);
-  radar.q_s_b = att::quat_from_euler({0.0, 3.0 * kDeg, 1.0 * kDeg});
+  radar.q_s_b = att::quat_from_euler({0.0, 3.0 * units::kDeg_rad, 1.0 * units::kDeg_rad});
   std::vector<earth::Pva> truth;
   truth.reserve(body.size());
   for (const auto& s : body) truth.push_back(nav::sensor_pva(s.pva, s.omega_nb_b, radar));

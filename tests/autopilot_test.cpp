@@ -29,12 +29,12 @@
 #include "earth/earth.hpp"
 #include "allocation_counter.hpp"  // this program counts its heap allocations
 #include "test_support.hpp"
+#include "core/units.hpp"
 
 namespace navmc::aircraft {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 
 // The acceptance at each waypoint crossing.
 constexpr double kLateralTol_m = 50.0;
@@ -67,8 +67,8 @@ void print_flight(const char* name, const FlightResult& r) {
       "[ figures  ] %s: |elevator| <= %.2f deg, |aileron| <= %.2f deg, |rudder| <= %.2f deg, throttle %.3f..%.3f, "
       "|bank| <= %.2f deg, load factor %.2f..%.2f g, |sideslip| <= %.2f deg, saturated %zu and rate-limited %zu of "
       "%zu steps\n",
-      name, u.max_abs_elevator_rad / kDeg, u.max_abs_aileron_rad / kDeg, u.max_abs_rudder_rad / kDeg, u.min_throttle,
-      u.max_throttle, u.max_abs_bank_rad / kDeg, u.min_load_factor, u.max_load_factor, u.max_abs_sideslip_rad / kDeg,
+      name, u.max_abs_elevator_rad / units::kDeg_rad, u.max_abs_aileron_rad / units::kDeg_rad, u.max_abs_rudder_rad / units::kDeg_rad, u.min_throttle,
+      u.max_throttle, u.max_abs_bank_rad / units::kDeg_rad, u.min_load_factor, u.max_load_factor, u.max_abs_sideslip_rad / units::kDeg_rad,
       u.saturated_steps, u.rate_limited_steps, u.steps);
 }
 
@@ -246,17 +246,17 @@ TEST(AutopilotStepResponse, NinetyDegreeCourseChangeIsCoordinated) {
   // coordinated: |β| < 1° throughout
   double beta_max = 0.0, hold_course_error = 0.0, worst_dh = 0.0, t_reached = -1.0;
   for (const FlightLogRow& row : r.log) beta_max = std::max(beta_max, std::fabs(row.beta_rad));
-  constexpr double kCourseTol_rad = 1.0 * kDeg, kSideslipTol_rad = 1.0 * kDeg, kHeightHoldTol_m = 10.0;
+  constexpr double kCourseTol_rad = 1.0 * units::kDeg_rad, kSideslipTol_rad = 1.0 * units::kDeg_rad, kHeightHoldTol_m = 10.0;
   for (const TruthSample& s : r.body) {
     const double t = to_seconds(s.t);
-    const double course_error = std::fabs(std::atan2(s.pva.v_eb_n.y(), s.pva.v_eb_n.x()) - 90.0 * kDeg);
+    const double course_error = std::fabs(std::atan2(s.pva.v_eb_n.y(), s.pva.v_eb_n.x()) - 90.0 * units::kDeg_rad);
     worst_dh = std::max(worst_dh, std::fabs(s.pva.pos.h - c.start.pos.h));
     if (t_reached < 0.0 && course_error < kCourseTol_rad) t_reached = t;
     if (t >= t_last) hold_course_error = std::max(hold_course_error, course_error);
   }
   std::printf("[ figures  ] 90 deg course change: course first within 1 deg of 90 deg at %.1f s, |course - 90 deg| "
               "<= %.3f deg after the last crossing, |beta| <= %.3f deg, |dh| <= %.2f m\n",
-              t_reached, hold_course_error / kDeg, beta_max / kDeg, worst_dh);
+              t_reached, hold_course_error / units::kDeg_rad, beta_max / units::kDeg_rad, worst_dh);
   for (const WaypointPass& p : r.passes) EXPECT_LT(std::fabs(p.lateral_m), kLateralTol_m) << "waypoint " << p.index;
   EXPECT_GT(t_reached, 0.0);
   EXPECT_LT(hold_course_error, kCourseTol_rad);
@@ -278,7 +278,7 @@ TEST(AutopilotConfigValidation, EachErrorNamesItsField) {
   const double nan = std::nan("");
   const Case cases[] = {
       {"autopilot.max_bank_rad", [](AutopilotConfig& a) { a.max_bank_rad = 0.0; }},
-      {"autopilot.max_bank_rad", [](AutopilotConfig& a) { a.max_bank_rad = 90.0 * kDeg; }},
+      {"autopilot.max_bank_rad", [](AutopilotConfig& a) { a.max_bank_rad = 90.0 * units::kDeg_rad; }},
       {"autopilot.max_load_factor", [](AutopilotConfig& a) { a.max_load_factor = 0.9; }},
       {"autopilot.min_load_factor", [](AutopilotConfig& a) { a.min_load_factor = 1.5; }},
       {"autopilot.max_bank_rate_rps", [](AutopilotConfig& a) { a.max_bank_rate_rps = -1.0; }},

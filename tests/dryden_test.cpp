@@ -46,11 +46,9 @@ constexpr std::uint64_t kSeed = 19801105;  // MIL-F-8785C's date, 5 Nov 1980; fi
 constexpr double kSigmas = 4.5;             // Gaussian bound for the statistical checks (file notes)
 constexpr double kIssueVarianceBound = 0.10;  // the issue's bound: sample σ² within 10 % of σ²
 constexpr double kFormulaTol = 1e-12;       // relative; a transcription check, rounding only
-constexpr double kFt = kFoot_m;
-constexpr double kKt = kKnot_mps;
 
 // The seed paper's case: 10,000 ft, moderate, V = 150 m/s (τ_u = 533.4/150 = 3.56 s).
-constexpr double kPaperH_m = 10000.0 * kFt;
+constexpr double kPaperH_m = 10000.0 * kFoot_m;
 constexpr double kPaperV_mps = 150.0;
 
 DrydenConfig moderate() {
@@ -64,40 +62,40 @@ DrydenConfig moderate() {
 TEST(DrydenScales, PaperCase10000ftModerate) {
   // Figure 7, 1e-3 row: 10.1 ft/s at 7500 ft, 8.0 at 15000 ft → 9.4 ft/s at 10000 ft.
   const Vec3 sigma = dryden_intensities_mps(moderate(), kPaperH_m);
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(sigma[i], 9.4 * kFt, kFormulaTol * 9.4 * kFt);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(sigma[i], 9.4 * kFoot_m, kFormulaTol * 9.4 * kFoot_m);
   EXPECT_NEAR(sigma[0], 2.865, 1e-3);  // [m/s] the paper's "2.9 m/s"
   const Vec3 L = dryden_scale_lengths_m(DrydenConfig::Spec::mil_f_8785c, kPaperH_m);
-  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(L[i], 1750.0 * kFt);  // 533.4 m
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(L[i], 1750.0 * kFoot_m);  // 533.4 m
   const Vec3 L1797 = dryden_scale_lengths_m(DrydenConfig::Spec::mil_hdbk_1797, kPaperH_m);
-  EXPECT_DOUBLE_EQ(L1797[0], 1750.0 * kFt);
-  EXPECT_DOUBLE_EQ(L1797[1], 875.0 * kFt);
-  EXPECT_DOUBLE_EQ(L1797[2], 875.0 * kFt);
+  EXPECT_DOUBLE_EQ(L1797[0], 1750.0 * kFoot_m);
+  EXPECT_DOUBLE_EQ(L1797[1], 875.0 * kFoot_m);
+  EXPECT_DOUBLE_EQ(L1797[2], 875.0 * kFoot_m);
   EXPECT_DOUBLE_EQ(dryden_low_altitude_weight(kPaperH_m), 0.0);
 }
 
 TEST(DrydenScales, LowAltitude500ft) {
-  const double h = 500.0 * kFt;
+  const double h = 500.0 * kFoot_m;
   // Hand values: 0.177 + 0.000823·500 = 0.5885; L_u = 500/0.5885^1.2 = 944.657 ft;
   // σ_u/σ_w = 1/0.5885^0.4 = 1.236236; σ_w = 0.1 · 30 kt = 1.54333 m/s.
   const Vec3 L = dryden_scale_lengths_m(DrydenConfig::Spec::mil_f_8785c, h);
-  EXPECT_NEAR(L[0] / kFt, 944.657, 1e-3);
-  EXPECT_NEAR(L[1] / kFt, 944.657, 1e-3);
-  EXPECT_NEAR(L[2] / kFt, 500.0, 1e-9);
+  EXPECT_NEAR(L[0] / kFoot_m, 944.657, 1e-3);
+  EXPECT_NEAR(L[1] / kFoot_m, 944.657, 1e-3);
+  EXPECT_NEAR(L[2] / kFoot_m, 500.0, 1e-9);
   const Vec3 L1797 = dryden_scale_lengths_m(DrydenConfig::Spec::mil_hdbk_1797, h);
-  EXPECT_NEAR(L1797[0] / kFt, 944.657, 1e-3);
-  EXPECT_NEAR(L1797[1] / kFt, 944.657 / 2.0, 1e-3);
-  EXPECT_NEAR(L1797[2] / kFt, 250.0, 1e-9);
+  EXPECT_NEAR(L1797[0] / kFoot_m, 944.657, 1e-3);
+  EXPECT_NEAR(L1797[1] / kFoot_m, 944.657 / 2.0, 1e-3);
+  EXPECT_NEAR(L1797[2] / kFoot_m, 250.0, 1e-9);
   const Vec3 s = dryden_intensities_mps(moderate(), h);
-  EXPECT_NEAR(s[2], 0.1 * 30.0 * kKt, kFormulaTol);
-  EXPECT_NEAR(s[0], 1.236236 * 0.1 * 30.0 * kKt, 1e-6);
+  EXPECT_NEAR(s[2], 0.1 * 30.0 * kKnot_mps, kFormulaTol);
+  EXPECT_NEAR(s[0], 1.236236 * 0.1 * 30.0 * kKnot_mps, 1e-6);
   EXPECT_DOUBLE_EQ(s[0], s[1]);
   EXPECT_DOUBLE_EQ(dryden_low_altitude_weight(h), 1.0);
   // W20 by level: light 15 kt, severe 45 kt.
   DrydenConfig c = moderate();
   c.level = DrydenConfig::Level::light;
-  EXPECT_NEAR(dryden_intensities_mps(c, h)[2], 1.5 * kKt, kFormulaTol);
+  EXPECT_NEAR(dryden_intensities_mps(c, h)[2], 1.5 * kKnot_mps, kFormulaTol);
   c.level = DrydenConfig::Level::severe;
-  EXPECT_NEAR(dryden_intensities_mps(c, h)[2], 4.5 * kKt, kFormulaTol);
+  EXPECT_NEAR(dryden_intensities_mps(c, h)[2], 4.5 * kKnot_mps, kFormulaTol);
   c.wind_20ft_override_mps = 10.0;
   EXPECT_NEAR(dryden_intensities_mps(c, h)[2], 1.0, kFormulaTol);
 }
@@ -106,12 +104,12 @@ TEST(DrydenScales, Blend1500ft) {
   // Halfway between the low-altitude values at 1000 ft (L = 1000 ft, σ = 0.1 W20 = 3 kt =
   // 5.06343 ft/s) and the high-altitude ones at 2000 ft (L = 1750 ft, σ = Figure 7 between
   // 9.6 at 1750 ft and 10.6 at 3750 ft: 9.725 ft/s).
-  const double h = 1500.0 * kFt;
+  const double h = 1500.0 * kFoot_m;
   const Vec3 L = dryden_scale_lengths_m(DrydenConfig::Spec::mil_f_8785c, h);
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(L[i] / kFt, 1375.0, 1e-6);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(L[i] / kFoot_m, 1375.0, 1e-6);
   const Vec3 s = dryden_intensities_mps(moderate(), h);
-  const double expected_fps = 0.5 * (3.0 * kKt / kFt + 9.725);  // 7.39421 ft/s
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(s[i] / kFt, expected_fps, 1e-6);
+  const double expected_fps = 0.5 * (3.0 * kKnot_mps / kFoot_m + 9.725);  // 7.39421 ft/s
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(s[i] / kFoot_m, expected_fps, 1e-6);
   EXPECT_DOUBLE_EQ(dryden_low_altitude_weight(h), 0.5);
 }
 
@@ -119,12 +117,12 @@ TEST(DrydenScales, ContinuousAtTheRegimeEdges) {
   constexpr double kEdgeTol = 1e-6;  // relative change across ±1e-6 ft of an edge (slopes are O(1) per ft)
   for (double edge_ft : {1000.0, 2000.0}) {
     for (auto spec : {DrydenConfig::Spec::mil_f_8785c, DrydenConfig::Spec::mil_hdbk_1797}) {
-      const Vec3 below = dryden_scale_lengths_m(spec, (edge_ft - 1e-6) * kFt);
-      const Vec3 above = dryden_scale_lengths_m(spec, (edge_ft + 1e-6) * kFt);
+      const Vec3 below = dryden_scale_lengths_m(spec, (edge_ft - 1e-6) * kFoot_m);
+      const Vec3 above = dryden_scale_lengths_m(spec, (edge_ft + 1e-6) * kFoot_m);
       EXPECT_LT(((below - above).array() / below.array()).abs().maxCoeff(), kEdgeTol) << edge_ft;
     }
-    const Vec3 below = dryden_intensities_mps(moderate(), (edge_ft - 1e-6) * kFt);
-    const Vec3 above = dryden_intensities_mps(moderate(), (edge_ft + 1e-6) * kFt);
+    const Vec3 below = dryden_intensities_mps(moderate(), (edge_ft - 1e-6) * kFoot_m);
+    const Vec3 above = dryden_intensities_mps(moderate(), (edge_ft + 1e-6) * kFoot_m);
     EXPECT_LT(((below - above).array() / below.array()).abs().maxCoeff(), kEdgeTol) << edge_ft;
   }
 }
@@ -132,19 +130,19 @@ TEST(DrydenScales, ContinuousAtTheRegimeEdges) {
 TEST(DrydenScales, TableEdgesAndGroundClip) {
   using L = DrydenConfig::Level;
   // Figure 7 is held outside 500–80000 ft.
-  EXPECT_DOUBLE_EQ(dryden_figure7_sigma_mps(L::moderate, 100.0 * kFt), 8.6 * kFt);
-  EXPECT_DOUBLE_EQ(dryden_figure7_sigma_mps(L::severe, 80000.0 * kFt), 5.1 * kFt);
-  EXPECT_DOUBLE_EQ(dryden_figure7_sigma_mps(L::severe, 120000.0 * kFt), 5.1 * kFt);
-  EXPECT_DOUBLE_EQ(dryden_figure7_sigma_mps(L::moderate, 90000.0 * kFt), 0.0);
-  EXPECT_DOUBLE_EQ(dryden_figure7_sigma_mps(L::light, 40000.0 * kFt), 0.2 * kFt);  // 0.4 → 0 over 35–45 kft
-  EXPECT_DOUBLE_EQ(dryden_figure7_sigma_mps(L::off, 10000.0 * kFt), 0.0);
-  EXPECT_EQ(dryden_intensities_mps(moderate(), 90000.0 * kFt), Vec3::Zero());
+  EXPECT_DOUBLE_EQ(dryden_figure7_sigma_mps(L::moderate, 100.0 * kFoot_m), 8.6 * kFoot_m);
+  EXPECT_DOUBLE_EQ(dryden_figure7_sigma_mps(L::severe, 80000.0 * kFoot_m), 5.1 * kFoot_m);
+  EXPECT_DOUBLE_EQ(dryden_figure7_sigma_mps(L::severe, 120000.0 * kFoot_m), 5.1 * kFoot_m);
+  EXPECT_DOUBLE_EQ(dryden_figure7_sigma_mps(L::moderate, 90000.0 * kFoot_m), 0.0);
+  EXPECT_DOUBLE_EQ(dryden_figure7_sigma_mps(L::light, 40000.0 * kFoot_m), 0.2 * kFoot_m);  // 0.4 → 0 over 35–45 kft
+  EXPECT_DOUBLE_EQ(dryden_figure7_sigma_mps(L::off, 10000.0 * kFoot_m), 0.0);
+  EXPECT_EQ(dryden_intensities_mps(moderate(), 90000.0 * kFoot_m), Vec3::Zero());
   // Below 10 ft (and below the ground) the low-altitude model is evaluated at 10 ft.
-  const Vec3 L10 = dryden_scale_lengths_m(DrydenConfig::Spec::mil_f_8785c, 10.0 * kFt);
-  EXPECT_NEAR(L10[2], 10.0 * kFt, 1e-12);
+  const Vec3 L10 = dryden_scale_lengths_m(DrydenConfig::Spec::mil_f_8785c, 10.0 * kFoot_m);
+  EXPECT_NEAR(L10[2], 10.0 * kFoot_m, 1e-12);
   EXPECT_EQ(dryden_scale_lengths_m(DrydenConfig::Spec::mil_f_8785c, 0.0), L10);
   EXPECT_EQ(dryden_scale_lengths_m(DrydenConfig::Spec::mil_f_8785c, -5.0), L10);
-  EXPECT_EQ(dryden_intensities_mps(moderate(), -5.0), dryden_intensities_mps(moderate(), 10.0 * kFt));
+  EXPECT_EQ(dryden_intensities_mps(moderate(), -5.0), dryden_intensities_mps(moderate(), 10.0 * kFoot_m));
   // Level off is zero everywhere, overrides replace the spec's σ.
   EXPECT_EQ(dryden_intensities_mps(DrydenConfig{}, 500.0), Vec3::Zero());
   DrydenConfig c = moderate();
@@ -156,8 +154,8 @@ TEST(DrydenScales, TableEdgesAndGroundClip) {
 TEST(DrydenScales, BothSpecsGiveTheSameFilters) {
   // 1797 halves L_v, L_w and its filters use 2L_v, 2L_w: the filters are identical.
   for (double h_ft : {0.0, 10.0, 300.0, 999.0, 1000.0, 1234.5, 1999.0, 2000.0, 10000.0, 60000.0}) {
-    EXPECT_EQ(dryden_filter_lengths_m(DrydenConfig::Spec::mil_f_8785c, h_ft * kFt),
-              dryden_filter_lengths_m(DrydenConfig::Spec::mil_hdbk_1797, h_ft * kFt))
+    EXPECT_EQ(dryden_filter_lengths_m(DrydenConfig::Spec::mil_f_8785c, h_ft * kFoot_m),
+              dryden_filter_lengths_m(DrydenConfig::Spec::mil_hdbk_1797, h_ft * kFoot_m))
         << h_ft;
   }
 }
@@ -290,7 +288,7 @@ TEST(DrydenVariance, PaperCaseLongRun) {
 
 TEST(DrydenVariance, LowAltitude500ft) {
   // L_u = 288 m, L_w = 152 m at V = 70 m/s: τ_u = 4.1 s, τ_w = 2.2 s; T = 2^20 · 0.02 s ≈ 5100 τ_u.
-  const VarianceCase c{"500 ft", 70.0, 500.0 * kFt, 0.02, 1LL << 20};
+  const VarianceCase c{"500 ft", 70.0, 500.0 * kFoot_m, 0.02, 1LL << 20};
   check_variances(c, generate(moderate(), c.V_mps, c.h_m, c.dt_s, c.n, false));
 }
 

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "earth/wgs84.hpp"
+#include "core/units.hpp"
 
 namespace {
 
@@ -31,7 +32,6 @@ namespace earth = navmc::earth;
 namespace wgs84 = navmc::wgs84;
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;  // [rad/deg]
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Tolerances.
@@ -60,7 +60,7 @@ constexpr double kGnssOrbitHeight_m = 20'200e3;  // GPS orbit height above the e
 
 struct Point {
   double lat_deg, lon_deg, h_m;
-  Lla lla() const { return {lat_deg * kDeg, lon_deg * kDeg, h_m}; }
+  Lla lla() const { return {lat_deg * navmc::units::kDeg_rad, lon_deg * navmc::units::kDeg_rad, h_m}; }
 };
 
 /// 1000 random points (lat, lon uniform in degrees, h uniform in [-500 m, 30 km]), then
@@ -136,7 +136,7 @@ TEST(LlaFromEcef, MatchesGeographicLib) {
     double X, Y, Z, lat, lon, h;
     geocentric().Forward(p.lat_deg, p.lon_deg, p.h_m, X, Y, Z);
     geocentric().Reverse(X, Y, Z, lat, lon, h);
-    const Lla ref{lat * kDeg, lon * kDeg, h};
+    const Lla ref{lat * navmc::units::kDeg_rad, lon * navmc::units::kDeg_rad, h};
     const double err = lla_difference_m(ref, earth::lla_from_ecef(Vec3(X, Y, Z))).norm();
     EXPECT_LT(err, kPositionTol_m) << p.lat_deg << ", " << p.lon_deg << ", " << p.h_m;
     worst = std::max(worst, err);
@@ -220,7 +220,7 @@ TEST(GravityN, MatchesGeographicLibNormalGravity) {
   for (const Point& p : test_points(false)) {
     double gammay, gammaz;  // northward, upward
     ng.Gravity(p.lat_deg, p.h_m, gammay, gammaz);
-    const Vec3 g = earth::gravity_n(p.lat_deg * kDeg, p.h_m);
+    const Vec3 g = earth::gravity_n(p.lat_deg * navmc::units::kDeg_rad, p.h_m);
     EXPECT_EQ(g.y(), 0.0);
     EXPECT_LT(std::abs(g.x() - gammay), kGravityTol_mps2) << p.lat_deg << ", " << p.h_m;
     EXPECT_LT(std::abs(g.z() + gammaz), kGravityTol_mps2) << p.lat_deg << ", " << p.h_m;
@@ -240,7 +240,7 @@ TEST(GravityN, GnssOrbitHeightMatchesGeographicLib) {
   for (double lat_deg : {-90.0, -60.0, -10.0, 0.0, 35.0, 80.0, 90.0}) {
     double gammay, gammaz;
     ng.Gravity(lat_deg, kGnssOrbitHeight_m, gammay, gammaz);
-    const Vec3 g = earth::gravity_n(lat_deg * kDeg, kGnssOrbitHeight_m);
+    const Vec3 g = earth::gravity_n(lat_deg * navmc::units::kDeg_rad, kGnssOrbitHeight_m);
     worst = std::max({worst, std::abs(g.x() - gammay), std::abs(g.z() + gammaz)});
   }
   print_max("gravity_n vs NormalGravity at 20,200 km", worst, "m/s^2");
@@ -259,7 +259,7 @@ TEST(GravityN, SomiglianaValuesAtEquatorAndPole) {
 
 TEST(GravityN, NorthComponentZeroOnEllipsoidAndGrowsWithHeight) {
   // GIVEN 45 deg north, where sin 2L = 1
-  const double lat = 45.0 * kDeg;
+  const double lat = 45.0 * navmc::units::kDeg_rad;
   // THEN g_N = 0 on the ellipsoid and ~ -8e-9 * h sin 2L [m/s^2] above it (header)
   EXPECT_NEAR(earth::gravity_n(lat, 0.0).x(), 0.0, kGravityClaimTol_mps2);
   const double gN_10km = earth::gravity_n(lat, 10e3).x();
@@ -291,8 +291,8 @@ TEST(Radii, MatchGeographicLibEllipsoid) {
   const GeographicLib::Ellipsoid& ell = GeographicLib::Ellipsoid::WGS84();
   double worst = 0.0;
   for (const Point& p : test_points(false)) {
-    const earth::Radii r = earth::radii(p.lat_deg * kDeg);
-    const earth::Radii rs = earth::radii_from_sin(std::sin(p.lat_deg * kDeg));
+    const earth::Radii r = earth::radii(p.lat_deg * navmc::units::kDeg_rad);
+    const earth::Radii rs = earth::radii_from_sin(std::sin(p.lat_deg * navmc::units::kDeg_rad));
     const double eN = std::abs(r.meridian - ell.MeridionalCurvatureRadius(p.lat_deg));
     const double eE = std::abs(r.transverse - ell.TransverseCurvatureRadius(p.lat_deg));
     EXPECT_LT(eN, kRadiusTol_m) << p.lat_deg;
@@ -306,7 +306,7 @@ TEST(Radii, MatchGeographicLibEllipsoid) {
 
 TEST(Radii, MatchNumericalDerivativeOfGeocentricPosition) {
   // |dr/dlat| = R_N + h and |dr/dlon| = (R_E + h) cos(lat), with r from GeographicLib.
-  const double d_rad = 1e-5, d_deg = d_rad / kDeg;
+  const double d_rad = 1e-5, d_deg = d_rad / navmc::units::kDeg_rad;
   std::mt19937_64 rng(kSeedProperties);
   std::uniform_real_distribution<double> lat(-89.0, 89.0), lon(-180.0, 180.0), h(-500.0, 30e3);
   double worst = 0.0;
@@ -319,9 +319,9 @@ TEST(Radii, MatchNumericalDerivativeOfGeocentricPosition) {
     };
     const double dN = (pos(la + d_deg, lo) - pos(la - d_deg, lo)).norm() / (2.0 * d_rad);
     const double dE = (pos(la, lo + d_deg) - pos(la, lo - d_deg)).norm() / (2.0 * d_rad);
-    const earth::Radii r = earth::radii(la * kDeg);
+    const earth::Radii r = earth::radii(la * navmc::units::kDeg_rad);
     const double eN = std::abs(dN - (r.meridian + hh));
-    const double eE = std::abs(dE - (r.transverse + hh) * std::cos(la * kDeg));
+    const double eE = std::abs(dE - (r.transverse + hh) * std::cos(la * navmc::units::kDeg_rad));
     EXPECT_LT(eN, kRadiusNumDiffTol_m) << la;
     EXPECT_LT(eE, kRadiusNumDiffTol_m) << la;
     worst = std::max({worst, eN, eE});
@@ -345,14 +345,14 @@ TEST(OmegaIeN, IsEarthAxisResolvedInNed) {
               kRateRelTol * wgs84::kOmegaIE_rps);
   }
   // Northern hemisphere: the Earth's rotation points north and up (negative down).
-  const Vec3 w45 = earth::omega_ie_n(45.0 * kDeg);
+  const Vec3 w45 = earth::omega_ie_n(45.0 * navmc::units::kDeg_rad);
   EXPECT_GT(w45.x(), 0.0);
   EXPECT_LT(w45.z(), 0.0);
 }
 
 TEST(OmegaEnN, MatchesDefinitionForNorthEastAndDownVelocity) {
   std::mt19937_64 rng(kSeedProperties);
-  std::uniform_real_distribution<double> lat(-85.0 * kDeg, 85.0 * kDeg), h(-500.0, 30e3),
+  std::uniform_real_distribution<double> lat(-85.0 * navmc::units::kDeg_rad, 85.0 * navmc::units::kDeg_rad), h(-500.0, 30e3),
       speed(-300.0, 300.0);
   for (int i = 0; i < 200; ++i) {
     const Lla p{lat(rng), 0.3, h(rng)};
@@ -374,7 +374,7 @@ TEST(OmegaEnN, RotatesNedFrameLikeAMovingPoint) {
   // GIVEN a point moving at v_n over the ellipsoid: Ldot = v_N/(R_N+h),
   //   lon_dot = v_E/((R_E+h) cos L), hdot = -v_D (textbook radii)
   std::mt19937_64 rng(kSeedProperties);
-  std::uniform_real_distribution<double> lat(-80.0 * kDeg, 80.0 * kDeg), lon(-kPi, kPi),
+  std::uniform_real_distribution<double> lat(-80.0 * navmc::units::kDeg_rad, 80.0 * navmc::units::kDeg_rad), lon(-kPi, kPi),
       h(-500.0, 30e3), vel(-300.0, 300.0);
   for (int i = 0; i < 100; ++i) {
     const Lla p0{lat(rng), lon(rng), h(rng)};
@@ -403,7 +403,7 @@ TEST(OmegaEnN, RotatesNedFrameLikeAMovingPoint) {
 
 TEST(CNE, OrthonormalWithNorthEastDownColumns) {
   for (const Point& p : test_points(false)) {
-    const double L = p.lat_deg * kDeg, l = p.lon_deg * kDeg;
+    const double L = p.lat_deg * navmc::units::kDeg_rad, l = p.lon_deg * navmc::units::kDeg_rad;
     const Mat3 C = earth::C_n_e(L, l);
     EXPECT_LT((C.transpose() * C - Mat3::Identity()).norm(), kUnitVecTol);
     EXPECT_NEAR(C.determinant(), 1.0, kUnitVecTol);
@@ -433,7 +433,7 @@ TEST(CNE, OrthonormalWithNorthEastDownColumns) {
 TEST(CNE, DownIsNormalToTheEllipsoid) {
   // The outward normal of x^2/a^2 + y^2/a^2 + z^2/b^2 = 1 is (x/a^2, y/a^2, z/b^2).
   for (const Point& p : test_points(false)) {
-    const Lla on{p.lat_deg * kDeg, p.lon_deg * kDeg, 0.0};
+    const Lla on{p.lat_deg * navmc::units::kDeg_rad, p.lon_deg * navmc::units::kDeg_rad, 0.0};
     const Vec3 r = earth::ecef_from_lla(on);
     const Vec3 grad = Vec3(r.x() / (wgs84::kA_m * wgs84::kA_m), r.y() / (wgs84::kA_m * wgs84::kA_m),
                            r.z() / (wgs84::kB_m * wgs84::kB_m))
@@ -457,7 +457,7 @@ TEST(NedVector, RoundTripThroughEcef) {
 TEST(NedOffset, UnitStepsAwayFromPole) {
   // GIVEN points with |lat| <= 80 deg and 1 m steps north, east and down via lla_plus_ned
   std::mt19937_64 rng(kSeedProperties);
-  std::uniform_real_distribution<double> lat(-80.0 * kDeg, 80.0 * kDeg), lon(-kPi, kPi),
+  std::uniform_real_distribution<double> lat(-80.0 * navmc::units::kDeg_rad, 80.0 * navmc::units::kDeg_rad), lon(-kPi, kPi),
       h(-500.0, 30e3);
   double worst = 0.0;
   for (int i = 0; i < 500; ++i) {
@@ -468,7 +468,7 @@ TEST(NedOffset, UnitStepsAwayFromPole) {
       const Vec3 got = earth::ned_offset(p, earth::lla_plus_ned(p, step));
       // THEN it is the step, up to the curvature sag d^2/(2 R) <= 5e-7 m
       const double err = (got - step).norm();
-      EXPECT_LT(err, kUnitStepTol_m) << "lat " << p.lat / kDeg << " axis " << k;
+      EXPECT_LT(err, kUnitStepTol_m) << "lat " << p.lat / navmc::units::kDeg_rad << " axis " << k;
       worst = std::max(worst, err);
     }
   }
@@ -480,7 +480,7 @@ TEST(NedOffset, NearPoleEastStepFollowsTheParallel) {
   // GIVEN a point 1.1 km .. 1.1 m from the pole, and a 1 m east step (lla_plus_ned moves
   // along the parallel circle of radius rho = (R_E + h) cos L by dlon = 1 m / rho)
   for (double lat_deg : {89.99, 89.9999, -89.999}) {
-    const Lla p{lat_deg * kDeg, 0.7, 250.0};
+    const Lla p{lat_deg * navmc::units::kDeg_rad, 0.7, 250.0};
     const double L = p.lat;
     const double rho = (transverse_radius(L) + p.h) * std::cos(L);
     const double dlon = 1.0 / rho;
@@ -496,7 +496,7 @@ TEST(NedOffset, NearPoleEastStepFollowsTheParallel) {
 
 TEST(NedFromLlaDelta, MatchesCurvilinearDefinition) {
   std::mt19937_64 rng(kSeedProperties);
-  std::uniform_real_distribution<double> lat(-85.0 * kDeg, 85.0 * kDeg), h(-500.0, 30e3),
+  std::uniform_real_distribution<double> lat(-85.0 * navmc::units::kDeg_rad, 85.0 * navmc::units::kDeg_rad), h(-500.0, 30e3),
       d(-1e-5, 1e-5);
   for (int i = 0; i < 200; ++i) {
     const Lla p{lat(rng), 2.0, h(rng)};
@@ -510,7 +510,7 @@ TEST(NedFromLlaDelta, MatchesCurvilinearDefinition) {
 TEST(NedFromLlaDelta, InverseOfLlaPlusNed) {
   // GIVEN offsets up to 100 m at |lat| <= 85 deg
   std::mt19937_64 rng(kSeedProperties);
-  std::uniform_real_distribution<double> lat(-85.0 * kDeg, 85.0 * kDeg), lon(-kPi, kPi),
+  std::uniform_real_distribution<double> lat(-85.0 * navmc::units::kDeg_rad, 85.0 * navmc::units::kDeg_rad), lon(-kPi, kPi),
       h(-500.0, 30e3), u(-100.0, 100.0);
   double worst = 0.0;
   for (int i = 0; i < 1000; ++i) {

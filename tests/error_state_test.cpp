@@ -14,11 +14,10 @@
 #include "nav/error_state.hpp"
 #include "nav/ins_filter.hpp"
 #include "nav/strapdown.hpp"
+#include "core/units.hpp"
 
 namespace navmc::nav {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 /// Truth and estimate of everything the 21 states describe (nav_state.hpp), with the
 /// filter's ⊞ (retract) and ⊟ (local): estimate = truth ⊞ error.
@@ -34,9 +33,9 @@ struct Scenario {
 
 Scenario scenario() {
   Scenario s;
-  s.truth.pva.pos = {37.0 * kDeg, 127.0 * kDeg, 3000.0};
+  s.truth.pva.pos = {37.0 * units::kDeg_rad, 127.0 * units::kDeg_rad, 3000.0};
   s.truth.pva.v_eb_n = Vec3(180.0, 60.0, -5.0);
-  s.truth.pva.q_b_n = att::quat_from_euler({30.0 * kDeg, 5.0 * kDeg, 20.0 * kDeg});
+  s.truth.pva.q_b_n = att::quat_from_euler({30.0 * units::kDeg_rad, 5.0 * units::kDeg_rad, 20.0 * units::kDeg_rad});
   s.truth.b_a = Vec3(2e-3, -1e-3, 3e-3);
   s.truth.b_g = Vec3(5e-6, -3e-6, 4e-6);
   s.truth.s_a = Vec3(3e-4, -2e-4, 5e-4);
@@ -257,7 +256,7 @@ TEST(MeasurementJacobian, VelocityThroughTheLeverArmWithRotation) {
 
 TEST(MeasurementJacobian, AttitudeThroughTheMounting) {
   const Scenario sc = scenario();
-  const Quat q_m_b = att::quat_from_euler({0.5 * kDeg, -1.0 * kDeg, 180.0 * kDeg});  // mounted backwards
+  const Quat q_m_b = att::quat_from_euler({0.5 * units::kDeg_rad, -1.0 * units::kDeg_rad, 180.0 * units::kDeg_rad});  // mounted backwards
   const Quat z = sc.truth.pva.q_b_n * q_m_b;
   const AttitudeOfMountedUnit model(q_m_b, z);
   const auto nu_of = [&](const FullState& est) { return nu_at(model, est); };

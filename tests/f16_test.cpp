@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "core/units.hpp"
 #include "aircraft/f16_data.hpp"
 #include "aircraft/f16_model.hpp"
 #include "aircraft/f16_trim.hpp"
@@ -38,7 +39,7 @@ namespace f16 = navmc::aircraft::f16;
 namespace data = navmc::aircraft::f16::data;
 namespace book = navmc::aircraft::f16::book;
 using f16::kDegPerRad;
-using f16::kFt_m;
+using navmc::units::kFoot_m;
 using navmc::Vec3;
 
 constexpr double kRad = 1.0 / kDegPerRad;  // [rad] one degree
@@ -235,15 +236,15 @@ TEST(F16Atmosphere, AdcFormulas) {
 
 /// The book's check-case state and controls (Table 3.5-2), in SI.
 f16::State check_state() {
-  return {500.0 * kFt_m, 0.5, -0.2, -1.0, 1.0, -1.0, 0.7, -0.8, 0.9, 1000.0 * kFt_m, 900.0 * kFt_m,
-          10000.0 * kFt_m, 90.0};
+  return {500.0 * navmc::units::kFoot_m, 0.5, -0.2, -1.0, 1.0, -1.0, 0.7, -0.8, 0.9, 1000.0 * navmc::units::kFoot_m, 900.0 * navmc::units::kFoot_m,
+          10000.0 * navmc::units::kFoot_m, 90.0};
 }
 f16::Controls check_controls() { return {0.9, 20.0 * kRad, -15.0 * kRad, -20.0 * kRad}; }
 
 /// The derivative in the book's units (ft/s^2 for V_T, ft/s for north, east, h; rad/s, rad/s^2, %/s).
 std::array<double, 13> to_book_units(const f16::State& xd) {
-  return {xd.vt_mps / kFt_m, xd.alpha_rad, xd.beta_rad, xd.phi_rad, xd.theta_rad, xd.psi_rad,
-          xd.p_rps, xd.q_rps, xd.r_rps, xd.north_m / kFt_m, xd.east_m / kFt_m, xd.h_m / kFt_m, xd.power_pct};
+  return {xd.vt_mps / navmc::units::kFoot_m, xd.alpha_rad, xd.beta_rad, xd.phi_rad, xd.theta_rad, xd.psi_rad,
+          xd.p_rps, xd.q_rps, xd.r_rps, xd.north_m / navmc::units::kFoot_m, xd.east_m / navmc::units::kFoot_m, xd.h_m / navmc::units::kFoot_m, xd.power_pct};
 }
 
 TEST(F16Model, StevensLewisCheckCaseTable352) {
@@ -305,7 +306,7 @@ TEST(F16Model, NavigationAndForceEquationsMatchKinematics) {
   EXPECT_NEAR(-xd.theta_rad * sph + xd.psi_rad * cth * cph, x.r_rps, kRateTol_rps);
   // and the wind-axis rates follow from dv_b/dt = f_b + C_n_b g_n - omega x v_b with the
   // model's specific force f_b (what an accelerometer at the CG senses)
-  const Vec3 g_n(0.0, 0.0, data::kG0_ftps2 * kFt_m);
+  const Vec3 g_n(0.0, 0.0, data::kG0_ftps2 * navmc::units::kFoot_m);
   const Vec3 omega(x.p_rps, x.q_rps, x.r_rps);
   const Vec3 vdot_b = d.f_b_mps2 + cbn.transpose() * g_n - omega.cross(v_b);
   const double vt_dot = v_b.dot(vdot_b) / x.vt_mps;
@@ -317,8 +318,8 @@ TEST(F16Model, NavigationAndForceEquationsMatchKinematics) {
   EXPECT_NEAR(xd.alpha_rad, alpha_dot, kAccTol);
   EXPECT_NEAR(xd.beta_rad, beta_dot, kAccTol);
   // and the load factors are the specific force in g0
-  EXPECT_NEAR(d.an_g, -d.f_b_mps2.z() / (data::kG0_ftps2 * kFt_m), 1e-12);
-  EXPECT_NEAR(d.ay_g, d.f_b_mps2.y() / (data::kG0_ftps2 * kFt_m), 1e-12);
+  EXPECT_NEAR(d.an_g, -d.f_b_mps2.z() / (data::kG0_ftps2 * navmc::units::kFoot_m), 1e-12);
+  EXPECT_NEAR(d.ay_g, d.f_b_mps2.y() / (data::kG0_ftps2 * navmc::units::kFoot_m), 1e-12);
 }
 
 TEST(F16Model, ParamsValidateNamesTheField) {
@@ -337,7 +338,7 @@ TEST(F16Model, ParamsValidateNamesTheField) {
 
 f16::TrimRequest request_502(double xcg, double turn_rate_rps) {
   f16::TrimRequest r;
-  r.vt_mps = 502.0 * kFt_m;
+  r.vt_mps = 502.0 * navmc::units::kFoot_m;
   r.h_m = 0.0;
   r.xcg = xcg;
   r.turn_rate_rps = turn_rate_rps;
@@ -397,7 +398,7 @@ void expect_coordinated(const f16::TrimResult& t, double turn_rate_rps) {
   // the body-y component of the gravity + centripetal resultant.
   const Vec3 omega(t.x.p_rps, t.x.q_rps, t.x.r_rps);
   const navmc::Mat3 cbn = c_b_n(t.x.phi_rad, t.x.theta_rad, t.x.psi_rad);
-  const Vec3 g_n(0.0, 0.0, data::kG0_ftps2 * kFt_m);
+  const Vec3 g_n(0.0, 0.0, data::kG0_ftps2 * navmc::units::kFoot_m);
   const Vec3 f_b = omega.cross(t.xdot.v_b_mps) - cbn.transpose() * g_n;
   constexpr double kSpecificForceTol_mps2 = 1e-9;  // the equilibrium tolerance times V ~ 150 m/s
   EXPECT_LT((f_b - t.xdot.f_b_mps2).norm(), kSpecificForceTol_mps2) << "steady: v_b_dot = 0";
@@ -490,7 +491,7 @@ TEST(F16Trim, WingsLevelSpeedSweepTable362) {
   };
   for (const Row& r : rows) {
     f16::TrimRequest req = request_502(0.35, 0.0);
-    req.vt_mps = r.vt_ftps * kFt_m;
+    req.vt_mps = r.vt_ftps * navmc::units::kFoot_m;
     const f16::TrimResult t = f16::trim(req);
     EXPECT_NEAR(t.u.throttle, r.throttle, tol(r.throttle, decimals(r.throttle))) << r.vt_ftps;
     EXPECT_NEAR(t.x.alpha_rad * kDegPerRad, r.alpha_deg, tol(r.alpha_deg, decimals(r.alpha_deg))) << r.vt_ftps;
@@ -503,7 +504,7 @@ TEST(F16Trim, WingsLevelSpeedSweepTable362) {
 TEST(F16Trim, UntrimmableRequestsThrowTrimError) {
   // 80 ft/s at sea level: qbar S = 2300 lbf cannot carry 20 500 lbf at any alpha
   f16::TrimRequest slow = request_502(0.35, 0.0);
-  slow.vt_mps = 80.0 * kFt_m;
+  slow.vt_mps = 80.0 * navmc::units::kFoot_m;
   try {
     f16::trim(slow);
     FAIL() << "80 ft/s trimmed";
@@ -515,7 +516,7 @@ TEST(F16Trim, UntrimmableRequestsThrowTrimError) {
   }
   // 3000 ft/s (Mach 2.7) at sea level: drag exceeds full (extrapolated) afterburner thrust
   f16::TrimRequest fast = request_502(0.35, 0.0);
-  fast.vt_mps = 3000.0 * kFt_m;
+  fast.vt_mps = 3000.0 * navmc::units::kFoot_m;
   try {
     f16::trim(fast);
     FAIL() << "3000 ft/s trimmed";

@@ -46,11 +46,10 @@
 #include "nav/ins_filter.hpp"
 #include "nav/navigators.hpp"
 #include "nav/sensor_mount.hpp"
+#include "core/units.hpp"
 
 namespace navmc {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr Ticks kImuPeriod = 10'000'000;  // 100 Hz
 constexpr double kDt = 0.01;
 constexpr int kRuns = 100;
@@ -68,7 +67,7 @@ constexpr double kNeesBound = 0.999;  // two-sided probability of the asserted A
 aircraft::KinematicTrajectoryConfig manoeuvring_300s() {
   using aircraft::HeadingManeuver;
   aircraft::KinematicTrajectoryConfig c;
-  c.start.pos = {37.5 * kDeg, 127.0 * kDeg, 3000.0};
+  c.start.pos = {37.5 * units::kDeg_rad, 127.0 * units::kDeg_rad, 3000.0};
   c.start.heading_rad = 0.0;
   c.start.speed_mps = 200.0;
   aircraft::Leg l;
@@ -77,20 +76,20 @@ aircraft::KinematicTrajectoryConfig manoeuvring_300s() {
   c.legs.push_back(l);
   l = {};
   l.heading = HeadingManeuver::turn;
-  l.heading_change_rad = 90.0 * kDeg;
-  l.turn_rate_rps = 3.0 * kDeg;
+  l.heading_change_rad = 90.0 * units::kDeg_rad;
+  l.turn_rate_rps = 3.0 * units::kDeg_rad;
   l.duration_s = 35.0;
   c.legs.push_back(l);
   l = {};
   l.duration_s = 40.0;
-  l.gamma_rad = 5.0 * kDeg;
+  l.gamma_rad = 5.0 * units::kDeg_rad;
   l.gamma_ramp_s = 5.0;
   l.speed_mps = 230.0;
   l.speed_ramp_s = 20.0;
   c.legs.push_back(l);
   l = {};
   l.heading = HeadingManeuver::weave;
-  l.weave_amplitude_rad = 15.0 * kDeg;
+  l.weave_amplitude_rad = 15.0 * units::kDeg_rad;
   l.weave_period_s = 40.0;
   l.duration_s = 80.0;
   l.gamma_rad = 0.0;
@@ -98,8 +97,8 @@ aircraft::KinematicTrajectoryConfig manoeuvring_300s() {
   c.legs.push_back(l);
   l = {};
   l.heading = HeadingManeuver::turn;
-  l.heading_change_rad = -180.0 * kDeg;
-  l.turn_rate_rps = 4.0 * kDeg;
+  l.heading_change_rad = -180.0 * units::kDeg_rad;
+  l.turn_rate_rps = 4.0 * units::kDeg_rad;
   l.duration_s = 50.0;
   l.speed_mps = 200.0;
   l.speed_ramp_s = 20.0;
@@ -132,10 +131,10 @@ struct MatchedImu {
 MatchedImu matched_imu(double arw_dph_rt, double vrw_mps_rth, double gyro_bias_dph, double accel_bias_mg,
                        double sf_ppm) {
   MatchedImu m;
-  m.truth.gyro.noise_density = arw_dph_rt * kDeg / 60.0;
+  m.truth.gyro.noise_density = arw_dph_rt * units::kDeg_rad / 60.0;
   m.truth.accel.noise_density = vrw_mps_rth / 60.0;
-  m.truth.gyro.bias_repeatability = gyro_bias_dph * kDeg / 3600.0;
-  m.truth.accel.bias_repeatability = accel_bias_mg * 9.80665e-3;
+  m.truth.gyro.bias_repeatability = gyro_bias_dph * units::kDeg_rad / 3600.0;
+  m.truth.accel.bias_repeatability = accel_bias_mg * units::kMilliG_mps2;
   m.truth.gyro.scale_factor = sf_ppm * 1e-6;
   m.truth.accel.scale_factor = sf_ppm * 1e-6;
   nav::InsFilterConfig& f = m.filter;
@@ -275,7 +274,7 @@ void radar_matched_model(nav::EstimatorType type, const char* label) {
   const Flight& fl = flight();
   nav::SensorMount radar;
   radar.lever_arm_b = Vec3(6.2, 0.0, 0.4);
-  radar.q_s_b = att::quat_from_euler({0.0, 3.0 * kDeg, 1.0 * kDeg});
+  radar.q_s_b = att::quat_from_euler({0.0, 3.0 * units::kDeg_rad, 1.0 * units::kDeg_rad});
   std::vector<earth::Pva> truth;  // the radar IMU's own trajectory
   for (const auto& s : fl.body) truth.push_back(nav::sensor_pva(s.pva, s.omega_nb_b, radar));
   const std::vector<nav::ImuIncrement> inc = imu::inverse_ins({}, truth, kDt);

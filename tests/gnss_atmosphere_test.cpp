@@ -41,12 +41,11 @@
 #include "gnss/receiver_clock.hpp"
 #include "allocation_counter.hpp"  // this program counts its heap allocations
 #include "test_support.hpp"
+#include "core/units.hpp"
 
 
 namespace navmc::gnss {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kC = 299792458.0;                 // [m/s]
 constexpr std::uint64_t kSeed = 20100701;          // brdc1820.10n's date; fixed once
 
@@ -78,7 +77,7 @@ TEST(Klobuchar, MatchesOrekitReferenceValue) {
   k.beta = {0.1430e+06, 0.0, -0.3280e+06, 0.1130e+06};
   const double tow = 6 * 86400.0 + 20 * 3600.0 + 45 * 60.0;
   // WHEN the delay is evaluated
-  const double d = klobuchar_delay_m(k, 40 * kDeg, -100 * kDeg, 210 * kDeg, 20 * kDeg, tow);
+  const double d = klobuchar_delay_m(k, 40 * units::kDeg_rad, -100 * units::kDeg_rad, 210 * units::kDeg_rad, 20 * units::kDeg_rad, tow);
   // THEN it is Orekit's 23.784 m
   constexpr double kReferenceTol_m = 1e-3;  // the reference is printed to 1 mm
   EXPECT_NEAR(d, 23.784, kReferenceTol_m);
@@ -88,12 +87,12 @@ TEST(Klobuchar, NightFloorIsFiveNanosecondsTimesObliquity) {
   // GIVEN the default coefficients, zenith, azimuth 0 (then the pierce point's longitude is
   // the user's) at longitude 0: local time = tow; local midnight
   const KlobucharCoefficients k = default_klobuchar();
-  const double d = klobuchar_delay_m(k, 45 * kDeg, 0.0, 0.0, 90 * kDeg, 0.0);
+  const double d = klobuchar_delay_m(k, 45 * units::kDeg_rad, 0.0, 0.0, 90 * units::kDeg_rad, 0.0);
   // THEN the delay is c · F · 5 ns with F(zenith) = 1 + 16 · 0.03³ = 1.000432
   EXPECT_NEAR(d, kC * 5e-9 * 1.000432, kArithmeticTol * d);
   // and the same at 02:00 and 22:00 (|x| > 1.57 for the default PER ≈ 86 ks)
-  EXPECT_NEAR(klobuchar_delay_m(k, 45 * kDeg, 0.0, 0.0, 90 * kDeg, 2 * 3600.0), d, kArithmeticTol * d);
-  EXPECT_NEAR(klobuchar_delay_m(k, 45 * kDeg, 0.0, 0.0, 90 * kDeg, 22 * 3600.0), d, kArithmeticTol * d);
+  EXPECT_NEAR(klobuchar_delay_m(k, 45 * units::kDeg_rad, 0.0, 0.0, 90 * units::kDeg_rad, 2 * 3600.0), d, kArithmeticTol * d);
+  EXPECT_NEAR(klobuchar_delay_m(k, 45 * units::kDeg_rad, 0.0, 0.0, 90 * units::kDeg_rad, 22 * 3600.0), d, kArithmeticTol * d);
 }
 
 TEST(Klobuchar, PeakAtFourteenHundredLocalTimeIsFloorPlusAmplitude) {
@@ -102,12 +101,12 @@ TEST(Klobuchar, PeakAtFourteenHundredLocalTimeIsFloorPlusAmplitude) {
   const double amp = 40e-9;
   const KlobucharCoefficients k = constant_coefficients(amp, 100e3);
   const double f0 = obliquity(0.5);
-  const double peak = klobuchar_delay_m(k, 30 * kDeg, 90 * kDeg, 0.0, 90 * kDeg, 8 * 3600.0);
+  const double peak = klobuchar_delay_m(k, 30 * units::kDeg_rad, 90 * units::kDeg_rad, 0.0, 90 * units::kDeg_rad, 8 * 3600.0);
   // THEN the delay is c · F · (5 ns + AMP)
   EXPECT_NEAR(peak, kC * f0 * (5e-9 + amp), kArithmeticTol * peak);
   // and it is the day's maximum
   for (double h = 0.0; h < 24.0; h += 0.25) {
-    EXPECT_LE(klobuchar_delay_m(k, 30 * kDeg, 90 * kDeg, 0.0, 90 * kDeg, h * 3600.0), peak * (1 + 1e-15)) << h;
+    EXPECT_LE(klobuchar_delay_m(k, 30 * units::kDeg_rad, 90 * units::kDeg_rad, 0.0, 90 * units::kDeg_rad, h * 3600.0), peak * (1 + 1e-15)) << h;
   }
 }
 
@@ -116,7 +115,7 @@ TEST(Klobuchar, DaytimeShapeIsTheIcdPolynomialSymmetricAboutThePeak) {
   const double amp = 50e-9, per = 80e3;
   const KlobucharCoefficients k = constant_coefficients(amp, per);
   const double f0 = obliquity(0.5);
-  const auto delay = [&](double tow) { return klobuchar_delay_m(k, -20 * kDeg, 0.0, 0.0, 90 * kDeg, tow); };
+  const auto delay = [&](double tow) { return klobuchar_delay_m(k, -20 * units::kDeg_rad, 0.0, 0.0, 90 * units::kDeg_rad, tow); };
   // WHEN x = π/4 (t = 50400 + PER/8)
   const double x = std::numbers::pi / 4.0;
   const double poly = 1.0 - x * x / 2.0 + x * x * x * x / 24.0;  // 0.70743, cos x = 0.70711
@@ -135,10 +134,10 @@ TEST(Klobuchar, LowElevationScalesByTheObliquityFactor) {
   // GIVEN constant AMP and PER and azimuth 0 (the pierce point's longitude, hence local time,
   // does not depend on the elevation)
   const KlobucharCoefficients k = constant_coefficients(30e-9, 90e3);
-  const double zenith = klobuchar_delay_m(k, 10 * kDeg, 20 * kDeg, 0.0, 90 * kDeg, 40000.0);
+  const double zenith = klobuchar_delay_m(k, 10 * units::kDeg_rad, 20 * units::kDeg_rad, 0.0, 90 * units::kDeg_rad, 40000.0);
   for (double el_deg : {5.0, 15.0, 45.0}) {
     // THEN delay(E) / delay(zenith) = F(E) / F(0.5), F(E) = 1 + 16 (0.53 − E)³
-    const double d = klobuchar_delay_m(k, 10 * kDeg, 20 * kDeg, 0.0, el_deg * kDeg, 40000.0);
+    const double d = klobuchar_delay_m(k, 10 * units::kDeg_rad, 20 * units::kDeg_rad, 0.0, el_deg * units::kDeg_rad, 40000.0);
     EXPECT_NEAR(d / zenith, obliquity(el_deg / 180.0) / obliquity(0.5), kArithmeticTol) << el_deg;
   }
   // F(5°) ≈ 3.03: a low satellite sees three times the zenith delay
@@ -154,11 +153,11 @@ TEST(Klobuchar, PiercePointLatitudeIsClampedAt0416Semicircles) {
   k.beta = {90e3, 0.0, 0.0, 0.0};
   const double tow = 50400.0;
   for (double sign : {1.0, -1.0}) {
-    const double d80 = klobuchar_delay_m(k, sign * 80 * kDeg, 0.3, 0.0, 90 * kDeg, tow);
-    const double d89 = klobuchar_delay_m(k, sign * 89 * kDeg, 0.3, 0.0, 90 * kDeg, tow);
+    const double d80 = klobuchar_delay_m(k, sign * 80 * units::kDeg_rad, 0.3, 0.0, 90 * units::kDeg_rad, tow);
+    const double d89 = klobuchar_delay_m(k, sign * 89 * units::kDeg_rad, 0.3, 0.0, 90 * units::kDeg_rad, tow);
     EXPECT_EQ(d80, d89) << sign;
     // while 60° (0.333 semicircles, not clamped) differs
-    EXPECT_NE(klobuchar_delay_m(k, sign * 60 * kDeg, 0.3, 0.0, 90 * kDeg, tow), d80) << sign;
+    EXPECT_NE(klobuchar_delay_m(k, sign * 60 * units::kDeg_rad, 0.3, 0.0, 90 * units::kDeg_rad, tow), d80) << sign;
   }
 }
 
@@ -166,16 +165,16 @@ TEST(Klobuchar, LocalTimeWrapsAtMidnight) {
   // GIVEN the same geometry at tow and one day (or a week) later
   const KlobucharCoefficients k = default_klobuchar();
   for (double tow : {0.0, 30000.0, 50400.0, 86399.0}) {
-    const double d = klobuchar_delay_m(k, 35 * kDeg, 139 * kDeg, 1.0, 30 * kDeg, tow);
-    EXPECT_NEAR(klobuchar_delay_m(k, 35 * kDeg, 139 * kDeg, 1.0, 30 * kDeg, tow + 86400.0), d, 1e-9) << tow;
-    EXPECT_NEAR(klobuchar_delay_m(k, 35 * kDeg, 139 * kDeg, 1.0, 30 * kDeg, tow + 5 * 86400.0), d, 1e-9) << tow;
+    const double d = klobuchar_delay_m(k, 35 * units::kDeg_rad, 139 * units::kDeg_rad, 1.0, 30 * units::kDeg_rad, tow);
+    EXPECT_NEAR(klobuchar_delay_m(k, 35 * units::kDeg_rad, 139 * units::kDeg_rad, 1.0, 30 * units::kDeg_rad, tow + 86400.0), d, 1e-9) << tow;
+    EXPECT_NEAR(klobuchar_delay_m(k, 35 * units::kDeg_rad, 139 * units::kDeg_rad, 1.0, 30 * units::kDeg_rad, tow + 5 * 86400.0), d, 1e-9) << tow;
   }
   // and a negative 4.32e4 λ_i + tow is wrapped forward: at 90° W (λ_i = −0.5 with azimuth 0)
   // and tow = 1000 s, t = −20600 s is 65800 s = 18:17 local, still on the daytime cosine
   // (|x| = 1.08 for PER = 90 ks) — unwrapped, |x| would be 4.96 and only the floor would remain
   const KlobucharCoefficients c = constant_coefficients(30e-9, 90e3);
-  const double west = klobuchar_delay_m(c, 35 * kDeg, -90 * kDeg, 0.0, 90 * kDeg, 1000.0);
-  EXPECT_NEAR(west, klobuchar_delay_m(c, 35 * kDeg, -90 * kDeg, 0.0, 90 * kDeg, 1000.0 + 86400.0), 1e-9);
+  const double west = klobuchar_delay_m(c, 35 * units::kDeg_rad, -90 * units::kDeg_rad, 0.0, 90 * units::kDeg_rad, 1000.0);
+  EXPECT_NEAR(west, klobuchar_delay_m(c, 35 * units::kDeg_rad, -90 * units::kDeg_rad, 0.0, 90 * units::kDeg_rad, 1000.0 + 86400.0), 1e-9);
   EXPECT_GT(west, 1.1 * kC * 5e-9 * obliquity(0.5));
 }
 
@@ -186,18 +185,18 @@ TEST(Klobuchar, PeriodAndAmplitudeFloors) {
   const KlobucharCoefficients k = constant_coefficients(amp, 50e3);
   const double x = std::numbers::pi / 4.0;
   const double poly = 1.0 - x * x / 2.0 + x * x * x * x / 24.0;
-  EXPECT_NEAR(klobuchar_delay_m(k, 0.0, 0.0, 0.0, 90 * kDeg, 50400.0 + 72000.0 / 8.0),
+  EXPECT_NEAR(klobuchar_delay_m(k, 0.0, 0.0, 0.0, 90 * units::kDeg_rad, 50400.0 + 72000.0 / 8.0),
               kC * obliquity(0.5) * (5e-9 + amp * poly), 1e-9);
   // GIVEN a negative AMP from the coefficients: floored at 0, so even 14:00 sees only 5 ns
   const KlobucharCoefficients neg = constant_coefficients(-10e-9, 90e3);
-  EXPECT_NEAR(klobuchar_delay_m(neg, 0.0, 0.0, 0.0, 90 * kDeg, 50400.0), kC * obliquity(0.5) * 5e-9, 1e-12);
+  EXPECT_NEAR(klobuchar_delay_m(neg, 0.0, 0.0, 0.0, 90 * units::kDeg_rad, 50400.0), kC * obliquity(0.5) * 5e-9, 1e-12);
 }
 
 TEST(Klobuchar, BelowTheHorizonTakesTheHorizonValue) {
   const KlobucharCoefficients k = default_klobuchar();
-  const double horizon = klobuchar_delay_m(k, 35 * kDeg, 10 * kDeg, 2.0, 0.0, 45000.0);
+  const double horizon = klobuchar_delay_m(k, 35 * units::kDeg_rad, 10 * units::kDeg_rad, 2.0, 0.0, 45000.0);
   EXPECT_TRUE(std::isfinite(horizon));
-  EXPECT_EQ(klobuchar_delay_m(k, 35 * kDeg, 10 * kDeg, 2.0, -5 * kDeg, 45000.0), horizon);
+  EXPECT_EQ(klobuchar_delay_m(k, 35 * units::kDeg_rad, 10 * units::kDeg_rad, 2.0, -5 * units::kDeg_rad, 45000.0), horizon);
 }
 
 TEST(Klobuchar, DefaultCoefficientsAreThoseOfBrdc1820_10n) {
@@ -232,7 +231,7 @@ double pressure_from_zhd(double lat_rad, double h_m) {
 
 TEST(Saastamoinen, SeaLevelHydrostaticDelayIs2307mmAt45Degrees) {
   // GIVEN sea level at 45° (cos 2φ = 0): ZHD = 0.0022768 · 1013.25 = 2.30697 m
-  const ZenithDelays z = saastamoinen_zenith(45 * kDeg, 0.0);
+  const ZenithDelays z = saastamoinen_zenith(45 * units::kDeg_rad, 0.0);
   constexpr double kFormulaTol_m = 1e-9;  // cos(2 · 45°) is 6e-17, not 0
   EXPECT_NEAR(z.hydrostatic_m, 0.0022768 * 1013.25, kFormulaTol_m);
   // and at the equator 1/(1 − 0.00266) times more (gravity is weaker)
@@ -244,16 +243,16 @@ TEST(Saastamoinen, PressureFollowsTheStandardAtmosphereTo20km) {
   constexpr double kIsaTol = 1e-3;  // [relative] Berg's rounded 2.2557e-5 and 5.2568: < 0.05 % to 20 km
   for (double h = 0.0; h <= 20000.0; h += 1000.0) {
     // THEN the pressure behind ZHD is the ISA's
-    EXPECT_NEAR(pressure_from_zhd(45 * kDeg, h) / isa_pressure_hPa(h), 1.0, kIsaTol) << h;
+    EXPECT_NEAR(pressure_from_zhd(45 * units::kDeg_rad, h) / isa_pressure_hPa(h), 1.0, kIsaTol) << h;
   }
   // ZHD(10 km) = 0.0022768 · 264.36 hPa / (1 − 0.0028) ≈ 0.604 m (a quarter of sea level's)
-  EXPECT_NEAR(saastamoinen_zenith(45 * kDeg, 10000.0).hydrostatic_m, 0.0022768 * isa_pressure_hPa(10000.0) / (1.0 - 0.0028),
+  EXPECT_NEAR(saastamoinen_zenith(45 * units::kDeg_rad, 10000.0).hydrostatic_m, 0.0022768 * isa_pressure_hPa(10000.0) / (1.0 - 0.0028),
               kIsaTol * 0.604);
 }
 
 TEST(Saastamoinen, SeaLevelWetDelayUsesSeventyPercentHumidityAt15Celsius) {
   // GIVEN sea level, T = 288.15 K: ZWD = 0.002277 (1255/T + 0.05) e
-  const ZenithDelays z = saastamoinen_zenith(45 * kDeg, 0.0);
+  const ZenithDelays z = saastamoinen_zenith(45 * units::kDeg_rad, 0.0);
   const double e_hPa = z.wet_m / (0.002277 * (1255.0 / 288.15 + 0.05));
   // THEN e is 70 % of the saturation pressure at 15 °C (Buck 1981: 6.1121 exp(17.502 t/(240.97 + t)) = 17.05 hPa)
   const double e_sat_hPa = 6.1121 * std::exp(17.502 * 15.0 / (240.97 + 15.0));
@@ -266,9 +265,9 @@ TEST(Saastamoinen, SeaLevelWetDelayUsesSeventyPercentHumidityAt15Celsius) {
 
 TEST(Saastamoinen, ContinuousAndDecreasingWithHeight) {
   // GIVEN heights from −500 m to 20 km every 10 m
-  ZenithDelays prev = saastamoinen_zenith(37 * kDeg, -500.0);
+  ZenithDelays prev = saastamoinen_zenith(37 * units::kDeg_rad, -500.0);
   for (double h = -490.0; h <= 20000.0; h += 10.0) {
-    const ZenithDelays z = saastamoinen_zenith(37 * kDeg, h);
+    const ZenithDelays z = saastamoinen_zenith(37 * units::kDeg_rad, h);
     // THEN both delays strictly decrease
     ASSERT_LT(z.hydrostatic_m, prev.hydrostatic_m) << h;
     ASSERT_LT(z.wet_m, prev.wet_m) << h;
@@ -277,25 +276,25 @@ TEST(Saastamoinen, ContinuousAndDecreasingWithHeight) {
   // and are continuous at the tropopause (values 0.1 µm either side of it)
   const double jump_eps = 1e-7;
   constexpr double kJumpTol_m = 1e-10;  // ZHD slope ~6e-5 m/m: the change over 0.2 µm is 1.2e-11 m
-  EXPECT_NEAR(saastamoinen_zenith(37 * kDeg, 11000.0 - jump_eps).hydrostatic_m,
-              saastamoinen_zenith(37 * kDeg, 11000.0 + jump_eps).hydrostatic_m, kJumpTol_m);
-  EXPECT_NEAR(saastamoinen_zenith(37 * kDeg, 11000.0 - jump_eps).wet_m,
-              saastamoinen_zenith(37 * kDeg, 11000.0 + jump_eps).wet_m, kJumpTol_m);
+  EXPECT_NEAR(saastamoinen_zenith(37 * units::kDeg_rad, 11000.0 - jump_eps).hydrostatic_m,
+              saastamoinen_zenith(37 * units::kDeg_rad, 11000.0 + jump_eps).hydrostatic_m, kJumpTol_m);
+  EXPECT_NEAR(saastamoinen_zenith(37 * units::kDeg_rad, 11000.0 - jump_eps).wet_m,
+              saastamoinen_zenith(37 * units::kDeg_rad, 11000.0 + jump_eps).wet_m, kJumpTol_m);
   // with a continuous slope too (one-sided differences over 1 mm)
   const double eps = 1e-3;
-  const double below = saastamoinen_zenith(37 * kDeg, 11000.0 - eps).hydrostatic_m;
-  const double at = saastamoinen_zenith(37 * kDeg, 11000.0).hydrostatic_m;
-  const double above = saastamoinen_zenith(37 * kDeg, 11000.0 + eps).hydrostatic_m;
+  const double below = saastamoinen_zenith(37 * units::kDeg_rad, 11000.0 - eps).hydrostatic_m;
+  const double at = saastamoinen_zenith(37 * units::kDeg_rad, 11000.0).hydrostatic_m;
+  const double above = saastamoinen_zenith(37 * units::kDeg_rad, 11000.0 + eps).hydrostatic_m;
   constexpr double kKinkTol = 2e-3;  // curvature over 1 mm and rounding: < 1e-5; ISA's kink in T would give ~0
   EXPECT_NEAR(((above - at) / eps) / ((at - below) / eps), 1.0, kKinkTol);
 }
 
 TEST(Saastamoinen, HeightLimits) {
   // Below −500 m the height is clamped (no land is lower than −430 m)
-  EXPECT_EQ(saastamoinen_zenith(31 * kDeg, -2000.0).hydrostatic_m, saastamoinen_zenith(31 * kDeg, -500.0).hydrostatic_m);
+  EXPECT_EQ(saastamoinen_zenith(31 * units::kDeg_rad, -2000.0).hydrostatic_m, saastamoinen_zenith(31 * units::kDeg_rad, -500.0).hydrostatic_m);
   // Far above the atmosphere the delays vanish, finite and non-negative
   for (double h : {50e3, 100e3, 1000e3, 20200e3}) {
-    const ZenithDelays z = saastamoinen_zenith(31 * kDeg, h);
+    const ZenithDelays z = saastamoinen_zenith(31 * units::kDeg_rad, h);
     EXPECT_TRUE(std::isfinite(z.hydrostatic_m) && std::isfinite(z.wet_m)) << h;
     EXPECT_GE(z.hydrostatic_m, 0.0) << h;
     EXPECT_GE(z.wet_m, 0.0) << h;
@@ -311,7 +310,7 @@ TEST(Niell, IsOneAtTheZenith) {
   for (double lat : {-80.0, -45.0, 0.0, 20.0, 52.0}) {
     for (double h : {-100.0, 0.0, 3000.0, 12000.0}) {
       for (double doy : {1.0, 100.5, 300.0}) {
-        const MappingFactors m = niell_mapping(90 * kDeg, lat * kDeg, h, doy);
+        const MappingFactors m = niell_mapping(90 * units::kDeg_rad, lat * units::kDeg_rad, h, doy);
         constexpr double kZenithTol = 1e-15;  // numerator and denominator are the same expression
         EXPECT_NEAR(m.hydrostatic, 1.0, kZenithTol) << lat << " " << h << " " << doy;
         EXPECT_NEAR(m.wet, 1.0, kZenithTol) << lat << " " << h << " " << doy;
@@ -322,7 +321,7 @@ TEST(Niell, IsOneAtTheZenith) {
 
 TEST(Niell, MatchesOrekitReferenceAtFiveDegrees) {
   // GIVEN Orekit's test case: Le Mans (48° N, 68 m), 1994-01-01 (day 1), elevation 5°
-  const MappingFactors m = niell_mapping(5 * kDeg, 48 * kDeg, 68.0, 1.0);
+  const MappingFactors m = niell_mapping(5 * units::kDeg_rad, 48 * units::kDeg_rad, 68.0, 1.0);
   // THEN hydrostatic 10.16, wet 10.75
   constexpr double kReferenceTol = 0.01;  // the reference values are printed to two decimals
   EXPECT_NEAR(m.hydrostatic, 10.16, kReferenceTol);
@@ -333,8 +332,8 @@ TEST(Niell, ApproachesCosecantAtHighElevation) {
   // Above 60° the atmosphere's curvature hardly matters: m ≈ 1/sin E to better than 0.1 %
   constexpr double kFlatEarthTol = 1e-3;  // [relative] Niell − csc is −0.04 % at 60°, less above
   for (double el = 60.0; el <= 90.0; el += 2.0) {
-    const MappingFactors m = niell_mapping(el * kDeg, 45 * kDeg, 200.0, 150.0);
-    const double csc = 1.0 / std::sin(el * kDeg);
+    const MappingFactors m = niell_mapping(el * units::kDeg_rad, 45 * units::kDeg_rad, 200.0, 150.0);
+    const double csc = 1.0 / std::sin(el * units::kDeg_rad);
     EXPECT_NEAR(m.hydrostatic / csc, 1.0, kFlatEarthTol) << el;
     EXPECT_NEAR(m.wet / csc, 1.0, kFlatEarthTol) << el;
     // and it is slightly below csc (the ray through a curved atmosphere is shorter)
@@ -348,9 +347,9 @@ TEST(Niell, ApproachesCosecantAtHighElevation) {
 TEST(Niell, IncreasesMonotonicallyAsElevationDecreases) {
   for (double lat : {-60.0, 0.0, 37.5, 70.0}) {
     for (double h : {0.0, 3048.0, 12000.0}) {
-      MappingFactors prev = niell_mapping(90 * kDeg, lat * kDeg, h, 200.0);
+      MappingFactors prev = niell_mapping(90 * units::kDeg_rad, lat * units::kDeg_rad, h, 200.0);
       for (double el = 89.9; el > 0.0; el -= 0.1) {
-        const MappingFactors m = niell_mapping(el * kDeg, lat * kDeg, h, 200.0);
+        const MappingFactors m = niell_mapping(el * units::kDeg_rad, lat * units::kDeg_rad, h, 200.0);
         ASSERT_GT(m.hydrostatic, prev.hydrostatic) << lat << " " << h << " " << el;
         ASSERT_GT(m.wet, prev.wet) << lat << " " << h << " " << el;
         prev = m;
@@ -364,21 +363,21 @@ TEST(Niell, SouthernSeasonsAreHalfAYearLater) {
   constexpr double kShiftTol = 1e-12;  // the half-year shift is added and removed in floating point
   for (double lat : {20.0, 45.0, 68.0}) {
     for (double doy : {1.0, 28.0, 120.3, 250.0}) {
-      const MappingFactors n = niell_mapping(7 * kDeg, lat * kDeg, 500.0, doy);
-      const MappingFactors s = niell_mapping(7 * kDeg, -lat * kDeg, 500.0, doy + 365.25 / 2.0);
+      const MappingFactors n = niell_mapping(7 * units::kDeg_rad, lat * units::kDeg_rad, 500.0, doy);
+      const MappingFactors s = niell_mapping(7 * units::kDeg_rad, -lat * units::kDeg_rad, 500.0, doy + 365.25 / 2.0);
       EXPECT_NEAR(n.hydrostatic, s.hydrostatic, kShiftTol) << lat << " " << doy;
-      EXPECT_EQ(n.wet, niell_mapping(7 * kDeg, lat * kDeg, 500.0, doy + 100.0).wet);
+      EXPECT_EQ(n.wet, niell_mapping(7 * units::kDeg_rad, lat * units::kDeg_rad, 500.0, doy + 100.0).wet);
     }
   }
   // the seasonal term is active: winter and summer differ by ~0.05 at 45°, 5°
-  const double winter = niell_mapping(5 * kDeg, 45 * kDeg, 0.0, 28.0).hydrostatic;
-  const double summer = niell_mapping(5 * kDeg, 45 * kDeg, 0.0, 28.0 + 365.25 / 2.0).hydrostatic;
+  const double winter = niell_mapping(5 * units::kDeg_rad, 45 * units::kDeg_rad, 0.0, 28.0).hydrostatic;
+  const double summer = niell_mapping(5 * units::kDeg_rad, 45 * units::kDeg_rad, 0.0, 28.0 + 365.25 / 2.0).hydrostatic;
   EXPECT_GT(winter - summer, 0.03);
 }
 
 TEST(Niell, LatitudeTableIsHeldOutside15To75DegreesAndContinuous) {
-  const auto mh = [](double lat_deg) { return niell_mapping(5 * kDeg, lat_deg * kDeg, 0.0, 80.0).hydrostatic; };
-  const auto mw = [](double lat_deg) { return niell_mapping(5 * kDeg, lat_deg * kDeg, 0.0, 80.0).wet; };
+  const auto mh = [](double lat_deg) { return niell_mapping(5 * units::kDeg_rad, lat_deg * units::kDeg_rad, 0.0, 80.0).hydrostatic; };
+  const auto mw = [](double lat_deg) { return niell_mapping(5 * units::kDeg_rad, lat_deg * units::kDeg_rad, 0.0, 80.0).wet; };
   // held at the 15° row down to the equator (its seasonal amplitude is 0: no jump across it)
   EXPECT_EQ(mh(0.0), mh(15.0));
   EXPECT_EQ(mh(-3.0), mh(15.0));
@@ -396,21 +395,21 @@ TEST(Niell, LatitudeTableIsHeldOutside15To75DegreesAndContinuous) {
 }
 
 TEST(Niell, HeightCorrectionRaisesTheHydrostaticFunctionOnly) {
-  const MappingFactors low = niell_mapping(5 * kDeg, 45 * kDeg, 0.0, 28.0);
-  const MappingFactors high = niell_mapping(5 * kDeg, 45 * kDeg, 15000.0, 28.0);
+  const MappingFactors low = niell_mapping(5 * units::kDeg_rad, 45 * units::kDeg_rad, 0.0, 28.0);
+  const MappingFactors high = niell_mapping(5 * units::kDeg_rad, 45 * units::kDeg_rad, 15000.0, 28.0);
   // Δm = (1/sin E − m(E; a_ht, b_ht, c_ht)) · h_km ≈ 0.022 per km at 5°
   EXPECT_NEAR(high.hydrostatic - low.hydrostatic, 0.0220 * 15.0, 0.0005 * 15.0);
   EXPECT_EQ(high.wet, low.wet);
 }
 
 TEST(Niell, FiniteAtAndBelowTheHorizon) {
-  const MappingFactors at0 = niell_mapping(0.0, 45 * kDeg, 10000.0, 28.0);
-  const MappingFactors below = niell_mapping(-0.2, 45 * kDeg, 10000.0, 28.0);
+  const MappingFactors at0 = niell_mapping(0.0, 45 * units::kDeg_rad, 10000.0, 28.0);
+  const MappingFactors below = niell_mapping(-0.2, 45 * units::kDeg_rad, 10000.0, 28.0);
   EXPECT_TRUE(std::isfinite(at0.hydrostatic) && std::isfinite(at0.wet));
   EXPECT_EQ(below.hydrostatic, at0.hydrostatic);
   EXPECT_EQ(below.wet, at0.wet);
   // about 36 (hydrostatic) and 54 (wet) at the horizon from sea level
-  const MappingFactors sea = niell_mapping(0.0, 45 * kDeg, 0.0, 28.0);
+  const MappingFactors sea = niell_mapping(0.0, 45 * units::kDeg_rad, 0.0, 28.0);
   EXPECT_GT(sea.hydrostatic, 30.0);
   EXPECT_LT(sea.hydrostatic, 40.0);
   EXPECT_GT(sea.wet, 45.0);
@@ -419,15 +418,15 @@ TEST(Niell, FiniteAtAndBelowTheHorizon) {
 
 TEST(TropoDelay, IsZenithDelaysTimesMappingFunctions) {
   for (double el : {3.0, 10.0, 45.0, 90.0}) {
-    const ZenithDelays z = saastamoinen_zenith(50 * kDeg, 800.0);
-    const MappingFactors m = niell_mapping(el * kDeg, 50 * kDeg, 800.0, 190.0);
-    EXPECT_NEAR(tropo_delay_m(50 * kDeg, 800.0, el * kDeg, 190.0), z.hydrostatic_m * m.hydrostatic + z.wet_m * m.wet,
+    const ZenithDelays z = saastamoinen_zenith(50 * units::kDeg_rad, 800.0);
+    const MappingFactors m = niell_mapping(el * units::kDeg_rad, 50 * units::kDeg_rad, 800.0, 190.0);
+    EXPECT_NEAR(tropo_delay_m(50 * units::kDeg_rad, 800.0, el * units::kDeg_rad, 190.0), z.hydrostatic_m * m.hydrostatic + z.wet_m * m.wet,
                 1e-12)
         << el;
   }
   // ~2.43 m at the zenith and ~25 m at 5° from sea level
-  EXPECT_NEAR(tropo_delay_m(45 * kDeg, 0.0, 90 * kDeg, 28.0), 2.427, 0.001);
-  EXPECT_NEAR(tropo_delay_m(45 * kDeg, 0.0, 5 * kDeg, 28.0), 24.7, 0.2);
+  EXPECT_NEAR(tropo_delay_m(45 * units::kDeg_rad, 0.0, 90 * units::kDeg_rad, 28.0), 2.427, 0.001);
+  EXPECT_NEAR(tropo_delay_m(45 * units::kDeg_rad, 0.0, 5 * units::kDeg_rad, 28.0), 24.7, 0.2);
 }
 
 TEST(Atmosphere, DoesNotAllocate) {

@@ -32,11 +32,10 @@
 #include "gnss/sky.hpp"
 #include "gnss/sp3.hpp"
 #include "test_data.hpp"
+#include "core/units.hpp"
 
 namespace navmc::gnss {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -406,7 +405,7 @@ TEST(BuiltinConstellation, AnyEpochKeepsTheOrbitShape) {
 }
 
 TEST(Sky, LookAnglesAndDopsOfAKnownGeometry) {
-  const earth::Lla rx{37.5665 * kDeg, 126.978 * kDeg, 50.0};
+  const earth::Lla rx{37.5665 * units::kDeg_rad, 126.978 * units::kDeg_rad, 50.0};
   const Vec3 r = earth::ecef_from_lla(rx);
   // A point straight up is at 90° elevation; one due east on the horizon plane at 0°, az 90°.
   const Mat3 C_n_e = earth::C_n_e(rx.lat, rx.lon);
@@ -418,7 +417,7 @@ TEST(Sky, LookAnglesAndDopsOfAKnownGeometry) {
   // Zenith + three at elevation 0 spaced 120°: H^T H is diagonal by symmetry,
   // N = E = 3/2, D = 1 + 0, clock 4 with D–clock coupling −1 → closed form below.
   std::vector<Vec3> u{Vec3(0, 0, -1)};
-  for (double az : {0.0, 120.0, 240.0}) u.emplace_back(std::cos(az * kDeg), std::sin(az * kDeg), 0.0);
+  for (double az : {0.0, 120.0, 240.0}) u.emplace_back(std::cos(az * units::kDeg_rad), std::sin(az * units::kDeg_rad), 0.0);
   const Dops d = *dops_from_lines_of_sight(u);
   // [[1.5,0,0,0],[0,1.5,0,0],[0,0,1,1],[0,0,1,4]]^-1: N, E = 2/3; D = 4/3; clock = 1/3.
   EXPECT_NEAR(d.hdop, std::sqrt(4.0 / 3.0), 1e-12);
@@ -432,12 +431,12 @@ TEST(Sky, LookAnglesAndDopsOfAKnownGeometry) {
 TEST(Sky, StaticReceiverOnTheBuiltInConstellationFor24Hours) {
   // Seoul (the paper's case), 10° mask, every 60 s over one day.
   const BuiltinConstellation builtin;
-  const earth::Lla rx{37.5665 * kDeg, 126.978 * kDeg, 50.0};
+  const earth::Lla rx{37.5665 * units::kDeg_rad, 126.978 * units::kDeg_rad, 50.0};
   std::vector<int> visible;
   std::vector<double> pdop;
   const GpsTime t0 = GpsTime::from_calendar(2021, 2, 23, 0, 0, 0.0);
   for (int k = 0; k < 1440; ++k) {
-    const std::vector<SkySatellite> sky = visible_satellites(builtin, add_seconds(t0, 60.0 * k), rx, 10.0 * kDeg);
+    const std::vector<SkySatellite> sky = visible_satellites(builtin, add_seconds(t0, 60.0 * k), rx, 10.0 * units::kDeg_rad);
     std::vector<Vec3> u;
     for (const SkySatellite& s : sky) u.push_back(s.look.u_n);
     visible.push_back(static_cast<int>(sky.size()));
@@ -467,7 +466,7 @@ std::shared_ptr<const SatelliteSource> builtin_source() {
 
 /// A receiver flying north-east at 200 m/s, 3 km up over Seoul.
 struct Flight {
-  earth::Lla start{37.5665 * kDeg, 126.978 * kDeg, 3000.0};
+  earth::Lla start{37.5665 * units::kDeg_rad, 126.978 * units::kDeg_rad, 3000.0};
   Vec3 v_n{150.0, 120.0, -5.0};
   Vec3 r_e(double t_s) const {
     return earth::ecef_from_lla(start) + earth::C_n_e(start.lat, start.lon) * (v_n * t_s);
@@ -562,7 +561,7 @@ TEST(GnssPvt, PreciseTruthAndBroadcastReceiverGiveTheRealOrbitAndClockErrors) {
   PvtConfig pc;
   pc.assumed = GnssErrorBudget::preset("sps_l1");
   // A static receiver at MOJN's latitude (the station that logged the file) for 2 h.
-  const earth::Lla rx{55.6 * kDeg, 12.4 * kDeg, 50.0};
+  const earth::Lla rx{55.6 * units::kDeg_rad, 12.4 * units::kDeg_rad, 50.0};
   const Vec3 r = earth::ecef_from_lla(rx);
   const GpsTime t0 = GpsTime::from_calendar(2020, 6, 25, 10, 0, 0.0);
   double ss = 0.0, worst = 0.0;
@@ -590,7 +589,7 @@ TEST(GnssPvt, PreciseTruthAndBroadcastReceiverGiveTheRealOrbitAndClockErrors) {
 TEST(GnssPvt, FewerThanFourSatellitesIsAnOutage) {
   const Flight f;
   GnssReceiverConfig cfg = error_free_receiver();
-  cfg.mask_rad = 75.0 * kDeg;  // almost nothing this high
+  cfg.mask_rad = 75.0 * units::kDeg_rad;  // almost nothing this high
   MeasurementGenerator gen(cfg, builtin_source(), 1, 0);
   const ObservationEpoch& ep = gen.generate(GpsTime::from_calendar(2021, 2, 23, 0, 0, 0.0), f.r_e(0), f.v_e());
   ASSERT_LT(ep.count, 4);
@@ -697,7 +696,7 @@ TEST(GnssMeasurements, SameKeySameMeasurementsAndErrorsIndependentOfTheMask) {
   const GpsTime t = GpsTime::from_calendar(2021, 2, 23, 5, 0, 0.0);
   GnssReceiverConfig cfg;
   MeasurementGenerator g1(cfg, builtin_source(), 5, 9), g2(cfg, builtin_source(), 5, 9);
-  cfg.mask_rad = 30.0 * kDeg;
+  cfg.mask_rad = 30.0 * units::kDeg_rad;
   MeasurementGenerator g3(cfg, builtin_source(), 5, 9);
   for (int k = 0; k < 5; ++k) {
     const ObservationEpoch& a = g1.generate(add_seconds(t, k), f.r_e(k), f.v_e());

@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "imu/error_model.hpp"
 #include "imu/grades.hpp"
+#include "core/units.hpp"
 
 namespace navmc::imu {
 namespace {
@@ -78,7 +79,7 @@ TEST(ImuErrorModel, ZeroConfigIsTransparent) {
 TEST(ImuErrorModel, TurnOnBiasIsConstantWithinARunAndHasItsSigmaAcrossRuns) {
   // GIVEN only a bias repeatability of σ = 1 deg/h
   ImuErrorConfig cfg;
-  const double sigma = 1.0 * std::numbers::pi / 180.0 / 3600.0;
+  const double sigma = 1.0 * units::kDegPerHour_radps;
   cfg.gyro.bias_repeatability = sigma;
   const ImuIncrement in = constant_motion();
   // WHEN 2000 runs are drawn
@@ -101,7 +102,7 @@ TEST(ImuErrorModel, TurnOnBiasIsConstantWithinARunAndHasItsSigmaAcrossRuns) {
 TEST(ImuErrorModel, WhiteNoisePerSampleSigmaIsDensityTimesRootDt) {
   // GIVEN ARW 0.15 deg/sqrt(h) and VRW 0.06 m/s/sqrt(h) (STIM300 class)
   ImuErrorConfig cfg;
-  cfg.gyro.noise_density = 0.15 * std::numbers::pi / 180.0 / 60.0;
+  cfg.gyro.noise_density = 0.15 * units::kDegPerRootHour_radprts;
   cfg.accel.noise_density = 0.06 / 60.0;
   ImuErrorModel m(cfg, 5, 0, 0, k100Hz);
   const ImuIncrement in = constant_motion();
@@ -275,7 +276,7 @@ TEST(GradePresets, AllFiveExistAndUnknownNamesAreRejected) {
 
 TEST(GradePresets, BiasInstabilityIsTheDatasheetMinimumOver0664) {
   const GradePreset& p = grade_preset("tactical_rlg");
-  const double B_dph = p.config.gyro.bias_instability / (std::numbers::pi / 180.0 / 3600.0);
+  const double B_dph = p.config.gyro.bias_instability / units::kDegPerHour_radps;
   EXPECT_NEAR(0.664 * B_dph, 1.0, 1e-12);  // HG1700: 1 deg/h in-run stability
 }
 

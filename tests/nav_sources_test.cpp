@@ -33,17 +33,16 @@
 #include "nav/sensor_mount.hpp"
 #include "allocation_counter.hpp"  // this program counts its heap allocations
 #include "test_support.hpp"
+#include "core/units.hpp"
 
 
 namespace navmc::nav {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kSigmas = 4.5;  // see the file notes
 constexpr std::uint64_t kSeed = 20210223;  // the paper's received date; fixed once
 
 // A start point: Seoul at 10,000 ft, the paper's case study (§2.6).
-earth::Lla seoul() { return {37.5665 * kDeg, 126.9780 * kDeg, 3048.0}; }
+earth::Lla seoul() { return {37.5665 * units::kDeg_rad, 126.9780 * units::kDeg_rad, 3048.0}; }
 
 /// Per-axis sample statistics of a sequence of 3-vectors.
 struct AxisStats {
@@ -333,7 +332,7 @@ earth::Pva egi_truth(int k, double dt) {
   const double t = k * dt;
   p.pos = earth::lla_plus_ned(seoul(), Vec3(180.0 * t, 40.0 * t, -3.0 * t));
   p.v_eb_n = Vec3(180.0, 40.0, -3.0);
-  p.q_b_n = att::quat_from_euler({30.0 * kDeg, 10.0 * kDeg, std::fmod(0.7 * t, 2.0 * std::numbers::pi)});
+  p.q_b_n = att::quat_from_euler({30.0 * units::kDeg_rad, 10.0 * units::kDeg_rad, std::fmod(0.7 * t, 2.0 * std::numbers::pi)});
   return p;
 }
 
@@ -362,7 +361,7 @@ TEST(StatisticalEgi, DefaultErrorsHaveTable1SigmaPerNedAxis) {
   // GIVEN the default configuration and Table 1 (paper §2.6) written out here
   const Vec3 table1_pos_m(1.2, 1.2, 1.9);
   const Vec3 table1_vel_mps(0.03, 0.03, 0.03);
-  const Vec3 table1_att_rad = Vec3(0.02, 0.02, 0.005) * kDeg;
+  const Vec3 table1_att_rad = Vec3(0.02, 0.02, 0.005) * units::kDeg_rad;
   StatisticalEgi egi(StatisticalEgiConfig{}, kSeed, 7);
   EXPECT_EQ(egi.period(), kTicksPerSecond / 50);
   // WHEN 1e5 outputs (2000 s at 50 Hz) are taken along a turning, banked truth
@@ -565,8 +564,8 @@ TEST(SensorMount, PositionOffsetIsTheLeverArmInNed) {
 TEST(SensorMount, PureTranslationAtConstantHeadingMovesTheSensorWithTheBody) {
   // GIVEN a level body flying at 250 m/s with a constant attitude in NED (ω_nb_b = 0)
   const SensorMount m{Vec3(6.2, 0.0, 0.4), Quat::Identity()};
-  earth::Pva b = level_body(40.0 * kDeg);
-  b.v_eb_n = Vec3(250.0 * std::cos(40.0 * kDeg), 250.0 * std::sin(40.0 * kDeg), 0.0);
+  earth::Pva b = level_body(40.0 * units::kDeg_rad);
+  b.v_eb_n = Vec3(250.0 * std::cos(40.0 * units::kDeg_rad), 250.0 * std::sin(40.0 * units::kDeg_rad), 0.0);
   for (int k = 0; k < 3; ++k) {
     const earth::Pva s = sensor_pva(b, Vec3::Zero(), m);
     // THEN the sensor stays at C_b_n l from the body
@@ -591,7 +590,7 @@ TEST(SensorMount, PureTranslationAtConstantHeadingMovesTheSensorWithTheBody) {
 TEST(SensorMount, YawingBodyGivesRateCrossLeverArm) {
   // GIVEN a body at rest over the Earth, level, heading 30°, yawing at r = 0.2 rad/s
   const double r = 0.2;
-  const earth::Pva b = level_body(30.0 * kDeg);
+  const earth::Pva b = level_body(30.0 * units::kDeg_rad);
   const SensorMount m{Vec3(6.2, 0.0, 0.4), Quat::Identity()};
   const earth::Pva s = sensor_pva(b, Vec3(0.0, 0.0, r), m);
   // THEN the sensor velocity is C_b_n (r ẑ × l): 1.24 m/s to the right of the heading

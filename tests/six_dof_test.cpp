@@ -27,6 +27,7 @@
 #include "core/attitude.hpp"
 #include "core/error.hpp"
 #include "earth/earth.hpp"
+#include "core/units.hpp"
 
 namespace {
 
@@ -35,11 +36,9 @@ namespace f16 = navmc::aircraft::f16;
 using navmc::Quat;
 using navmc::Vec3;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
 ac::FlightStart seoul_start() {
   ac::FlightStart s;
-  s.pos = {37.5665 * kDeg, 126.9780 * kDeg, 3048.0};
+  s.pos = {37.5665 * navmc::units::kDeg_rad, 126.9780 * navmc::units::kDeg_rad, 3048.0};
   s.course_rad = 0.0;
   s.airspeed_mps = 200.0;
   return s;
@@ -52,8 +51,8 @@ ac::FlightStart seoul_start() {
 f16::Controls doublet(const f16::Controls& trim, double t) {
   f16::Controls u = trim;
   auto pulse = [](double t, double t0) { return (t >= t0 && t < t0 + 1.0) ? 1.0 : (t >= t0 + 1.0 && t < t0 + 2.0) ? -1.0 : 0.0; };
-  u.elevator_rad += 0.1 * kDeg * pulse(t, 0.5);
-  u.aileron_rad += 1.0 * kDeg * pulse(t, 2.0);
+  u.elevator_rad += 0.1 * navmc::units::kDeg_rad * pulse(t, 0.5);
+  u.aileron_rad += 1.0 * navmc::units::kDeg_rad * pulse(t, 2.0);
   return u;
 }
 
@@ -75,7 +74,7 @@ double pos_diff_m(const ac::RigidBodyState& a, const ac::RigidBodyState& b) {
 TEST(SixDof, LoadsAndEulerEquationReproduceTheBookDerivative) {
   // Table 3.5-2 check-case state (book units converted), xcg 0.4.
   f16::State x;
-  x.vt_mps = 500.0 * f16::kFt_m;
+  x.vt_mps = 500.0 * navmc::units::kFoot_m;
   x.alpha_rad = 0.5;
   x.beta_rad = -0.2;
   x.phi_rad = -1.0;
@@ -84,9 +83,9 @@ TEST(SixDof, LoadsAndEulerEquationReproduceTheBookDerivative) {
   x.p_rps = 0.7;
   x.q_rps = -0.8;
   x.r_rps = 0.9;
-  x.h_m = 10000.0 * f16::kFt_m;
+  x.h_m = 10000.0 * navmc::units::kFoot_m;
   x.power_pct = 90.0;
-  const f16::Controls u{0.9, 20.0 * kDeg, -15.0 * kDeg, -20.0 * kDeg};
+  const f16::Controls u{0.9, 20.0 * navmc::units::kDeg_rad, -15.0 * navmc::units::kDeg_rad, -20.0 * navmc::units::kDeg_rad};
   f16::Params params;
   params.xcg = 0.4;
   const f16::Derivative d = f16::derivative(x, u, params);
@@ -165,8 +164,8 @@ TEST(SixDof, AgreesWithTheBookFlatEarthModelToTheEarthTerms) {
   EXPECT_LT(std::fabs(ned.y() - xb.east_m), 1.0);
   EXPECT_LT(std::fabs(x6.pos.h - xb.h_m), 1.0);
   // and the doublet did move the aircraft: the comparison is not trivial
-  std::printf("            max |roll| %.2f deg\n", max_roll / kDeg);
-  EXPECT_GT(max_roll, 2.0 * kDeg);
+  std::printf("            max |roll| %.2f deg\n", max_roll / navmc::units::kDeg_rad);
+  EXPECT_GT(max_roll, 2.0 * navmc::units::kDeg_rad);
 }
 
 TEST(SixDof, Rk4ConvergesAtFourthOrderAndTheDenseOutputAtThird) {
@@ -181,7 +180,7 @@ TEST(SixDof, Rk4ConvergesAtFourthOrderAndTheDenseOutputAtThird) {
   const ac::AirMotion air;
   const ac::RigidBodyState x0 = tr.initial;
   f16::Controls u = tr.controls;
-  u.aileron_rad += 2.0 * kDeg;
+  u.aileron_rad += 2.0 * navmc::units::kDeg_rad;
   const f16::Params params;
   auto run = [&](double h, double T) {
     ac::RigidBodyState x = x0;
@@ -341,9 +340,9 @@ TEST(FlightTrim, StillAirThenSteadyWindWithTheCourseAsGroundTrack) {
   std::printf("still air: book trim throttle %.6f elevator %.5f deg alpha %.6f rad (book cost %.2e); on WGS-84: "
               "residual of the book trim %.3e, after the second stage %.2e (%d iterations): throttle %.6f "
               "elevator %.5f deg\n",
-              still.still_air.u.throttle, still.still_air.u.elevator_rad / kDeg, still.still_air.x.alpha_rad,
+              still.still_air.u.throttle, still.still_air.u.elevator_rad / navmc::units::kDeg_rad, still.still_air.x.alpha_rad,
               still.still_air.residual, still.still_air_residual, still.residual, still.iterations,
-              still.controls.throttle, still.controls.elevator_rad / kDeg);
+              still.controls.throttle, still.controls.elevator_rad / navmc::units::kDeg_rad);
   EXPECT_LT(still.still_air.residual, 1e-20);
   EXPECT_GT(still.still_air_residual, 1e-8);  // the Earth's rotation and curvature are there
   EXPECT_LT(still.still_air_residual, 1e-3);
@@ -358,8 +357,8 @@ TEST(FlightTrim, StillAirThenSteadyWindWithTheCourseAsGroundTrack) {
   const ac::AirData ad = ac::air_data(w.initial, ac::AirMotion{wind, Vec3::Zero()});
   std::printf("15 m/s from the west: heading %.4f deg (WCA %.4f deg), ground speed %.3f m/s, track %.2e rad, "
               "alpha %.6f beta %.2e rad, rudder %.4f deg; residual %.2e (book trim there: %.3e)\n",
-              w.heading_rad / kDeg, w.wind_correction_rad / kDeg, w.ground_speed_mps, track, ad.alpha_rad,
-              ad.beta_rad, w.controls.rudder_rad / kDeg, w.residual, w.still_air_residual);
+              w.heading_rad / navmc::units::kDeg_rad, w.wind_correction_rad / navmc::units::kDeg_rad, w.ground_speed_mps, track, ad.alpha_rad,
+              ad.beta_rad, w.controls.rudder_rad / navmc::units::kDeg_rad, w.residual, w.still_air_residual);
   EXPECT_NEAR(track, 0.0, 1e-12);
   EXPECT_NEAR(w.wind_correction_rad, -std::asin(15.0 / 200.0), 1e-5);
   EXPECT_NEAR(w.ground_speed_mps, std::sqrt(200.0 * 200.0 - 15.0 * 15.0), 1e-3);

@@ -18,11 +18,10 @@
 #include "earth/wgs84.hpp"
 #include "imu/inverse_ins.hpp"
 #include "nav/strapdown.hpp"
+#include "core/units.hpp"
 
 namespace navmc {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Acceptance bounds of the foundation issue.
 constexpr double kClosurePos_m = 1e-3;      // inverse INS round trip, position
@@ -55,7 +54,7 @@ ClosureErrors run_closure(const std::vector<earth::Pva>& truth, double dt,
 earth::Pva stationary_pva(double lat, double lon, double h) {
   earth::Pva p;
   p.pos = {lat, lon, h};
-  p.q_b_n = att::quat_from_euler({2.0 * kDeg, -3.0 * kDeg, 30.0 * kDeg});
+  p.q_b_n = att::quat_from_euler({2.0 * units::kDeg_rad, -3.0 * units::kDeg_rad, 30.0 * units::kDeg_rad});
   return p;
 }
 
@@ -95,7 +94,7 @@ TEST(StrapdownClosure, WithoutConingAndScullingStillCloses) {
 
 TEST(StrapdownClosure, StationaryHourAt45Deg) {
   // GIVEN a stationary IMU at 45 deg latitude for one hour at 100 Hz
-  const earth::Pva p0 = stationary_pva(45.0 * kDeg, 7.0 * kDeg, 250.0);
+  const earth::Pva p0 = stationary_pva(45.0 * units::kDeg_rad, 7.0 * units::kDeg_rad, 250.0);
   const std::vector<earth::Pva> truth(360'001, p0);
   // WHEN inverse INS and forward strapdown (free vertical channel) close the loop
   const ClosureErrors e = run_closure(truth, 0.01);
@@ -110,7 +109,7 @@ TEST(InverseIns, StationaryIncrementsAreEarthRateAndMinusGravity) {
   // A body fixed to the Earth turns at the Earth rate and its accelerometers sense the
   // reaction to gravity: Δθ = C_n_b ω_ie_n dt, Δv = −C_n_b g_n dt (both exactly, since
   // both are constant in body axes).
-  const earth::Pva p = stationary_pva(45.0 * kDeg, 7.0 * kDeg, 250.0);
+  const earth::Pva p = stationary_pva(45.0 * units::kDeg_rad, 7.0 * units::kDeg_rad, 250.0);
   constexpr double dt = 0.01;
   imu::InverseIns inv({}, p);
   const Mat3 C_n_b = p.q_b_n.toRotationMatrix().transpose();
@@ -177,7 +176,7 @@ TEST(StrapdownPhysics, SchulerPeriodFromInitialTilt) {
   // GIVEN a stationary INS at 45 deg with a 100 µrad tilt error about north, error-free
   // increments, and the vertical channel damped on the true height (an unaided vertical
   // channel diverges with a ~570 s time constant and would swamp the test)
-  const earth::Pva p0 = stationary_pva(45.0 * kDeg, 7.0 * kDeg, 0.0);
+  const earth::Pva p0 = stationary_pva(45.0 * units::kDeg_rad, 7.0 * units::kDeg_rad, 0.0);
   constexpr double dt = 0.01;
   imu::InverseIns inv({}, p0);
   inv.step(p0, dt);

@@ -8,19 +8,18 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
 
 namespace navmc::aircraft {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
-constexpr double kG0_mps2 = 9.80665;  ///< [m/s^2] standard gravity: load factor and bank-to-turn relations
 
 // Book control ranges (f16_model.hpp): the saturation limits.
-constexpr double kElevatorMax_rad = 25.0 * kDeg;
-constexpr double kAileronMax_rad = 21.5 * kDeg;
-constexpr double kRudderMax_rad = 30.0 * kDeg;
+constexpr double kElevatorMax_rad = 25.0 * units::kDeg_rad;
+constexpr double kAileronMax_rad = 21.5 * units::kDeg_rad;
+constexpr double kRudderMax_rad = 30.0 * units::kDeg_rad;
 
 double wrap_pi(double a) { return std::remainder(a, 2.0 * kPi); }
 
@@ -46,7 +45,7 @@ void require_positive(double v, const char* field) {
 }  // namespace
 
 void AutopilotConfig::validate() const {
-  require(std::isfinite(max_bank_rad) && max_bank_rad > 0.0 && max_bank_rad <= 80.0 * kDeg, "autopilot.max_bank_rad",
+  require(std::isfinite(max_bank_rad) && max_bank_rad > 0.0 && max_bank_rad <= 80.0 * units::kDeg_rad, "autopilot.max_bank_rad",
           max_bank_rad, "must be in (0, 80 deg]");
   require(std::isfinite(max_load_factor) && max_load_factor > 1.0 && max_load_factor <= 9.0,
           "autopilot.max_load_factor", max_load_factor, "must be in (1, 9] g0 (level flight needs 1)");
@@ -55,7 +54,7 @@ void AutopilotConfig::validate() const {
   require_positive(max_bank_rate_rps, "max_bank_rate_rps");
   require_positive(max_roll_rate_rps, "max_roll_rate_rps");
   require_positive(max_pitch_rate_rps, "max_pitch_rate_rps");
-  require(std::isfinite(max_flight_path_rad) && max_flight_path_rad > 0.0 && max_flight_path_rad <= 60.0 * kDeg,
+  require(std::isfinite(max_flight_path_rad) && max_flight_path_rad > 0.0 && max_flight_path_rad <= 60.0 * units::kDeg_rad,
           "autopilot.max_flight_path_rad", max_flight_path_rad, "must be in (0, 60 deg]");
   require_positive(max_speed_rate_mps2, "max_speed_rate_mps2");
   require_positive(elevator_rate_rps, "elevator_rate_rps");
@@ -91,7 +90,7 @@ void validate_route(const std::vector<Waypoint>& route) {
   for (std::size_t i = 0; i < route.size(); ++i) {
     const std::string f = "route[" + std::to_string(i) + "]";
     const Waypoint& w = route[i];
-    require(std::isfinite(w.pos.lat) && std::fabs(w.pos.lat) < 89.0 * kDeg, f + ".pos.lat", w.pos.lat,
+    require(std::isfinite(w.pos.lat) && std::fabs(w.pos.lat) < 89.0 * units::kDeg_rad, f + ".pos.lat", w.pos.lat,
             "must be a latitude within 89 deg of the equator [rad]");
     require(std::isfinite(w.pos.lon), f + ".pos.lon", w.pos.lon, "must be finite [rad]");
     require(std::isfinite(w.pos.h) && w.pos.h >= -500.0 && w.pos.h <= 15240.0, f + ".pos.h", w.pos.h,
@@ -134,7 +133,7 @@ Autopilot::Autopilot(const AutopilotConfig& cfg, std::vector<Waypoint> route, co
       const double w = L.length_m / (L.length_m + legs_[i + 1].length_m);
       // The minimum-energy path that starts along the leg and ends on course c_in + δ turns
       // with 4 V² δ / L at its end: keep that within a share of the bank-limited acceleration.
-      const double a_max = kG0_mps2 * std::tan(cfg_.max_bank_rad);
+      const double a_max = units::kStandardGravity * std::tan(cfg_.max_bank_rad);
       const double d_max = cfg_.crossing_accel_fraction * a_max * L.length_m / (4.0 * L.airspeed_mps * L.airspeed_mps);
       const double offset = std::clamp(w * wrap_pi(c_out - c_in), -d_max, d_max);
       L.cross_course_rad = wrap_pi(c_in + offset);
@@ -242,7 +241,7 @@ f16::Controls Autopilot::step(double t_s, const RigidBodyState& x, const AirData
     const double err = std::atan2(vn * L.dir_e - ve * L.dir_n, vn * L.dir_n + ve * L.dir_e);
     a_lat = vg * cfg_.course_gain_rps * err;
   }
-  const double phi_cmd = std::atan(std::clamp(a_lat / kG0_mps2, -max_tan_bank_, max_tan_bank_));
+  const double phi_cmd = std::atan(std::clamp(a_lat / units::kStandardGravity, -max_tan_bank_, max_tan_bank_));
   // Bank reference: critically damped second order, rate limited.
   {
     const double wn = cfg_.bank_reference_wn_rps;
@@ -291,7 +290,7 @@ f16::Controls Autopilot::step(double t_s, const RigidBodyState& x, const AirData
 
   // ---- inner loops ----
   // [rad/s] coordinated turn rate of the bank (|φ| ≤ 70° in the formula)
-  const double turn_rate = kG0_mps2 * std::clamp(sphi / std::max(cphi, 1e-3), -2.75, 2.75) / va;
+  const double turn_rate = units::kStandardGravity * std::clamp(sphi / std::max(cphi, 1e-3), -2.75, 2.75) / va;
   const double q_turn = turn_rate * cth * sphi, r_turn = turn_rate * cth * cphi;
 
   // Pitch: attitude with pitch-rate damping; the pitch command is the climb angle plus the
@@ -299,8 +298,8 @@ f16::Controls Autopilot::step(double t_s, const RigidBodyState& x, const AirData
   const double climb_err = (hdot_cmd - hdot) / va;  // [rad] climb-angle error (small angles)
   const double theta_cmd = gamma_cmd + alpha0_rad_ + i_climb_rad_ + cfg_.climb_angle_gain * climb_err;
   const double q_cmd_raw = q_turn + cfg_.pitch_gain_rps * (theta_cmd - theta) / std::max(cphi, 0.5);
-  const double q_lo = std::max(-cfg_.max_pitch_rate_rps, (cfg_.min_load_factor - cth * cphi) * kG0_mps2 / va);
-  const double q_hi = std::min(cfg_.max_pitch_rate_rps, (cfg_.max_load_factor - cth * cphi) * kG0_mps2 / va);
+  const double q_lo = std::max(-cfg_.max_pitch_rate_rps, (cfg_.min_load_factor - cth * cphi) * units::kStandardGravity / va);
+  const double q_hi = std::min(cfg_.max_pitch_rate_rps, (cfg_.max_load_factor - cth * cphi) * units::kStandardGravity / va);
   const double q_cmd = std::clamp(q_cmd_raw, q_lo, q_hi);
   const double el_raw = trim_.elevator_rad + cfg_.pitch_rate_gain_s * (q - q_cmd);
 
@@ -316,7 +315,7 @@ f16::Controls Autopilot::step(double t_s, const RigidBodyState& x, const AirData
 
   // Speed: PI on airspeed with climb and acceleration feedforward.
   const double thr_raw = trim_.throttle +
-                         cfg_.throttle_per_mps2 * (kG0_mps2 * (hdot_cmd / va - sin_gamma0_) + vdot_ref) +
+                         cfg_.throttle_per_mps2 * (units::kStandardGravity * (hdot_cmd / va - sin_gamma0_) + vdot_ref) +
                          cfg_.speed_gain_pmps * (v_ref_mps_ - va) + i_speed_;
 
   // ---- surface rate limits and control ranges ----

@@ -119,11 +119,12 @@
 
 #include "core/random.hpp"
 #include "core/types.hpp"
+#include "core/units.hpp"
 
 namespace navmc::aircraft {
 
-inline constexpr double kFoot_m = 0.3048;               ///< [m] international foot (exact)
-inline constexpr double kKnot_mps = 1852.0 / 3600.0;    ///< [m/s] knot (exact)
+using units::kFoot_m;    ///< [m] international foot (core/units.hpp)
+using units::kKnot_mps;  ///< [m/s] knot (core/units.hpp)
 
 struct DrydenConfig {
   /// Severity: the probability of exceedance of Figure 7 (1e-2, 1e-3, 1e-5) and W20 (15, 30,

@@ -1,6 +1,7 @@
 /// @file f16_model.cpp
 /// The book's subroutine F and its table functions (see f16_model.hpp). Book units inside.
 
+#include "core/units.hpp"
 #include "aircraft/f16_model.hpp"
 
 #include <cmath>
@@ -263,11 +264,11 @@ Loads loads(const Vec3& v_air_b, const Vec3& omega_air_b, double h_m, double pow
   const double vt_m = v_air_b.norm();
   const double alpha = std::atan2(v_air_b.z(), v_air_b.x());
   const double beta = std::asin(v_air_b.y() / vt_m);
-  const BookLoads b = book_loads(vt_m / kFt_m, alpha, beta, omega_air_b.x(), omega_air_b.y(), omega_air_b.z(),
-                                 h_m / kFt_m, power_pct, u, params);
+  const BookLoads b = book_loads(vt_m / units::kFoot_m, alpha, beta, omega_air_b.x(), omega_air_b.y(), omega_air_b.z(),
+                                 h_m / units::kFoot_m, power_pct, u, params);
   Loads o;
-  o.f_b_mps2 = Vec3(b.ax, b.ay, b.az) * kFt_m;
-  o.moment_b_nm = Vec3(b.roll, b.pitch, b.yaw) * (kLbf_N * kFt_m);
+  o.f_b_mps2 = Vec3(b.ax, b.ay, b.az) * units::kFoot_m;
+  o.moment_b_nm = Vec3(b.roll, b.pitch, b.yaw) * (kLbf_N * units::kFoot_m);
   o.power_dot = b.pow_dot;
   o.power_cmd_pct = b.cpow;
   o.thrust_n = b.thrust * kLbf_N;
@@ -282,8 +283,8 @@ Loads loads(const Vec3& v_air_b, const Vec3& omega_air_b, double h_m, double pow
 Derivative derivative(const State& xs, const Controls& us, const Params& ps) {
   using namespace data;
   // ---- SI -> book units, once ----
-  const double vt = xs.vt_mps / kFt_m;            // [ft/s]
-  const double alt = xs.h_m / kFt_m;              // [ft]
+  const double vt = xs.vt_mps / units::kFoot_m;            // [ft/s]
+  const double alt = xs.h_m / units::kFoot_m;              // [ft]
   const double jx = ps.jx_kgm2 / kSlugFt2_kgm2, jy = ps.jy_kgm2 / kSlugFt2_kgm2;
   const double jz = ps.jz_kgm2 / kSlugFt2_kgm2, jxz = ps.jxz_kgm2 / kSlugFt2_kgm2;
   const double heng = ps.h_eng_kgm2ps / kSlugFt2_kgm2;  // [slug ft^2/s]
@@ -323,7 +324,7 @@ Derivative derivative(const State& xs, const Controls& us, const Params& ps) {
   Derivative out;
   State& xd = out.x_dot;
   const double vt_dot = (u * udot + v * vdot + w * wdot) / vt;  // [ft/s^2]
-  xd.vt_mps = vt_dot * kFt_m;
+  xd.vt_mps = vt_dot * units::kFoot_m;
   xd.alpha_rad = (u * wdot - w * udot) / dum;
   xd.beta_rad = (vt * vdot - v * vt_dot) * cbta / dum;
 
@@ -344,9 +345,9 @@ Derivative derivative(const State& xs, const Controls& us, const Params& ps) {
   const double s1 = cth * cpsi, s2 = cth * spsi, s3 = t1 * sth - cph * spsi;
   const double s4 = t3 * sth + cph * cpsi, s5 = sph * cth, s6 = t2 * cpsi + t3;
   const double s7 = t2 * spsi - t1, s8 = cph * cth;
-  xd.north_m = (u * s1 + v * s3 + w * s6) * kFt_m;
-  xd.east_m = (u * s2 + v * s4 + w * s7) * kFt_m;
-  xd.h_m = (u * sth - v * s5 - w * s8) * kFt_m;
+  xd.north_m = (u * s1 + v * s3 + w * s6) * units::kFoot_m;
+  xd.east_m = (u * s2 + v * s4 + w * s7) * units::kFoot_m;
+  xd.h_m = (u * sth - v * s5 - w * s8) * units::kFoot_m;
   xd.power_pct = pow_dot;
 
   // ---- outputs (back to SI) ----
@@ -354,9 +355,9 @@ Derivative derivative(const State& xs, const Controls& us, const Params& ps) {
   out.qbar_pa = air.qbar_psf * kPsf_Pa;
   out.an_g = -az / g;
   out.ay_g = ay / g;
-  out.f_b_mps2 = Vec3(ax, ay, az) * kFt_m;
+  out.f_b_mps2 = Vec3(ax, ay, az) * units::kFoot_m;
   out.omega_b_rps = Vec3(p, q, r);
-  out.v_b_mps = Vec3(u, v, w) * kFt_m;
+  out.v_b_mps = Vec3(u, v, w) * units::kFoot_m;
   out.thrust_n = thrust * kLbf_N;
   out.power_cmd_pct = cpow;
   return out;

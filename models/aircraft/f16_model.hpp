@@ -32,11 +32,11 @@
 #include <cstddef>
 
 #include "core/types.hpp"
+#include "core/units.hpp"
 
 namespace navmc::aircraft::f16 {
 
 // Exact conversion factors (shared/data/f16/README.md)
-inline constexpr double kFt_m = 0.3048;             ///< [m] one foot
 inline constexpr double kSlug_kg = 14.593903;       ///< [kg] one slug
 inline constexpr double kLbf_N = 4.4482216;         ///< [N] one pound-force
 inline constexpr double kSlugFt2_kgm2 = 1.3558179;  ///< [kg m^2] one slug ft^2

@@ -1,6 +1,7 @@
 /// @file f16_trim.cpp
 /// Bounded Levenberg-Marquardt trim of the F-16 model (see f16_trim.hpp).
 
+#include "core/units.hpp"
 #include "aircraft/f16_trim.hpp"
 
 #include <Eigen/Dense>
@@ -22,7 +23,7 @@ namespace {
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 
-constexpr double kG0_mps2 = data::kG0_ftps2 * kFt_m;  // [m/s^2] the book's constant gravity
+constexpr double kG0_mps2 = data::kG0_ftps2 * units::kFoot_m;  // [m/s^2] the book's constant gravity
 constexpr double kRad = 1.0 / kDegPerRad;             // [rad] one degree
 
 // Unknown indices and bounds

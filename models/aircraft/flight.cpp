@@ -10,19 +10,19 @@
 #include "core/attitude.hpp"
 #include "core/error.hpp"
 #include "earth/earth.hpp"
+#include "core/units.hpp"
 
 namespace navmc::aircraft {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 bool finite3(const Vec3& v) { return v.allFinite(); }
 
 }  // namespace
 
 void FlightConfig::validate() const {
-  require(std::isfinite(start.pos.lat) && std::fabs(start.pos.lat) < 89.0 * kDeg, "start.pos.lat", start.pos.lat,
+  require(std::isfinite(start.pos.lat) && std::fabs(start.pos.lat) < 89.0 * units::kDeg_rad, "start.pos.lat", start.pos.lat,
           "must be a latitude within 89 deg of the equator [rad]");
   require(std::isfinite(start.pos.lon), "start.pos.lon", start.pos.lon, "must be finite [rad]");
   require(std::isfinite(start.pos.h) && start.pos.h >= -500.0 && start.pos.h <= 15240.0, "start.pos.h", start.pos.h,
@@ -30,7 +30,7 @@ void FlightConfig::validate() const {
   require(std::isfinite(start.course_rad), "start.course_rad", start.course_rad, "must be finite");
   require(std::isfinite(start.airspeed_mps) && start.airspeed_mps > 0.0 && start.airspeed_mps <= 1000.0,
           "start.airspeed_mps", start.airspeed_mps, "must be in (0, 1000] m/s");
-  require(std::isfinite(start.gamma_rad) && std::fabs(start.gamma_rad) < 60.0 * kDeg, "start.gamma_rad",
+  require(std::isfinite(start.gamma_rad) && std::fabs(start.gamma_rad) < 60.0 * units::kDeg_rad, "start.gamma_rad",
           start.gamma_rad, "must be within 60 deg of level");
   validate_route(route);
   require(finite3(wind.steady_n_mps) && wind.steady_n_mps.norm() < 0.5 * start.airspeed_mps, "wind.steady_n_mps",
@@ -161,7 +161,7 @@ void fly_into(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::
 
 FlightConfig paper_route() {
   FlightConfig c;
-  c.start.pos = {37.5665 * kDeg, 126.9780 * kDeg, 3048.0};
+  c.start.pos = {37.5665 * units::kDeg_rad, 126.9780 * units::kDeg_rad, 3048.0};
   c.start.course_rad = 0.0;
   c.start.airspeed_mps = 200.0;
   c.start.gamma_rad = 0.0;

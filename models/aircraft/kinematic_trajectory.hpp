@@ -80,10 +80,11 @@
 #include "core/time.hpp"
 #include "core/types.hpp"
 #include "earth/earth.hpp"
+#include "core/units.hpp"
 
 namespace navmc::aircraft {
 
-inline constexpr double kDeg_rad = std::numbers::pi / 180.0;  ///< [rad] one degree
+using units::kDeg_rad;  ///< [rad] one degree (core/units.hpp)
 
 enum class HeadingManeuver { hold, turn, weave };
 

@@ -1,6 +1,7 @@
 /// @file six_dof.cpp
 /// The F-16 rigid body over WGS-84 and its RK4 step with dense output (see six_dof.hpp).
 
+#include "core/units.hpp"
 #include "aircraft/six_dof.hpp"
 
 #include <cmath>
@@ -102,7 +103,7 @@ RigidBodyRates six_dof_rates(const RigidBodyState& x, const f16::Controls& u, co
   r.beta_rad = l.beta_rad;
   r.mach = l.mach;
   r.qbar_pa = l.qbar_pa;
-  r.an_g = -l.f_b_mps2.z() / (f16::kFt_m * f16::data::kG0_ftps2);
+  r.an_g = -l.f_b_mps2.z() / (units::kFoot_m * f16::data::kG0_ftps2);
   return r;
 }
 

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "gnss/ephemeris.hpp"
+#include "core/units.hpp"
 
 namespace navmc::gnss {
 namespace {
@@ -122,10 +123,8 @@ constexpr std::array<double, 5> kWetC = {4.3472961e-2, 4.6729510e-2, 4.3908931e-
 constexpr double kHeightA = 2.53e-5;   ///< [-] a_ht
 constexpr double kHeightB = 5.49e-3;   ///< [-] b_ht
 constexpr double kHeightC = 1.14e-3;   ///< [-] c_ht
-
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kTableFirstLat_rad = 15.0 * kDeg;
-constexpr double kTableStep_rad = 15.0 * kDeg;
+constexpr double kTableFirstLat_rad = 15.0 * units::kDeg_rad;
+constexpr double kTableStep_rad = 15.0 * units::kDeg_rad;
 constexpr double kSeasonPhaseDay = 28.0;          ///< [day of year] Niell's T0 (January 28)
 constexpr double kDaysPerYear = 365.25;           ///< [day]
 /// [rad] Elevations below this (including negative ones) are evaluated at this value: the

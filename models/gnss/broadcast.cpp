@@ -1,4 +1,5 @@
 #include "gnss/broadcast.hpp"
+#include "core/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,10 +30,9 @@ GpsTime transmission_time(const LnavEphemeris& e) {
 
 /// Rule 2: elements a GPS orbit can have. Empty when plausible.
 std::string implausible(const LnavEphemeris& e) {
-  constexpr double kDeg = std::numbers::pi / 180.0;
   if (!(e.sqrt_a_sqrtm >= 5000.0 && e.sqrt_a_sqrtm <= 5300.0)) return fmt("sqrt(A) = %.6g m^0.5 is not a GPS orbit", e.sqrt_a_sqrtm);
   if (!(e.e >= 0.0 && e.e < 0.05)) return fmt("eccentricity %.6g is not a GPS orbit", e.e);
-  if (!(std::abs(e.i0_rad - 55.0 * kDeg) <= 10.0 * kDeg)) return fmt("inclination %.6g deg is not a GPS orbit", e.i0_rad / kDeg);
+  if (!(std::abs(e.i0_rad - 55.0 * units::kDeg_rad) <= 10.0 * units::kDeg_rad)) return fmt("inclination %.6g deg is not a GPS orbit", e.i0_rad / units::kDeg_rad);
   if (!(std::abs(e.af0_s) <= 1e-2)) return fmt("clock bias af0 = %.6g s is not plausible", e.af0_s);
   if (!std::isfinite(e.omega0_rad + e.omega_rad + e.m0_rad + e.omega_dot_rps + e.delta_n_rps))
     return "an orbit element is not finite";

@@ -3,12 +3,11 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
 
 namespace navmc::imu {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kG0 = 9.80665;  // [m/s²] standard gravity (unit conversions only)
 
 struct Unit {
   const char* name;
@@ -16,17 +15,17 @@ struct Unit {
   const char* si_name;
 };
 // Conversions (GRADES.md §4).
-constexpr Unit kDegPerRootHour{"deg/sqrt(h)", kDeg / 60.0, "rad/sqrt(s)"};
-constexpr Unit kDegPerHour{"deg/h", kDeg / 3600.0, "rad/s"};
-constexpr Unit kDegPerSecond{"deg/s", kDeg, "rad/s"};
+constexpr Unit kDegPerRootHour{"deg/sqrt(h)", units::kDeg_rad / 60.0, "rad/sqrt(s)"};
+constexpr Unit kDegPerHour{"deg/h", units::kDeg_rad / 3600.0, "rad/s"};
+constexpr Unit kDegPerSecond{"deg/s", units::kDeg_rad, "rad/s"};
 constexpr Unit kMpsPerRootHour{"m/s/sqrt(h)", 1.0 / 60.0, "m/s/sqrt(s)"};
-constexpr Unit kMicroGPerRootHz{"ug/sqrt(Hz)", 1e-6 * kG0, "m/s/sqrt(s)"};
-constexpr Unit kMicroG{"ug", 1e-6 * kG0, "m/s^2"};
-constexpr Unit kMilliG{"mg", 1e-3 * kG0, "m/s^2"};
+constexpr Unit kMicroGPerRootHz{"ug/sqrt(Hz)", 1e-6 * units::kStandardGravity, "m/s/sqrt(s)"};
+constexpr Unit kMicroG{"ug", 1e-6 * units::kStandardGravity, "m/s^2"};
+constexpr Unit kMilliG{"mg", 1e-3 * units::kStandardGravity, "m/s^2"};
 constexpr Unit kPpm{"ppm", 1e-6, "-"};
 constexpr Unit kMilliRad{"mrad", 1e-3, "rad"};
-constexpr Unit kDegree{"deg", kDeg, "rad"};
-constexpr Unit kDegPerHourPerG{"deg/h/g", kDeg / 3600.0 / kG0, "rad/s/(m/s^2)"};
+constexpr Unit kDegree{"deg", units::kDeg_rad, "rad"};
+constexpr Unit kDegPerHourPerG{"deg/h/g", units::kDeg_rad / 3600.0 / units::kStandardGravity, "rad/s/(m/s^2)"};
 constexpr Unit kRadPerSecond{"rad/s", 1.0, "rad/s"};
 constexpr Unit kMps2{"m/s^2", 1.0, "m/s^2"};
 

@@ -35,15 +35,15 @@
 #include "earth/pva.hpp"
 #include "messages/messages.hpp"
 #include "nav/gauss_markov.hpp"
+#include "core/units.hpp"
 
 namespace navmc::nav {
 
 struct StatisticalEgiConfig {
-  static constexpr double kDeg = std::numbers::pi / 180.0;
 
   Vec3 sigma_pos_m{1.2, 1.2, 1.9};                    ///< [m] 1σ per NED axis (paper Table 1)
   Vec3 sigma_vel_mps{0.03, 0.03, 0.03};               ///< [m/s] 1σ per NED axis (paper Table 1)
-  Vec3 sigma_att_rad{0.02 * kDeg, 0.02 * kDeg, 0.005 * kDeg};  ///< [rad] 1σ per NED rotation-vector axis (paper Table 1)
+  Vec3 sigma_att_rad{0.02 * units::kDeg_rad, 0.02 * units::kDeg_rad, 0.005 * units::kDeg_rad};  ///< [rad] 1σ per NED rotation-vector axis (paper Table 1)
   /// [s] correlation time of all errors: 0 = white (default; the paper gives only σ),
   /// > 0 first-order Gauss–Markov per axis, +inf = a random constant per run.
   double tau_s = 0.0;

@@ -27,6 +27,7 @@
 #include "imu/inverse_ins.hpp"
 #include "nav/sensor_mount.hpp"
 #include "aircraft/vibration.hpp"
+#include "core/units.hpp"
 
 namespace {
 
@@ -43,7 +44,7 @@ f16::State add(const f16::State& x, const f16::State& d, double h) {
 
 f16::TrimResult trimmed() {
   f16::TrimRequest req;
-  req.vt_mps = 502.0 * 0.3048;
+  req.vt_mps = 502.0 * units::kFoot_m;
   return f16::trim(req);
 }
 

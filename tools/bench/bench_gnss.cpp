@@ -22,13 +22,12 @@
 #include "gnss/measurements.hpp"
 #include "gnss/pvt.hpp"
 #include "gnss/sky.hpp"
+#include "core/units.hpp"
 
 namespace {
 
 using namespace navmc;
 using namespace navmc::gnss;
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 void BM_GnssLnavState(benchmark::State& state) {
   const LnavEphemeris e = BuiltinConstellation::ephemeris_near(BuiltinConstellation::elements()[0],
@@ -59,10 +58,10 @@ struct TwelveSatellites {
   std::shared_ptr<const BuiltinConstellation> sats = std::make_shared<const BuiltinConstellation>();
   GnssReceiverConfig cfg = [] {
     GnssReceiverConfig c;
-    c.mask_rad = 5.0 * kDeg;
+    c.mask_rad = 5.0 * units::kDeg_rad;
     return c;
   }();
-  earth::Lla rx{37.5665 * kDeg, 126.978 * kDeg, 3000.0};
+  earth::Lla rx{37.5665 * units::kDeg_rad, 126.978 * units::kDeg_rad, 3000.0};
   GpsTime t = epoch_with(12, *sats, rx, cfg.mask_rad);
   Vec3 r = earth::ecef_from_lla(rx);
   Vec3 v = earth::C_n_e(rx.lat, rx.lon) * Vec3(150.0, 120.0, 0.0);

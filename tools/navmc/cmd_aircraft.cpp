@@ -26,12 +26,10 @@
 #include "engine/io/hdf5.hpp"
 #include "engine/pipeline.hpp"
 #include "navmc/version.hpp"
+#include "core/units.hpp"
 
 namespace navmc::cli {
 namespace {
-
-constexpr double kFt_m = 0.3048;  // exact
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct TrimOptions {
   double vt_fps = 0.0, alt_ft = 0.0, xcg = 0.35, gamma_deg = 0.0, turn_rate_rps = 0.0;
@@ -40,8 +38,8 @@ struct TrimOptions {
 
 std::string trim_json(const aircraft::f16::TrimResult& r) {
   return "{\"throttle\": " + json_number(r.u.throttle) + ", \"elevator_deg\": " +
-         json_number(r.u.elevator_rad / kDeg) + ", \"aileron_deg\": " + json_number(r.u.aileron_rad / kDeg) +
-         ", \"rudder_deg\": " + json_number(r.u.rudder_rad / kDeg) + ", \"alpha_rad\": " +
+         json_number(r.u.elevator_rad / units::kDeg_rad) + ", \"aileron_deg\": " + json_number(r.u.aileron_rad / units::kDeg_rad) +
+         ", \"rudder_deg\": " + json_number(r.u.rudder_rad / units::kDeg_rad) + ", \"alpha_rad\": " +
          json_number(r.x.alpha_rad) + ", \"beta_rad\": " + json_number(r.x.beta_rad) + ", \"phi_rad\": " +
          json_number(r.x.phi_rad) + ", \"theta_rad\": " + json_number(r.x.theta_rad) + ", \"p_rps\": " +
          json_number(r.x.p_rps) + ", \"q_rps\": " + json_number(r.x.q_rps) + ", \"r_rps\": " + json_number(r.x.r_rps) +
@@ -52,10 +50,10 @@ std::string trim_json(const aircraft::f16::TrimResult& r) {
 
 int run_trim(const TrimOptions& o) {
   aircraft::f16::TrimRequest req;
-  req.vt_mps = o.vt_fps * kFt_m;
-  req.h_m = o.alt_ft * kFt_m;
+  req.vt_mps = o.vt_fps * units::kFoot_m;
+  req.h_m = o.alt_ft * units::kFoot_m;
   req.xcg = o.xcg;
-  req.gamma_rad = o.gamma_deg * kDeg;
+  req.gamma_rad = o.gamma_deg * units::kDeg_rad;
   req.turn_rate_rps = o.turn_rate_rps;
   aircraft::f16::TrimResult r;
   try {
@@ -71,7 +69,7 @@ int run_trim(const TrimOptions& o) {
   std::printf("F-16 trim (Stevens & Lewis model): V_T %.6g ft/s, h %.6g ft, xcg %.4g, gamma %.6g deg, turn rate %.6g rad/s\n",
               o.vt_fps, o.alt_ft, o.xcg, o.gamma_deg, o.turn_rate_rps);
   std::printf("  throttle  %12.7f\n  elevator  %12.7f deg\n  aileron   %12.7f deg\n  rudder    %12.7f deg\n",
-              r.u.throttle, r.u.elevator_rad / kDeg, r.u.aileron_rad / kDeg, r.u.rudder_rad / kDeg);
+              r.u.throttle, r.u.elevator_rad / units::kDeg_rad, r.u.aileron_rad / units::kDeg_rad, r.u.rudder_rad / units::kDeg_rad);
   std::printf("  alpha     %12.8f rad\n  beta      %12.8f rad\n  phi       %12.8f rad\n  theta     %12.8f rad\n",
               r.x.alpha_rad, r.x.beta_rad, r.x.phi_rad, r.x.theta_rad);
   std::printf("  p q r     %12.8f %12.8f %12.8f rad/s\n  power     %12.6f %%\n", r.x.p_rps, r.x.q_rps, r.x.r_rps,
@@ -332,7 +330,7 @@ int run_fly(const FlyOptions& o) {
         static_cast<long long>(m.waypoints_passed), m.route_complete ? "true" : "false",
         json_number(m.max_lateral_miss_m).c_str(), json_number(m.max_vertical_miss_m).c_str(),
         static_cast<long long>(m.saturated_steps), json_number(m.trim_residual).c_str(),
-        json_number(f.trim.still_air.residual).c_str(), json_number(u.max_abs_bank_rad / kDeg).c_str(),
+        json_number(f.trim.still_air.residual).c_str(), json_number(u.max_abs_bank_rad / units::kDeg_rad).c_str(),
         json_number(u.max_load_factor).c_str(), json_number(wall).c_str(),
         o.out.empty() ? "null" : json_string(o.out).c_str());
     return 0;
@@ -345,19 +343,19 @@ int run_fly(const FlyOptions& o) {
               engine::turbulence_level_names()[static_cast<std::size_t>(cfg.wind.turbulence.level)].c_str());
   std::printf("  trim      still air: throttle %.4f, elevator %.3f deg, alpha %.3f deg (residual %.2e; %.2e on WGS-84 "
               "in the wind)\n",
-              tr.still_air.u.throttle, tr.still_air.u.elevator_rad / kDeg, tr.still_air.x.alpha_rad / kDeg,
+              tr.still_air.u.throttle, tr.still_air.u.elevator_rad / units::kDeg_rad, tr.still_air.x.alpha_rad / units::kDeg_rad,
               tr.still_air.residual, tr.still_air_residual);
   std::printf("            in the wind on WGS-84: throttle %.4f, elevator %.3f deg, rudder %.3f deg, alpha %.3f deg, "
               "beta %.4f deg, heading %.3f deg (WCA %.3f deg), ground speed %.2f m/s, residual %.2e\n",
-              tr.controls.throttle, tr.controls.elevator_rad / kDeg, tr.controls.rudder_rad / kDeg,
-              tr.alpha_rad / kDeg, tr.beta_rad / kDeg, tr.heading_rad / kDeg, tr.wind_correction_rad / kDeg,
+              tr.controls.throttle, tr.controls.elevator_rad / units::kDeg_rad, tr.controls.rudder_rad / units::kDeg_rad,
+              tr.alpha_rad / units::kDeg_rad, tr.beta_rad / units::kDeg_rad, tr.heading_rad / units::kDeg_rad, tr.wind_correction_rad / units::kDeg_rad,
               tr.ground_speed_mps, tr.residual);
   std::printf("  route     %lld of %zu waypoints passed%s; max miss: lateral %.2f m, vertical %.2f m\n",
               static_cast<long long>(m.waypoints_passed), cfg.route.size(), m.route_complete ? " (complete)" : "",
               m.max_lateral_miss_m, m.max_vertical_miss_m);
   std::printf("  controls  saturated at %lld of %zu steps; max |bank| %.2f deg, load factor %.2f .. %.2f g, "
               "throttle %.3f .. %.3f\n",
-              static_cast<long long>(m.saturated_steps), f.log.size(), u.max_abs_bank_rad / kDeg, u.min_load_factor,
+              static_cast<long long>(m.saturated_steps), f.log.size(), u.max_abs_bank_rad / units::kDeg_rad, u.min_load_factor,
               u.max_load_factor, u.min_throttle, u.max_throttle);
   std::printf("  wall time %.3f s\n", wall);
   if (!o.out.empty()) std::printf("  truth written to %s\n", o.out.c_str());

@@ -19,6 +19,7 @@
 #include "imu/inverse_ins.hpp"
 #include "nav/strapdown.hpp"
 #include "navmc/version.hpp"
+#include "core/units.hpp"
 
 namespace {
 
@@ -63,7 +64,7 @@ int run_demo(const DemoOptions& o) {
     const double hdg = std::atan2(t.v_eb_n.y(), t.v_eb_n.x());
     min_hdg = std::min(min_hdg, hdg);
     max_hdg = std::max(max_hdg, hdg);
-    max_n = std::max(max_n, inc[k].dv_ib_b.norm() / dt / 9.80665);
+    max_n = std::max(max_n, inc[k].dv_ib_b.norm() / dt / units::kStandardGravity);
   }
   const earth::Pva& a = truth.front();
   const earth::Pva& b = truth.back();

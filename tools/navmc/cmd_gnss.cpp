@@ -19,11 +19,10 @@
 #include "gnss/rinex_nav.hpp"
 #include "gnss/sky.hpp"
 #include "gnss/sp3.hpp"
+#include "core/units.hpp"
 
 namespace navmc::cli {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 /// The whole file; DataFileError (exit 2) if it cannot be read.
 std::string read_file(const std::string& path) {
@@ -110,8 +109,8 @@ int run_sky(const SkyOptions& o) {
     source = std::make_unique<gnss::BroadcastEphemerides>(gnss::parse_rinex_nav(read_file(o.nav), o.nav));
   }
   const gnss::GpsTime t = gnss::gps_from_utc(*utc);
-  const earth::Lla rx{o.lat_deg * kDeg, o.lon_deg * kDeg, o.alt_m};
-  const std::vector<gnss::SkySatellite> sky = gnss::visible_satellites(*source, t, rx, o.mask_deg * kDeg);
+  const earth::Lla rx{o.lat_deg * units::kDeg_rad, o.lon_deg * units::kDeg_rad, o.alt_m};
+  const std::vector<gnss::SkySatellite> sky = gnss::visible_satellites(*source, t, rx, o.mask_deg * units::kDeg_rad);
   std::vector<Vec3> u;
   for (const gnss::SkySatellite& s : sky) u.push_back(s.look.u_n);
   const std::optional<gnss::Dops> d = gnss::dops_from_lines_of_sight(u);
@@ -123,8 +122,8 @@ int run_sky(const SkyOptions& o) {
                       ", \"visible\": " + std::to_string(sky.size()) + ", \"satellites\": [";
     for (std::size_t i = 0; i < sky.size(); ++i) {
       out += (i ? ", " : "") + std::string("{\"sat\": ") + json_string(gnss::gps_sat_id(sky[i].prn)) + ", \"azimuth_deg\": " +
-             json_number(sky[i].look.azimuth_rad / kDeg) + ", \"elevation_deg\": " +
-             json_number(sky[i].look.elevation_rad / kDeg) + ", \"range_m\": " + json_number(sky[i].look.range_m) + "}";
+             json_number(sky[i].look.azimuth_rad / units::kDeg_rad) + ", \"elevation_deg\": " +
+             json_number(sky[i].look.elevation_rad / units::kDeg_rad) + ", \"range_m\": " + json_number(sky[i].look.range_m) + "}";
     }
     out += "], \"dop\": ";
     out += d ? "{\"gdop\": " + json_number(d->gdop) + ", \"pdop\": " + json_number(d->pdop) + ", \"hdop\": " +
@@ -139,8 +138,8 @@ int run_sky(const SkyOptions& o) {
               t.week(), t.tow_s(), o.lat_deg, o.lon_deg, o.alt_m, o.mask_deg);
   std::printf("  sat  azimuth  elevation  [deg]   range [km]\n");
   for (const gnss::SkySatellite& s : sky) {
-    std::printf("  %s %8.2f %10.2f %16.1f\n", gnss::gps_sat_id(s.prn).c_str(), s.look.azimuth_rad / kDeg,
-                s.look.elevation_rad / kDeg, s.look.range_m / 1000.0);
+    std::printf("  %s %8.2f %10.2f %16.1f\n", gnss::gps_sat_id(s.prn).c_str(), s.look.azimuth_rad / units::kDeg_rad,
+                s.look.elevation_rad / units::kDeg_rad, s.look.range_m / 1000.0);
   }
   std::printf("\n%zu visible", sky.size());
   if (d) {

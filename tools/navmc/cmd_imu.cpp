@@ -15,6 +15,7 @@
 #include "engine/io/hdf5.hpp"
 #include "imu/grades.hpp"
 #include "navmc/version.hpp"
+#include "core/units.hpp"
 
 namespace navmc::cli {
 
@@ -50,11 +51,10 @@ namespace {
 
 // Display units of the Allan report (SI inside; GRADES.md §4 conversions).
 constexpr double kRad2Deg = 180.0 / std::numbers::pi;
-constexpr double kG0 = 9.80665;
 constexpr double kArwToDegPerRootHour = kRad2Deg * 60.0;   // rad/√s -> deg/√h
 constexpr double kRateToDegPerHour = kRad2Deg * 3600.0;    // rad/s -> deg/h
 constexpr double kVrwToMpsPerRootHour = 60.0;              // m/s/√s -> m/s/√h
-constexpr double kAccelToMicroG = 1.0 / (kG0 * 1e-6);      // m/s² -> µg
+constexpr double kAccelToMicroG = 1.0 / (units::kStandardGravity * 1e-6);      // m/s² -> µg
 
 // ---- navmc imu presets ------------------------------------------------------------------------
 
