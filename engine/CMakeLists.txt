@@ -7,7 +7,13 @@ target_link_libraries(navmc_io PUBLIC HDF5::HDF5)
 navmc_target_options(navmc_io)
 
 add_library(navmc_engine
-  campaign.cpp
+  campaign_checks.cpp
+  campaign_describe.cpp
+  campaign_overrides.cpp
+  campaign_params.cpp
+  campaign_read.cpp
+  campaign_satellites.cpp
+  campaign_spec.cpp
   dispersion.cpp
   imu_allan.cpp
   paper_case.cpp

@@ -62,9 +62,17 @@ struct SixDofSpec {
   double wind_from_rad = 0.0;
 };
 
+/// Where the body truth comes from (`scenario.truth`).
+enum class TruthSource {
+  kinematic,      ///< a kinematic trajectory of legs (aircraft/kinematic_trajectory.hpp)
+  aircraft_6dof,  ///< the 6-DOF F-16 flown by its autopilot (aircraft/flight.hpp)
+};
+/// The truth sources as the file spells them, in enum order.
+const std::vector<std::string>& truth_source_names();
+
 /// The flight.
 struct ScenarioSpec {
-  std::string truth = "kinematic";  ///< truth source: "kinematic" or "aircraft_6dof"
+  TruthSource truth = TruthSource::kinematic;  ///< truth source
   /// preset name ("paper_weave_north", "closure_2g"; 6-DOF: "paper_route"), or explicit
   /// "legs" (kinematic [[scenario.legs]]) / "waypoints" (6-DOF [[scenario.waypoints]])
   std::string route = "paper_weave_north";
@@ -77,7 +85,7 @@ struct ScenarioSpec {
   /// source works in GPS time = UTC + leap seconds). Neither truth depends on it.
   std::int64_t epoch_ns = 0;
 
-  bool is_six_dof() const { return truth == "aircraft_6dof"; }
+  bool is_six_dof() const { return truth == TruthSource::aircraft_6dof; }
 };
 
 /// [m/s] The NED air velocity of a steady wind of `speed_mps` blowing FROM `from_rad`
@@ -93,6 +101,10 @@ aircraft::FlightConfig flight_config(const ScenarioSpec& scenario);
 const std::vector<std::string>& turbulence_level_names();
 const std::vector<std::string>& turbulence_spec_names();
 
+/// The radar IMU station's vibration presets as the file spells them, in
+/// SensorSpec::Vibration order.
+const std::vector<std::string>& vibration_names();
+
 /// One IMU: its grade preset and whether the triad's mounting misalignment is simulated
 /// (neither filter has states for it, so the default leaves it out, as in the paper).
 struct ImuSpec {
@@ -105,10 +117,11 @@ struct SensorSpec {
   ImuSpec radar_imu;
   Vec3 radar_lever_arm_m{6.2, 0.0, 0.4};  ///< [m] radar IMU from the EGI reference point, body axes
   Vec3 radar_mount_rad{0.0, 3.0 * aircraft::kDeg_rad, 1.0 * aircraft::kDeg_rad};  ///< [rad] roll, pitch, yaw of the radar IMU axes in body axes
-  /// Structural vibration at the radar IMU station (`sensors.radar_imu.vibration`): "off", or
-  /// "nose" (aircraft::VibrationConfig::nose_preset()). Only the world's side matters: no
+  /// Structural vibration at the radar IMU station (`sensors.radar_imu.vibration`): off, or
+  /// nose (aircraft::VibrationConfig::nose_preset()). Only the world's side matters: no
   /// filter models it.
-  std::string radar_vibration = "off";
+  enum class Vibration { off, nose };
+  Vibration radar_vibration = Vibration::off;
 
   enum class EgiMode { statistical, loosely_coupled };
   EgiMode egi_mode = EgiMode::statistical;

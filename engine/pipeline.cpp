@@ -358,8 +358,8 @@ FlightSummary summarize_flight(const aircraft::FlightResult& f) {
 
 std::shared_ptr<const BodyTruth> make_body_truth(const ScenarioSpec& scenario, std::uint64_t seed, std::uint64_t run,
                                                  aircraft::FlightResult* flight) {
-  require(scenario.truth == "kinematic" || scenario.is_six_dof(), "scenario.truth", scenario.truth,
-          "must be \"kinematic\" or \"aircraft_6dof\"");
+  require(scenario.truth == TruthSource::kinematic || scenario.is_six_dof(), "scenario.truth",
+          static_cast<int>(scenario.truth), "must be \"kinematic\" or \"aircraft_6dof\"");
   auto out = std::make_shared<BodyTruth>();
   out->period = period_from_rate_hz(scenario.truth_rate_hz, "scenario.truth_rate_hz");
   const Ticks duration = ticks_from_seconds(scenario.duration_s, "scenario.duration_s");
@@ -401,11 +401,11 @@ std::shared_ptr<const SensorTruth> make_sensor_truth(const BodyTruth& body, cons
   const nav::SensorMount mount = radar_mount(truth_sensors);
   mount.validate("sensors.radar_imu");
   out->radar.reserve(body.body.size());
-  if (truth_sensors.radar_vibration == "off") {
+  if (truth_sensors.radar_vibration == SensorSpec::Vibration::off) {
     for (const auto& s : body.body) out->radar.push_back(nav::sensor_pva(s.pva, s.omega_nb_b, mount));
   } else {
-    require(truth_sensors.radar_vibration == "nose", "sensors.radar_imu.vibration", truth_sensors.radar_vibration,
-            "must be \"off\" or \"nose\"");
+    require(truth_sensors.radar_vibration == SensorSpec::Vibration::nose, "sensors.radar_imu.vibration",
+            static_cast<int>(truth_sensors.radar_vibration), "must be \"off\" or \"nose\"");
     aircraft::StructuralVibration vib(aircraft::VibrationConfig::nose_preset(), to_seconds(body.period), seed, run, 1);
     for (std::size_t k = 0; k < body.body.size(); ++k) {
       const aircraft::TruthSample& s = body.body[k];

@@ -122,10 +122,17 @@ Range Range::in_range(double lo, double hi) {
   return r;
 }
 
+Range Range::half_open(double lo, double hi) {
+  Range r = in_range(lo, hi);
+  r.hi_open_ = true;
+  r.rule_ = "must be in [" + number_text(lo) + ", " + number_text(hi) + ")";
+  return r;
+}
+
 bool Range::contains(double v) const noexcept {
   if (std::isnan(v)) return !has_lo_ && !has_hi_;
   if (has_lo_ && (lo_open_ ? !(v > lo_) : !(v >= lo_))) return false;
-  if (has_hi_ && !(v <= hi_)) return false;
+  if (has_hi_ && (hi_open_ ? !(v < hi_) : !(v <= hi_))) return false;
   return true;
 }
 

@@ -65,6 +65,7 @@ class Range {
   static Range positive();      ///< > 0
   static Range non_negative();  ///< >= 0
   static Range in_range(double lo, double hi);  ///< [lo, hi], inclusive
+  static Range half_open(double lo, double hi);  ///< [lo, hi)
 
   bool contains(double v) const noexcept;
   const std::string& rule() const noexcept { return rule_; }  ///< e.g. "must be > 0"
@@ -72,7 +73,7 @@ class Range {
  private:
   Range() = default;
   double lo_ = 0.0, hi_ = 0.0;
-  bool has_lo_ = false, lo_open_ = false, has_hi_ = false;
+  bool has_lo_ = false, lo_open_ = false, has_hi_ = false, hi_open_ = false;
   std::string rule_;
 };
 

@@ -97,7 +97,7 @@ TEST(CampaignDefaults, ReproduceThePaperCase) {
 
   // The paper's §2.6 flight: Seoul, 10,000 ft, 100 s weave north at 100 Hz.
   const ScenarioSpec& sc = c.nominal.scenario;
-  EXPECT_EQ(sc.truth, "kinematic");
+  EXPECT_EQ(sc.truth, TruthSource::kinematic);
   EXPECT_EQ(sc.route, "paper_weave_north");
   const aircraft::KinematicTrajectoryConfig preset = aircraft::paper_weave_north();
   EXPECT_DOUBLE_EQ(sc.trajectory.start.pos.lat, 37.5665 * kDeg);
@@ -1135,7 +1135,7 @@ TEST(CampaignSixDof, DispersionsOfTheAirAndTheAirframe) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
   };
-  failing(v("scenario.wind.speed_mps", -1.0), "must be finite and >= 0");
+  failing(v("scenario.wind.speed_mps", -1.0), "must be >= 0 m/s");
   failing(v("scenario.wind.speed_mps", 150.0), "slower than half the start airspeed");
 }
 

@@ -281,7 +281,7 @@ TEST(CampaignEngine, NoseVibrationEntersTheRadarTruthAndClosesThroughTheInverseI
   EXPECT_FALSE(radar_truth_shared(c));  // the vibration is drawn per run
   const std::shared_ptr<const BodyTruth> body = make_body_truth(c.nominal.scenario);
   SensorSpec still = c.nominal.truth;
-  still.radar_vibration = "off";
+  still.radar_vibration = SensorSpec::Vibration::off;
   const auto rigid = make_sensor_truth(*body, still);
   const auto shaking = make_sensor_truth(*body, c.nominal.truth, c.seed, 0);
   // THEN the station moves by the preset's millimetres (RMS of 1.5, 1.0 and 0.3 mm modes)

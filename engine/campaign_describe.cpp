@@ -1,0 +1,270 @@
+/// @file campaign_describe.cpp
+/// The resolved campaign as readable text (`navmc validate`): every value in SI with its unit
+/// and, for file units that are not SI, the value in the file's unit. The simple keys come
+/// from the parameter table (campaign_params.hpp); the route, its legs or waypoints, and the
+/// dispersions are described here.
+
+#include <algorithm>
+#include <sstream>
+
+#include "engine/campaign_internal.hpp"
+#include "engine/campaign_params.hpp"
+
+namespace navmc::engine {
+namespace campaign_detail {
+namespace {
+
+std::string deg_note(double rad) { return note(rad / kDeg_rad) + " deg"; }
+
+/// One `key = value  # comment` line, comments aligned.
+void line(std::ostringstream& os, const std::string& key, const std::string& value, const std::string& comment = {}) {
+  std::string l = key + " = " + value;
+  if (!comment.empty()) {
+    if (l.size() < 40) l.resize(40, ' ');
+    l += "  # " + comment;
+  }
+  os << l << '\n';
+}
+
+/// The keys of `section` that apply to the campaign's truth source, from the table.
+void describe_section(std::ostringstream& os, const std::string& section, const RunSetup& setup,
+                      const SensorSpec& sensors) {
+  for (const Param& p : params()) {
+    if (p.section() != section || !p.applies_to(setup.scenario.truth)) continue;
+    line(os, p.si_key(), param_value_text(p, setup, sensors), param_comment(p, setup, sensors));
+    if (p.path == "scenario.wind.from_deg") {
+      line(os, "steady_n_mps", vec_text(flight_config(setup.scenario).wind.steady_n_mps),
+           "m/s, the air's velocity N, E, D");
+    }
+  }
+}
+
+/// The kinematic truth's start and legs.
+void describe_kinematic(std::ostringstream& os, const RunSetup& setup) {
+  const ScenarioSpec& sc = setup.scenario;
+  os << "\n[scenario.start]\n";
+  describe_section(os, "scenario.start", setup, setup.truth);
+  for (std::size_t i = 0; i < sc.trajectory.legs.size(); ++i) {
+    const aircraft::Leg& L = sc.trajectory.legs[i];
+    os << "\n[[scenario.legs]]  # " << i << "\n";
+    line(os, "duration_s", num(L.duration_s), L.duration_s == 0.0 ? "s (0 = the turn's own length)" : "s");
+    line(os, "heading", quoted(kHeadingNames[static_cast<std::size_t>(L.heading)]));
+    if (L.heading == aircraft::HeadingManeuver::turn) {
+      line(os, "heading_change_rad", num(L.heading_change_rad),
+           "rad (" + deg_note(L.heading_change_rad) + "), > 0 right");
+      if (L.turn_rate_rps) {
+        line(os, "turn_rate_rps", num(*L.turn_rate_rps), "rad/s (" + deg_note(*L.turn_rate_rps) + "/s)");
+      }
+      if (L.bank_rad) line(os, "bank_rad", num(*L.bank_rad), "rad (" + deg_note(*L.bank_rad) + ")");
+      line(os, "ramp_s", num(L.ramp_s), "s");
+    }
+    if (L.heading == aircraft::HeadingManeuver::weave) {
+      line(os, "weave_amplitude_rad", num(L.weave_amplitude_rad),
+           "rad (" + deg_note(L.weave_amplitude_rad) + "), > 0 right first");
+      line(os, "weave_period_s", num(L.weave_period_s), "s");
+    }
+    if (L.gamma_rad) {
+      line(os, "gamma_rad", num(*L.gamma_rad), "rad (" + deg_note(*L.gamma_rad) + ")");
+      line(os, "gamma_ramp_s", num(L.gamma_ramp_s), "s (0 = the whole leg)");
+    }
+    if (L.speed_mps) {
+      line(os, "speed_mps", num(*L.speed_mps), "m/s");
+      line(os, "speed_ramp_s", num(L.speed_ramp_s), "s (0 = the whole leg)");
+    }
+  }
+}
+
+
+/// The 6-DOF truth's rates of [scenario] (its airframe key, xcg, is the table's).
+void describe_six_dof(std::ostringstream& os, const ScenarioSpec& sc) {
+  const aircraft::FlightConfig f = flight_config(sc);
+  line(os, "dynamics_rate_hz", num(f.dynamics_rate_hz), "Hz, autopilot and gust rate of the 6-DOF flight");
+  line(os, "integration_substeps", std::to_string(f.integration_substeps),
+       "RK4 steps per dynamics step (" + num(f.dynamics_rate_hz * f.integration_substeps) + " Hz)");
+}
+
+
+/// The 6-DOF truth's start, waypoints (as flown: a relative route moved with its start) and wind.
+void describe_six_dof_route(std::ostringstream& os, const RunSetup& setup) {
+  const ScenarioSpec& sc = setup.scenario;
+  const aircraft::FlightConfig f = flight_config(sc);
+  os << "\n[scenario.start]\n";
+  describe_section(os, "scenario.start", setup, setup.truth);
+  for (std::size_t i = 0; i < f.route.size(); ++i) {
+    const aircraft::Waypoint& w = f.route[i];
+    os << "\n[[scenario.waypoints]]  # " << i
+       << (sc.six_dof.route_relative ? " (of the preset, relative to the start)" : "") << "\n";
+    line(os, "lat_rad", num(w.pos.lat), "rad (" + deg_note(w.pos.lat) + ")");
+    line(os, "lon_rad", num(w.pos.lon), "rad (" + deg_note(w.pos.lon) + ")");
+    line(os, "alt_m", num(w.pos.h), "m (" + note(w.pos.h / kFt_m) + " ft)");
+    line(os, "airspeed_mps", num(w.airspeed_mps), "m/s, commanded on the leg to this point");
+  }
+  os << "\n[scenario.wind]\n";
+  describe_section(os, "scenario.wind", setup, setup.truth);
+}
+
+void describe_sensors(std::ostringstream& os, const std::string& prefix, const RunSetup& setup, const SensorSpec& s) {
+  os << "\n[" << prefix << "sensors.radar_imu]\n";
+  describe_section(os, "sensors.radar_imu", setup, s);
+  os << "\n[" << prefix << "sensors.egi]\n";
+  describe_section(os, "sensors.egi", setup, s);
+  os << "\n[" << prefix << "sensors.egi_imu]" << "  # loosely coupled mode\n";
+  describe_section(os, "sensors.egi_imu", setup, s);
+  os << "\n[" << prefix << "sensors.gnss]" << "  # loosely coupled mode\n";
+  describe_section(os, "sensors.gnss", setup, s);
+}
+
+
+/// A distribution's parameters as (name, value) pairs, in the file's order.
+std::vector<std::pair<std::string, double>> params_of(const Distribution& d) {
+  if (const auto* k = std::get_if<Fixed>(&d.kind)) return {{"", k->value}};
+  if (const auto* k = std::get_if<Uniform>(&d.kind)) return {{"lo", k->lo}, {"hi", k->hi}};
+  if (const auto* k = std::get_if<Normal>(&d.kind)) return {{"mean", k->mean}, {"sigma", k->sigma}};
+  if (const auto* k = std::get_if<TruncatedNormal>(&d.kind)) {
+    return {{"mean", k->mean}, {"sigma", k->sigma}, {"lo", k->lo}, {"hi", k->hi}};
+  }
+  if (const auto* k = std::get_if<LogNormal>(&d.kind)) return {{"mu", k->mu}, {"sigma", k->sigma}};
+  return {};
+}
+
+/// A dispersion as the file would write it.
+std::string dispersion_text(const Dispersion& d) {
+  const Distribution& first = d.component(0);
+  const std::string kind = kKindNames[first.kind.index()];
+  if (const auto* k = std::get_if<Choice>(&first.kind)) {
+    std::string opts;
+    for (std::size_t i = 0; i < k->options.size(); ++i) opts += (i ? ", " : "") + quoted(k->options[i]);
+    return "{ choice = [" + opts + "], weights = " + vec_text(k->weights) + " }";
+  }
+  if (const auto* k = std::get_if<UniformTime>(&first.kind)) {
+    return "{ uniform_time = [" + format_epoch_utc(k->t0_ns) + ", " + format_epoch_utc(k->t1_ns) + "] }";
+  }
+  if (const auto* k = std::get_if<GridValues>(&first.kind)) return "{ grid = " + vec_text(k->values) + " }";
+  bool same_kind = true;
+  for (int c = 0; c < d.components; ++c) same_kind = same_kind && d.component(c).kind.index() == first.kind.index();
+  std::string body;
+  if (!same_kind) {
+    body = "per_component = [";
+    for (int c = 0; c < d.components; ++c) {
+      Dispersion one;
+      one.dist = d.component(c);
+      body += (c ? ", " : "") + dispersion_text(one);
+    }
+    body += "]";
+  } else {
+    const auto names = params_of(first);
+    std::string inner;
+    for (std::size_t p = 0; p < names.size(); ++p) {
+      std::string value;
+      if (d.per_component.empty()) {
+        value = num(names[p].second);
+      } else {
+        std::vector<double> v;
+        for (int c = 0; c < d.components; ++c) v.push_back(params_of(d.component(c))[p].second);
+        value = vec_text(v);
+      }
+      if (names[p].first.empty()) {
+        inner = value;
+      } else {
+        inner += (p ? ", " : "") + names[p].first + " = " + value;
+      }
+    }
+    body = kind + " = " + (names.size() == 1 && names[0].first.empty() ? inner : "{ " + inner + " }");
+  }
+  if (d.components > 1) body += std::string(", per_axis = ") + bool_text(d.per_axis);
+  return "{ " + body + " }";
+}
+
+std::string side_text(std::string_view target) {
+  const auto [prefix, base] = split_prefix(target);
+  if (prefix == Prefix::truth) return "world only (the filter keeps the nominal)";
+  if (prefix == Prefix::filter) return "filter only (the world keeps the nominal)";
+  if (base.starts_with("sensors.")) return "world and filter";
+  if (base.starts_with("scenario.")) return "world";
+  return "filter";
+}
+
+}  // namespace
+}  // namespace campaign_detail
+
+using namespace campaign_detail;
+
+std::string describe(const Campaign& c) {
+  std::ostringstream os;
+  os << "# campaign \"" << c.name << "\" from " << c.file << "\n";
+  for (std::size_t i = 0; i < c.overrides.size(); ++i) os << "# --set[" << i << "] " << c.overrides[i] << "\n";
+  os << "# resolved values in SI units (the unit follows each value); dispersion parameters in the file's units\n";
+
+  os << "\n[campaign]\n";
+  line(os, "name", quoted(c.name));
+  line(os, "runs", std::to_string(c.runs));
+  line(os, "seed", std::to_string(c.seed));
+  line(os, "sampling", quoted(kSamplingNames[static_cast<std::size_t>(c.sampling)]));
+  line(os, "grid_repeats", std::to_string(c.grid_repeats),
+       c.sampling == SamplingMethod::grid ? "" : "unused (not grid)");
+
+  const ScenarioSpec& sc = c.nominal.scenario;
+  os << "\n[scenario]\n";
+  line(os, "truth", quoted(truth_source_names()[static_cast<std::size_t>(sc.truth)]));
+  line(os, "route", quoted(sc.route));
+  line(os, "duration_s", num(sc.duration_s), "s");
+  line(os, "truth_rate_hz", num(sc.truth_rate_hz), "Hz, truth and IMU sample rate");
+  if (sc.is_six_dof()) describe_six_dof(os, sc);
+  describe_section(os, "scenario", c.nominal, c.nominal.truth);  // xcg (6-DOF), epoch
+  if (sc.is_six_dof()) describe_six_dof_route(os, c.nominal);
+  if (!sc.is_six_dof()) describe_kinematic(os, c.nominal);
+
+  // Truth and assumption agree unless the campaign was built otherwise in code.
+  std::ostringstream truth, assumed;
+  describe_sensors(truth, "", c.nominal, c.nominal.truth);
+  describe_sensors(assumed, "", c.nominal, c.nominal.assumed);
+  if (truth.str() == assumed.str()) {
+    os << "\n# sensors: the world (truth) and the filters (assumed) agree at the nominal\n" << truth.str();
+  } else {
+    describe_sensors(os, "truth.", c.nominal, c.nominal.truth);
+    describe_sensors(os, "filter.", c.nominal, c.nominal.assumed);
+  }
+  os << "\n# satellites (sensors.gnss)\n";
+  line(os, "constellation", quoted(c.constellation), c.satellites ? c.satellites->describe() : "");
+  line(os, "truth_orbits", quoted(c.truth_orbits),
+       c.truth_orbits.empty() ? "the true satellites are the constellation's" : c.true_satellites->describe());
+  for (const char* name : {"radar", "egi"}) {
+    os << "\n[filters." << name << "]\n";
+    describe_section(os, std::string("filters.") + name, c.nominal, c.nominal.truth);
+  }
+
+  os << "\n[record]\n";
+  line(os, "timeseries_rate_hz", num(c.record.timeseries_rate_hz), "Hz");
+  line(os, "full_timeseries_runs", std::to_string(c.record.full_timeseries_runs),
+       "the first " + std::to_string(std::min<std::uint64_t>(c.record.full_timeseries_runs, c.runs)) +
+           " run(s) keep their time series");
+
+  os << "\n[analysis]\n";
+  line(os, "scale_factor_converged", "{ accel = " + num(c.analysis.sf_threshold_accel) + ", gyro = " +
+                                         num(c.analysis.sf_threshold_gyro) + " }",
+       "1 (" + note(c.analysis.sf_threshold_accel / kPpm) + ", " + note(c.analysis.sf_threshold_gyro / kPpm) + " ppm)");
+  line(os, "chi2_probability", num(c.analysis.chi2_probability), "two-sided");
+
+  os << "\n[dispersions]  # " << c.dispersions.size() << ", sampled by "
+     << kSamplingNames[static_cast<std::size_t>(c.sampling)] << "\n";
+  int dims = 0;
+  std::uint64_t combinations = 1;
+  for (const Dispersion& d : c.dispersions) {
+    const TargetInfo* info = find_target(d.target);
+    const std::string units = info && !info->units.empty() ? info->units : "-";
+    os << quoted(d.target) << " = " << dispersion_text(d) << "  # " << units << "; " << side_text(d.target) << "\n";
+    dims += d.dimensions();
+    if (const auto* g = std::get_if<GridValues>(&d.dist.kind)) combinations *= g->values.size();
+    if (const auto* ch = std::get_if<Choice>(&d.dist.kind)) combinations *= ch->options.size();
+  }
+  os << "# sampling: " << kSamplingNames[static_cast<std::size_t>(c.sampling)] << ", " << c.runs << " runs, seed "
+     << c.seed << ", " << dims << " sampled dimension(s)";
+  if (c.sampling == SamplingMethod::grid) {
+    os << ", " << combinations << " combination(s) x " << c.grid_repeats << " repeat(s)";
+  }
+  os << "\n# body truth trajectory shared by every run: " << (trajectory_shared(c) ? "yes" : "no")
+     << "; radar IMU truth shared: " << (radar_truth_shared(c) ? "yes" : "no") << "\n";
+  return os.str();
+}
+
+}  // namespace navmc::engine

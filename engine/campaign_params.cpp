@@ -1,0 +1,620 @@
+/// @file campaign_params.cpp
+/// The parameter table (campaign_params.hpp), reading one key of it, the dispersion targets
+/// it yields, and applying one run's sample to the nominal RunSetup through it.
+
+#include "engine/campaign_params.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/campaign_internal.hpp"
+#include "imu/grades.hpp"
+
+namespace navmc::engine {
+namespace campaign_detail {
+namespace {
+
+const Unit kNoUnit{"", "", "", 1.0, "", ""};
+const Unit kMetre{"m", "m", "m", 1.0, "", ""};
+const Unit kMetrePerSecond{"m/s", "m/s", "m/s", 1.0, "", ""};
+const Unit kSecond{"s", "s", "s", 1.0, "", ""};
+const Unit kHertz{"Hz", "Hz", "Hz", 1.0, "", ""};
+const Unit kOne{"1", "1", "1", 1.0, "", ""};
+const Unit kDegree{"degree", "deg", "rad", kDeg_rad, "_deg", "_rad"};
+const Unit kFoot{"ft", "ft", "m", kFt_m, "_ft", "_m"};
+const Unit kNanosecond{"ns", "ns", "ns", 1.0, "", ""};
+
+using SensorNumber = std::function<double&(SensorSpec&)>;
+using SensorVec3 = std::function<Vec3&(SensorSpec&)>;
+using SensorFlag = std::function<bool&(SensorSpec&)>;
+using ScenarioNumber = std::function<double&(ScenarioSpec&)>;
+
+/// [lo, hi] in the file's unit for every component of a lever arm.
+Range lever_arm_range() { return Range::in_range(-kMaxLeverArm_m, kMaxLeverArm_m); }
+
+/// What every entry has; the builders below add the accessor and the flags.
+Param entry(std::string path, ParamKind kind, const Unit& unit, Range range, std::string comment) {
+  Param p;
+  p.path = std::move(path);
+  p.kind = kind;
+  p.unit = unit;
+  p.range = std::move(range);
+  p.comment = std::move(comment);
+  return p;
+}
+
+Param sensor_number(std::string path, const Unit& unit, Range range, SensorNumber field, std::string comment) {
+  Param p = entry(std::move(path), ParamKind::number, unit, std::move(range), std::move(comment));
+  p.number = [field](RunSetup&, SensorSpec& s) -> double& { return field(s); };
+  return p;
+}
+
+Param sensor_vec3(std::string path, const Unit& unit, Range range, SensorVec3 field, std::string comment) {
+  Param p = entry(std::move(path), ParamKind::vec3, unit, std::move(range), std::move(comment));
+  p.vec3 = [field](RunSetup&, SensorSpec& s) -> Vec3& { return field(s); };
+  return p;
+}
+
+Param sensor_flag(std::string path, SensorFlag field, std::string comment = {}) {
+  Param p = entry(std::move(path), ParamKind::flag, kNoUnit, Range::any(), std::move(comment));
+  p.dispersible = false;
+  p.flag = [field](RunSetup&, SensorSpec& s) -> bool& { return field(s); };
+  return p;
+}
+
+/// A correlation time [s]: >= 0, or inf.
+Param sensor_tau(std::string path, SensorNumber field, std::string comment) {
+  Param p = sensor_number(std::move(path), kSecond, Range::non_negative(), field, std::move(comment));
+  p.allow_inf = true;
+  return p;
+}
+
+/// An output rate [Hz] with a whole-ns period; not dispersible (the rates are the structure
+/// the rules between keys check once).
+Param sensor_rate(std::string path, SensorNumber field, std::string comment) {
+  Param p = sensor_number(std::move(path), kHertz, Range::positive(), std::move(field), std::move(comment));
+  p.is_rate = true;
+  p.dispersible = false;
+  return p;
+}
+
+/// A preset whose name is the index of an enum or a field of SensorSpec.
+Param sensor_preset(std::string path, std::vector<std::string> options,
+                    std::function<std::string(const SensorSpec&)> get,
+                    std::function<void(SensorSpec&, const std::string&)> set, std::string comment = {}) {
+  Param p = entry(std::move(path), ParamKind::preset, kNoUnit, Range::any(), std::move(comment));
+  p.options = std::move(options);
+  p.get_preset = [get](const RunSetup&, const SensorSpec& s) { return get(s); };
+  p.set_preset = [set](RunSetup&, SensorSpec& s, const std::string& name) { set(s, name); };
+  return p;
+}
+
+/// The index of `name` in `names` (the caller has checked it is there).
+std::size_t index_of(const std::vector<std::string>& names, const std::string& name) {
+  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+/// A world key of the flight: it moves the body truth trajectory.
+Param world_number(std::string path, const Unit& unit, Range range, ScenarioNumber field, std::string comment,
+                   std::optional<TruthSource> truth_only = std::nullopt) {
+  Param p = entry(std::move(path), ParamKind::number, unit, std::move(range), std::move(comment));
+  p.side = Side::world;
+  p.changes_trajectory = true;
+  p.truth_only = truth_only;
+  p.number = [field](RunSetup& s, SensorSpec&) -> double& { return field(s.scenario); };
+  return p;
+}
+
+void add_sensor_params(std::vector<Param>& v) {
+  // An IMU's grade preset and misalignment flag (the EGI's IMU has no other key).
+  const auto imu = [&](const std::string& section, ImuSpec SensorSpec::*member, std::string misalignment_comment) {
+    v.push_back(sensor_preset(
+        section + ".grade", preset_names(), [member](const SensorSpec& s) { return (s.*member).grade; },
+        [member](SensorSpec& s, const std::string& name) { (s.*member).grade = name; }));
+    v.push_back(sensor_flag(
+        section + ".misalignment", [member](SensorSpec& s) -> bool& { return (s.*member).misalignment; },
+        std::move(misalignment_comment)));
+  };
+  imu("sensors.radar_imu", &SensorSpec::radar_imu, "simulate the triad's mounting misalignment");
+  v.push_back(sensor_vec3("sensors.radar_imu.lever_arm_m", kMetre, lever_arm_range(),
+                          [](SensorSpec& s) -> Vec3& { return s.radar_lever_arm_m; },
+                          "m, body axes, from the EGI reference point"));
+  v.push_back(sensor_vec3("sensors.radar_imu.mount_deg", kDegree, Range::in_range(-180.0, 180.0),
+                          [](SensorSpec& s) -> Vec3& { return s.radar_mount_rad; }, "rad ({file}), roll, pitch, yaw"));
+  v.push_back(sensor_preset(
+      "sensors.radar_imu.vibration", vibration_names(),
+      [](const SensorSpec& s) { return vibration_names()[static_cast<std::size_t>(s.radar_vibration)]; },
+      [](SensorSpec& s, const std::string& name) {
+        s.radar_vibration = static_cast<SensorSpec::Vibration>(index_of(vibration_names(), name));
+      },
+      "structural vibration at the station (the world only)"));
+  imu("sensors.egi_imu", &SensorSpec::egi_imu, "");
+
+  Param mode = sensor_preset(
+      "sensors.egi.mode", kEgiModeNames,
+      [](const SensorSpec& s) { return kEgiModeNames[static_cast<std::size_t>(s.egi_mode)]; },
+      [](SensorSpec& s, const std::string& name) {
+        s.egi_mode = static_cast<SensorSpec::EgiMode>(index_of(kEgiModeNames, name));
+      });
+  mode.dispersible = false;
+  v.push_back(std::move(mode));
+  v.push_back(sensor_rate("sensors.egi.rate_hz", [](SensorSpec& s) -> double& { return s.egi.rate_hz; },
+                          "Hz, EGI output rate"));
+  v.push_back(sensor_vec3("sensors.egi.sigma_pos_m", kMetre, Range::non_negative(),
+                          [](SensorSpec& s) -> Vec3& { return s.egi.sigma_pos_m; }, "m, 1 sigma N, E, D"));
+  v.push_back(sensor_vec3("sensors.egi.sigma_vel_mps", kMetrePerSecond, Range::non_negative(),
+                          [](SensorSpec& s) -> Vec3& { return s.egi.sigma_vel_mps; }, "m/s, 1 sigma N, E, D"));
+  v.push_back(sensor_vec3("sensors.egi.sigma_att_deg", kDegree, Range::non_negative(),
+                          [](SensorSpec& s) -> Vec3& { return s.egi.sigma_att_rad; }, "rad ({file}), 1 sigma"));
+  v.push_back(sensor_tau("sensors.egi.tau_s", [](SensorSpec& s) -> double& { return s.egi.tau_s; },
+                         "s (0 = white, inf = constant per run)"));
+
+  v.push_back(sensor_rate("sensors.gnss.rate_hz", [](SensorSpec& s) -> double& { return s.gnss.rate_hz; }, "Hz"));
+  v.push_back(sensor_vec3("sensors.gnss.sigma_pos_m", kMetre, Range::non_negative(),
+                          [](SensorSpec& s) -> Vec3& { return s.gnss.sigma_pos_m; }, "m, 1 sigma N, E, D"));
+  v.push_back(sensor_vec3("sensors.gnss.sigma_vel_mps", kMetrePerSecond, Range::non_negative(),
+                          [](SensorSpec& s) -> Vec3& { return s.gnss.sigma_vel_mps; }, "m/s, 1 sigma N, E, D"));
+  v.push_back(sensor_tau("sensors.gnss.tau_pos_s", [](SensorSpec& s) -> double& { return s.gnss.tau_pos_s; }, "s"));
+  v.push_back(sensor_tau("sensors.gnss.tau_vel_s", [](SensorSpec& s) -> double& { return s.gnss.tau_vel_s; }, "s"));
+  v.push_back(sensor_vec3("sensors.gnss.antenna_lever_arm_m", kMetre, lever_arm_range(),
+                          [](SensorSpec& s) -> Vec3& { return s.antenna_lever_arm_m; },
+                          "m, body axes, from the EGI reference point"));
+  Param source = sensor_preset(
+      "sensors.gnss.source", kGnssSourceNames,
+      [](const SensorSpec& s) { return kGnssSourceNames[static_cast<std::size_t>(s.gnss_source)]; },
+      [](SensorSpec& s, const std::string& name) {
+        s.gnss_source = static_cast<SensorSpec::GnssSource>(index_of(kGnssSourceNames, name));
+      },
+      "the sigma/tau keys above are the gauss_markov source's");
+  source.dispersible = false;
+  v.push_back(std::move(source));
+  // The budget preset resets every budget value: the keys after it start from the preset.
+  v.push_back(sensor_preset(
+      "sensors.gnss.errors", kGnssErrorNames, [](const SensorSpec& s) { return s.gnss_errors; },
+      [](SensorSpec& s, const std::string& name) {
+        s.gnss_errors = name;
+        s.receiver.errors = gnss::GnssErrorBudget::preset(name);
+      },
+      "budget preset the values below start from"));
+  // The budget's σ (>= 0) and correlation times (>= 0 or inf), in the budget's order.
+  const auto budget = [&](const std::string& key, const Unit& unit, double gnss::GnssErrorBudget::*field,
+                          std::string comment) {
+    SensorNumber ref = [field](SensorSpec& s) -> double& { return s.receiver.errors.*field; };
+    v.push_back(unit.si == "s" ? sensor_tau("sensors.gnss." + key, ref, std::move(comment))
+                               : sensor_number("sensors.gnss." + key, unit, Range::non_negative(), ref,
+                                               std::move(comment)));
+  };
+  using gnss::GnssErrorBudget;
+  budget("pr_markov_sigma_m", kMetre, &GnssErrorBudget::pr_markov_sigma_m, "m, per-satellite Gauss-Markov residual");
+  budget("pr_markov_tau_s", kSecond, &GnssErrorBudget::pr_markov_tau_s, "s");
+  budget("pr_noise_sigma_m", kMetre, &GnssErrorBudget::pr_noise_sigma_m, "m at zenith, / sin(elevation)");
+  budget("multipath_sigma_m", kMetre, &GnssErrorBudget::multipath_sigma_m, "m at zenith, / sin(elevation)");
+  budget("multipath_tau_s", kSecond, &GnssErrorBudget::multipath_tau_s, "s");
+  budget("prr_common_sigma_mps", kMetrePerSecond, &GnssErrorBudget::prr_common_sigma_mps, "m/s, eq. 11 common chain");
+  budget("prr_common_tau_s", kSecond, &GnssErrorBudget::prr_common_tau_s, "s");
+  budget("prr_sat_sigma_mps", kMetrePerSecond, &GnssErrorBudget::prr_sat_sigma_mps,
+         "m/s, eq. 11 per-satellite white noise");
+  // The model accepts [0, 90) degrees; the campaign keeps a mask that leaves some sky.
+  v.push_back(sensor_number("sensors.gnss.mask_deg", kDegree, Range::in_range(0.0, 89.0),
+                            [](SensorSpec& s) -> double& { return s.receiver.mask_rad; }, "rad ({file})"));
+  Param osc = sensor_preset(
+      "sensors.gnss.oscillator", kOscillatorNames, [](const SensorSpec& s) { return s.oscillator; },
+      [](SensorSpec& s, const std::string& name) {
+        s.oscillator = name;
+        s.receiver.clock = gnss::ReceiverClockConfig::preset(name);
+      });
+  osc.dynamic_comment = [](const RunSetup&, const SensorSpec& s) {
+    return "h0 = " + num(s.receiver.clock.h0) + " s, h-2 = " + num(s.receiver.clock.h_minus2) + " 1/s";
+  };
+  v.push_back(std::move(osc));
+  v.push_back(sensor_flag("sensors.gnss.ionosphere", [](SensorSpec& s) -> bool& { return s.receiver.ionosphere; },
+                          "the signal carries the Klobuchar delay"));
+  v.push_back(sensor_flag("sensors.gnss.troposphere", [](SensorSpec& s) -> bool& { return s.receiver.troposphere; },
+                          "the signal carries the Saastamoinen/Niell delay"));
+  v.push_back(sensor_flag("sensors.gnss.correct_ionosphere",
+                          [](SensorSpec& s) -> bool& { return s.correct_ionosphere; }));
+  v.push_back(sensor_flag("sensors.gnss.correct_troposphere",
+                          [](SensorSpec& s) -> bool& { return s.correct_troposphere; }));
+
+  for (Param& p : v) {
+    if (p.section() == "sensors.egi") p.validate = [](RunSetup&, SensorSpec& s) { s.egi.validate(); };
+    if (p.section() == "sensors.gnss") {
+      p.validate = [](RunSetup&, SensorSpec& s) {
+        s.gnss.validate();
+        s.receiver.errors.validate();
+      };
+    }
+  }
+}
+
+void add_scenario_params(std::vector<Param>& v) {
+  const TruthSource kin = TruthSource::kinematic, six = TruthSource::aircraft_6dof;
+  // The start of either truth: the kinematic start's fields, or the 6-DOF start's.
+  v.push_back(world_number("scenario.start.lat_deg", kDegree, Range::in_range(-90.0, 90.0),
+                           [](ScenarioSpec& s) -> double& {
+                             return s.is_six_dof() ? s.six_dof.flight.start.pos.lat : s.trajectory.start.pos.lat;
+                           },
+                           "rad ({file})"));
+  v.push_back(world_number("scenario.start.lon_deg", kDegree, Range::in_range(-180.0, 180.0),
+                           [](ScenarioSpec& s) -> double& {
+                             return s.is_six_dof() ? s.six_dof.flight.start.pos.lon : s.trajectory.start.pos.lon;
+                           },
+                           "rad ({file})"));
+  v.push_back(world_number("scenario.start.alt_ft", kFoot, Range::any(),
+                           [](ScenarioSpec& s) -> double& {
+                             return s.is_six_dof() ? s.six_dof.flight.start.pos.h : s.trajectory.start.pos.h;
+                           },
+                           "m above the WGS-84 ellipsoid ({file})"));
+  Param heading = world_number("scenario.start.heading_deg", kDegree, Range::in_range(-360.0, 360.0),
+                               [](ScenarioSpec& s) -> double& {
+                                 return s.is_six_dof() ? s.six_dof.flight.start.course_rad
+                                                       : s.trajectory.start.heading_rad;
+                               },
+                               "rad ({file})");
+  heading.comment_six_dof = "rad ({file}), ground track";
+  v.push_back(std::move(heading));
+  v.push_back(world_number("scenario.start.speed_mps", kMetrePerSecond, Range::positive(),
+                           [](ScenarioSpec& s) -> double& { return s.trajectory.start.speed_mps; }, "m/s", kin));
+  v.push_back(world_number("scenario.start.airspeed_mps", kMetrePerSecond, Range::positive(),
+                           [](ScenarioSpec& s) -> double& { return s.six_dof.flight.start.airspeed_mps; },
+                           "m/s, true airspeed of the trim", six));
+  Param gamma = world_number("scenario.start.gamma_deg", kDegree, Range::in_range(-90.0, 90.0),
+                             [](ScenarioSpec& s) -> double& {
+                               return s.is_six_dof() ? s.six_dof.flight.start.gamma_rad : s.trajectory.start.gamma_rad;
+                             },
+                             "rad ({file})");
+  gamma.comment_six_dof = "rad ({file}), air-relative flight path";
+  gamma.dispersible = false;
+  v.push_back(std::move(gamma));
+  for (Param& p : v) {
+    if (p.section() != "scenario.start") continue;
+    p.validate = [](RunSetup& s, SensorSpec&) {
+      if (s.scenario.is_six_dof()) {
+        flight_config(s.scenario).validate();
+      } else {
+        s.scenario.trajectory.validate();
+      }
+    };
+  }
+
+  const std::size_t wind_begin = v.size();
+  v.push_back(world_number("scenario.wind.speed_mps", kMetrePerSecond, Range::non_negative(),
+                           [](ScenarioSpec& s) -> double& { return s.six_dof.wind_speed_mps; }, "m/s, steady", six));
+  v.push_back(world_number("scenario.wind.from_deg", kDegree, Range::in_range(-360.0, 360.0),
+                           [](ScenarioSpec& s) -> double& { return s.six_dof.wind_from_rad; },
+                           "rad ({file}), blowing from", six));
+  const auto world_preset = [&](std::string path, const std::vector<std::string>& names, auto field) {
+    Param p = entry(std::move(path), ParamKind::preset, kNoUnit, Range::any(), {});
+    p.side = Side::world;
+    p.changes_trajectory = true;
+    p.truth_only = six;
+    p.options = names;
+    p.get_preset = [names, field](const RunSetup& s, const SensorSpec&) {
+      return names[static_cast<std::size_t>(field(const_cast<RunSetup&>(s)))];
+    };
+    p.set_preset = [names, field](RunSetup& s, SensorSpec&, const std::string& name) {
+      auto& f = field(s);
+      f = static_cast<std::remove_reference_t<decltype(f)>>(index_of(names, name));
+    };
+    return p;
+  };
+  Param level = world_preset("scenario.wind.turbulence", turbulence_level_names(),
+                             [](RunSetup& s) -> aircraft::DrydenConfig::Level& {
+                               return s.scenario.six_dof.flight.wind.turbulence.level;
+                             });
+  level.dynamic_comment = [](const RunSetup& s, const SensorSpec&) -> std::string {
+    return s.scenario.six_dof.flight.wind.turbulence.level == aircraft::DrydenConfig::Level::off
+               ? "no turbulence"
+               : "Dryden, drawn per run";
+  };
+  v.push_back(std::move(level));
+  Param spec = world_preset("scenario.wind.turbulence_spec", turbulence_spec_names(),
+                            [](RunSetup& s) -> aircraft::DrydenConfig::Spec& {
+                              return s.scenario.six_dof.flight.wind.turbulence.spec;
+                            });
+  spec.dispersible = false;
+  v.push_back(std::move(spec));
+  Param ground = world_number("scenario.wind.ground_height_m", kMetre, Range::any(),
+                              [](ScenarioSpec& s) -> double& { return s.six_dof.flight.wind.ground_height_m; },
+                              "m above the ellipsoid (turbulence height above ground)", six);
+  ground.dispersible = false;
+  v.push_back(std::move(ground));
+  v.push_back(world_number("scenario.xcg", kOne, Range::in_range(0.0, 1.0),
+                           [](ScenarioSpec& s) -> double& { return s.six_dof.flight.params.xcg; },
+                           "1, centre of gravity, fraction of the mean chord", six));
+  for (std::size_t i = wind_begin; i < v.size(); ++i) {
+    v[i].validate = [](RunSetup& s, SensorSpec&) { flight_config(s.scenario).validate(); };
+  }
+
+  Param epoch = entry("scenario.epoch", ParamKind::time, kNanosecond, Range::any(), {});
+  epoch.side = Side::world;
+  epoch.time = [](RunSetup& s, SensorSpec&) -> std::int64_t& { return s.scenario.epoch_ns; };
+  epoch.dynamic_comment = [](const RunSetup& s, const SensorSpec&) {
+    return std::to_string(s.scenario.epoch_ns) + " ns since 1970-01-01T00:00:00Z";
+  };
+  v.push_back(std::move(epoch));
+}
+
+void add_filter_params(std::vector<Param>& v) {
+  for (const auto& [name, member] : {std::pair{std::string("radar"), &RunSetup::radar_filter},
+                                     std::pair{std::string("egi"), &RunSetup::egi_filter}}) {
+    const std::string at = "filters." + name + ".";
+    const auto number = [&, m = member](const std::string& key, const Unit& unit, Range range,
+                                        double FilterSpec::*field, std::string comment) {
+      Param p = entry(at + key, ParamKind::number, unit, std::move(range), std::move(comment));
+      p.side = Side::filter;
+      p.number = [m, field](RunSetup& s, SensorSpec&) -> double& { return (s.*m).*field; };
+      return p;
+    };
+    const auto vec3 = [&, m = member](const std::string& key, const Unit& unit, Vec3 FilterSpec::*field,
+                                      std::string comment) {
+      Param p = entry(at + key, ParamKind::vec3, unit, Range::positive(), std::move(comment));
+      p.side = Side::filter;
+      p.vec3 = [m, field](RunSetup& s, SensorSpec&) -> Vec3& { return (s.*m).*field; };
+      return p;
+    };
+    Param rate = number("covariance_rate_hz", kHertz, Range::positive(), &FilterSpec::covariance_rate_hz, "Hz");
+    rate.is_rate = true;
+    rate.validate = [m = member](RunSetup& s, SensorSpec&) {
+      const double x = (s.*m).covariance_rate_hz;
+      const Ticks cov = period_from_rate_hz(x, "covariance_rate_hz");
+      const Ticks imu = period_from_rate_hz(s.scenario.truth_rate_hz, "truth_rate_hz");
+      require(cov % imu == 0, "covariance_rate_hz", x,
+              ("must divide the IMU rate " + num(s.scenario.truth_rate_hz) + " Hz").c_str());
+    };
+    v.push_back(std::move(rate));
+    v.push_back(number("process_noise_scale", kOne, Range::positive(), &FilterSpec::process_noise_scale, "1"));
+    v.push_back(number("r_inflation", kOne, Range::positive(), &FilterSpec::r_inflation, "1"));
+    if (name == "radar") {
+      Param att = entry(at + "use_attitude", ParamKind::flag, kNoUnit, Range::any(), {});
+      att.side = Side::filter;
+      att.dispersible = false;
+      att.flag = [m = member](RunSetup& s, SensorSpec&) -> bool& { return (s.*m).use_attitude; };
+      v.push_back(std::move(att));
+    }
+    v.push_back(vec3("init_sigma_pos_m", kMetre, &FilterSpec::init_sigma_pos_m, "m, 1 sigma N, E, D"));
+    v.push_back(vec3("init_sigma_vel_mps", kMetrePerSecond, &FilterSpec::init_sigma_vel_mps, "m/s"));
+    v.push_back(vec3("init_sigma_att_deg", kDegree, &FilterSpec::init_sigma_att_rad, "rad ({file})"));
+    // nav::InsFilterConfig's rule: the gate is a small tail probability.
+    Param gate = number("gate_probability", kOne, Range::half_open(0.0, 0.5), &FilterSpec::gate_probability,
+                        "1 (0 = no gate)");
+    gate.dispersible = false;
+    v.push_back(std::move(gate));
+  }
+}
+
+/// The value in the file's unit as the description's comment shows it ("3 deg", "10000 ft").
+std::string file_value_text(const Param& p, const std::vector<double>& si) {
+  std::string s;
+  for (std::size_t i = 0; i < si.size(); ++i) s += (i ? ", " : "") + note(si[i] / p.unit.to_si);
+  return s + " " + p.unit.short_name;
+}
+
+}  // namespace
+
+std::vector<std::string> preset_names() {
+  std::vector<std::string> names;
+  for (const imu::GradePreset& p : imu::grade_presets()) names.push_back(p.name);
+  return names;
+}
+
+std::string Param::si_key() const {
+  const std::string k = key();
+  if (unit.file_suffix.empty() || !k.ends_with(unit.file_suffix)) return k;
+  return k.substr(0, k.size() - unit.file_suffix.size()) + unit.si_suffix;
+}
+
+const std::vector<Param>& params() {
+  static const std::vector<Param> kParams = [] {
+    std::vector<Param> v;
+    add_sensor_params(v);
+    add_scenario_params(v);
+    add_filter_params(v);
+    return v;
+  }();
+  return kParams;
+}
+
+const Param* find_param(std::string_view path) {
+  for (const Param& p : params()) {
+    if (p.path == path) return &p;
+  }
+  return nullptr;
+}
+
+void read_param(Section& s, const Param& p, RunSetup& setup, SensorSpec& sensors) {
+  const std::string key = p.key();
+  switch (p.kind) {
+    case ParamKind::number: {
+      double& field = p.number(setup, sensors);
+      const double current = field / p.unit.to_si;
+      const double x = p.allow_inf ? read_tau(s, key, current, p.range) : s.r.number(key, current, p.range);
+      field = x * p.unit.to_si;
+      if (p.is_rate) (void)rate_period(s, key, field);
+      break;
+    }
+    case ParamKind::vec3: {
+      Vec3& field = p.vec3(setup, sensors);
+      // The default in the file's unit by the reciprocal (as the reader has always converted
+      // it: a default such as 3° does not come back bit for bit otherwise).
+      const double k = p.unit.to_si, inv_k = 1.0 / k;
+      const std::array<double, 3> x = s.r.vec3(key, {field[0] * inv_k, field[1] * inv_k, field[2] * inv_k}, p.range);
+      field = Vec3(x[0], x[1], x[2]) * k;
+      break;
+    }
+    case ParamKind::preset:
+      p.set_preset(setup, sensors, s.r.choice(key, p.options, p.get_preset(setup, sensors)));
+      break;
+    case ParamKind::flag: {
+      bool& field = p.flag(setup, sensors);
+      field = s.r.boolean(key, field);
+      break;
+    }
+    case ParamKind::time:
+      if (const toml::node* n = s.node(key)) {
+        s.mark(key);
+        p.time(setup, sensors) = read_epoch_node(s, *n, s.path(key));
+      } else {
+        s.mark(key);
+        (void)s.r.string(key, std::string{});
+      }
+      break;
+  }
+}
+
+void read_section(Section& s, const std::string& section, RunSetup& setup, SensorSpec& sensors, TruthSource truth) {
+  for (const Param& p : params()) {
+    if (p.section() == section && p.applies_to(truth)) read_param(s, p, setup, sensors);
+  }
+}
+
+std::string param_comment(const Param& p, const RunSetup& setup, const SensorSpec& sensors) {
+  if (p.dynamic_comment) return p.dynamic_comment(setup, sensors);
+  std::string c = setup.scenario.is_six_dof() && !p.comment_six_dof.empty() ? p.comment_six_dof : p.comment;
+  const std::size_t at = c.find("{file}");
+  if (at == std::string::npos) return c;
+  // The accessors are written once for reading and writing; this one only reads.
+  RunSetup& s = const_cast<RunSetup&>(setup);
+  SensorSpec& sn = const_cast<SensorSpec&>(sensors);
+  std::vector<double> si;
+  if (p.kind == ParamKind::vec3) {
+    const Vec3& v = p.vec3(s, sn);
+    si = {v[0], v[1], v[2]};
+  } else {
+    si = {p.number(s, sn)};
+  }
+  return c.replace(at, 6, file_value_text(p, si));
+}
+
+std::string param_value_text(const Param& p, const RunSetup& setup, const SensorSpec& sensors) {
+  RunSetup& s = const_cast<RunSetup&>(setup);  // read only, see param_comment()
+  SensorSpec& sn = const_cast<SensorSpec&>(sensors);
+  switch (p.kind) {
+    case ParamKind::number: return num(p.number(s, sn));
+    case ParamKind::vec3: return vec_text(p.vec3(s, sn));
+    case ParamKind::preset: return quoted(p.get_preset(setup, sensors));
+    case ParamKind::flag: return bool_text(p.flag(s, sn));
+    case ParamKind::time: return format_epoch_utc(p.time(s, sn));
+  }
+  return {};
+}
+
+std::pair<Prefix, std::string_view> split_prefix(std::string_view target) {
+  if (target.starts_with("truth.")) return {Prefix::truth, target.substr(6)};
+  if (target.starts_with("filter.")) return {Prefix::filter, target.substr(7)};
+  return {Prefix::none, target};
+}
+
+namespace {
+
+std::string sample_text(const SampledValue& v) {
+  if (!v.label.empty()) return v.label;
+  if (v.values.size() == 1) return num(v.values[0]);
+  return vec_text(v.values);
+}
+
+/// The range rule with the file's unit, as a sampled value's error says it.
+std::string range_rule(const Param& p) {
+  const std::string& u = p.unit.short_name;
+  return p.range.rule() + (u.empty() || u == "1" ? "" : " " + u);
+}
+
+/// Applies one sampled value (in the file's unit); throws ConfigError with the key's name.
+void apply_one(RunSetup& s, const Param& p, Prefix prefix, const SampledValue& v) {
+  const std::string key = p.key();
+  const std::size_t n = p.kind == ParamKind::vec3 ? 3 : 1;
+  if ((p.kind == ParamKind::number || p.kind == ParamKind::vec3) && v.values.size() != n) {
+    throw ConfigError("values", std::to_string(v.values.size()),
+                      "must have " + std::to_string(n) + " component(s) for this target");
+  }
+  if (p.kind == ParamKind::number || p.kind == ParamKind::vec3) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool inf_ok = p.allow_inf && std::isinf(v.values[i]) && v.values[i] > 0;
+      require(inf_ok || p.range.contains(v.values[i]), n == 3 ? key + "[" + std::to_string(i) + "]" : key,
+              v.values[i], range_rule(p).c_str());
+    }
+  }
+  if (p.kind == ParamKind::preset) {
+    require(std::find(p.options.begin(), p.options.end(), v.label) != p.options.end(), key, v.label,
+            ("must be one of: " + list_text(p.options)).c_str());
+  }
+  const auto set = [&](SensorSpec& sn) {
+    switch (p.kind) {
+      case ParamKind::number: p.number(s, sn) = v.values[0] * p.unit.to_si; break;
+      case ParamKind::vec3: p.vec3(s, sn) = Vec3(v.values[0], v.values[1], v.values[2]) * p.unit.to_si; break;
+      case ParamKind::preset: p.set_preset(s, sn, v.label); break;
+      case ParamKind::time: p.time(s, sn) = v.time_ns; break;
+      case ParamKind::flag: break;  // never dispersible
+    }
+    if (p.validate) p.validate(s, sn);
+  };
+  if (p.side != Side::sensors) {
+    set(s.truth);
+    return;
+  }
+  if (prefix != Prefix::filter) set(s.truth);
+  if (prefix != Prefix::truth) set(s.assumed);
+}
+
+}  // namespace
+
+}  // namespace campaign_detail
+
+using namespace campaign_detail;
+
+const std::vector<TargetInfo>& dispersion_targets() {
+  static const std::vector<TargetInfo> kTargets = [] {
+    std::vector<TargetInfo> v;
+    for (const Param& p : params()) {
+      if (!p.dispersible) continue;
+      TargetInfo t;
+      t.target = p.path;
+      t.kind = p.kind == ParamKind::vec3     ? TargetKind::vec3
+               : p.kind == ParamKind::preset ? TargetKind::preset
+               : p.kind == ParamKind::time   ? TargetKind::time
+                                             : TargetKind::number;
+      t.units = p.unit.udunits;
+      t.prefixable = p.side == Side::sensors;
+      t.changes_trajectory = p.changes_trajectory;
+      t.options = p.options;
+      if (p.truth_only) t.truth_only = truth_source_names()[static_cast<std::size_t>(*p.truth_only)];
+      v.push_back(std::move(t));
+    }
+    return v;
+  }();
+  return kTargets;
+}
+
+const TargetInfo* find_target(std::string_view target) {
+  const auto [prefix, base] = split_prefix(target);
+  for (const TargetInfo& t : dispersion_targets()) {
+    if (t.target == base) return prefix != Prefix::none && !t.prefixable ? nullptr : &t;
+  }
+  return nullptr;
+}
+
+RunSetup apply_sample(const Campaign& campaign, const std::vector<SampledValue>& sample) {
+  require(sample.size() == campaign.dispersions.size(), "sample", sample.size(),
+          ("must hold one value per dispersion (" + std::to_string(campaign.dispersions.size()) + ")").c_str());
+  RunSetup setup = campaign.nominal;
+  for (std::size_t i = 0; i < sample.size(); ++i) {
+    const std::string& target = campaign.dispersions[i].target;
+    const SampledValue& v = sample[i];
+    if (v.target != target) {
+      throw ConfigError("sample[" + std::to_string(i) + "].target", v.target,
+                        "must be the dispersion's target " + target);
+    }
+    const TargetInfo* info = find_target(target);
+    const Param* p = info ? find_param(info->target) : nullptr;
+    if (!p) throw ConfigError(target, sample_text(v), "unknown dispersion target");
+    try {
+      apply_one(setup, *p, split_prefix(target).first, v);
+    } catch (const ConfigError& e) {
+      const std::string value = p->kind == ParamKind::time ? format_epoch_utc(v.time_ns) : sample_text(v);
+      throw ConfigError(target, value, e.what());
+    }
+  }
+  return setup;
+}
+
+}  // namespace navmc::engine

@@ -1,0 +1,104 @@
+#pragma once
+/// @file campaign_params.hpp
+/// The campaign's parameter table (engine-private): every simple key of the file — the
+/// sensors, the filters' tuning, the start, the wind and the airframe of the scenario, and
+/// its epoch — declared once, with its unit and SI conversion, its range, its side, its kind,
+/// whether it moves the trajectory, the truth source it belongs to, and how it reaches the
+/// field of a RunSetup. The reader (campaign_read.cpp), the description (campaign_describe.cpp),
+/// the dispersion targets and apply_sample (campaign_params.cpp) all iterate it, and
+/// tests/campaign_readme_test.cpp checks campaigns/README.md's key tables against it.
+///
+/// Keys that are not one field (the route presets and tables, waypoint arrays, the
+/// satellite files, the campaign, record and analysis sections) keep their own reading code.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/campaign.hpp"
+#include "engine/campaign_internal.hpp"
+#include "engine/toml_reader.hpp"
+
+namespace navmc::engine::campaign_detail {
+
+/// A file unit and its conversion to SI: si = file × to_si.
+struct Unit {
+  std::string udunits;  ///< of the file's value ("degree", "ft", "m", "1"); "" for presets and flags
+  std::string short_name;  ///< as campaigns/README.md and the messages write it ("deg", "ft", "m/s")
+  std::string si;          ///< the SI unit the RunSetup holds ("rad", "m")
+  double to_si = 1.0;
+  /// Key-name suffixes of the file unit and of the SI unit ("_deg" and "_rad"; equal when the
+  /// file unit is SI): the description names each value by its SI key.
+  std::string file_suffix, si_suffix;
+};
+
+/// Which side of a RunSetup a key sets.
+enum class Side {
+  world,    ///< scenario.*: the world only, no prefix
+  filter,   ///< filters.*: the software only, no prefix
+  sensors,  ///< sensors.*: both, or one with a truth./filter. prefix
+};
+
+enum class ParamKind { number, vec3, preset, flag, time };
+
+/// One key of the file.
+struct Param {
+  std::string path;  ///< e.g. "sensors.gnss.mask_deg"
+  ParamKind kind = ParamKind::number;
+  Unit unit;
+  /// The value's range in the file's unit (each component of a vec3): the reader, the
+  /// dispersion application and the documentation share this one rule.
+  Range range = Range::any();
+  bool allow_inf = false;  ///< correlation times: also inf (TOML's inf or "inf"), a constant per run
+  bool is_rate = false;    ///< a rate [Hz] whose period must be a whole number of ns
+  Side side = Side::sensors;
+  bool dispersible = true;
+  bool changes_trajectory = false;  ///< a dispersion of it moves the body truth trajectory
+  std::optional<TruthSource> truth_only;  ///< the truth source it belongs to; nullopt: both
+  std::vector<std::string> options;       ///< presets: the allowed names
+  /// The description's comment after the unit; "{file}" is replaced by the value in the
+  /// file's unit ("rad ({file}), roll, pitch, yaw" → "rad (0, 3, 1 deg), roll, pitch, yaw").
+  std::string comment;
+  std::string comment_six_dof;  ///< the comment with the 6-DOF truth, if different
+
+  // How the key reaches a RunSetup: `sensors` is the side being read or applied (truth or
+  // assumed; unused by scenario.* and filters.* keys). One of these is set, by kind.
+  std::function<double&(RunSetup&, SensorSpec&)> number;
+  std::function<Vec3&(RunSetup&, SensorSpec&)> vec3;
+  std::function<bool&(RunSetup&, SensorSpec&)> flag;
+  std::function<std::int64_t&(RunSetup&, SensorSpec&)> time;
+  std::function<std::string(const RunSetup&, const SensorSpec&)> get_preset;
+  std::function<void(RunSetup&, SensorSpec&, const std::string&)> set_preset;
+  /// A comment computed from the setting (replaces `comment`), e.g. the oscillator's h0, h-2.
+  std::function<std::string(const RunSetup&, const SensorSpec&)> dynamic_comment;
+  /// The model's own validation after a dispersion set the value; throws ConfigError.
+  std::function<void(RunSetup&, SensorSpec&)> validate;
+
+  std::string section() const { return path.substr(0, path.rfind('.')); }
+  std::string key() const { return path.substr(path.rfind('.') + 1); }
+  /// The key the description names the SI value by ("mask_deg" → "mask_rad").
+  std::string si_key() const;
+  /// Whether the key belongs to a campaign with this truth source.
+  bool applies_to(TruthSource truth) const { return !truth_only || *truth_only == truth; }
+};
+
+/// The table, in the order keys are read within each section and dispersion targets listed.
+const std::vector<Param>& params();
+/// The entry of `path` (no prefix); nullptr if the table has none.
+const Param* find_param(std::string_view path);
+
+/// Phase 1 of one key into `setup` (`sensors`: the side read, normally setup.truth): its
+/// type, range, options, and for rates a whole-ns period. An absent key keeps the value
+/// the setup already holds.
+void read_param(Section& s, const Param& p, RunSetup& setup, SensorSpec& sensors);
+/// Every key of `section` that applies to `truth`, in table order.
+void read_section(Section& s, const std::string& section, RunSetup& setup, SensorSpec& sensors, TruthSource truth);
+
+/// The description's value of a key (SI; presets quoted, epochs as RFC 3339) and its comment.
+std::string param_value_text(const Param& p, const RunSetup& setup, const SensorSpec& sensors);
+std::string param_comment(const Param& p, const RunSetup& setup, const SensorSpec& sensors);
+
+}  // namespace navmc::engine::campaign_detail
