@@ -61,6 +61,9 @@ navmc_add_test(consistency_stats_test SOURCES consistency_stats_test.cpp LIBS na
 navmc_add_test(dispersion_test SOURCES dispersion_test.cpp LIBS navmc_engine)
 navmc_add_test(toml_reader_test SOURCES toml_reader_test.cpp LIBS navmc_engine)
 navmc_add_test(campaign_test SOURCES campaign_test.cpp LIBS navmc_engine)
+# campaigns/README.md's key tables against the parameter table (engine/campaign_params.hpp).
+navmc_add_test(campaign_readme_test SOURCES campaign_readme_test.cpp LIBS navmc_engine)
+target_compile_definitions(campaign_readme_test PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 navmc_add_test(engine_test SOURCES engine_test.cpp LIBS navmc_engine)
 
 # navmc run / rerun / summarize on the paper's campaign, shortened: the results file passes the
