@@ -69,13 +69,16 @@ enum class TruthSource {
 };
 /// The truth sources as the file spells them, in enum order.
 const std::vector<std::string>& truth_source_names();
+/// The routes as the file spells them, in ScenarioSpec::Route order.
+const std::vector<std::string>& route_names();
 
 /// The flight.
 struct ScenarioSpec {
   TruthSource truth = TruthSource::kinematic;  ///< truth source
-  /// preset name ("paper_weave_north", "closure_2g"; 6-DOF: "paper_route"), or explicit
-  /// "legs" (kinematic [[scenario.legs]]) / "waypoints" (6-DOF [[scenario.waypoints]])
-  std::string route = "paper_weave_north";
+  /// A preset (kinematic: paper_weave_north, closure_2g; 6-DOF: paper_route), or explicit
+  /// legs (kinematic [[scenario.legs]]) / waypoints (6-DOF [[scenario.waypoints]]).
+  enum class Route { paper_weave_north, closure_2g, legs, paper_route, waypoints };
+  Route route = Route::paper_weave_north;
   aircraft::KinematicTrajectoryConfig trajectory;  ///< kinematic truth: start and legs, resolved (SI)
   SixDofSpec six_dof;            ///< 6-DOF truth: start, waypoints, wind, airframe
   double duration_s = 0.0;       ///< [s] simulated length, > 0 (kinematic: ≤ the route's length)

@@ -48,7 +48,7 @@ void describe_kinematic(std::ostringstream& os, const RunSetup& setup) {
     const aircraft::Leg& L = sc.trajectory.legs[i];
     os << "\n[[scenario.legs]]  # " << i << "\n";
     line(os, "duration_s", num(L.duration_s), L.duration_s == 0.0 ? "s (0 = the turn's own length)" : "s");
-    line(os, "heading", quoted(kHeadingNames[static_cast<std::size_t>(L.heading)]));
+    line(os, "heading", quoted(name_of(kHeadingNames, L.heading)));
     if (L.heading == aircraft::HeadingManeuver::turn) {
       line(os, "heading_change_rad", num(L.heading_change_rad),
            "rad (" + deg_note(L.heading_change_rad) + "), > 0 right");
@@ -199,14 +199,14 @@ std::string describe(const Campaign& c) {
   line(os, "name", quoted(c.name));
   line(os, "runs", std::to_string(c.runs));
   line(os, "seed", std::to_string(c.seed));
-  line(os, "sampling", quoted(kSamplingNames[static_cast<std::size_t>(c.sampling)]));
+  line(os, "sampling", quoted(name_of(kSamplingNames, c.sampling)));
   line(os, "grid_repeats", std::to_string(c.grid_repeats),
        c.sampling == SamplingMethod::grid ? "" : "unused (not grid)");
 
   const ScenarioSpec& sc = c.nominal.scenario;
   os << "\n[scenario]\n";
-  line(os, "truth", quoted(truth_source_names()[static_cast<std::size_t>(sc.truth)]));
-  line(os, "route", quoted(sc.route));
+  line(os, "truth", quoted(name_of(truth_source_names(), sc.truth)));
+  line(os, "route", quoted(name_of(route_names(), sc.route)));
   line(os, "duration_s", num(sc.duration_s), "s");
   line(os, "truth_rate_hz", num(sc.truth_rate_hz), "Hz, truth and IMU sample rate");
   if (sc.is_six_dof()) describe_six_dof(os, sc);
@@ -246,7 +246,7 @@ std::string describe(const Campaign& c) {
   line(os, "chi2_probability", num(c.analysis.chi2_probability), "two-sided");
 
   os << "\n[dispersions]  # " << c.dispersions.size() << ", sampled by "
-     << kSamplingNames[static_cast<std::size_t>(c.sampling)] << "\n";
+     << name_of(kSamplingNames, c.sampling) << "\n";
   int dims = 0;
   std::uint64_t combinations = 1;
   for (const Dispersion& d : c.dispersions) {
@@ -257,7 +257,7 @@ std::string describe(const Campaign& c) {
     if (const auto* g = std::get_if<GridValues>(&d.dist.kind)) combinations *= g->values.size();
     if (const auto* ch = std::get_if<Choice>(&d.dist.kind)) combinations *= ch->options.size();
   }
-  os << "# sampling: " << kSamplingNames[static_cast<std::size_t>(c.sampling)] << ", " << c.runs << " runs, seed "
+  os << "# sampling: " << name_of(kSamplingNames, c.sampling) << ", " << c.runs << " runs, seed "
      << c.seed << ", " << dims << " sampled dimension(s)";
   if (c.sampling == SamplingMethod::grid) {
     os << ", " << combinations << " combination(s) x " << c.grid_repeats << " repeat(s)";

@@ -12,6 +12,7 @@
 ///   campaign_describe.cpp    the resolved campaign as text (navmc validate)
 ///   campaign_satellites.cpp  sensors.gnss.constellation / truth_orbits files
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -45,6 +46,7 @@ inline constexpr std::int64_t kDefaultEpoch_ns = 1'614'038'400LL * kTicksPerSeco
 inline constexpr double kSixDofDefaultDuration_s = 100.0;
 
 inline const std::vector<std::string> kSamplingNames = {"monte_carlo", "latin_hypercube", "grid"};
+/// The routes of each truth source (together, in ScenarioSpec::Route order: route_names()).
 inline const std::vector<std::string> kRouteNames = {"paper_weave_north", "closure_2g", "legs"};
 inline const std::vector<std::string> kSixDofRouteNames = {"paper_route", "waypoints"};
 inline const std::vector<std::string> kHeadingNames = {"hold", "turn", "weave"};
@@ -55,6 +57,18 @@ inline const std::vector<std::string> kOscillatorNames = {"tcxo", "ocxo", "rubid
 /// The distribution kinds as the file spells them, in Distribution::Kind order.
 inline const std::vector<std::string> kKindNames = {"fixed",     "uniform", "normal",       "truncated_normal",
                                                     "lognormal", "choice",  "uniform_time", "grid"};
+
+/// The enum value of `name` in `names` (the names in enum order; the caller has checked that
+/// `name` is one of them, e.g. with TableReader::choice).
+template <class Enum>
+Enum enum_of(const std::vector<std::string>& names, const std::string& name) {
+  return static_cast<Enum>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+/// The name of `value` in `names` (in enum order).
+template <class Enum>
+const std::string& name_of(const std::vector<std::string>& names, Enum value) {
+  return names[static_cast<std::size_t>(value)];
+}
 
 /// The IMU grade presets' names (imu::grade_presets()), in their order.
 std::vector<std::string> preset_names();

@@ -89,11 +89,6 @@ Param sensor_preset(std::string path, std::vector<std::string> options,
   return p;
 }
 
-/// The index of `name` in `names` (the caller has checked it is there).
-std::size_t index_of(const std::vector<std::string>& names, const std::string& name) {
-  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-}
-
 /// A world key of the flight: it moves the body truth trajectory.
 Param world_number(std::string path, const Unit& unit, Range range, ScenarioNumber field, std::string comment,
                    std::optional<TruthSource> truth_only = std::nullopt) {
@@ -123,19 +118,17 @@ void add_sensor_params(std::vector<Param>& v) {
                           [](SensorSpec& s) -> Vec3& { return s.radar_mount_rad; }, "rad ({file}), roll, pitch, yaw"));
   v.push_back(sensor_preset(
       "sensors.radar_imu.vibration", vibration_names(),
-      [](const SensorSpec& s) { return vibration_names()[static_cast<std::size_t>(s.radar_vibration)]; },
+      [](const SensorSpec& s) { return name_of(vibration_names(), s.radar_vibration); },
       [](SensorSpec& s, const std::string& name) {
-        s.radar_vibration = static_cast<SensorSpec::Vibration>(index_of(vibration_names(), name));
+        s.radar_vibration = enum_of<SensorSpec::Vibration>(vibration_names(), name);
       },
       "structural vibration at the station (the world only)"));
   imu("sensors.egi_imu", &SensorSpec::egi_imu, "");
 
   Param mode = sensor_preset(
       "sensors.egi.mode", kEgiModeNames,
-      [](const SensorSpec& s) { return kEgiModeNames[static_cast<std::size_t>(s.egi_mode)]; },
-      [](SensorSpec& s, const std::string& name) {
-        s.egi_mode = static_cast<SensorSpec::EgiMode>(index_of(kEgiModeNames, name));
-      });
+      [](const SensorSpec& s) { return name_of(kEgiModeNames, s.egi_mode); },
+      [](SensorSpec& s, const std::string& name) { s.egi_mode = enum_of<SensorSpec::EgiMode>(kEgiModeNames, name); });
   mode.dispersible = false;
   v.push_back(std::move(mode));
   v.push_back(sensor_rate("sensors.egi.rate_hz", [](SensorSpec& s) -> double& { return s.egi.rate_hz; },
@@ -161,9 +154,9 @@ void add_sensor_params(std::vector<Param>& v) {
                           "m, body axes, from the EGI reference point"));
   Param source = sensor_preset(
       "sensors.gnss.source", kGnssSourceNames,
-      [](const SensorSpec& s) { return kGnssSourceNames[static_cast<std::size_t>(s.gnss_source)]; },
+      [](const SensorSpec& s) { return name_of(kGnssSourceNames, s.gnss_source); },
       [](SensorSpec& s, const std::string& name) {
-        s.gnss_source = static_cast<SensorSpec::GnssSource>(index_of(kGnssSourceNames, name));
+        s.gnss_source = enum_of<SensorSpec::GnssSource>(kGnssSourceNames, name);
       },
       "the sigma/tau keys above are the gauss_markov source's");
   source.dispersible = false;
@@ -290,11 +283,11 @@ void add_scenario_params(std::vector<Param>& v) {
     p.truth_only = six;
     p.options = names;
     p.get_preset = [names, field](const RunSetup& s, const SensorSpec&) {
-      return names[static_cast<std::size_t>(field(const_cast<RunSetup&>(s)))];
+      return name_of(names, field(const_cast<RunSetup&>(s)));
     };
     p.set_preset = [names, field](RunSetup& s, SensorSpec&, const std::string& name) {
       auto& f = field(s);
-      f = static_cast<std::remove_reference_t<decltype(f)>>(index_of(names, name));
+      f = enum_of<std::remove_reference_t<decltype(f)>>(names, name);
     };
     return p;
   };
@@ -577,7 +570,7 @@ const std::vector<TargetInfo>& dispersion_targets() {
       t.prefixable = p.side == Side::sensors;
       t.changes_trajectory = p.changes_trajectory;
       t.options = p.options;
-      if (p.truth_only) t.truth_only = truth_source_names()[static_cast<std::size_t>(*p.truth_only)];
+      if (p.truth_only) t.truth_only = name_of(truth_source_names(), *p.truth_only);
       v.push_back(std::move(t));
     }
     return v;

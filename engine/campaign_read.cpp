@@ -133,9 +133,7 @@ aircraft::Waypoint read_waypoint(Section& s, std::string& alt_key) {
 aircraft::Leg read_leg(Section& s) {
   aircraft::Leg L;
   const std::string heading = s.r.choice("heading", kHeadingNames, "hold");
-  L.heading = heading == "turn"    ? aircraft::HeadingManeuver::turn
-              : heading == "weave" ? aircraft::HeadingManeuver::weave
-                                   : aircraft::HeadingManeuver::hold;
+  L.heading = enum_of<aircraft::HeadingManeuver>(kHeadingNames, heading);
   L.duration_s = s.r.number("duration_s", 0.0, Range::non_negative());
   // Keys of another maneuver are mistakes, not silently ignored settings.
   const auto only = [&](const char* key, bool used, const char* rule) {
@@ -182,20 +180,19 @@ void read_six_dof(Readers& rd, RunSetup& setup) {
 void read_scenario(Readers& rd, RunSetup& setup) {
   Section& s = rd.scenario;
   ScenarioSpec& sc = setup.scenario;
-  const std::vector<std::string>& truths = truth_source_names();
-  const std::string truth = s.r.choice("truth", truths, truths[static_cast<std::size_t>(sc.truth)]);
-  sc.truth = static_cast<TruthSource>(std::find(truths.begin(), truths.end(), truth) - truths.begin());
+  const std::string truth =
+      s.r.choice("truth", truth_source_names(), name_of(truth_source_names(), sc.truth));
+  sc.truth = enum_of<TruthSource>(truth_source_names(), truth);
   const bool six = sc.is_six_dof();
   const std::vector<std::string>& routes = six ? kSixDofRouteNames : kRouteNames;
-  std::vector<std::string> all_routes = kRouteNames;
-  all_routes.insert(all_routes.end(), kSixDofRouteNames.begin(), kSixDofRouteNames.end());
-  sc.route = s.r.choice("route", all_routes, six ? "paper_route" : sc.route);
-  if (std::find(routes.begin(), routes.end(), sc.route) == routes.end()) {
-    s.fail("route", "\"" + sc.route + "\" is a route of truth = \"" + (six ? "kinematic" : "aircraft_6dof") +
+  const std::string route = s.r.choice("route", route_names(), six ? "paper_route" : name_of(route_names(), sc.route));
+  sc.route = enum_of<ScenarioSpec::Route>(route_names(), route);
+  if (std::find(routes.begin(), routes.end(), route) == routes.end()) {
+    s.fail("route", "\"" + route + "\" is a route of truth = \"" + (six ? "kinematic" : "aircraft_6dof") +
                         "\"; truth = \"" + truth + "\" flies: " + list_text(routes));
   }
-  rd.explicit_legs = sc.route == "legs";
-  rd.explicit_waypoints = sc.route == "waypoints";
+  rd.explicit_legs = sc.route == ScenarioSpec::Route::legs;
+  rd.explicit_waypoints = sc.route == ScenarioSpec::Route::waypoints;
   const bool explicit_route = rd.explicit_legs || rd.explicit_waypoints;
 
   // Keys of the other truth source are mistakes, not silently ignored settings.
@@ -212,8 +209,8 @@ void read_scenario(Readers& rd, RunSetup& setup) {
            "is used with truth = \"kinematic\" only (the 6-DOF truth's autopilot flies [[scenario.waypoints]])");
   }
 
-  if (sc.route == "paper_weave_north") sc.trajectory = aircraft::paper_weave_north();
-  if (sc.route == "closure_2g") sc.trajectory = aircraft::closure_2g();
+  if (sc.route == ScenarioSpec::Route::paper_weave_north) sc.trajectory = aircraft::paper_weave_north();
+  if (sc.route == ScenarioSpec::Route::closure_2g) sc.trajectory = aircraft::closure_2g();
   if (six) {
     // The preset's start, route, airframe, autopilot and rates; explicit waypoints replace its route.
     sc.six_dof.flight = aircraft::paper_route();
@@ -238,7 +235,7 @@ void read_scenario(Readers& rd, RunSetup& setup) {
   read_start(rd.start, setup, rd.alt_key);
 
   if (!six && !rd.explicit_legs && s.has("legs")) {
-    s.fail("legs", "is used with route = \"legs\" only (route = \"" + sc.route + "\" is a preset)");
+    s.fail("legs", "is used with route = \"legs\" only (route = \"" + route + "\" is a preset)");
   }
   if (rd.explicit_legs && !s.has("legs")) s.fail("legs", "is required with route = \"legs\": give [[scenario.legs]]");
   if (rd.explicit_legs) {
@@ -247,7 +244,7 @@ void read_scenario(Readers& rd, RunSetup& setup) {
     for (Section& leg : rd.legs) sc.trajectory.legs.push_back(read_leg(leg));
   }
   if (six && !rd.explicit_waypoints && s.has("waypoints")) {
-    s.fail("waypoints", "is used with route = \"waypoints\" only (route = \"" + sc.route + "\" is a preset)");
+    s.fail("waypoints", "is used with route = \"waypoints\" only (route = \"" + route + "\" is a preset)");
   }
   if (rd.explicit_waypoints && !s.has("waypoints")) {
     s.fail("waypoints", "is required with route = \"waypoints\": give [[scenario.waypoints]]");
@@ -503,9 +500,7 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     c.runs = static_cast<std::uint64_t>(cs.r.integer("runs", Range::positive()));
     c.seed = static_cast<std::uint64_t>(cs.r.integer("seed", Range::non_negative()));
     const std::string sampling = cs.r.choice("sampling", kSamplingNames, "monte_carlo");
-    c.sampling = sampling == "grid"              ? SamplingMethod::grid
-                 : sampling == "latin_hypercube" ? SamplingMethod::latin_hypercube
-                                                 : SamplingMethod::monte_carlo;
+    c.sampling = enum_of<SamplingMethod>(kSamplingNames, sampling);
     const std::int64_t repeats = cs.r.integer("grid_repeats", 1, Range::positive());
     if (repeats > std::numeric_limits<int>::max()) cs.fail("grid_repeats", "must be <= 2147483647");
     c.grid_repeats = static_cast<int>(repeats);
@@ -550,7 +545,7 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     std::vector<ParsedDispersion> parsed;
     for (const std::string& target : rd.dispersions.r.keys()) {
       parsed.push_back(read_dispersion(rd.dispersions, target, c.sampling,
-                                       truth_source_names()[static_cast<std::size_t>(c.nominal.scenario.truth)]));
+                                       name_of(truth_source_names(), c.nominal.scenario.truth)));
       c.dispersions.push_back(parsed.back().d);
     }
 

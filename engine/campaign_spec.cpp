@@ -287,6 +287,15 @@ const std::vector<std::string>& truth_source_names() {
   return kNames;
 }
 
+const std::vector<std::string>& route_names() {
+  static const std::vector<std::string> kNames = [] {
+    std::vector<std::string> names = kRouteNames;
+    names.insert(names.end(), kSixDofRouteNames.begin(), kSixDofRouteNames.end());
+    return names;
+  }();
+  return kNames;
+}
+
 const std::vector<std::string>& vibration_names() {
   static const std::vector<std::string> kNames = {"off", "nose"};
   return kNames;

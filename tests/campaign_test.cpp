@@ -98,7 +98,7 @@ TEST(CampaignDefaults, ReproduceThePaperCase) {
   // The paper's §2.6 flight: Seoul, 10,000 ft, 100 s weave north at 100 Hz.
   const ScenarioSpec& sc = c.nominal.scenario;
   EXPECT_EQ(sc.truth, TruthSource::kinematic);
-  EXPECT_EQ(sc.route, "paper_weave_north");
+  EXPECT_EQ(sc.route, ScenarioSpec::Route::paper_weave_north);
   const aircraft::KinematicTrajectoryConfig preset = aircraft::paper_weave_north();
   EXPECT_DOUBLE_EQ(sc.trajectory.start.pos.lat, 37.5665 * kDeg);
   EXPECT_DOUBLE_EQ(sc.trajectory.start.pos.lon, 126.9780 * kDeg);
@@ -980,7 +980,7 @@ ground_height_m = 120.0
   const ScenarioSpec& sc = c.nominal.scenario;
   // THEN the route defaults to the paper's, the duration to the paper's 100 s
   EXPECT_TRUE(sc.is_six_dof());
-  EXPECT_EQ(sc.route, "paper_route");
+  EXPECT_EQ(sc.route, ScenarioSpec::Route::paper_route);
   EXPECT_DOUBLE_EQ(sc.duration_s, 100.0);
   const aircraft::FlightConfig f = flight_config(sc);
   const aircraft::FlightConfig preset = aircraft::paper_route();
