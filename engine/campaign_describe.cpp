@@ -75,14 +75,6 @@ void describe_kinematic(std::ostringstream& os, const RunSetup& setup) {
 }
 
 
-/// The 6-DOF truth's rates of [scenario] (its airframe key, xcg, is the table's).
-void describe_six_dof(std::ostringstream& os, const ScenarioSpec& sc) {
-  const aircraft::FlightConfig f = flight_config(sc);
-  line(os, "dynamics_rate_hz", num(f.dynamics_rate_hz), "Hz, autopilot and gust rate of the 6-DOF flight");
-  line(os, "integration_substeps", std::to_string(f.integration_substeps),
-       "RK4 steps per dynamics step (" + num(f.dynamics_rate_hz * f.integration_substeps) + " Hz)");
-}
-
 
 /// The 6-DOF truth's start, waypoints (as flown: a relative route moved with its start) and wind.
 void describe_six_dof_route(std::ostringstream& os, const RunSetup& setup) {
@@ -207,10 +199,7 @@ std::string describe(const Campaign& c) {
   os << "\n[scenario]\n";
   line(os, "truth", quoted(name_of(truth_source_names(), sc.truth)));
   line(os, "route", quoted(name_of(route_names(), sc.route)));
-  line(os, "duration_s", num(sc.duration_s), "s");
-  line(os, "truth_rate_hz", num(sc.truth_rate_hz), "Hz, truth and IMU sample rate");
-  if (sc.is_six_dof()) describe_six_dof(os, sc);
-  describe_section(os, "scenario", c.nominal, c.nominal.truth);  // xcg (6-DOF), epoch
+  describe_section(os, "scenario", c.nominal, c.nominal.truth);
   if (sc.is_six_dof()) describe_six_dof_route(os, c.nominal);
   if (!sc.is_six_dof()) describe_kinematic(os, c.nominal);
 

@@ -312,6 +312,34 @@ void add_scenario_params(std::vector<Param>& v) {
                               "m above the ellipsoid (turbulence height above ground)", six);
   ground.dispersible = false;
   v.push_back(std::move(ground));
+  // The flight's length and rates (not dispersible: the rules between keys check them once).
+  const auto structure = [&](Param p) {
+    p.changes_trajectory = false;
+    p.dispersible = false;
+    p.validate = nullptr;
+    v.push_back(std::move(p));
+  };
+  structure(world_number("scenario.duration_s", kSecond, Range::positive(),
+                         [](ScenarioSpec& s) -> double& { return s.duration_s; }, "s"));
+  Param truth_rate = world_number("scenario.truth_rate_hz", kHertz, Range::positive(),
+                                  [](ScenarioSpec& s) -> double& { return s.truth_rate_hz; },
+                                  "Hz, truth and IMU sample rate");
+  truth_rate.is_rate = true;
+  structure(std::move(truth_rate));
+  Param dynamics = world_number("scenario.dynamics_rate_hz", kHertz, Range::positive(),
+                                [](ScenarioSpec& s) -> double& { return s.six_dof.flight.dynamics_rate_hz; },
+                                "Hz, autopilot and gust rate of the 6-DOF flight", six);
+  dynamics.is_rate = true;
+  structure(std::move(dynamics));
+  Param substeps = entry("scenario.integration_substeps", ParamKind::integer, kNoUnit, Range::in_range(1, 16), {});
+  substeps.side = Side::world;
+  substeps.truth_only = six;
+  substeps.integer = [](RunSetup& s, SensorSpec&) -> int& { return s.scenario.six_dof.flight.integration_substeps; };
+  substeps.dynamic_comment = [](const RunSetup& s, const SensorSpec&) {
+    const aircraft::FlightConfig& f = s.scenario.six_dof.flight;
+    return "RK4 steps per dynamics step (" + num(f.dynamics_rate_hz * f.integration_substeps) + " Hz)";
+  };
+  structure(std::move(substeps));
   v.push_back(world_number("scenario.xcg", kOne, Range::in_range(0.0, 1.0),
                            [](ScenarioSpec& s) -> double& { return s.six_dof.flight.params.xcg; },
                            "1, centre of gravity, fraction of the mean chord", six));
@@ -438,6 +466,11 @@ void read_param(Section& s, const Param& p, RunSetup& setup, SensorSpec& sensors
     case ParamKind::preset:
       p.set_preset(setup, sensors, s.r.choice(key, p.options, p.get_preset(setup, sensors)));
       break;
+    case ParamKind::integer: {
+      int& field = p.integer(setup, sensors);
+      field = static_cast<int>(s.r.integer(key, field, p.range));
+      break;
+    }
     case ParamKind::flag: {
       bool& field = p.flag(setup, sensors);
       field = s.r.boolean(key, field);
@@ -484,6 +517,7 @@ std::string param_value_text(const Param& p, const RunSetup& setup, const Sensor
   SensorSpec& sn = const_cast<SensorSpec&>(sensors);
   switch (p.kind) {
     case ParamKind::number: return num(p.number(s, sn));
+    case ParamKind::integer: return std::to_string(p.integer(s, sn));
     case ParamKind::vec3: return vec_text(p.vec3(s, sn));
     case ParamKind::preset: return quoted(p.get_preset(setup, sensors));
     case ParamKind::flag: return bool_text(p.flag(s, sn));
@@ -537,6 +571,7 @@ void apply_one(RunSetup& s, const Param& p, Prefix prefix, const SampledValue& v
       case ParamKind::vec3: p.vec3(s, sn) = Vec3(v.values[0], v.values[1], v.values[2]) * p.unit.to_si; break;
       case ParamKind::preset: p.set_preset(s, sn, v.label); break;
       case ParamKind::time: p.time(s, sn) = v.time_ns; break;
+      case ParamKind::integer:
       case ParamKind::flag: break;  // never dispersible
     }
     if (p.validate) p.validate(s, sn);

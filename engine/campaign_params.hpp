@@ -1,15 +1,16 @@
 #pragma once
 /// @file campaign_params.hpp
 /// The campaign's parameter table (engine-private): every simple key of the file — the
-/// sensors, the filters' tuning, the start, the wind and the airframe of the scenario, and
-/// its epoch — declared once, with its unit and SI conversion, its range, its side, its kind,
+/// sensors, the filters' tuning, the scenario's rates and duration, the start, the wind and
+/// the airframe, and the epoch — declared once, with its unit and SI conversion, its range, its side, its kind,
 /// whether it moves the trajectory, the truth source it belongs to, and how it reaches the
 /// field of a RunSetup. The reader (campaign_read.cpp), the description (campaign_describe.cpp),
 /// the dispersion targets and apply_sample (campaign_params.cpp) all iterate it, and
 /// tests/campaign_readme_test.cpp checks campaigns/README.md's key tables against it.
 ///
-/// Keys that are not one field (the route presets and tables, waypoint arrays, the
-/// satellite files, the campaign, record and analysis sections) keep their own reading code.
+/// Keys that are not one field (the truth source and the route, which decide what the other
+/// keys mean, the legs and waypoint arrays, the satellite files) and the sections outside a
+/// RunSetup (campaign, record, analysis) keep their own reading code.
 
 #include <cstdint>
 #include <functional>
@@ -42,7 +43,7 @@ enum class Side {
   sensors,  ///< sensors.*: both, or one with a truth./filter. prefix
 };
 
-enum class ParamKind { number, vec3, preset, flag, time };
+enum class ParamKind { number, integer, vec3, preset, flag, time };
 
 /// One key of the file.
 struct Param {
@@ -67,6 +68,7 @@ struct Param {
   // How the key reaches a RunSetup: `sensors` is the side being read or applied (truth or
   // assumed; unused by scenario.* and filters.* keys). One of these is set, by kind.
   std::function<double&(RunSetup&, SensorSpec&)> number;
+  std::function<int&(RunSetup&, SensorSpec&)> integer;
   std::function<Vec3&(RunSetup&, SensorSpec&)> vec3;
   std::function<bool&(RunSetup&, SensorSpec&)> flag;
   std::function<std::int64_t&(RunSetup&, SensorSpec&)> time;

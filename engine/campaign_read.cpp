@@ -167,12 +167,9 @@ aircraft::Leg read_leg(Section& s) {
 /// `[scenario.wind]` and the airframe keys of the 6-DOF truth.
 void read_six_dof(Readers& rd, RunSetup& setup) {
   Section& s = rd.scenario;
-  SixDofSpec& d = setup.scenario.six_dof;
-  d.flight.dynamics_rate_hz = s.r.number("dynamics_rate_hz", d.flight.dynamics_rate_hz, Range::positive());
-  (void)rate_period(s, "dynamics_rate_hz", d.flight.dynamics_rate_hz);
-  d.flight.integration_substeps =
-      static_cast<int>(s.r.integer("integration_substeps", d.flight.integration_substeps, Range::in_range(1, 16)));
-  read_param(s, *find_param("scenario.xcg"), setup, setup.truth);
+  for (const char* key : {"scenario.dynamics_rate_hz", "scenario.integration_substeps", "scenario.xcg"}) {
+    read_param(s, *find_param(key), setup, setup.truth);
+  }
   rd.wind = s.sub("wind");
   read_section(rd.wind, "scenario.wind", setup, setup.truth, setup.scenario.truth);
 }
@@ -257,9 +254,10 @@ void read_scenario(Readers& rd, RunSetup& setup) {
     }
   }
 
-  sc.truth_rate_hz = s.r.number("truth_rate_hz", sc.truth_rate_hz, Range::positive());
-  (void)rate_period(s, "truth_rate_hz", sc.truth_rate_hz);
-  sc.duration_s = s.r.number("duration_s", 0.0, Range::positive());  // 0: the default, set in phase 3
+  // duration_s stays 0 when absent: phase 3 sets the truth source's default.
+  for (const char* key : {"scenario.truth_rate_hz", "scenario.duration_s"}) {
+    read_param(s, *find_param(key), setup, setup.truth);
+  }
   if (six) read_six_dof(rd, setup);
 
   sc.epoch_ns = kDefaultEpoch_ns;

@@ -126,6 +126,7 @@ std::string readme_rule(const Param& p) {
 std::string readme_type(const Param& p) {
   switch (p.kind) {
     case ParamKind::number: return "number [" + p.unit.short_name + "]";
+    case ParamKind::integer: return "integer";
     case ParamKind::vec3: return "[3] numbers [" + p.unit.short_name + "]";
     case ParamKind::preset: return "string";
     case ParamKind::flag: return "bool";
@@ -137,6 +138,7 @@ std::string readme_type(const Param& p) {
 std::string kind_name(ParamKind k) {
   switch (k) {
     case ParamKind::number: return "number";
+    case ParamKind::integer: return "integer";
     case ParamKind::vec3: return "vec3";
     case ParamKind::preset: return "preset";
     case ParamKind::flag: return "flag";
