@@ -16,7 +16,9 @@
 ///   "truth.sensors.radar_imu.lever_arm_m"  the world only (a lever-arm error: the filter keeps the nominal)
 ///   "filter.sensors.radar_imu.lever_arm_m" the software only (a mis-surveyed lever arm)
 /// `scenario.*` targets change the world, `filters.*` targets the software; neither takes a
-/// prefix. The known targets and their kinds are `dispersion_targets()`.
+/// prefix. The known targets and their kinds are `dispersion_targets()`, built from the
+/// campaign's parameter table (engine/campaign_params.hpp), where each key is declared once
+/// with its unit, range and side for the reader, the description and apply_sample alike.
 ///
 /// Units. Key names carry the unit in the file (`alt_ft`, `mount_deg`, `sigma_att_deg`,
 /// `scale_factor_converged_ppm`); every value is converted to SI once, here. Sampled

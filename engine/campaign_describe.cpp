@@ -27,8 +27,7 @@ void line(std::ostringstream& os, const std::string& key, const std::string& val
 }
 
 /// The keys of `section` that apply to the campaign's truth source, from the table.
-void describe_section(std::ostringstream& os, const std::string& section, const RunSetup& setup,
-                      const SensorSpec& sensors) {
+void describe_section(std::ostringstream& os, const std::string& section, RunSetup& setup, SensorSpec& sensors) {
   for (const Param& p : params()) {
     if (p.section() != section || !p.applies_to(setup.scenario.truth)) continue;
     line(os, p.si_key(), param_value_text(p, setup, sensors), param_comment(p, setup, sensors));
@@ -40,7 +39,7 @@ void describe_section(std::ostringstream& os, const std::string& section, const 
 }
 
 /// The kinematic truth's start and legs.
-void describe_kinematic(std::ostringstream& os, const RunSetup& setup) {
+void describe_kinematic(std::ostringstream& os, RunSetup& setup) {
   const ScenarioSpec& sc = setup.scenario;
   os << "\n[scenario.start]\n";
   describe_section(os, "scenario.start", setup, setup.truth);
@@ -77,7 +76,7 @@ void describe_kinematic(std::ostringstream& os, const RunSetup& setup) {
 
 
 /// The 6-DOF truth's start, waypoints (as flown: a relative route moved with its start) and wind.
-void describe_six_dof_route(std::ostringstream& os, const RunSetup& setup) {
+void describe_six_dof_route(std::ostringstream& os, RunSetup& setup) {
   const ScenarioSpec& sc = setup.scenario;
   const aircraft::FlightConfig f = flight_config(sc);
   os << "\n[scenario.start]\n";
@@ -95,7 +94,7 @@ void describe_six_dof_route(std::ostringstream& os, const RunSetup& setup) {
   describe_section(os, "scenario.wind", setup, setup.truth);
 }
 
-void describe_sensors(std::ostringstream& os, const std::string& prefix, const RunSetup& setup, const SensorSpec& s) {
+void describe_sensors(std::ostringstream& os, const std::string& prefix, RunSetup& setup, SensorSpec& s) {
   os << "\n[" << prefix << "sensors.radar_imu]\n";
   describe_section(os, "sensors.radar_imu", setup, s);
   os << "\n[" << prefix << "sensors.egi]\n";
@@ -195,23 +194,25 @@ std::string describe(const Campaign& c) {
   line(os, "grid_repeats", std::to_string(c.grid_repeats),
        c.sampling == SamplingMethod::grid ? "" : "unused (not grid)");
 
-  const ScenarioSpec& sc = c.nominal.scenario;
+  // The table's accessors serve the reader too; the description reads through them on a copy.
+  RunSetup nominal = c.nominal;
+  const ScenarioSpec& sc = nominal.scenario;
   os << "\n[scenario]\n";
   line(os, "truth", quoted(name_of(truth_source_names(), sc.truth)));
   line(os, "route", quoted(name_of(route_names(), sc.route)));
-  describe_section(os, "scenario", c.nominal, c.nominal.truth);
-  if (sc.is_six_dof()) describe_six_dof_route(os, c.nominal);
-  if (!sc.is_six_dof()) describe_kinematic(os, c.nominal);
+  describe_section(os, "scenario", nominal, nominal.truth);
+  if (sc.is_six_dof()) describe_six_dof_route(os, nominal);
+  if (!sc.is_six_dof()) describe_kinematic(os, nominal);
 
   // Truth and assumption agree unless the campaign was built otherwise in code.
   std::ostringstream truth, assumed;
-  describe_sensors(truth, "", c.nominal, c.nominal.truth);
-  describe_sensors(assumed, "", c.nominal, c.nominal.assumed);
+  describe_sensors(truth, "", nominal, nominal.truth);
+  describe_sensors(assumed, "", nominal, nominal.assumed);
   if (truth.str() == assumed.str()) {
     os << "\n# sensors: the world (truth) and the filters (assumed) agree at the nominal\n" << truth.str();
   } else {
-    describe_sensors(os, "truth.", c.nominal, c.nominal.truth);
-    describe_sensors(os, "filter.", c.nominal, c.nominal.assumed);
+    describe_sensors(os, "truth.", nominal, nominal.truth);
+    describe_sensors(os, "filter.", nominal, nominal.assumed);
   }
   os << "\n# satellites (sensors.gnss)\n";
   line(os, "constellation", quoted(c.constellation), c.satellites ? c.satellites->describe() : "");
@@ -219,7 +220,7 @@ std::string describe(const Campaign& c) {
        c.truth_orbits.empty() ? "the true satellites are the constellation's" : c.true_satellites->describe());
   for (const char* name : {"radar", "egi"}) {
     os << "\n[filters." << name << "]\n";
-    describe_section(os, std::string("filters.") + name, c.nominal, c.nominal.truth);
+    describe_section(os, std::string("filters.") + name, nominal, nominal.truth);
   }
 
   os << "\n[record]\n";

@@ -84,7 +84,7 @@ Param sensor_preset(std::string path, std::vector<std::string> options,
                     std::function<void(SensorSpec&, const std::string&)> set, std::string comment = {}) {
   Param p = entry(std::move(path), ParamKind::preset, kNoUnit, Range::any(), std::move(comment));
   p.options = std::move(options);
-  p.get_preset = [get](const RunSetup&, const SensorSpec& s) { return get(s); };
+  p.get_preset = [get](RunSetup&, SensorSpec& s) { return get(s); };
   p.set_preset = [set](RunSetup&, SensorSpec& s, const std::string& name) { set(s, name); };
   return p;
 }
@@ -282,8 +282,8 @@ void add_scenario_params(std::vector<Param>& v) {
     p.changes_trajectory = true;
     p.truth_only = six;
     p.options = names;
-    p.get_preset = [names, field](const RunSetup& s, const SensorSpec&) {
-      return name_of(names, field(const_cast<RunSetup&>(s)));
+    p.get_preset = [names, field](RunSetup& s, SensorSpec&) {
+      return name_of(names, field(s));
     };
     p.set_preset = [names, field](RunSetup& s, SensorSpec&, const std::string& name) {
       auto& f = field(s);
@@ -494,34 +494,29 @@ void read_section(Section& s, const std::string& section, RunSetup& setup, Senso
   }
 }
 
-std::string param_comment(const Param& p, const RunSetup& setup, const SensorSpec& sensors) {
+std::string param_comment(const Param& p, RunSetup& setup, SensorSpec& sensors) {
   if (p.dynamic_comment) return p.dynamic_comment(setup, sensors);
   std::string c = setup.scenario.is_six_dof() && !p.comment_six_dof.empty() ? p.comment_six_dof : p.comment;
   const std::size_t at = c.find("{file}");
   if (at == std::string::npos) return c;
-  // The accessors are written once for reading and writing; this one only reads.
-  RunSetup& s = const_cast<RunSetup&>(setup);
-  SensorSpec& sn = const_cast<SensorSpec&>(sensors);
   std::vector<double> si;
   if (p.kind == ParamKind::vec3) {
-    const Vec3& v = p.vec3(s, sn);
+    const Vec3& v = p.vec3(setup, sensors);
     si = {v[0], v[1], v[2]};
   } else {
-    si = {p.number(s, sn)};
+    si = {p.number(setup, sensors)};
   }
   return c.replace(at, 6, file_value_text(p, si));
 }
 
-std::string param_value_text(const Param& p, const RunSetup& setup, const SensorSpec& sensors) {
-  RunSetup& s = const_cast<RunSetup&>(setup);  // read only, see param_comment()
-  SensorSpec& sn = const_cast<SensorSpec&>(sensors);
+std::string param_value_text(const Param& p, RunSetup& setup, SensorSpec& sensors) {
   switch (p.kind) {
-    case ParamKind::number: return num(p.number(s, sn));
-    case ParamKind::integer: return std::to_string(p.integer(s, sn));
-    case ParamKind::vec3: return vec_text(p.vec3(s, sn));
+    case ParamKind::number: return num(p.number(setup, sensors));
+    case ParamKind::integer: return std::to_string(p.integer(setup, sensors));
+    case ParamKind::vec3: return vec_text(p.vec3(setup, sensors));
     case ParamKind::preset: return quoted(p.get_preset(setup, sensors));
-    case ParamKind::flag: return bool_text(p.flag(s, sn));
-    case ParamKind::time: return format_epoch_utc(p.time(s, sn));
+    case ParamKind::flag: return bool_text(p.flag(setup, sensors));
+    case ParamKind::time: return format_epoch_utc(p.time(setup, sensors));
   }
   return {};
 }

@@ -72,7 +72,7 @@ struct Param {
   std::function<Vec3&(RunSetup&, SensorSpec&)> vec3;
   std::function<bool&(RunSetup&, SensorSpec&)> flag;
   std::function<std::int64_t&(RunSetup&, SensorSpec&)> time;
-  std::function<std::string(const RunSetup&, const SensorSpec&)> get_preset;
+  std::function<std::string(RunSetup&, SensorSpec&)> get_preset;
   std::function<void(RunSetup&, SensorSpec&, const std::string&)> set_preset;
   /// A comment computed from the setting (replaces `comment`), e.g. the oscillator's h0, h-2.
   std::function<std::string(const RunSetup&, const SensorSpec&)> dynamic_comment;
@@ -100,7 +100,9 @@ void read_param(Section& s, const Param& p, RunSetup& setup, SensorSpec& sensors
 void read_section(Section& s, const std::string& section, RunSetup& setup, SensorSpec& sensors, TruthSource truth);
 
 /// The description's value of a key (SI; presets quoted, epochs as RFC 3339) and its comment.
-std::string param_value_text(const Param& p, const RunSetup& setup, const SensorSpec& sensors);
-std::string param_comment(const Param& p, const RunSetup& setup, const SensorSpec& sensors);
+/// They only read, through the same accessors the reader writes with (the description works
+/// on a copy of the nominal setup).
+std::string param_value_text(const Param& p, RunSetup& setup, SensorSpec& sensors);
+std::string param_comment(const Param& p, RunSetup& setup, SensorSpec& sensors);
 
 }  // namespace navmc::engine::campaign_detail
