@@ -477,6 +477,22 @@ TEST(CampaignApply, InvalidSampledValueIsAConfigErrorNamingTheTarget) {
   EXPECT_EQ(expect_config_error([&] { apply_sample(v, {}); }).field(), "sample");
 }
 
+TEST(CampaignApply, SampledValuesAreHeldToTheRuleOfTheirKey) {
+  // GIVEN a true mask dispersed past the [0, 89] deg the file's mask_deg is read in
+  const Campaign c = one("truth.sensors.gnss.mask_deg", "{ uniform = [80.0, 89.5] }");
+  // WHEN a run draws 89.5 THEN it fails with the key's own rule; 89 is still a mask
+  const ConfigError e = expect_config_error([&] { apply_sample(c, {value("truth.sensors.gnss.mask_deg", {89.5})}); });
+  EXPECT_EQ(e.field(), "truth.sensors.gnss.mask_deg");
+  EXPECT_NE(e.rule().find("mask_deg = 89.5: must be in [0, 89] deg"), std::string::npos) << e.what();
+  EXPECT_NO_THROW(apply_sample(c, {value("truth.sensors.gnss.mask_deg", {89.0})}));
+
+  // A vec3 names the component that breaks the rule.
+  const Campaign l = one("sensors.radar_imu.lever_arm_m", "{ normal = { mean = [6.2, 0.0, 0.4], sigma = 1.0 } }");
+  const ConfigError el = expect_config_error(
+      [&] { apply_sample(l, {value("sensors.radar_imu.lever_arm_m", {6.2, 1500.0, 0.4})}); });
+  EXPECT_NE(el.rule().find("lever_arm_m[1] = 1500: must be in [-1000, 1000] m"), std::string::npos) << el.what();
+}
+
 // ---- sampling ------------------------------------------------------------------------------------
 
 TEST(CampaignSampling, GridAndLatinHypercubeThroughMakeSampler) {
