@@ -270,7 +270,6 @@ void add_scenario_params(std::vector<Param>& v) {
     };
   }
 
-  const std::size_t wind_begin = v.size();
   v.push_back(world_number("scenario.wind.speed_mps", kMetrePerSecond, Range::non_negative(),
                            [](ScenarioSpec& s) -> double& { return s.six_dof.wind_speed_mps; }, "m/s, steady", six));
   v.push_back(world_number("scenario.wind.from_deg", kDegree, Range::in_range(-360.0, 360.0),
@@ -316,7 +315,6 @@ void add_scenario_params(std::vector<Param>& v) {
   const auto structure = [&](Param p) {
     p.changes_trajectory = false;
     p.dispersible = false;
-    p.validate = nullptr;
     v.push_back(std::move(p));
   };
   structure(world_number("scenario.duration_s", kSecond, Range::positive(),
@@ -343,8 +341,11 @@ void add_scenario_params(std::vector<Param>& v) {
   v.push_back(world_number("scenario.xcg", kOne, Range::in_range(0.0, 1.0),
                            [](ScenarioSpec& s) -> double& { return s.six_dof.flight.params.xcg; },
                            "1, centre of gravity, fraction of the mean chord", six));
-  for (std::size_t i = wind_begin; i < v.size(); ++i) {
-    v[i].validate = [](RunSetup& s, SensorSpec&) { flight_config(s.scenario).validate(); };
+  // The air and the airframe: the 6-DOF model's validation of the flight.
+  for (Param& p : v) {
+    if (p.section() == "scenario.wind" || p.path == "scenario.xcg") {
+      p.validate = [](RunSetup& s, SensorSpec&) { flight_config(s.scenario).validate(); };
+    }
   }
 
   Param epoch = entry("scenario.epoch", ParamKind::time, kNanosecond, Range::any(), {});
