@@ -287,7 +287,8 @@ struct DistParam {
   bool vector = false;
 };
 
-DistParam read_dist_param(Section& s, std::string_view key, TargetKind kind, std::optional<double> fallback = std::nullopt) {
+DistParam read_dist_param(Section& s, std::string_view key, TargetKind kind,
+                          std::optional<double> fallback = std::nullopt) {
   const toml::node* n = s.node(key);
   if (!n && fallback) {
     (void)s.r.number(key, 0.0);

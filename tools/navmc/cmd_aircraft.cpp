@@ -297,7 +297,8 @@ int run_fly(const FlyOptions& o) {
   }
   const engine::Campaign c = engine::load_campaign(o.campaign, o.sets);
   if (!c.nominal.scenario.is_six_dof()) {
-    throw ConfigError("scenario.truth", engine::truth_source_names()[static_cast<std::size_t>(c.nominal.scenario.truth)],
+    throw ConfigError("scenario.truth",
+                      engine::truth_source_names()[static_cast<std::size_t>(c.nominal.scenario.truth)],
                       "must be \"aircraft_6dof\" for navmc aircraft fly (the kinematic truth has no flight to fly)");
   }
   if (o.run >= c.runs) {
