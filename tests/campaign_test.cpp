@@ -97,8 +97,8 @@ TEST(CampaignDefaults, ReproduceThePaperCase) {
 
   // The paper's §2.6 flight: Seoul, 10,000 ft, 100 s weave north at 100 Hz.
   const ScenarioSpec& sc = c.nominal.scenario;
-  EXPECT_EQ(sc.truth, "kinematic");
-  EXPECT_EQ(sc.route, "paper_weave_north");
+  EXPECT_EQ(sc.truth, TruthSource::kinematic);
+  EXPECT_EQ(sc.route, ScenarioSpec::Route::paper_weave_north);
   const aircraft::KinematicTrajectoryConfig preset = aircraft::paper_weave_north();
   EXPECT_DOUBLE_EQ(sc.trajectory.start.pos.lat, 37.5665 * kDeg);
   EXPECT_DOUBLE_EQ(sc.trajectory.start.pos.lon, 126.9780 * kDeg);
@@ -475,6 +475,22 @@ TEST(CampaignApply, InvalidSampledValueIsAConfigErrorNamingTheTarget) {
 
   // The sample must match the dispersions.
   EXPECT_EQ(expect_config_error([&] { apply_sample(v, {}); }).field(), "sample");
+}
+
+TEST(CampaignApply, SampledValuesAreHeldToTheRuleOfTheirKey) {
+  // GIVEN a true mask dispersed past the [0, 89] deg the file's mask_deg is read in
+  const Campaign c = one("truth.sensors.gnss.mask_deg", "{ uniform = [80.0, 89.5] }");
+  // WHEN a run draws 89.5 THEN it fails with the key's own rule; 89 is still a mask
+  const ConfigError e = expect_config_error([&] { apply_sample(c, {value("truth.sensors.gnss.mask_deg", {89.5})}); });
+  EXPECT_EQ(e.field(), "truth.sensors.gnss.mask_deg");
+  EXPECT_NE(e.rule().find("mask_deg = 89.5: must be in [0, 89] deg"), std::string::npos) << e.what();
+  EXPECT_NO_THROW(apply_sample(c, {value("truth.sensors.gnss.mask_deg", {89.0})}));
+
+  // A vec3 names the component that breaks the rule.
+  const Campaign l = one("sensors.radar_imu.lever_arm_m", "{ normal = { mean = [6.2, 0.0, 0.4], sigma = 1.0 } }");
+  const ConfigError el = expect_config_error(
+      [&] { apply_sample(l, {value("sensors.radar_imu.lever_arm_m", {6.2, 1500.0, 0.4})}); });
+  EXPECT_NE(el.rule().find("lever_arm_m[1] = 1500: must be in [-1000, 1000] m"), std::string::npos) << el.what();
 }
 
 // ---- sampling ------------------------------------------------------------------------------------
@@ -980,7 +996,7 @@ ground_height_m = 120.0
   const ScenarioSpec& sc = c.nominal.scenario;
   // THEN the route defaults to the paper's, the duration to the paper's 100 s
   EXPECT_TRUE(sc.is_six_dof());
-  EXPECT_EQ(sc.route, "paper_route");
+  EXPECT_EQ(sc.route, ScenarioSpec::Route::paper_route);
   EXPECT_DOUBLE_EQ(sc.duration_s, 100.0);
   const aircraft::FlightConfig f = flight_config(sc);
   const aircraft::FlightConfig preset = aircraft::paper_route();
@@ -1135,7 +1151,7 @@ TEST(CampaignSixDof, DispersionsOfTheAirAndTheAirframe) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
   };
-  failing(v("scenario.wind.speed_mps", -1.0), "must be finite and >= 0");
+  failing(v("scenario.wind.speed_mps", -1.0), "must be >= 0 m/s");
   failing(v("scenario.wind.speed_mps", 150.0), "slower than half the start airspeed");
 }
 
