@@ -42,6 +42,7 @@
 #include "nav/egi_statistical.hpp"
 #include "nav/fix_source.hpp"
 #include "nav/ins_estimator.hpp"
+#include "core/units.hpp"
 
 namespace navmc::engine {
 
@@ -110,6 +111,8 @@ const std::vector<std::string>& turbulence_spec_names();
 /// The radar IMU station's vibration presets as the file spells them, in
 /// SensorSpec::Vibration order.
 const std::vector<std::string>& vibration_names();
+/// The estimator types as the file spells them (`filters.<name>.type`), in enum order.
+const std::vector<std::string>& estimator_type_names();
 
 /// One IMU: its grade preset and whether the triad's mounting misalignment is simulated
 /// (neither filter has states for it, so the default leaves it out, as in the paper).
@@ -122,7 +125,7 @@ struct ImuSpec {
 struct SensorSpec {
   ImuSpec radar_imu;
   Vec3 radar_lever_arm_m{6.2, 0.0, 0.4};  ///< [m] radar IMU from the EGI reference point, body axes
-  Vec3 radar_mount_rad{0.0, 3.0 * aircraft::kDeg_rad, 1.0 * aircraft::kDeg_rad};  ///< [rad] roll, pitch, yaw of the radar IMU axes in body axes
+  Vec3 radar_mount_rad{0.0, 3.0 * units::kDeg_rad, 1.0 * units::kDeg_rad};  ///< [rad] roll, pitch, yaw of the radar IMU axes in body axes
   /// Structural vibration at the radar IMU station (`sensors.radar_imu.vibration`): off, or
   /// nose (aircraft::VibrationConfig::nose_preset()). Only the world's side matters: no
   /// filter models it.

@@ -87,7 +87,7 @@ void describe_six_dof_route(std::ostringstream& os, RunSetup& setup) {
        << (sc.six_dof.route_relative ? " (of the preset, relative to the start)" : "") << "\n";
     line(os, "lat_rad", num(w.pos.lat), "rad (" + deg_note(w.pos.lat) + ")");
     line(os, "lon_rad", num(w.pos.lon), "rad (" + deg_note(w.pos.lon) + ")");
-    line(os, "alt_m", num(w.pos.h), "m (" + note(w.pos.h / kFt_m) + " ft)");
+    line(os, "alt_m", num(w.pos.h), "m (" + note(w.pos.h / units::kFoot_m) + " ft)");
     line(os, "airspeed_mps", num(w.airspeed_mps), "m/s, commanded on the leg to this point");
   }
   os << "\n[scenario.wind]\n";

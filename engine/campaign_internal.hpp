@@ -29,12 +29,12 @@
 #include "core/time.hpp"
 #include "engine/campaign.hpp"
 #include "engine/toml_reader.hpp"
+#include "core/units.hpp"
 
 namespace navmc::engine::campaign_detail {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
-inline constexpr double kDeg_rad = aircraft::kDeg_rad;  ///< [rad] one degree
-inline constexpr double kFt_m = 0.3048;                 ///< [m] one international foot (exact)
+using units::kDeg_rad;  ///< [rad] one degree (core/units.hpp)
 inline constexpr double kPpm = 1e-6;                    ///< [-] one part per million
 /// [m] largest |component| of a lever arm: anything larger is a unit mistake (mm, inches).
 inline constexpr double kMaxLeverArm_m = 1000.0;

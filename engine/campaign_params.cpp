@@ -21,7 +21,7 @@ const Unit kSecond{"s", "s", "s", 1.0, "", ""};
 const Unit kHertz{"Hz", "Hz", "Hz", 1.0, "", ""};
 const Unit kOne{"1", "1", "1", 1.0, "", ""};
 const Unit kDegree{"degree", "deg", "rad", kDeg_rad, "_deg", "_rad"};
-const Unit kFoot{"ft", "ft", "m", kFt_m, "_ft", "_m"};
+const Unit kFoot{"ft", "ft", "m", units::kFoot_m, "_ft", "_m"};
 const Unit kNanosecond{"ns", "ns", "ns", 1.0, "", ""};
 
 using SensorNumber = std::function<double&(SensorSpec&)>;
@@ -375,6 +375,30 @@ void add_filter_params(std::vector<Param>& v) {
       p.vec3 = [m, field](RunSetup& s, SensorSpec&) -> Vec3& { return (s.*m).*field; };
       return p;
     };
+    // The estimator (nav/estimators.hpp) and the unscented filter's sigma-point spread
+    // (nav/unscented.hpp; its rules for the n = nav::kNumStates states of these filters).
+    Param type = entry(at + "type", ParamKind::preset, kNoUnit, Range::any(), "ekf: extended, ukf: unscented");
+    type.side = Side::filter;
+    type.options = estimator_type_names();
+    type.get_preset = [m = member](RunSetup& s, SensorSpec&) { return name_of(estimator_type_names(), (s.*m).type); };
+    type.set_preset = [m = member](RunSetup& s, SensorSpec&, const std::string& name) {
+      (s.*m).type = enum_of<nav::EstimatorType>(estimator_type_names(), name);
+    };
+    v.push_back(std::move(type));
+    const auto sigma_point = [&, m = member](const std::string& key, Range range, double nav::UnscentedParams::*field,
+                                             std::string comment) {
+      Param p = entry(at + key, ParamKind::number, kOne, std::move(range), std::move(comment));
+      p.side = Side::filter;
+      p.number = [m, field](RunSetup& s, SensorSpec&) -> double& { return (s.*m).unscented.*field; };
+      p.validate = [m, at](RunSetup& s, SensorSpec&) { (s.*m).unscented.validate(nav::kNumStates, at + "ukf"); };
+      return p;
+    };
+    v.push_back(sigma_point("ukf_alpha", Range::open_closed(0.0, 1.0), &nav::UnscentedParams::alpha,
+                            "1, sigma-point spread (ukf only)"));
+    v.push_back(sigma_point("ukf_beta", Range::non_negative(), &nav::UnscentedParams::beta,
+                            "1, prior distribution (2: Gaussian; ukf only)"));
+    v.push_back(sigma_point("ukf_kappa", Range::greater_than(-static_cast<double>(nav::kNumStates)),
+                            &nav::UnscentedParams::kappa, "1, secondary scaling, n + kappa > 0 (ukf only)"));
     Param rate = number("covariance_rate_hz", kHertz, Range::positive(), &FilterSpec::covariance_rate_hz, "Hz");
     rate.is_rate = true;
     rate.validate = [m = member](RunSetup& s, SensorSpec&) {

@@ -83,7 +83,7 @@ void read_alt(Section& s, double& h_m, std::string& alt_key, bool required) {
     h_m = s.r.number("alt_m");
     alt_key = "alt_m";
   } else if (s.has("alt_ft") || required) {
-    h_m = s.r.number("alt_ft") * kFt_m;
+    h_m = s.r.number("alt_ft") * units::kFoot_m;
     alt_key = "alt_ft";
   }
   for (const char* k : {"alt_ft", "alt_m"}) (void)s.r.number(k, 0.0);  // known here

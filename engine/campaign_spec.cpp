@@ -296,6 +296,12 @@ const std::vector<std::string>& route_names() {
   return kNames;
 }
 
+const std::vector<std::string>& estimator_type_names() {
+  static const std::vector<std::string> kNames = {nav::to_string(nav::EstimatorType::ekf),
+                                                  nav::to_string(nav::EstimatorType::ukf)};
+  return kNames;
+}
+
 const std::vector<std::string>& vibration_names() {
   static const std::vector<std::string> kNames = {"off", "nose"};
   return kNames;

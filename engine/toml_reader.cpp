@@ -129,6 +129,22 @@ Range Range::half_open(double lo, double hi) {
   return r;
 }
 
+Range Range::open_closed(double lo, double hi) {
+  Range r = in_range(lo, hi);
+  r.lo_open_ = true;
+  r.rule_ = "must be in (" + number_text(lo) + ", " + number_text(hi) + "]";
+  return r;
+}
+
+Range Range::greater_than(double lo) {
+  Range r;
+  r.has_lo_ = true;
+  r.lo_open_ = true;
+  r.lo_ = lo;
+  r.rule_ = "must be > " + number_text(lo);
+  return r;
+}
+
 bool Range::contains(double v) const noexcept {
   if (std::isnan(v)) return !has_lo_ && !has_hi_;
   if (has_lo_ && (lo_open_ ? !(v > lo_) : !(v >= lo_))) return false;

@@ -66,6 +66,8 @@ class Range {
   static Range non_negative();  ///< >= 0
   static Range in_range(double lo, double hi);  ///< [lo, hi], inclusive
   static Range half_open(double lo, double hi);  ///< [lo, hi)
+  static Range open_closed(double lo, double hi);  ///< (lo, hi]
+  static Range greater_than(double lo);            ///< > lo
 
   bool contains(double v) const noexcept;
   const std::string& rule() const noexcept { return rule_; }  ///< e.g. "must be > 0"

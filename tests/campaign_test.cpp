@@ -26,6 +26,7 @@
 #include "engine/toml_reader.hpp"
 #include "test_data.hpp"
 #include "test_support.hpp"
+#include "core/units.hpp"
 
 namespace navmc::engine {
 namespace {
@@ -33,7 +34,6 @@ namespace {
 namespace fs = std::filesystem;
 using navmc::test::expect_config_error;
 
-constexpr double kDeg = aircraft::kDeg_rad;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The three required keys, lines 1-4; test text appended starts at line 5.
@@ -100,8 +100,8 @@ TEST(CampaignDefaults, ReproduceThePaperCase) {
   EXPECT_EQ(sc.truth, TruthSource::kinematic);
   EXPECT_EQ(sc.route, ScenarioSpec::Route::paper_weave_north);
   const aircraft::KinematicTrajectoryConfig preset = aircraft::paper_weave_north();
-  EXPECT_DOUBLE_EQ(sc.trajectory.start.pos.lat, 37.5665 * kDeg);
-  EXPECT_DOUBLE_EQ(sc.trajectory.start.pos.lon, 126.9780 * kDeg);
+  EXPECT_DOUBLE_EQ(sc.trajectory.start.pos.lat, 37.5665 * units::kDeg_rad);
+  EXPECT_DOUBLE_EQ(sc.trajectory.start.pos.lon, 126.9780 * units::kDeg_rad);
   EXPECT_EQ(sc.trajectory.start.pos.h, 3048.0);  // 10,000 ft exactly
   EXPECT_EQ(sc.trajectory.start.heading_rad, 0.0);
   EXPECT_EQ(sc.trajectory.start.speed_mps, 200.0);
@@ -117,11 +117,11 @@ TEST(CampaignDefaults, ReproduceThePaperCase) {
   EXPECT_EQ(t.radar_imu.grade, "tactical_mems");
   EXPECT_FALSE(t.radar_imu.misalignment);
   expect_vec(t.radar_lever_arm_m, Vec3(6.2, 0.0, 0.4));
-  expect_vec(t.radar_mount_rad, Vec3(0.0, 3.0 * kDeg, 1.0 * kDeg));
+  expect_vec(t.radar_mount_rad, Vec3(0.0, 3.0 * units::kDeg_rad, 1.0 * units::kDeg_rad));
   EXPECT_EQ(t.egi_mode, SensorSpec::EgiMode::statistical);
   EXPECT_DOUBLE_EQ(t.egi.rate_hz, 50.0);
   expect_vec(t.egi.sigma_pos_m, Vec3(1.2, 1.2, 1.9));
-  expect_vec(t.egi.sigma_att_rad, Vec3(0.02 * kDeg, 0.02 * kDeg, 0.005 * kDeg));
+  expect_vec(t.egi.sigma_att_rad, Vec3(0.02 * units::kDeg_rad, 0.02 * units::kDeg_rad, 0.005 * units::kDeg_rad));
   EXPECT_EQ(t.egi_imu.grade, "tactical_rlg");
   EXPECT_DOUBLE_EQ(t.gnss.rate_hz, 1.0);
   EXPECT_EQ(c.nominal.assumed.radar_imu.grade, t.radar_imu.grade);
@@ -179,30 +179,30 @@ scale_factor_converged_ppm = { accel = 150.0, gyro = 250.0 }
 )";
   const Campaign c = parse(text);
   const aircraft::KinematicTrajectoryConfig& tr = c.nominal.scenario.trajectory;
-  EXPECT_DOUBLE_EQ(tr.start.pos.lat, 45.0 * kDeg);
-  EXPECT_DOUBLE_EQ(tr.start.pos.lon, -7.5 * kDeg);
+  EXPECT_DOUBLE_EQ(tr.start.pos.lat, 45.0 * units::kDeg_rad);
+  EXPECT_DOUBLE_EQ(tr.start.pos.lon, -7.5 * units::kDeg_rad);
   EXPECT_EQ(tr.start.pos.h, 3048.0);  // ft -> m with the exact international foot
-  EXPECT_DOUBLE_EQ(tr.start.heading_rad, 90.0 * kDeg);
-  EXPECT_DOUBLE_EQ(tr.start.gamma_rad, 1.0 * kDeg);
+  EXPECT_DOUBLE_EQ(tr.start.heading_rad, 90.0 * units::kDeg_rad);
+  EXPECT_DOUBLE_EQ(tr.start.gamma_rad, 1.0 * units::kDeg_rad);
   ASSERT_EQ(tr.legs.size(), 3u);
   EXPECT_DOUBLE_EQ(*tr.legs[0].gamma_rad, 0.0);
   EXPECT_DOUBLE_EQ(tr.legs[0].gamma_ramp_s, 5.0);
   EXPECT_EQ(tr.legs[1].heading, aircraft::HeadingManeuver::turn);
-  EXPECT_DOUBLE_EQ(tr.legs[1].heading_change_rad, -45.0 * kDeg);
-  EXPECT_DOUBLE_EQ(*tr.legs[1].turn_rate_rps, 3.0 * kDeg);
+  EXPECT_DOUBLE_EQ(tr.legs[1].heading_change_rad, -45.0 * units::kDeg_rad);
+  EXPECT_DOUBLE_EQ(*tr.legs[1].turn_rate_rps, 3.0 * units::kDeg_rad);
   EXPECT_FALSE(tr.legs[1].bank_rad.has_value());
   EXPECT_EQ(tr.legs[1].duration_s, 0.0);  // the turn's own length
-  EXPECT_DOUBLE_EQ(tr.legs[2].weave_amplitude_rad, 5.0 * kDeg);
+  EXPECT_DOUBLE_EQ(tr.legs[2].weave_amplitude_rad, 5.0 * units::kDeg_rad);
   EXPECT_DOUBLE_EQ(*tr.legs[2].speed_mps, 200.0);
   EXPECT_DOUBLE_EQ(c.nominal.scenario.truth_rate_hz, 200.0);
   EXPECT_DOUBLE_EQ(c.nominal.scenario.duration_s, 50.0);
   EXPECT_EQ(c.nominal.scenario.epoch_ns, 1'614'038'400'000'000'000);  // 09:00+09:00 = 00:00Z
 
-  expect_vec(c.nominal.truth.radar_mount_rad, Vec3(1.0 * kDeg, -2.0 * kDeg, 90.0 * kDeg));
-  expect_vec(c.nominal.truth.egi.sigma_att_rad, Vec3(0.1 * kDeg, 0.2 * kDeg, 0.3 * kDeg));
+  expect_vec(c.nominal.truth.radar_mount_rad, Vec3(1.0 * units::kDeg_rad, -2.0 * units::kDeg_rad, 90.0 * units::kDeg_rad));
+  expect_vec(c.nominal.truth.egi.sigma_att_rad, Vec3(0.1 * units::kDeg_rad, 0.2 * units::kDeg_rad, 0.3 * units::kDeg_rad));
   EXPECT_EQ(c.nominal.truth.egi.tau_s, kInf);
   EXPECT_EQ(c.nominal.truth.gnss.tau_pos_s, kInf);
-  expect_vec(c.nominal.egi_filter.init_sigma_att_rad, Vec3(1.0 * kDeg, 2.0 * kDeg, 3.0 * kDeg));
+  expect_vec(c.nominal.egi_filter.init_sigma_att_rad, Vec3(1.0 * units::kDeg_rad, 2.0 * units::kDeg_rad, 3.0 * units::kDeg_rad));
   EXPECT_DOUBLE_EQ(c.analysis.sf_threshold_accel, 150e-6);
   EXPECT_DOUBLE_EQ(c.analysis.sf_threshold_gyro, 250e-6);
 
@@ -402,7 +402,7 @@ TEST(CampaignApply, PrefixSelectsTheWorldTheFilterOrBoth) {
 TEST(CampaignApply, ValuesInFileUnitsAreConvertedWhenApplied) {
   const Campaign m = one("truth.sensors.radar_imu.mount_deg", "{ uniform = [-1.0, 1.0] }");
   const RunSetup rm = apply_sample(m, {value("truth.sensors.radar_imu.mount_deg", {0.5, 3.0, -1.0})});
-  expect_vec(rm.truth.radar_mount_rad, Vec3(0.5 * kDeg, 3.0 * kDeg, -1.0 * kDeg));
+  expect_vec(rm.truth.radar_mount_rad, Vec3(0.5 * units::kDeg_rad, 3.0 * units::kDeg_rad, -1.0 * units::kDeg_rad));
   expect_vec(rm.assumed.radar_mount_rad, m.nominal.assumed.radar_mount_rad);
 
   const Campaign a = one("scenario.start.alt_ft", "{ uniform = [5000.0, 20000.0] }");
@@ -410,16 +410,16 @@ TEST(CampaignApply, ValuesInFileUnitsAreConvertedWhenApplied) {
 
   const Campaign h = one("scenario.start.heading_deg", "{ uniform = [0.0, 360.0] }");
   EXPECT_DOUBLE_EQ(apply_sample(h, {value("scenario.start.heading_deg", {90.0})}).scenario.trajectory.start.heading_rad,
-                   90.0 * kDeg);
+                   90.0 * units::kDeg_rad);
 
   const Campaign g = one("filters.egi.init_sigma_att_deg", "{ uniform = [0.01, 1.0] }");
   const RunSetup rg = apply_sample(g, {value("filters.egi.init_sigma_att_deg", {0.1, 0.2, 0.3})});
-  expect_vec(rg.egi_filter.init_sigma_att_rad, Vec3(0.1 * kDeg, 0.2 * kDeg, 0.3 * kDeg));
+  expect_vec(rg.egi_filter.init_sigma_att_rad, Vec3(0.1 * units::kDeg_rad, 0.2 * units::kDeg_rad, 0.3 * units::kDeg_rad));
   expect_vec(rg.radar_filter.init_sigma_att_rad, g.nominal.radar_filter.init_sigma_att_rad);
 
   const Campaign e = one("truth.sensors.egi.sigma_att_deg", "{ uniform = [0.01, 1.0] }");
   const RunSetup re = apply_sample(e, {value("truth.sensors.egi.sigma_att_deg", {0.04, 0.04, 0.01})});
-  expect_vec(re.truth.egi.sigma_att_rad, Vec3(0.04 * kDeg, 0.04 * kDeg, 0.01 * kDeg));
+  expect_vec(re.truth.egi.sigma_att_rad, Vec3(0.04 * units::kDeg_rad, 0.04 * units::kDeg_rad, 0.01 * units::kDeg_rad));
   expect_vec(re.assumed.egi.sigma_att_rad, e.nominal.assumed.egi.sigma_att_rad);  // what the EGI reports
 }
 
@@ -871,7 +871,7 @@ correct_ionosphere = false
     EXPECT_EQ(s->gnss_errors, "sps_l1");
     EXPECT_EQ(s->receiver.errors.pr_markov_sigma_m, 2.0);                       // the override
     EXPECT_EQ(s->receiver.errors.pr_noise_sigma_m, gnss::GnssErrorBudget::preset("sps_l1").pr_noise_sigma_m);
-    EXPECT_DOUBLE_EQ(s->receiver.mask_rad, 15.0 * kDeg);
+    EXPECT_DOUBLE_EQ(s->receiver.mask_rad, 15.0 * units::kDeg_rad);
     EXPECT_EQ(s->receiver.clock.h0, gnss::ReceiverClockConfig::preset("ocxo").h0);
     EXPECT_FALSE(s->correct_ionosphere);
     EXPECT_TRUE(s->correct_troposphere);
@@ -900,8 +900,8 @@ TEST(CampaignGnss, BudgetDispersionsFollowThePrefix) {
   EXPECT_EQ(r.truth.receiver.errors.pr_markov_sigma_m, 1.0);
   EXPECT_EQ(r.assumed.receiver.errors.pr_markov_sigma_m, 1.0);
   EXPECT_EQ(r.truth.gnss_errors, "dual_frequency");
-  EXPECT_DOUBLE_EQ(r.truth.receiver.mask_rad, 20.0 * kDeg);
-  EXPECT_DOUBLE_EQ(r.assumed.receiver.mask_rad, 10.0 * kDeg);
+  EXPECT_DOUBLE_EQ(r.truth.receiver.mask_rad, 20.0 * units::kDeg_rad);
+  EXPECT_DOUBLE_EQ(r.assumed.receiver.mask_rad, 10.0 * units::kDeg_rad);
   const Campaign f = parse(kHead + "[dispersions]\n\"filter.sensors.gnss.pr_markov_sigma_m\" = { uniform = [1.0, 20.0] }\n");
   const RunSetup rf = apply_sample(f, {value("filter.sensors.gnss.pr_markov_sigma_m", {7.0})});
   EXPECT_EQ(rf.assumed.receiver.errors.pr_markov_sigma_m, 7.0);
@@ -1016,7 +1016,7 @@ ground_height_m = 120.0
   EXPECT_NEAR(f.wind.steady_n_mps.x(), 0.0, 1e-12);
   EXPECT_DOUBLE_EQ(f.wind.steady_n_mps.y(), 10.0);
   EXPECT_EQ(f.wind.steady_n_mps.z(), 0.0);
-  EXPECT_DOUBLE_EQ(sc.six_dof.wind_from_rad, 270.0 * kDeg);
+  EXPECT_DOUBLE_EQ(sc.six_dof.wind_from_rad, 270.0 * units::kDeg_rad);
   EXPECT_EQ(f.wind.turbulence.level, aircraft::DrydenConfig::Level::moderate);
   EXPECT_EQ(f.wind.turbulence.spec, aircraft::DrydenConfig::Spec::mil_hdbk_1797);
   EXPECT_EQ(f.wind.ground_height_m, 120.0);
@@ -1041,10 +1041,10 @@ ground_height_m = 120.0
 TEST(CampaignSixDof, WindFromTheCompassPoints) {
   const auto close = [](const Vec3& a, const Vec3& b) { return (a - b).norm() < 1e-12; };
   EXPECT_TRUE(close(wind_from_direction_n(5.0, 0.0), Vec3(-5.0, 0.0, 0.0)));            // a northerly blows south
-  EXPECT_TRUE(close(wind_from_direction_n(5.0, 90.0 * kDeg), Vec3(0.0, -5.0, 0.0)));    // an easterly blows west
-  EXPECT_TRUE(close(wind_from_direction_n(5.0, 180.0 * kDeg), Vec3(5.0, 0.0, 0.0)));
-  EXPECT_TRUE(close(wind_from_direction_n(5.0, 270.0 * kDeg), Vec3(0.0, 5.0, 0.0)));
-  EXPECT_TRUE(close(wind_from_direction_n(5.0, -90.0 * kDeg), Vec3(0.0, 5.0, 0.0)));
+  EXPECT_TRUE(close(wind_from_direction_n(5.0, 90.0 * units::kDeg_rad), Vec3(0.0, -5.0, 0.0)));    // an easterly blows west
+  EXPECT_TRUE(close(wind_from_direction_n(5.0, 180.0 * units::kDeg_rad), Vec3(5.0, 0.0, 0.0)));
+  EXPECT_TRUE(close(wind_from_direction_n(5.0, 270.0 * units::kDeg_rad), Vec3(0.0, 5.0, 0.0)));
+  EXPECT_TRUE(close(wind_from_direction_n(5.0, -90.0 * units::kDeg_rad), Vec3(0.0, 5.0, 0.0)));
 }
 
 TEST(CampaignSixDof, ExplicitWaypointsInFeetOrMetres) {
@@ -1065,17 +1065,17 @@ airspeed_mps = 200.0
   const SixDofSpec& d = c.nominal.scenario.six_dof;
   EXPECT_FALSE(d.route_relative);
   const aircraft::FlightConfig f = flight_config(c.nominal.scenario);
-  EXPECT_DOUBLE_EQ(f.start.pos.lat, 37.0 * kDeg);
-  EXPECT_DOUBLE_EQ(f.start.pos.lon, 127.0 * kDeg);
+  EXPECT_DOUBLE_EQ(f.start.pos.lat, 37.0 * units::kDeg_rad);
+  EXPECT_DOUBLE_EQ(f.start.pos.lon, 127.0 * units::kDeg_rad);
   EXPECT_DOUBLE_EQ(f.start.pos.h, 3048.0);
-  EXPECT_DOUBLE_EQ(f.start.course_rad, 90.0 * kDeg);
+  EXPECT_DOUBLE_EQ(f.start.course_rad, 90.0 * units::kDeg_rad);
   EXPECT_EQ(f.start.airspeed_mps, 180.0);
-  EXPECT_DOUBLE_EQ(f.start.gamma_rad, 1.0 * kDeg);
+  EXPECT_DOUBLE_EQ(f.start.gamma_rad, 1.0 * units::kDeg_rad);
   ASSERT_EQ(f.route.size(), 2u);
-  EXPECT_DOUBLE_EQ(f.route[0].pos.lon, 127.1 * kDeg);
+  EXPECT_DOUBLE_EQ(f.route[0].pos.lon, 127.1 * units::kDeg_rad);
   EXPECT_EQ(f.route[0].pos.h, 3100.0);
   EXPECT_EQ(f.route[0].airspeed_mps, 190.0);
-  EXPECT_DOUBLE_EQ(f.route[1].pos.lat, 37.05 * kDeg);
+  EXPECT_DOUBLE_EQ(f.route[1].pos.lat, 37.05 * units::kDeg_rad);
   EXPECT_DOUBLE_EQ(f.route[1].pos.h, 11000.0 * 0.3048);
   EXPECT_EQ(f.route[1].airspeed_mps, 200.0);
   // A moved start leaves explicit waypoints where they are.

@@ -170,6 +170,7 @@ struct Consistency {
   analysis::EpochAccumulator nees_full;
   std::vector<analysis::EpochAccumulator> nees_block;
   std::vector<analysis::EpochAccumulator> nis;
+  int diverged = 0;  ///< runs that ended with a DivergenceError (their epochs before it count)
 
   Consistency(int n, const nav::Navigator& nav)
       : epochs(n), layout(nav.layout()), types(nav.measurement_types().begin(), nav.measurement_types().end()),
@@ -225,7 +226,10 @@ void report_and_check(const char* filter, const Consistency& c) {
 }
 
 /// The loosely coupled EGI's matched-model campaign with the given estimator.
-void egi_matched_model(nav::EstimatorType type, const char* label) {
+/// `heading_sigma_rad` > 0: the initial heading error's σ (assumed and drawn) instead of 3 mrad.
+/// Returns the consistency it accumulated (also checked unless `check` is false).
+Consistency egi_matched_model(nav::EstimatorType type, const char* label, double heading_sigma_rad = 0.0,
+                              bool check = true) {
   // GIVEN the EGI's IMU at the airframe reference point (HG1700-class noise, 10 °/h and
   // 1 mg constant biases, 500 ppm scale factors) and 1 Hz GNSS fixes with white errors at an
   // antenna 1.5 m above and 2 m aft of the IMU
@@ -240,6 +244,7 @@ void egi_matched_model(nav::EstimatorType type, const char* label) {
   nav::EgiLooselyCoupledConfig egi_cfg;
   egi_cfg.filter = mi.filter;
   egi_cfg.filter.type = type;
+  if (heading_sigma_rad > 0.0) egi_cfg.filter.init_sigma_att_rad.z() = heading_sigma_rad;
   egi_cfg.antenna_lever_arm_b = antenna.lever_arm_b;
   const int epochs = static_cast<int>(inc.size() / 100);
   std::optional<Consistency> c;
@@ -248,21 +253,27 @@ void egi_matched_model(nav::EstimatorType type, const char* label) {
     imu::ImuErrorModel imu_model(mi.truth, kSeed, r, 0, kImuPeriod);
     nav::GaussMarkovFixSource gnss(fix_cfg, kSeed, r, 0);
     RandomStream init({kSeed, static_cast<std::uint64_t>(r), StreamSource::filter_init, 0});
-    nav::EgiLooselyCoupled egi(egi_cfg, nav::perturbed_initial_estimate(truth.front(), mi.filter, init), 0,
+    nav::EgiLooselyCoupled egi(egi_cfg, nav::perturbed_initial_estimate(truth.front(), egi_cfg.filter, init), 0,
                                kImuPeriod);
     if (!c) c.emplace(epochs, egi);
-    for (std::size_t k = 0; k < inc.size(); ++k) {
-      egi.propagate(imu_model.apply(inc[k]));
-      if ((k + 1) % 100 != 0) continue;
-      const int e = static_cast<int>((k + 1) / 100) - 1;
-      const aircraft::TruthSample& ts = fl.body[k + 1];
-      const earth::Pva ant = nav::sensor_pva(ts.pva, ts.omega_nb_b, antenna);
-      c->add_nis(r, egi.update(gnss.fix(egi.time(), ant.pos, ant.v_eb_n)), e);
-      c->add_nees(r, e, egi, filter_truth(ts.pva, imu_model));
+    try {
+      for (std::size_t k = 0; k < inc.size(); ++k) {
+        egi.propagate(imu_model.apply(inc[k]));
+        if ((k + 1) % 100 != 0) continue;
+        const int e = static_cast<int>((k + 1) / 100) - 1;
+        const aircraft::TruthSample& ts = fl.body[k + 1];
+        const earth::Pva ant = nav::sensor_pva(ts.pva, ts.omega_nb_b, antenna);
+        c->add_nis(r, egi.update(gnss.fix(egi.time(), ant.pos, ant.v_eb_n)), e);
+        c->add_nees(r, e, egi, filter_truth(ts.pva, imu_model));
+      }
+    } catch (const nav::DivergenceError& err) {
+      if (check) ADD_FAILURE() << label << " run " << r << ": " << err.what();
+      ++c->diverged;
     }
   }
   // THEN its ANEES and ANIS stay inside the 95 % bounds at ≥ 90 % of the epochs
-  report_and_check(label, *c);
+  if (check) report_and_check(label, *c);
+  return std::move(*c);
 }
 
 /// The radar integrated navigation's matched-model campaign with the given estimator.
@@ -319,6 +330,41 @@ TEST(FilterConsistency, RadarIntegratedNavigationMatchedModel) {
 // The unscented filter on the same campaigns, under the same bounds.
 TEST(FilterConsistency, LooselyCoupledEgiMatchedModelUnscented) {
   egi_matched_model(nav::EstimatorType::ukf, "EGI loosely coupled (UKF)");
+}
+
+// A large initial heading error, where the attitude error is no longer small: the loosely
+// coupled EGI's matched-model campaign with the heading's initial σ (assumed and drawn) at 30°
+// instead of 3 mrad, heading observable only through the manoeuvres. The extended filter's
+// small-angle error dynamics and Jacobians misjudge its covariance there; the unscented one
+// carries the hypotheses through the strapdown with finite rotations. (At 10° the two behave
+// alike: no divergence, full ANEES inside its 95 % bounds at 88 % / 91 % of the epochs, mean
+// over the first 30 s 23.4 / 21.9 — measured with this test at 10°.)
+TEST(FilterConsistency, LargeInitialHeadingErrorUnscentedStaysConsistent) {
+  constexpr double kHeadingSigma_rad = 30.0 * units::kDeg_rad;
+  constexpr int kEarly = 30;  // [epochs] the first 30 s, while the heading converges
+  const Consistency ekf = egi_matched_model(nav::EstimatorType::ekf, "ekf", kHeadingSigma_rad, false);
+  const Consistency ukf = egi_matched_model(nav::EstimatorType::ukf, "ukf", kHeadingSigma_rad, false);
+  struct Figures {
+    double early = 0.0, mean = 0.0, inside = 0.0;
+  };
+  const auto figures = [&](const char* name, const Consistency& c) {
+    const auto full = c.nees_full.finalize(c.layout.dim(), kNisBound);
+    Figures f;
+    for (int k = 0; k < kEarly; ++k) f.early += full.average[static_cast<std::size_t>(k)] / kEarly;
+    f.mean = mean_of(full.average);
+    f.inside = full.fraction_inside;
+    std::printf("heading sigma 30 deg, %s: %d of %d runs diverged; ANEES mean over the first 30 s %.2f, over 300 s "
+                "%.2f (n = %d), inside its 95 %% bounds at %.1f %% of the epochs\n",
+                name, c.diverged, kRuns, f.early, f.mean, c.layout.dim(), 100.0 * f.inside);
+    return f;
+  };
+  const Figures e = figures("EKF", ekf), u = figures("UKF", ukf);
+  // THEN the unscented filter diverges less often, its ANEES stays nearer the state dimension,
+  // and inside its bounds at many more epochs, than the extended filter's
+  EXPECT_LT(ukf.diverged, ekf.diverged);
+  EXPECT_LT(std::abs(u.mean - ukf.layout.dim()), std::abs(e.mean - ekf.layout.dim()));
+  EXPECT_LT(u.early, e.early);
+  EXPECT_GT(u.inside, e.inside + 0.25);
 }
 
 TEST(FilterConsistency, RadarIntegratedNavigationMatchedModelUnscented) {

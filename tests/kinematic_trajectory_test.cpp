@@ -24,6 +24,7 @@
 
 #include "core/error.hpp"
 #include "earth/earth.hpp"
+#include "core/units.hpp"
 
 namespace {
 
@@ -34,7 +35,7 @@ using navmc::Ticks;
 using navmc::Vec3;
 using navmc::aircraft::closure_2g;
 using navmc::aircraft::HeadingManeuver;
-using navmc::aircraft::kDeg_rad;
+using navmc::units::kDeg_rad;
 using navmc::aircraft::KinematicTrajectory;
 using navmc::aircraft::KinematicTrajectoryConfig;
 using navmc::aircraft::Leg;
