@@ -1262,5 +1262,33 @@ TEST(CampaignSixDof, BadWaypointsAreReportedAtTheirKeys) {
             aircraft::DrydenConfig::Level::severe);
 }
 
+// ---- the estimator and its sigma points ---------------------------------------------------------
+
+TEST(CampaignFilters, EstimatorTypeAndSigmaPointsAreRead) {
+  // GIVEN the radar filter unscented with its own spread, the EGI's left extended
+  const Campaign c = parse(kHead + "[filters.radar]\ntype = \"ukf\"\nukf_alpha = 0.5\nukf_beta = 2.0\nukf_kappa = 1.0\n");
+  // THEN each filter carries its type and parameters
+  EXPECT_EQ(c.nominal.radar_filter.type, nav::EstimatorType::ukf);
+  EXPECT_EQ(c.nominal.radar_filter.unscented.alpha, 0.5);
+  EXPECT_EQ(c.nominal.radar_filter.unscented.kappa, 1.0);
+  EXPECT_EQ(c.nominal.egi_filter.type, nav::EstimatorType::ekf);
+  // AND the type is a dispersion target of its own (a choice compares the estimators in one campaign)
+  const TargetInfo* t = find_target("filters.radar.type");
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->kind, TargetKind::preset);
+  EXPECT_EQ(t->options, (std::vector<std::string>{"ekf", "ukf"}));
+}
+
+TEST(CampaignFilters, InvalidSigmaPointParametersNameTheKeyAndTheRule) {
+  const std::string alpha = kHead + "[filters.radar]\nukf_alpha = 0.0\n";
+  expect_at(parse_error(alpha), "test.toml", 6, column_of(alpha, 6, "0.0"), "filters.radar.ukf_alpha", "(0, 1]");
+  const std::string beta = kHead + "[filters.egi]\nukf_beta = -1.0\n";
+  expect_at(parse_error(beta), "test.toml", 6, column_of(beta, 6, "-1.0"), "filters.egi.ukf_beta", ">= 0");
+  const std::string kappa = kHead + "[filters.radar]\nukf_kappa = -21.0\n";
+  expect_at(parse_error(kappa), "test.toml", 6, column_of(kappa, 6, "-21.0"), "filters.radar.ukf_kappa", "> -21");
+  const std::string type = kHead + "[filters.radar]\ntype = \"pf\"\n";
+  expect_at(parse_error(type), "test.toml", 6, column_of(type, 6, "\"pf\""), "filters.radar.type", "ekf");
+}
+
 }  // namespace
 }  // namespace navmc::engine

@@ -512,5 +512,34 @@ TEST(SixDofTruth, AFailedFlightIsAFailedRunAndTheCampaignGoesOn) {
   EXPECT_FALSE(failed.flight.flown);
 }
 
+TEST(CampaignEngine, UnscentedRadarFilterDropsIn) {
+  // GIVEN the same campaign with the radar filter extended and, by one key, unscented: the same
+  // truths, IMU errors and initial errors run by run (no stream depends on the estimator)
+  const Campaign ekf = parse_campaign(campaign_text(4), "engine_test.toml");
+  const Campaign ukf = parse_campaign(campaign_text(4), "engine_test.toml", {"filters.radar.type=\"ukf\""});
+  ASSERT_EQ(ukf.nominal.radar_filter.type, nav::EstimatorType::ukf);
+  const DispersionSampler se = make_sampler(ekf), su = make_sampler(ukf);
+  const SharedTruth shared = make_shared_truth(ekf);
+  for (std::uint64_t run = 0; run < 4; ++run) {
+    const RunResult e = run_one(ekf, se, run, shared), u = run_one(ukf, su, run, shared);
+    ASSERT_EQ(e.status, RunStatus::ok) << e.reason;
+    ASSERT_EQ(u.status, RunStatus::ok) << u.reason;
+    // THEN both write the same layout, and their position, velocity and attitude RMS agree
+    // within 10 % (small errors: the linearization is good, and so is the unscented transform)
+    const FilterRun &fe = e.filter("radar"), &fu = u.filter("radar");
+    EXPECT_TRUE(fu.layout == fe.layout);
+    for (const char* block : {"pos", "vel", "att"}) {
+      const auto b = static_cast<std::size_t>(fe.layout.index_of(block));
+      std::printf("run %llu %s RMS: ekf %.6g, ukf %.6g\n", static_cast<unsigned long long>(run), block,
+                  fe.blocks.at(b).rms, fu.blocks.at(b).rms);
+      EXPECT_NEAR(fu.blocks.at(b).rms, fe.blocks.at(b).rms, 0.1 * fe.blocks.at(b).rms) << block << " run " << run;
+    }
+    // AND an unscented run repeated alone is bit-identical
+    const RunResult again = run_one(ukf, su, run, SharedTruth{});
+    EXPECT_EQ(again.filter("radar").error, fu.error);
+    EXPECT_EQ(std::memcmp(&again.filter("radar").nees_mean, &fu.nees_mean, sizeof(double)), 0);
+  }
+}
+
 }  // namespace
 }  // namespace navmc::engine

@@ -40,6 +40,8 @@ class StateLayout {
   const StateBlock* find(std::string_view name) const;
   /// The block of that name; throws ConfigError naming `name` if the layout has none.
   const StateBlock& at(std::string_view name) const;
+  /// The index of the block of that name (its place in blocks()); throws like at().
+  int index_of(std::string_view name) const { return static_cast<int>(&at(name) - blocks_.data()); }
 
   bool operator==(const StateLayout& o) const;
 
