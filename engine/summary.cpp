@@ -128,6 +128,7 @@ ResultsSummary summarize_results(const std::filesystem::path& path) {
     const std::vector<std::string> block_units = io::read_dataset<std::string>(f, lay + "block_unit").data;
     FilterSummary fs;
     fs.name = name;
+    fs.states = io::read_attribute_int64(io::Group::open(f, "layout/" + name), "states");
     const std::string r = "runs/" + name + "/";
     for (std::size_t b = 0; b < block_names.size(); ++b) {
       BlockSummary bs;

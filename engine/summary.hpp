@@ -40,6 +40,7 @@ struct ConvergenceSummary {
 
 struct FilterSummary {
   std::string name;
+  std::int64_t states = 0;  ///< the filter's error-state dimension (its layout's, /layout/<name>)
   std::vector<BlockSummary> blocks;
   double nees_mean_median = 0;  ///< median over ok runs of the run's mean NEES
   bool has_stats = false;

@@ -87,9 +87,14 @@ void check_covariance_and_state(const StateMat& P, const InsState& x, Ticks t, s
 }
 
 void require_measurement_dim(int m, const Eigen::Ref<const Eigen::MatrixXd>& R, std::string_view type_name) {
-  require(m >= 1 && m <= kMaxMeasurementDim, std::string(type_name) + ".dim", m,
-          "must be in [1, kMaxMeasurementDim = 48]");
-  require(R.rows() == m && R.cols() == m, std::string(type_name) + ".R", R.rows(), "must be dim x dim");
+  // The names are built only on failure: this runs at every update.
+  if (m < 1 || m > kMaxMeasurementDim) {
+    throw ConfigError(std::string(type_name) + ".dim", std::to_string(m), "must be in [1, kMaxMeasurementDim = 48]");
+  }
+  if (R.rows() != m || R.cols() != m) {
+    throw ConfigError(std::string(type_name) + ".R", std::to_string(R.rows()) + "x" + std::to_string(R.cols()),
+                      "must be dim x dim");
+  }
 }
 
 void reset_attitude_covariance(const StateVec& dx, StateMat& P) {
@@ -97,17 +102,6 @@ void reset_attitude_covariance(const StateVec& dx, StateMat& P) {
   const Mat3 G = Mat3::Identity() - 0.5 * att::skew(dx.segment<3>(kIdxPsi));
   P.block<3, kNumStates>(kIdxPsi, 0) = G * P.block<3, kNumStates>(kIdxPsi, 0);
   P.block<kNumStates, 3>(0, kIdxPsi) = P.block<kNumStates, 3>(0, kIdxPsi) * G.transpose();
-}
-
-void mechanize(const StrapdownConfig& cfg, const ImuIncrement& measured, double dt, InsState& x,
-               StrapdownState& mech) {
-  ImuIncrement c;
-  c.dtheta_ib_b = (measured.dtheta_ib_b - x.b_g * dt).cwiseQuotient(Vec3::Ones() + x.s_g);
-  c.dv_ib_b = (measured.dv_ib_b - x.b_a * dt).cwiseQuotient(Vec3::Ones() + x.s_a);
-  strapdown_step(cfg, mech, c, dt);
-  x.pva = mech.pva;
-  x.f_ib_b = c.dv_ib_b / dt;
-  x.omega_ib_b = c.dtheta_ib_b / dt;
 }
 
 DynamicsPoint CovarianceInterval::point(const InsState& x) const {

@@ -115,10 +115,27 @@ void require_measurement_dim(int m, const Eigen::Ref<const Eigen::MatrixXd>& R, 
 /// G = I − ½[δψ̂×] (the error after the reset is log(exp(−δψ̂) exp(δψ))).
 void reset_attitude_covariance(const StateVec& dx, StateMat& P);
 /// One IMU interval of a state and its mechanization: the measured increments corrected with
-/// the state's sensor estimates, (Δ − b·dt)/(1 + s) per axis, then the strapdown step;
-/// x.pva follows the mechanization and x.f_ib_b, x.omega_ib_b are the corrected rates.
-void mechanize(const StrapdownConfig& cfg, const ImuIncrement& measured, double dt, InsState& x,
-               StrapdownState& mech);
+/// the state's sensor estimates, (Δ − b·dt)/(1 + s) per axis (corrected_increment), then the
+/// strapdown step; x.pva follows the mechanization and x.f_ib_b, x.omega_ib_b are the
+/// corrected rates (set_rates).
+inline ImuIncrement corrected_increment(const ImuIncrement& measured, const InsState& x, double dt) {
+  ImuIncrement c;
+  c.dtheta_ib_b = (measured.dtheta_ib_b - x.b_g * dt).cwiseQuotient(Vec3::Ones() + x.s_g);
+  c.dv_ib_b = (measured.dv_ib_b - x.b_a * dt).cwiseQuotient(Vec3::Ones() + x.s_a);
+  return c;
+}
+/// The corrected rates of one interval's corrected increments into x.f_ib_b, x.omega_ib_b.
+inline void set_rates(const ImuIncrement& c, double dt, InsState& x) {
+  x.f_ib_b = c.dv_ib_b / dt;
+  x.omega_ib_b = c.dtheta_ib_b / dt;
+}
+inline void mechanize(const StrapdownConfig& cfg, const ImuIncrement& measured, double dt, InsState& x,
+                      StrapdownState& mech) {
+  const ImuIncrement c = corrected_increment(measured, x, dt);
+  strapdown_step(cfg, mech, c, dt);
+  x.pva = mech.pva;
+  set_rates(c, dt, x);
+}
 
 /// The mechanization's quantities over one covariance interval, averaged for its dynamics.
 class CovarianceInterval {

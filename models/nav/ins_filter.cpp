@@ -19,8 +19,20 @@ InsFilter::InsFilter(const InsFilterConfig& cfg, const earth::Pva& initial, Tick
   P_ = cfg_.initial_covariance();
 }
 
+const InsState& InsFilter::state() const {
+  if (pva_stale_) {
+    x_.pva = mech_.pva;
+    pva_stale_ = false;
+  }
+  return x_;
+}
+
 void InsFilter::propagate(const ImuIncrement& measured) {
-  mechanize(cfg_.strapdown, measured, dt_, x_, mech_);
+  // mechanize() without the PVA copy at every step: state() brings x_.pva up to date.
+  const ImuIncrement c = corrected_increment(measured, x_, dt_);
+  strapdown_step(cfg_.strapdown, mech_, c, dt_);
+  pva_stale_ = true;
+  set_rates(c, dt_, x_);
   t_ += imu_period_;
   interval_.add(x_);
   if (interval_.steps() >= imu_per_cov_) flush_covariance();
@@ -28,7 +40,7 @@ void InsFilter::propagate(const ImuIncrement& measured) {
 
 void InsFilter::flush_covariance() {
   if (interval_.steps() == 0) return;
-  const DynamicsPoint x = interval_.point(x_);
+  const DynamicsPoint x = interval_.point(state());
   const double T = interval_.steps() * dt_;
   propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_);
   P_ = 0.5 * (P_ + P_.transpose());
@@ -37,33 +49,35 @@ void InsFilter::flush_covariance() {
 }
 
 void InsFilter::check_state(std::string_view where) const {
-  check_covariance_and_state(P_, x_, t_, where);
+  check_covariance_and_state(P_, state(), t_, where);
 }
 
 void InsFilter::update(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
                        std::string_view type_name, InnovationRecord& out) {
-  // Every aiding measurement so far has three rows: that size has its own fixed-size path.
-  if (model.dim() == 3) {
-    update_rows<3>(model, R, type, type_name, out);
-  } else {
-    update_rows<Eigen::Dynamic>(model, R, type, type_name, out);
-  }
-}
-
-template <int M>
-void InsFilter::update_rows(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
-                            std::string_view type_name, InnovationRecord& out) {
-  constexpr int kMax = M == Eigen::Dynamic ? kMaxMeasurementDim : M;
-  using Vec = Eigen::Matrix<double, M, 1, Eigen::ColMajor, kMax, 1>;
-  using Mat = Eigen::Matrix<double, M, M, Eigen::ColMajor, kMax, kMax>;
-  using Jac = Eigen::Matrix<double, M, kNumStates, Eigen::ColMajor, kMax, kNumStates>;
-  using Gain = Eigen::Matrix<double, kNumStates, M, Eigen::ColMajor, kNumStates, kMax>;
   const int m = model.dim();
   require_measurement_dim(m, R, type_name);
   flush_covariance();
-  Vec nu(m);
-  Jac H(m, kNumStates);
-  model.linearize(x_, nu, H);
+  if (const MeasurementModel3* m3 = model.three_rows()) {
+    // Every aiding measurement so far: fixed-size storage and arithmetic throughout.
+    Vec3 nu;
+    Jacobian3 H;
+    m3->linearize3(state(), nu, H);
+    update_rows<3>(nu, H, R.topLeftCorner<3, 3>(), type, type_name, out);
+  } else {
+    MeasVec nu(m);
+    MeasJacobian H(m, kNumStates);
+    model.linearize(state(), nu, H);
+    update_rows<Eigen::Dynamic>(nu, H, R, type, type_name, out);
+  }
+}
+
+template <int M, class Nu, class Jac, class Noise>
+void InsFilter::update_rows(const Nu& nu, const Jac& H, const Noise& R, int type, std::string_view type_name,
+                            InnovationRecord& out) {
+  constexpr int kMax = M == Eigen::Dynamic ? kMaxMeasurementDim : M;
+  using Mat = Eigen::Matrix<double, M, M, Eigen::ColMajor, kMax, kMax>;
+  using Gain = Eigen::Matrix<double, kNumStates, M, Eigen::ColMajor, kNumStates, kMax>;
+  const auto m = static_cast<int>(nu.rows());
   // Coefficient-based (lazy) products: at these small fixed sizes they unroll and vectorize,
   // where Eigen's default GEMM path spends most of its time packing.
   const Gain PHt = P_.lazyProduct(H.transpose());
@@ -97,7 +111,7 @@ void InsFilter::update_rows(const MeasurementModel& model, const Eigen::Ref<cons
 
 void InsFilter::apply_correction(const StateVec& dx) {
   // Feedback: remove the estimated errors (δx = estimate − truth): x ← x ⊞ (−δx̂).
-  x_ = retract(x_, -dx);
+  x_ = retract(state(), -dx);
   reset_attitude_covariance(dx, P_);
   mech_.pva = x_.pva;
   follow_corrected_state(mech_);

@@ -23,14 +23,14 @@ class InsFilter final : public InsEstimator {
   void flush_covariance() override;
 
   Ticks time() const override { return t_; }
-  const InsState& state() const override { return x_; }
+  const InsState& state() const override;
   const StateMat& P() const override { return P_; }
 
  private:
-  /// The update for a measurement of M rows (M = Eigen::Dynamic: any size up to kMaxMeasurementDim).
-  template <int M>
-  void update_rows(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
-                   std::string_view type_name, InnovationRecord& out);
+  /// The update with ν, H and R of M rows (M = Eigen::Dynamic: any size up to kMaxMeasurementDim).
+  template <int M, class Nu, class Jac, class Noise>
+  void update_rows(const Nu& nu, const Jac& H, const Noise& R, int type, std::string_view type_name,
+                   InnovationRecord& out);
   void check_state(std::string_view where) const;
   void apply_correction(const StateVec& dx);
 
@@ -39,8 +39,9 @@ class InsFilter final : public InsEstimator {
   Ticks imu_period_;
   double dt_;
   int imu_per_cov_;
-  StrapdownState mech_;  ///< the mechanization; its pva is x_.pva after every step
-  InsState x_;
+  StrapdownState mech_;  ///< the mechanization: its pva is the estimate's
+  mutable InsState x_;   ///< the estimate; x_.pva is brought up to mech_.pva by state() when stale
+  mutable bool pva_stale_ = false;
   StateMat P_;
   CovarianceInterval interval_;
   NisGate gate_;

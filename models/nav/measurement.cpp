@@ -16,28 +16,26 @@ Vec3 lever_arm_velocity(const earth::Pva& p, const Vec3& omega_ib_b, const Vec3&
   return p.v_eb_n + C * w_eb.cross(lever_b);
 }
 
-void PositionAtLeverArm::innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const {
-  nu = earth::ned_offset(lever_arm_position(x.pva, lever_b_), z_);
+Vec3 PositionAtLeverArm::innovation3(const InsState& x) const {
+  return earth::ned_offset(lever_arm_position(x.pva, lever_b_), z_);
 }
 
-void PositionAtLeverArm::linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu,
-                                   Eigen::Ref<Eigen::MatrixXd> H) const {
+void PositionAtLeverArm::linearize3(const InsState& x, Vec3& nu, Jacobian3& H) const {
   const Mat3 C = x.pva.q_b_n.toRotationMatrix();
-  innovation(x, nu);
+  nu = innovation3(x);
   H.setZero();
   H.block<3, 3>(0, kIdxP) = -Mat3::Identity();
   H.block<3, 3>(0, kIdxPsi) = att::skew(C * lever_b_);
 }
 
-void VelocityAtLeverArm::innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const {
-  nu = z_n_ - lever_arm_velocity(x.pva, x.omega_ib_b, lever_b_);
+Vec3 VelocityAtLeverArm::innovation3(const InsState& x) const {
+  return z_n_ - lever_arm_velocity(x.pva, x.omega_ib_b, lever_b_);
 }
 
-void VelocityAtLeverArm::linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu,
-                                   Eigen::Ref<Eigen::MatrixXd> H) const {
+void VelocityAtLeverArm::linearize3(const InsState& x, Vec3& nu, Jacobian3& H) const {
   const Mat3 C = x.pva.q_b_n.toRotationMatrix();
   const Vec3 w_eb = x.omega_ib_b - C.transpose() * earth::omega_ie_n(x.pva.pos.lat);
-  innovation(x, nu);
+  nu = innovation3(x);
   H.setZero();
   H.block<3, 3>(0, kIdxV) = -Mat3::Identity();
   H.block<3, 3>(0, kIdxPsi) = att::skew(C * w_eb.cross(lever_b_));
@@ -46,13 +44,12 @@ void VelocityAtLeverArm::linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd
   H.block<3, 3>(0, kIdxSg) = -ClX * x.omega_ib_b.asDiagonal();
 }
 
-void AttitudeOfMountedUnit::innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const {
-  nu = att::rotvec_from_quat(z_ * (x.pva.q_b_n * q_m_b_).conjugate());
+Vec3 AttitudeOfMountedUnit::innovation3(const InsState& x) const {
+  return att::rotvec_from_quat(z_ * (x.pva.q_b_n * q_m_b_).conjugate());
 }
 
-void AttitudeOfMountedUnit::linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu,
-                                      Eigen::Ref<Eigen::MatrixXd> H) const {
-  innovation(x, nu);
+void AttitudeOfMountedUnit::linearize3(const InsState& x, Vec3& nu, Jacobian3& H) const {
+  nu = innovation3(x);
   H.setZero();
   H.block<3, 3>(0, kIdxPsi) = -Mat3::Identity();
 }

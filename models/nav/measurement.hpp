@@ -37,6 +37,8 @@ using MeasMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::Col
 using MeasJacobian =
     Eigen::Matrix<double, Eigen::Dynamic, kNumStates, Eigen::ColMajor, kMaxMeasurementDim, kNumStates>;
 
+using Jacobian3 = Eigen::Matrix<double, 3, kNumStates>;
+
 class MeasurementModel {
  public:
   virtual ~MeasurementModel() = default;
@@ -45,15 +47,35 @@ class MeasurementModel {
   virtual void innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const = 0;
   /// ν(x) and H(x) into nu (dim() rows) and H (dim() × kNumStates, all of it written).
   virtual void linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu, Eigen::Ref<Eigen::MatrixXd> H) const = 0;
+  /// The same model as one of three rows with fixed-size storage, or nullptr.
+  virtual const class MeasurementModel3* three_rows() const { return nullptr; }
+};
+
+/// A model of three rows, linearized into fixed-size storage (the hot path of the extended
+/// filter); the generic linearize() goes through it.
+class MeasurementModel3 : public MeasurementModel {
+ public:
+  int dim() const final { return 3; }
+  void innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const final { nu = innovation3(x); }
+  void linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu, Eigen::Ref<Eigen::MatrixXd> H) const final {
+    Vec3 nu3;
+    Jacobian3 H3;
+    linearize3(x, nu3, H3);
+    nu = nu3;
+    H = H3;
+  }
+  const MeasurementModel3* three_rows() const final { return this; }
+  virtual Vec3 innovation3(const InsState& x) const = 0;
+  /// ν and H (every element written) at x.
+  virtual void linearize3(const InsState& x, Vec3& nu, Jacobian3& H) const = 0;
 };
 
 /// Position z of the point at lever arm l_b of the estimated body.
-class PositionAtLeverArm final : public MeasurementModel {
+class PositionAtLeverArm final : public MeasurementModel3 {
  public:
   PositionAtLeverArm(const Vec3& lever_b, const earth::Lla& z) : lever_b_(lever_b), z_(z) {}
-  int dim() const override { return 3; }
-  void innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const override;
-  void linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu, Eigen::Ref<Eigen::MatrixXd> H) const override;
+  Vec3 innovation3(const InsState& x) const override;
+  void linearize3(const InsState& x, Vec3& nu, Jacobian3& H) const override;
 
  private:
   Vec3 lever_b_;
@@ -61,12 +83,11 @@ class PositionAtLeverArm final : public MeasurementModel {
 };
 
 /// Earth-relative velocity z_n of that point; uses the state's corrected ω_ib_b.
-class VelocityAtLeverArm final : public MeasurementModel {
+class VelocityAtLeverArm final : public MeasurementModel3 {
  public:
   VelocityAtLeverArm(const Vec3& lever_b, const Vec3& z_n) : lever_b_(lever_b), z_n_(z_n) {}
-  int dim() const override { return 3; }
-  void innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const override;
-  void linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu, Eigen::Ref<Eigen::MatrixXd> H) const override;
+  Vec3 innovation3(const InsState& x) const override;
+  void linearize3(const InsState& x, Vec3& nu, Jacobian3& H) const override;
 
  private:
   Vec3 lever_b_;
@@ -74,12 +95,11 @@ class VelocityAtLeverArm final : public MeasurementModel {
 };
 
 /// Attitude z_q_m_n of a unit whose axes map to this body's by q_m_b.
-class AttitudeOfMountedUnit final : public MeasurementModel {
+class AttitudeOfMountedUnit final : public MeasurementModel3 {
  public:
   AttitudeOfMountedUnit(const Quat& q_m_b, const Quat& z_q_m_n) : q_m_b_(q_m_b), z_(z_q_m_n) {}
-  int dim() const override { return 3; }
-  void innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const override;
-  void linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu, Eigen::Ref<Eigen::MatrixXd> H) const override;
+  Vec3 innovation3(const InsState& x) const override;
+  void linearize3(const InsState& x, Vec3& nu, Jacobian3& H) const override;
 
  private:
   Quat q_m_b_;

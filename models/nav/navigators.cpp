@@ -17,7 +17,7 @@ void require_inflation(double r) {
 template <class T>
 const T& message_as(const AidingMessage& m, const std::string& navigator, const char* kind) {
   const T* p = std::get_if<T>(&m);
-  require(p != nullptr, navigator + ".aiding", m.index(), (std::string("must be a ") + kind + " message").c_str());
+  if (!p) throw ConfigError(navigator + ".aiding", std::to_string(m.index()), std::string("must be a ") + kind + " message");
   return *p;
 }
 

@@ -124,7 +124,7 @@ std::string summary_text(const engine::ResultsSummary& s) {
                     fmt(b.final_median).c_str(), fmt(b.max_median).c_str());
       o << line;
     }
-    o << "  median of per-run mean NEES: " << fmt(f.nees_mean_median, "%.3f") << " (dof 21)\n";
+    o << "  median of per-run mean NEES: " << fmt(f.nees_mean_median, "%.3f") << " (dof " << f.states << ")\n";
     if (f.has_stats) {
       o << "  consistency (per-epoch averages over ok runs, two-sided bounds)\n";
       o << "  statistic            dof   time avg   bounds (last epoch)   epochs inside\n";
@@ -196,7 +196,7 @@ std::string summary_json(const engine::ResultsSummary& s) {
         << ", \"rms_p95\": " << json_number(b.rms_p95) << ", \"final_median\": " << json_number(b.final_median)
         << ", \"max_median\": " << json_number(b.max_median) << "}";
     }
-    o << "}, \"nees_mean_median\": " << json_number(f.nees_mean_median);
+    o << "}, \"states\": " << f.states << ", \"nees_mean_median\": " << json_number(f.nees_mean_median);
     if (f.has_stats) {
       o << ", \"anees\": " << chi(f.anees) << ", \"anees_block\": {";
       for (std::size_t i = 0; i < f.anees_block.size(); ++i) {
