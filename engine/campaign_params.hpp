@@ -6,7 +6,7 @@
 /// whether it moves the trajectory, the truth source it belongs to, and how it reaches the
 /// field of a RunSetup. The reader (campaign_read.cpp), the description (campaign_describe.cpp),
 /// the dispersion targets and apply_sample (campaign_params.cpp) all iterate it, and
-/// tests/campaign_readme_test.cpp checks campaigns/README.md's key tables against it.
+/// tests/engine/campaign_readme_test.cpp checks campaigns/README.md's key tables against it.
 ///
 /// Keys that are not one field (the truth source and the route, which decide what the other
 /// keys mean, the legs and waypoint arrays, the satellite files) and the sections outside a

@@ -128,7 +128,7 @@
 /// engine's power lag smooths the thrust); it steps by k_ff × max_speed_rate_mps2 when a speed
 /// ramp starts or ends.
 ///
-/// ## Measured (Release; tests/autopilot_test.cpp prints these)
+/// ## Measured (Release; tests/aircraft/autopilot_test.cpp prints these)
 /// paper_route() (the kinematic weave's track, flight.cpp) at the default 25 Hz: every
 /// waypoint within 2.6 m laterally and 0.84 m vertically in still air, 2.6 / 0.84 m in a 15 m/s
 /// crosswind, 3.1 / 0.90 m in a 15 m/s tailwind; bank ≤ 26° (30° in the tailwind), load factor

@@ -122,7 +122,7 @@ double normal_quantile(double p) {
   // Wichura, Algorithm AS 241, Appl. Statist. 37 (1988) 477–484, function PPND16:
   // three rational approximations of degree 7/7, relative accuracy about 1e-16.
   // Coefficients as published (checked against two independent transcriptions and
-  // against boost::math::quantile in tests/random_test.cpp).
+  // against boost::math::quantile in tests/core/random_test.cpp).
   constexpr double kSplit1 = 0.425;   // |q| ≤ 0.425: central region, p in [0.075, 0.925]
   constexpr double kSplit2 = 5.0;     // r ≤ 5: intermediate tail, min(p, 1 − p) ≥ e^-25
   constexpr double kConst1 = 0.180625;  // 0.425²

@@ -9,7 +9,7 @@
 /// rate); Hofmann-Wellenhof & Moritz, *Physical Geodesy*, 2nd ed. (2006), §2.7–2.9 (normal
 /// gravity field, eq. 2-92 for J2n); Vermeille, "Direct transformation from geocentric
 /// coordinates to geodetic coordinates", J. Geodesy 76 (2002) 451–454 (ECEF -> LLA).
-/// GeographicLib is the reference these are tested against (tests/earth_test.cpp).
+/// GeographicLib is the reference these are tested against (tests/earth/earth_test.cpp).
 ///
 /// Frames: e = ECEF (WGS-84), n = local NED at the point. Positions are geodetic
 /// (latitude, longitude, ellipsoidal height); angles in radians.

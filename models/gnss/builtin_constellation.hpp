@@ -17,7 +17,7 @@
 /// Any epoch: the elements are carried by whole weeks to the week nearest t — mean anomaly by
 /// n·Δ, node by (Ω̇ − ω_ie)·Δ — so the orbits precess with the secular J2 node rate; the
 /// clock repeats its reference-week polynomial. Near 2020-06-25 the positions are within a
-/// few kilometres of the real satellites (tests/gnss_test.cpp compares with the IGS precise
+/// few kilometres of the real satellites (tests/gnss/gnss_test.cpp compares with the IGS precise
 /// orbits of that day); months or years away the along-track phases drift (no drag-free
 /// resonance or manoeuvres modelled), so the sky is a realistic 31-satellite geometry, not
 /// the real sky of that date. Load a navigation file for the real one.

@@ -23,7 +23,7 @@
 /// time from τ_min/10 to 10·τ_max, each with variance σ_i² = B² ln(10)/π (which makes the
 /// sum's PSD ≈ B²/(2πf): ∫ 2σ²T/(1+(2πfT)²) d(ln T)/ln r = σ²/(2 f ln r)). Its overlapping
 /// Allan deviation is the IEEE Std 952 floor 0.664·B within ±2.5 % over [τ_min, τ_max]
-/// (analytic sum of the GM Allan variances; tests/imu_error_test.cpp measures it). Each
+/// (analytic sum of the GM Allan variances; tests/imu/imu_error_test.cpp measures it). Each
 /// component is advanced exactly (φ = e^{−h/T}, q = σ√(1−φ²)) every M samples, with
 /// M = the largest power of two with M·dt ≤ T/50, and linearly interpolated in between, so
 /// the whole flicker generator costs ~1.6 normal variates per sample per axis.

@@ -24,7 +24,7 @@
 /// The increments therefore equal ∫ω_ib_b dt and ∫f_ib_b dt up to the truncation error of
 /// the mechanization's two-sample algorithms (O(dt³) per interval), and the closure of
 /// truth → inverse → forward is limited only by rounding and by the position quadrature
-/// (tests/strapdown_test.cpp measures it).
+/// (tests/nav/strapdown_test.cpp measures it).
 
 #include <vector>
 

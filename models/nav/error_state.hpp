@@ -21,7 +21,7 @@
 /// Error dynamics δẋ = F δx + G w (Groves 2nd ed. §14.2.4, eq. 14.64–14.71, rewritten for
 /// NED-metre position errors and derived again for this sign convention; every block is
 /// checked against finite differences of the strapdown mechanization in
-/// tests/error_state_test.cpp):
+/// tests/nav/error_state_test.cpp):
 ///   δψ̇ = −[ω_in×] δψ − ∂ω_in/∂p δp − ∂ω_in/∂v δv + C_b_n δω
 ///   δv̇ = −[f_n×] δψ + (∂g/∂p + [v×](2 ∂ω_ie/∂p + ∂ω_en/∂p)) δp
 ///        + (−[(2ω_ie + ω_en)×] + [v×] ∂ω_en/∂v) δv + C_b_n δf
@@ -99,7 +99,7 @@ void discretize(const StateMat& F, const StateMat& Q, double dt, StateMat& Phi, 
 /// P ← Φ P Φᵀ + Q_d with Φ, Q_d of discretize(), exploiting the structure of F and Q: the
 /// sensor rows of F are diagonal, and Q couples nothing across the navigation and sensor
 /// blocks (~10k multiply-adds instead of ~46k dense). Equal to the dense form to rounding
-/// (tests/error_state_test.cpp).
+/// (tests/nav/error_state_test.cpp).
 void propagate_covariance(const StateMat& F, const StateMat& Q, double dt, StateMat& P);
 
 /// The error of `estimate` against `truth` in these coordinates (position, velocity and

@@ -73,7 +73,7 @@ earth::Pva sensor_pva(const earth::Pva& body, const Vec3& omega_nb_b, const Sens
   // of r_es_e are found from the curvilinear small-offset map (error ~|l|^2/R ~ 1e-5 m) and one
   // correction with the same map at that estimate (error ~1e-5 |l|/R, below 1e-15 m); this
   // needs two sincos instead of the closed-form inversion's cbrt, five square roots and two
-  // atan2 (a quarter of the cost, tests/nav_sources_test.cpp compares it with GeographicLib).
+  // atan2 (a quarter of the cost, tests/nav/nav_sources_test.cpp compares it with GeographicLib).
   const SinCos lat_b{std::sin(body.pos.lat), std::cos(body.pos.lat)};
   const SinCos lon_b{std::sin(body.pos.lon), std::cos(body.pos.lon)};
   const Geodetic gb = geodetic(lat_b, lon_b, body.pos.h);

@@ -5,7 +5,7 @@
 /// every kind of mistake is reported at its file, line, column and key path, --set
 /// overrides merge into the file and errors in them name "--set[i]", and the resolved
 /// description is deterministic. The campaigns/*.toml files are checked by the ctest
-/// entries `navmc_validate_*` (tests/CMakeLists.txt), which run `navmc validate` on them.
+/// entries `navmc_validate_*` (tests/cli/CMakeLists.txt), which run `navmc validate` on them.
 
 #include "engine/campaign.hpp"
 

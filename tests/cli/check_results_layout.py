@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Check that a campaign results file written by `navmc run` has the documented HDF5 layout.
 
-    tests/check_results_layout.py RESULTS.h5
+    tests/cli/check_results_layout.py RESULTS.h5
 
 The ground truth is engine/results.cpp (ResultsWriter). Checked:
 

@@ -43,7 +43,7 @@ TEST(PaperCase, SameSeedIsBitIdentical) {
   EXPECT_NE(engine::run_paper_case(o).final_error, a.final_error);
 }
 
-// The acceptance at each waypoint crossing (as tests/autopilot_test.cpp).
+// The acceptance at each waypoint crossing (as tests/aircraft/autopilot_test.cpp).
 constexpr double kLateralTol_m = 50.0;
 constexpr double kVerticalTol_m = 10.0;
 
@@ -59,7 +59,7 @@ TEST(PaperCaseCampaign, SixDofFlightsFollowTheRouteAndTheRadarFilterBeatsTheEgi)
   for (std::uint64_t run = 0; run < 4; ++run) {
     const engine::RunResult r = engine::run_one(c, sampler, run, shared);
     // THEN each flight passes every waypoint within the bounds (50 m lateral, 10 m
-    // vertical, as tests/autopilot_test.cpp) without saturating a control, and the radar
+    // vertical, as tests/aircraft/autopilot_test.cpp) without saturating a control, and the radar
     // filter ends ok with a position RMS below the EGI's Table 1 σ (2.6 m 3-D)
     ASSERT_EQ(r.status, engine::RunStatus::ok) << r.reason;
     EXPECT_TRUE(r.flight.route_complete) << run;

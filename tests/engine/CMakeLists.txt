@@ -1,0 +1,11 @@
+# Engine: dispersions, the TOML reader, campaigns, the engine, and the paper's case.
+navmc_add_test(dispersion_test SOURCES dispersion_test.cpp LIBS navmc_engine)
+navmc_add_test(toml_reader_test SOURCES toml_reader_test.cpp LIBS navmc_engine)
+navmc_add_test(campaign_test SOURCES campaign_test.cpp LIBS navmc_engine)
+# campaigns/README.md's key tables against the parameter table (engine/campaign_params.hpp).
+navmc_add_test(campaign_readme_test SOURCES campaign_readme_test.cpp LIBS navmc_engine)
+target_compile_definitions(campaign_readme_test PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+navmc_add_test(engine_test SOURCES engine_test.cpp LIBS navmc_engine)
+# The paper case's campaign file itself, run by the library (paper_case_test: PaperCaseCampaign.*).
+navmc_add_test(paper_case_test SOURCES paper_case_test.cpp LIBS navmc_engine)
+target_compile_definitions(paper_case_test PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
