@@ -99,3 +99,7 @@ add_test(NAME cli_aircraft_fly_h5_json
          COMMAND bash ${NAVMC_CLI_DIR}/aircraft_fly_h5_json.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_run_wind_turbulence_layout
          COMMAND bash ${NAVMC_CLI_DIR}/run_wind_turbulence_layout.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+
+# Every test of this folder carries the label cli (ctest -L cli).
+get_property(navmc_cli_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${navmc_cli_tests} PROPERTIES LABELS cli)

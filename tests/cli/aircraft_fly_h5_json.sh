@@ -6,9 +6,7 @@
 #
 # usage: aircraft_fly_h5_json.sh NAVMC PYTHON SOURCE_DIR
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-navmc="$1"
-python="${2:-/usr/bin/python3}"
-src="$3"
+navmc_python_src "$@"
 make_workdir
 c="$src/campaigns/paper_case.toml"
 

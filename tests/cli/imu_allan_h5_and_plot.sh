@@ -5,9 +5,7 @@
 #
 # usage: imu_allan_h5_and_plot.sh NAVMC PYTHON SOURCE_DIR
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-navmc="$1"
-python="${2:-/usr/bin/python3}"
-src="$3"
+navmc_python_src "$@"
 make_workdir
 
 "$navmc" imu allan --grade consumer --hours 0.2 -o "$d/a.h5" >/dev/null

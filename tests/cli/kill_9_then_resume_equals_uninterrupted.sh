@@ -4,9 +4,7 @@
 #
 # usage: kill_9_then_resume_equals_uninterrupted.sh NAVMC PYTHON SOURCE_DIR
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-navmc="$1"
-python="${2:-/usr/bin/python3}"
-src="$3"
+navmc_python_src "$@"
 make_workdir
 
 "$python" "$cli_dir/kill_resume_test.py" "$navmc" "$src/campaigns/paper_case.toml" "$d"

@@ -10,10 +10,7 @@ text="$2"
 expect="$3"
 make_workdir
 
-printf '%s\n' "$text" > "$d/bad.toml"
-rc=0
-"$navmc" run "$d/bad.toml" -o "$d/out.h5" 2> "$d/err" || rc=$?
-cat "$d/err"
+run_on_bad_toml "$text" "$navmc" run "$d/bad.toml" -o "$d/out.h5"
 test "$rc" -eq 2
 test ! -e "$d/out.h5"
 grep -q 'bad.toml:[0-9]*:[0-9]*: ' "$d/err"

@@ -6,13 +6,10 @@
 #
 # usage: run_rerun_summarize_layout_plots.sh NAVMC PYTHON SOURCE_DIR
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-navmc="$1"
-python="${2:-/usr/bin/python3}"
-src="$3"
+navmc_python_src "$@"
 make_workdir
 
-"$navmc" run "$src/campaigns/paper_case.toml" --runs 24 --set scenario.duration_s=20 -o "$d/p.h5" -q
-check_layout "$d/p.h5"
+run_and_check_layout "$src/campaigns/paper_case.toml" "$d/p.h5" --runs 24 --set scenario.duration_s=20
 
 # The layout check is not vacuous: without /runs/status the file fails it.
 cp "$d/p.h5" "$d/broken.h5"

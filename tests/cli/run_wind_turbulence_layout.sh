@@ -5,13 +5,10 @@
 #
 # usage: run_wind_turbulence_layout.sh NAVMC PYTHON SOURCE_DIR
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-navmc="$1"
-python="${2:-/usr/bin/python3}"
-src="$3"
+navmc_python_src "$@"
 make_workdir
 
-"$navmc" run "$src/campaigns/wind_turbulence.toml" --runs 6 --set scenario.duration_s=30 -o "$d/w.h5" -q
-check_layout "$d/w.h5"
+run_and_check_layout "$src/campaigns/wind_turbulence.toml" "$d/w.h5" --runs 6 --set scenario.duration_s=30
 "$navmc" summarize "$d/w.h5" --json | "$python" -c "
 import json, sys, h5py, numpy as np
 d = json.load(sys.stdin)

@@ -9,9 +9,6 @@ text="$2"
 expect="$3"
 make_workdir
 
-printf '%s\n' "$text" > "$d/bad.toml"
-rc=0
-"$navmc" validate "$d/bad.toml" > /dev/null 2> "$d/err" || rc=$?
-cat "$d/err"
+run_on_bad_toml "$text" "$navmc" validate "$d/bad.toml" > /dev/null
 test "$rc" -eq 2
 grep -qF -- "$expect" "$d/err"
