@@ -5,3 +5,5 @@ navmc_add_test(nav_sources_test SOURCES nav_sources_test.cpp LIBS navmc_nav)
 navmc_add_test(filter_test SOURCES error_state_test.cpp LIBS navmc_nav)
 navmc_add_test(filter_consistency_test SOURCES filter_consistency_test.cpp
                LIBS navmc_nav navmc_imu navmc_aircraft navmc_analysis)
+# The navigator architecture: state layouts, ⊞/⊟, the unscented filter against the extended one.
+navmc_add_test(navigator_test SOURCES navigator_test.cpp LIBS navmc_nav)

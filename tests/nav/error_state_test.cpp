@@ -14,6 +14,7 @@
 #include "nav/error_state.hpp"
 #include "nav/ins_filter.hpp"
 #include "nav/strapdown.hpp"
+#include "filter_config.hpp"
 #include "core/units.hpp"
 
 namespace navmc::nav {
@@ -267,16 +268,7 @@ TEST(MeasurementJacobian, AttitudeThroughTheMounting) {
   EXPECT_LT(w, 1e-6);
 }
 
-InsFilterConfig small_filter_config() {
-  InsFilterConfig c;
-  c.noise.gyro_psd = 1e-9;
-  c.noise.accel_psd = 1e-6;
-  c.noise.gyro_bias.sigma = 5e-6;
-  c.noise.accel_bias.sigma = 1e-2;
-  c.noise.gyro_scale.sigma = 1e-4;
-  c.noise.accel_scale.sigma = 1e-4;
-  return c;
-}
+using test::small_filter_config;
 
 TEST(FilterDivergence, NonFiniteIncrementsThrowWithTheTime) {
   // GIVEN a filter running on finite increments for 1 s

@@ -1,0 +1,174 @@
+// The navigator architecture's pieces, each against what it must equal: the state layout,
+// the navigation state's ⊞/⊟ (retract/local) round trip, the unscented transform's weights and
+// sigma points, the unscented update against the extended one where the measurement is linear,
+// and the unscented filter's divergence error when its covariance stops being positive definite.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/attitude.hpp"
+#include "core/error.hpp"
+#include "core/state_layout.hpp"
+#include "core/units.hpp"
+#include "earth/earth.hpp"
+#include "nav/estimators.hpp"
+#include "nav/ins_filter.hpp"
+#include "nav/ins_ukf.hpp"
+#include "nav/measurement.hpp"
+#include "nav/nav_state.hpp"
+#include "filter_config.hpp"
+
+namespace navmc::nav {
+namespace {
+
+TEST(StateLayout, BlocksHaveConsecutiveOffsetsAndNamesAreUnique) {
+  // GIVEN a layout with an augmented block after the inertial ones
+  StateLayout l = ins_error_layout();
+  l.add("clock", 2, "m");
+  // THEN offsets follow the sizes, the dimension is their sum, and a block is found by name
+  EXPECT_EQ(l.dim(), kNumStates + 2);
+  EXPECT_EQ(l.at("clock").offset, kNumStates);
+  EXPECT_EQ(l.index_of("clock"), l.num_blocks() - 1);
+  EXPECT_EQ(l.at("att").offset, kIdxPsi);
+  EXPECT_EQ(l.at("s_g").offset, kIdxSg);
+  EXPECT_EQ(l.find("nope"), nullptr);
+  EXPECT_FALSE(l == ins_error_layout());
+  // AND a repeated name or an empty block is refused
+  EXPECT_THROW(l.add("pos", 3, "m"), ConfigError);
+  EXPECT_THROW(l.add("x", 0, "m"), ConfigError);
+  EXPECT_THROW(l.at("nope"), ConfigError);
+}
+
+InsState sample_state() {
+  InsState x;
+  x.pva.pos = {37.5 * units::kDeg_rad, 127.0 * units::kDeg_rad, 3000.0};
+  x.pva.v_eb_n = Vec3(150.0, -80.0, 3.0);
+  x.pva.q_b_n = att::quat_from_euler({0.3, -0.1, 2.0});
+  x.b_a = Vec3(1e-3, -2e-3, 5e-4);
+  x.b_g = Vec3(1e-5, 2e-5, -3e-5);
+  x.s_a = Vec3(1e-4, -2e-4, 3e-4);
+  x.s_g = Vec3(-1e-4, 2e-4, 5e-4);
+  return x;
+}
+
+TEST(NavState, LocalOfRetractReturnsTheIncrement) {
+  // GIVEN increments from 1 mm / 1 µrad to 100 m / 0.1 rad
+  const InsState x = sample_state();
+  for (const double scale : {1e-3, 1.0, 100.0}) {
+    StateVec d;
+    for (int i = 0; i < kNumStates; ++i) d[i] = scale * std::sin(1.0 + i);
+    d.segment<3>(kIdxPsi) *= 1e-3;                    // rad
+    d.segment<9>(kIdxBa) *= 1e-3 / std::max(1.0, scale);  // sensor states stay small
+    // THEN (x ⊞ d) ⊟ x = d: exactly for the additive blocks, to second order for position
+    // (NED metres at the first argument) and attitude (rotation vectors compose)
+    const StateVec back = local(retract(x, d), x);
+    // [m] the second-order term: the NED frames at x and at x ⊞ d differ by |d|/R, so the
+    // offset comes back wrong by about |d|²/R (R the Earth's radius)
+    const double tol_pos = 1e-9 + d.segment<3>(kIdxP).squaredNorm() / 6.4e6;
+    EXPECT_LT((back - d).segment<3>(kIdxP).norm(), tol_pos) << scale;
+    EXPECT_LT((back - d).segment<3>(kIdxV).norm(), 1e-12) << scale;  // [m/s] rounding of |v| ≈ 170 m/s
+    EXPECT_LT((back - d).segment<3>(kIdxPsi).norm(), 1e-12) << scale;
+    EXPECT_LT((back - d).tail<12>().norm(), 1e-18 + 1e-15 * scale) << scale;
+    // AND x ⊞ (y ⊟ x) = y
+    const InsState y = retract(x, d);
+    const StateVec again = local(retract(x, local(y, x)), y);
+    EXPECT_LT(again.head<9>().norm(), tol_pos + 1e-12) << scale;
+  }
+}
+
+TEST(Unscented, WeightsSumToOneAndPointsReproduceTheCovariance) {
+  for (const UnscentedParams p : {UnscentedParams{}, UnscentedParams{0.5, 2.0, 0.0}, UnscentedParams{1.0, 0.0, 3.0}}) {
+    const InsUkf::Weights w = InsUkf::weights(p, kNumStates);
+    // THEN the mean weights sum to 1, and ±spread·L columns with weight i give back P
+    EXPECT_NEAR(w.m0 + 2 * kNumStates * w.i, 1.0, 1e-12);
+    EXPECT_NEAR(2.0 * w.i * w.spread * w.spread, 1.0, 1e-12);  // Σ W_i (√(n+λ) L_j)(…)ᵀ = L Lᵀ
+  }
+  // AND invalid spreads are refused with the field and the rule
+  EXPECT_THROW((UnscentedParams{0.0, 2.0, 0.0}.validate(kNumStates)), ConfigError);
+  EXPECT_THROW((UnscentedParams{1.0, -1.0, 0.0}.validate(kNumStates)), ConfigError);
+  try {
+    UnscentedParams{1.0, 2.0, -static_cast<double>(kNumStates)}.validate(kNumStates, "filters.radar.ukf");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "filters.radar.ukf.kappa");
+  }
+}
+
+InsFilterConfig config(EstimatorType type) { return test::small_filter_config(type); }
+
+TEST(Unscented, UpdateEqualsTheExtendedOneForANearlyLinearMeasurement) {
+  // GIVEN both estimators at the same start, each updated once with the same position fix at
+  // the IMU (h linear in δp to ~|δp|/R) and velocity fix (linear in δv)
+  const InsState x = sample_state();
+  const Mat3 R = Vec3(4.0, 4.0, 9.0).asDiagonal();
+  const earth::Lla z = earth::lla_plus_ned(x.pva.pos, Vec3(2.0, -1.0, 0.5));
+  InsFilter ekf(config(EstimatorType::ekf), x.pva, 0, 10'000'000);
+  InsUkf ukf(config(EstimatorType::ukf), x.pva, 0, 10'000'000);
+  InnovationRecord re, ru;
+  ekf.update(PositionAtLeverArm(Vec3::Zero(), z), R, 0, "position", re);
+  ukf.update(PositionAtLeverArm(Vec3::Zero(), z), R, 0, "position", ru);
+  // THEN the NIS, the corrected state and P agree to the measurement's nonlinearity: the sigma
+  // points spread √n σ ≈ 23 m, where the geodetic conversions' curvature is (23 m)²/R ≈ 1e-4 m
+  // against a 2.3 m innovation (5e-5 relative)
+  EXPECT_NEAR(ru.nis, re.nis, 1e-5 * re.nis);
+  EXPECT_LT(local(ukf.state(), ekf.state()).head<9>().norm(), 1e-4);
+  EXPECT_LT((ukf.P() - ekf.P()).cwiseAbs().maxCoeff(), 1e-6 * ekf.P().cwiseAbs().maxCoeff());
+}
+
+TEST(Unscented, PropagationAgreesWithTheExtendedOneForSmallErrors) {
+  // GIVEN both estimators on 10 s of a level turn at 100 Hz, from the same start
+  const InsState x0 = sample_state();
+  InsFilter ekf(config(EstimatorType::ekf), x0.pva, 0, 10'000'000);
+  InsUkf ukf(config(EstimatorType::ukf), x0.pva, 0, 10'000'000);
+  ImuIncrement inc;
+  inc.dtheta_ib_b = Vec3(0.0, 0.0, 0.05) * 0.01;
+  inc.dv_ib_b = Vec3(0.0, 9.0, -9.80665) * 0.01;
+  for (int k = 0; k < 1000; ++k) {
+    ekf.propagate(inc);
+    ukf.propagate(inc);
+  }
+  // THEN their covariances agree to a few per cent per element of the diagonal (the second
+  // order the sigma points see over 10 s of 1 mrad / 2 m errors)
+  for (int i = 0; i < kNumStates; ++i) {
+    EXPECT_NEAR(ukf.P()(i, i), ekf.P()(i, i), 0.03 * ekf.P()(i, i)) << "state " << i;
+  }
+  EXPECT_LT(local(ukf.state(), ekf.state()).head<9>().norm(), 1e-3);
+}
+
+TEST(Unscented, NotPositiveDefiniteCovarianceIsADivergenceWithTheReason) {
+  // GIVEN an unscented filter whose R makes the update's S singular-in-effect: a huge negative
+  // R is not a covariance; the innovation covariance is then not positive definite
+  const InsState x = sample_state();
+  InsUkf ukf(config(EstimatorType::ukf), x.pva, 0, 10'000'000);
+  InnovationRecord r;
+  const Mat3 bad = -1e6 * Mat3::Identity();
+  try {
+    ukf.update(PositionAtLeverArm(Vec3::Zero(), x.pva.pos), bad, 0, "egi_position", r);
+    FAIL() << "no divergence";
+  } catch (const DivergenceError& e) {
+    EXPECT_NE(e.reason().find("egi_position"), std::string::npos) << e.reason();
+    EXPECT_NE(e.reason().find("not positive definite"), std::string::npos) << e.reason();
+  }
+  // AND a non-finite IMU increment ends the run at the next covariance step, naming it
+  InsUkf ukf2(config(EstimatorType::ukf), x.pva, 0, 10'000'000);
+  ImuIncrement nan;
+  nan.dv_ib_b.x() = std::nan("");
+  try {
+    for (int k = 0; k < 10; ++k) ukf2.propagate(nan);
+    FAIL() << "no divergence";
+  } catch (const DivergenceError& e) {
+    EXPECT_EQ(e.time(), 100'000'000);
+  }
+}
+
+TEST(Estimators, TheFactoryBuildsTheConfiguredType) {
+  const InsState x = sample_state();
+  EXPECT_NE(dynamic_cast<InsFilter*>(make_ins_estimator(config(EstimatorType::ekf), x.pva, 0, 10'000'000).get()),
+            nullptr);
+  EXPECT_NE(dynamic_cast<InsUkf*>(make_ins_estimator(config(EstimatorType::ukf), x.pva, 0, 10'000'000).get()),
+            nullptr);
+}
+
+}  // namespace
+}  // namespace navmc::nav
