@@ -35,7 +35,7 @@ namespace navmc::engine::campaign_detail {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 using units::kDeg_rad;  ///< [rad] one degree (core/units.hpp)
-inline constexpr double kPpm = 1e-6;                    ///< [-] one part per million
+using units::kPpm;  ///< [-] one part per million (core/units.hpp)
 /// [m] largest |component| of a lever arm: anything larger is a unit mistake (mm, inches).
 inline constexpr double kMaxLeverArm_m = 1000.0;
 /// [ns since 1970-01-01T00:00:00Z] the default epoch, 2021-02-23T00:00:00Z (the date behind

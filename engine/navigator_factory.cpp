@@ -27,16 +27,16 @@ nav::SensorStateConfig bias_assumption(const imu::TriadErrorConfig& c, double g_
   return s;
 }
 
+bool egi_filter_flies(const RunSetup& setup) { return setup.truth.egi_mode == SensorSpec::EgiMode::loosely_coupled; }
+
+}  // namespace
+
 nav::SensorMount radar_mount(const SensorSpec& s) {
   nav::SensorMount m;
   m.lever_arm_b = s.radar_lever_arm_m;
   m.q_s_b = att::quat_from_euler({s.radar_mount_rad.x(), s.radar_mount_rad.y(), s.radar_mount_rad.z()});
   return m;
 }
-
-bool egi_filter_flies(const RunSetup& setup) { return setup.truth.egi_mode == SensorSpec::EgiMode::loosely_coupled; }
-
-}  // namespace
 
 nav::InsFilterConfig filter_config(const ImuSpec& assumed_imu, const FilterSpec& f, const std::string& field) {
   const imu::ImuErrorConfig imu_cfg = imu::grade_preset(assumed_imu.grade, field).config;
@@ -69,12 +69,10 @@ std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t 
     ec.antenna_lever_arm_b = setup.assumed.antenna_lever_arm_m;
     ec.r_inflation = setup.egi_filter.r_inflation;
     RandomStream init({seed, run, StreamSource::filter_init, 0});
-    NavigatorSlot& s = out.emplace_back();
-    s.navigator = std::make_unique<nav::EgiLooselyCoupled>(
-        ec, nav::perturbed_initial_estimate(egi_truth0, ec.filter, init), 0, imu_period);
-    s.imu = ImuSource::egi_imu;
-    s.aiding = AidingSource::gnss;
-    s.aiding_period = period_from_rate_hz(setup.truth.gnss.rate_hz, "sensors.gnss.rate_hz");
+    out.push_back({std::make_unique<nav::EgiLooselyCoupled>(
+                       ec, nav::perturbed_initial_estimate(egi_truth0, ec.filter, init), 0, imu_period),
+                   ImuSource::egi_imu, AidingSource::gnss,
+                   period_from_rate_hz(setup.truth.gnss.rate_hz, "sensors.gnss.rate_hz")});
   }
   nav::RadarNavigatorConfig nc;
   nc.filter = filter_config(setup.assumed.radar_imu, setup.radar_filter, "sensors.radar_imu.grade");
@@ -84,12 +82,10 @@ std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t 
   nc.lever_arm_to_egi_s = assumed_mount.q_s_b.conjugate() * (-assumed_mount.lever_arm_b);
   nc.q_egi_s = assumed_mount.q_s_b.conjugate();
   RandomStream init({seed, run, StreamSource::filter_init, 1});
-  NavigatorSlot& s = out.emplace_back();
-  s.navigator = std::make_unique<nav::RadarNavigator>(
-      nc, nav::perturbed_initial_estimate(radar_truth0, nc.filter, init), 0, imu_period);
-  s.imu = ImuSource::radar_imu;
-  s.aiding = AidingSource::egi;
-  s.aiding_period = period_from_rate_hz(setup.truth.egi.rate_hz, "sensors.egi.rate_hz");
+  out.push_back({std::make_unique<nav::RadarNavigator>(
+                     nc, nav::perturbed_initial_estimate(radar_truth0, nc.filter, init), 0, imu_period),
+                 ImuSource::radar_imu, AidingSource::egi,
+                 period_from_rate_hz(setup.truth.egi.rate_hz, "sensors.egi.rate_hz")});
   return out;
 }
 

@@ -23,6 +23,7 @@
 #include "engine/campaign.hpp"
 #include "nav/ins_estimator.hpp"
 #include "nav/navigator.hpp"
+#include "nav/sensor_mount.hpp"
 
 namespace navmc::engine {
 
@@ -59,6 +60,10 @@ std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t 
 
 /// The navigators every run of `campaign` has (built for its nominal setup), in run order.
 std::vector<NavigatorPlan> navigator_plans(const Campaign& campaign);
+
+/// The radar IMU's mount (lever arm from the EGI reference point, mounting rotation) as a
+/// sensor spec sets it: the truth's for its trajectory, the assumed one for its filter.
+nav::SensorMount radar_mount(const SensorSpec& sensors);
 
 /// A navigation filter's configuration: the IMU model of the grade it assumes (see the file
 /// notes) and its tuning. `field` names the grade in errors.

@@ -29,13 +29,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-nav::SensorMount radar_mount(const SensorSpec& s) {
-  nav::SensorMount m;
-  m.lever_arm_b = s.radar_lever_arm_m;
-  m.q_s_b = att::quat_from_euler({s.radar_mount_rad.x(), s.radar_mount_rad.y(), s.radar_mount_rad.z()});
-  return m;
-}
-
 }  // namespace
 
 imu::ImuErrorConfig imu_errors(const ImuSpec& spec, const std::string& field) {
@@ -70,7 +63,7 @@ class Recorder {
  public:
   Recorder(FilterRun& out, std::int64_t epochs, Ticks record_period, bool full_rate)
       : out_(out), record_period_(record_period), n_(out.states()), B_(out.num_blocks()), T_(out.num_types()),
-        e_(n_), P_(n_, n_), nis_(static_cast<std::size_t>(T_)), blocks_(static_cast<std::size_t>(B_)),
+        e_(n_), s_(n_), P_(n_, n_), nis_(static_cast<std::size_t>(T_)), blocks_(static_cast<std::size_t>(B_)),
         nis_sum_(static_cast<std::size_t>(T_)) {
     out_.epochs = epochs;
     const auto n = static_cast<std::size_t>(epochs);
@@ -97,7 +90,7 @@ class Recorder {
     if (!record && !out_.full) return;
     nav.error_against(truth, e_);
     P_ = nav.covariance();
-    const Eigen::VectorXd s = P_.diagonal().cwiseSqrt();
+    s_ = P_.diagonal().cwiseSqrt();
     const double nees = analysis::nees_dynamic(e_, P_);
     analysis::nees_blocks(e_, P_, out_.layout, blocks_);
     const auto append = [&](std::vector<double>& to, const double* from, int count) {
@@ -108,13 +101,13 @@ class Recorder {
       append(full.nees_block, blocks_.data(), B_);
       full.t_s.push_back(to_seconds(t));
       append(full.error, e_.data(), n_);
-      append(full.sigma, s.data(), n_);
+      append(full.sigma, s_.data(), n_);
       full.nees.push_back(nees);
       append(full.nis, nis_.data(), T_);
     }
     if (!record) return;
     append(out_.error, e_.data(), n_);
-    append(out_.sigma, s.data(), n_);
+    append(out_.sigma, s_.data(), n_);
     out_.nees.push_back(nees);
     append(out_.nees_block, blocks_.data(), B_);
     append(out_.nis, nis_.data(), T_);
@@ -162,7 +155,7 @@ class Recorder {
   FilterRun& out_;
   Ticks record_period_;
   int n_, B_, T_;
-  Eigen::VectorXd e_;
+  Eigen::VectorXd e_, s_;             ///< error and 1σ, per record, reused
   Eigen::MatrixXd P_;
   std::vector<double> nis_, blocks_;  ///< per record, reused
   std::vector<analysis::CompensatedSum> nis_sum_;
@@ -305,20 +298,6 @@ FilterRun make_filter_run(const std::string& name, const StateLayout& layout, st
 
 std::vector<std::pair<std::string, double>> convergence_thresholds(const AnalysisSpec& a) {
   return {{"s_a", a.sf_threshold_accel}, {"s_g", a.sf_threshold_gyro}};
-}
-
-int FilterRun::type_index(std::string_view type) const {
-  for (std::size_t i = 0; i < types.size(); ++i) {
-    if (types[i].name == type) return static_cast<int>(i);
-  }
-  return -1;
-}
-
-const BlockConvergence* FilterRun::find_convergence(std::string_view block) const {
-  for (const BlockConvergence& c : convergence) {
-    if (c.block == block) return &c;
-  }
-  return nullptr;
 }
 
 const FilterRun* RunResult::find_filter(std::string_view name) const {

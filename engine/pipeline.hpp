@@ -157,9 +157,6 @@ struct FilterRun {
   int states() const { return layout.dim(); }
   int num_blocks() const { return layout.num_blocks(); }
   int num_types() const { return static_cast<int>(types.size()); }
-  /// Index of a measurement type by name (−1 if the filter has none).
-  int type_index(std::string_view type) const;
-  const BlockConvergence* find_convergence(std::string_view block) const;
 };
 
 /// A FilterRun laid out for a navigator (its name, layout and measurement types), with the

@@ -10,7 +10,6 @@
 namespace navmc::units {
 
 inline constexpr double kDeg_rad = std::numbers::pi / 180.0;   ///< [rad] one degree
-inline constexpr double kArcsec_rad = kDeg_rad / 3600.0;      ///< [rad] one arc second
 inline constexpr double kFoot_m = 0.3048;                      ///< [m] one international foot (exact)
 inline constexpr double kKnot_mps = 1852.0 / 3600.0;           ///< [m/s] one knot (exact)
 inline constexpr double kHour_s = 3600.0;                      ///< [s] one hour

@@ -15,17 +15,17 @@ struct Unit {
   const char* si_name;
 };
 // Conversions (GRADES.md §4).
-constexpr Unit kDegPerRootHour{"deg/sqrt(h)", units::kDeg_rad / 60.0, "rad/sqrt(s)"};
-constexpr Unit kDegPerHour{"deg/h", units::kDeg_rad / 3600.0, "rad/s"};
+constexpr Unit kDegPerRootHour{"deg/sqrt(h)", units::kDegPerRootHour_radprts, "rad/sqrt(s)"};
+constexpr Unit kDegPerHour{"deg/h", units::kDegPerHour_radps, "rad/s"};
 constexpr Unit kDegPerSecond{"deg/s", units::kDeg_rad, "rad/s"};
 constexpr Unit kMpsPerRootHour{"m/s/sqrt(h)", 1.0 / 60.0, "m/s/sqrt(s)"};
-constexpr Unit kMicroGPerRootHz{"ug/sqrt(Hz)", 1e-6 * units::kStandardGravity, "m/s/sqrt(s)"};
-constexpr Unit kMicroG{"ug", 1e-6 * units::kStandardGravity, "m/s^2"};
-constexpr Unit kMilliG{"mg", 1e-3 * units::kStandardGravity, "m/s^2"};
-constexpr Unit kPpm{"ppm", 1e-6, "-"};
+constexpr Unit kMicroGPerRootHz{"ug/sqrt(Hz)", units::kMicroG_mps2, "m/s/sqrt(s)"};
+constexpr Unit kMicroG{"ug", units::kMicroG_mps2, "m/s^2"};
+constexpr Unit kMilliG{"mg", units::kMilliG_mps2, "m/s^2"};
+constexpr Unit kPpm{"ppm", units::kPpm, "-"};
 constexpr Unit kMilliRad{"mrad", 1e-3, "rad"};
 constexpr Unit kDegree{"deg", units::kDeg_rad, "rad"};
-constexpr Unit kDegPerHourPerG{"deg/h/g", units::kDeg_rad / 3600.0 / units::kStandardGravity, "rad/s/(m/s^2)"};
+constexpr Unit kDegPerHourPerG{"deg/h/g", units::kDegPerHour_radps / units::kStandardGravity, "rad/s/(m/s^2)"};
 constexpr Unit kRadPerSecond{"rad/s", 1.0, "rad/s"};
 constexpr Unit kMps2{"m/s^2", 1.0, "m/s^2"};
 

@@ -19,20 +19,8 @@ InsFilter::InsFilter(const InsFilterConfig& cfg, const earth::Pva& initial, Tick
   P_ = cfg_.initial_covariance();
 }
 
-const InsState& InsFilter::state() const {
-  if (pva_stale_) {
-    x_.pva = mech_.pva;
-    pva_stale_ = false;
-  }
-  return x_;
-}
-
 void InsFilter::propagate(const ImuIncrement& measured) {
-  // mechanize() without the PVA copy at every step: state() brings x_.pva up to date.
-  const ImuIncrement c = corrected_increment(measured, x_, dt_);
-  strapdown_step(cfg_.strapdown, mech_, c, dt_);
-  pva_stale_ = true;
-  set_rates(c, dt_, x_);
+  mechanize(cfg_.strapdown, measured, dt_, x_, mech_);
   t_ += imu_period_;
   interval_.add(x_);
   if (interval_.steps() >= imu_per_cov_) flush_covariance();
@@ -40,7 +28,7 @@ void InsFilter::propagate(const ImuIncrement& measured) {
 
 void InsFilter::flush_covariance() {
   if (interval_.steps() == 0) return;
-  const DynamicsPoint x = interval_.point(state());
+  const DynamicsPoint x = interval_.point(x_);
   const double T = interval_.steps() * dt_;
   propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_);
   P_ = 0.5 * (P_ + P_.transpose());
@@ -49,7 +37,7 @@ void InsFilter::flush_covariance() {
 }
 
 void InsFilter::check_state(std::string_view where) const {
-  check_covariance_and_state(P_, state(), t_, where);
+  check_covariance_and_state(P_, x_, t_, where);
 }
 
 void InsFilter::update(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
@@ -61,12 +49,12 @@ void InsFilter::update(const MeasurementModel& model, const Eigen::Ref<const Eig
     // Every aiding measurement so far: fixed-size storage and arithmetic throughout.
     Vec3 nu;
     Jacobian3 H;
-    m3->linearize3(state(), nu, H);
+    m3->linearize3(x_, nu, H);
     update_rows<3>(nu, H, R.topLeftCorner<3, 3>(), type, type_name, out);
   } else {
     MeasVec nu(m);
     MeasJacobian H(m, kNumStates);
-    model.linearize(state(), nu, H);
+    model.linearize(x_, nu, H);
     update_rows<Eigen::Dynamic>(nu, H, R, type, type_name, out);
   }
 }
@@ -111,7 +99,7 @@ void InsFilter::update_rows(const Nu& nu, const Jac& H, const Noise& R, int type
 
 void InsFilter::apply_correction(const StateVec& dx) {
   // Feedback: remove the estimated errors (δx = estimate − truth): x ← x ⊞ (−δx̂).
-  x_ = retract(state(), -dx);
+  x_ = retract(x_, -dx);
   reset_attitude_covariance(dx, P_);
   mech_.pva = x_.pva;
   follow_corrected_state(mech_);

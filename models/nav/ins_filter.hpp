@@ -23,7 +23,7 @@ class InsFilter final : public InsEstimator {
   void flush_covariance() override;
 
   Ticks time() const override { return t_; }
-  const InsState& state() const override;
+  const InsState& state() const override { return x_; }
   const StateMat& P() const override { return P_; }
 
  private:
@@ -39,9 +39,8 @@ class InsFilter final : public InsEstimator {
   Ticks imu_period_;
   double dt_;
   int imu_per_cov_;
-  StrapdownState mech_;  ///< the mechanization: its pva is the estimate's
-  mutable InsState x_;   ///< the estimate; x_.pva is brought up to mech_.pva by state() when stale
-  mutable bool pva_stale_ = false;
+  StrapdownState mech_;  ///< the mechanization; its pva is x_.pva after every step
+  InsState x_;
   StateMat P_;
   CovarianceInterval interval_;
   NisGate gate_;

@@ -30,11 +30,6 @@ InsUkf::InsUkf(const InsFilterConfig& cfg, const earth::Pva& initial, Ticks t0, 
   hyp_.resize(2 * kNumStates);
 }
 
-void InsUkf::correct_rates(InsState& x) const {
-  x.omega_ib_b = ((raw_.dtheta_ib_b - x.b_g * dt_).cwiseQuotient(Vec3::Ones() + x.s_g)) / dt_;
-  x.f_ib_b = ((raw_.dv_ib_b - x.b_a * dt_).cwiseQuotient(Vec3::Ones() + x.s_a)) / dt_;
-}
-
 void InsUkf::draw_sigma_points(std::string_view where) {
   const Eigen::LLT<StateMat> llt(P_);
   if (llt.info() != Eigen::Success) {
@@ -47,7 +42,7 @@ void InsUkf::draw_sigma_points(std::string_view where) {
       Hypothesis& h = hyp_[static_cast<std::size_t>(2 * j + s)];
       h.e = (s == 0 ? w_.spread : -w_.spread) * L.col(j);
       h.x = retract(x_, -h.e);
-      correct_rates(h.x);
+      set_rates(corrected_increment(raw_, h.x, dt_), dt_, h.x);
       h.mech = mech_;
       h.mech.pva = h.x.pva;
       follow_corrected_state(h.mech);
@@ -148,10 +143,7 @@ void InsUkf::update(const MeasurementModel& model, const Eigen::Ref<const Eigen:
 }
 
 void InsUkf::feedback(const StateVec& dx) {
-  const Vec3 f = x_.f_ib_b, w = x_.omega_ib_b;
-  x_ = retract(x_, -dx);
-  x_.f_ib_b = f;
-  x_.omega_ib_b = w;
+  x_ = retract(x_, -dx);  // leaves the rates
   reset_attitude_covariance(dx, P_);
   mech_.pva = x_.pva;
   follow_corrected_state(mech_);

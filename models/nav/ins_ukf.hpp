@@ -59,8 +59,6 @@ class InsUkf final : public InsEstimator {
   };
   /// Draws the 2n points of N(0, P) (the zero point is the estimate itself) into hyp_.
   void draw_sigma_points(std::string_view where);
-  /// The IMU output `raw` corrected with the sensor states of `x`, into x.f_ib_b, x.omega_ib_b.
-  void correct_rates(InsState& x) const;
   void feedback(const StateVec& dx);
 
   InsFilterConfig cfg_;

@@ -336,14 +336,16 @@ TEST(FilterConsistency, LooselyCoupledEgiMatchedModelUnscented) {
 // coupled EGI's matched-model campaign with the heading's initial σ (assumed and drawn) at 30°
 // instead of 3 mrad, heading observable only through the manoeuvres. The extended filter's
 // small-angle error dynamics and Jacobians misjudge its covariance there; the unscented one
-// carries the hypotheses through the strapdown with finite rotations. (At 10° the two behave
-// alike: no divergence, full ANEES inside its 95 % bounds at 88 % / 91 % of the epochs, mean
-// over the first 30 s 23.4 / 21.9 — measured with this test at 10°.)
+// carries the hypotheses through the strapdown with finite rotations.
+// NAVMC_HEADING_SIGMA_DEG sets another σ to study (the figures are printed first); at 10° the
+// two behave alike, and the assertions, written for 30°, do not hold there.
 TEST(FilterConsistency, LargeInitialHeadingErrorUnscentedStaysConsistent) {
-  constexpr double kHeadingSigma_rad = 30.0 * units::kDeg_rad;
+  const double heading_sigma_deg =
+      std::getenv("NAVMC_HEADING_SIGMA_DEG") ? std::strtod(std::getenv("NAVMC_HEADING_SIGMA_DEG"), nullptr) : 30.0;
+  const double heading_sigma_rad = heading_sigma_deg * units::kDeg_rad;
   constexpr int kEarly = 30;  // [epochs] the first 30 s, while the heading converges
-  const Consistency ekf = egi_matched_model(nav::EstimatorType::ekf, "ekf", kHeadingSigma_rad, false);
-  const Consistency ukf = egi_matched_model(nav::EstimatorType::ukf, "ukf", kHeadingSigma_rad, false);
+  const Consistency ekf = egi_matched_model(nav::EstimatorType::ekf, "ekf", heading_sigma_rad, false);
+  const Consistency ukf = egi_matched_model(nav::EstimatorType::ukf, "ukf", heading_sigma_rad, false);
   struct Figures {
     double early = 0.0, mean = 0.0, inside = 0.0;
   };
@@ -353,9 +355,9 @@ TEST(FilterConsistency, LargeInitialHeadingErrorUnscentedStaysConsistent) {
     for (int k = 0; k < kEarly; ++k) f.early += full.average[static_cast<std::size_t>(k)] / kEarly;
     f.mean = mean_of(full.average);
     f.inside = full.fraction_inside;
-    std::printf("heading sigma 30 deg, %s: %d of %d runs diverged; ANEES mean over the first 30 s %.2f, over 300 s "
-                "%.2f (n = %d), inside its 95 %% bounds at %.1f %% of the epochs\n",
-                name, c.diverged, kRuns, f.early, f.mean, c.layout.dim(), 100.0 * f.inside);
+    std::printf("heading sigma %.0f deg, %s: %d of %d runs diverged; ANEES mean over the first 30 s %.2f, over "
+                "300 s %.2f (n = %d), inside its 95 %% bounds at %.1f %% of the epochs\n",
+                heading_sigma_deg, name, c.diverged, kRuns, f.early, f.mean, c.layout.dim(), 100.0 * f.inside);
     return f;
   };
   const Figures e = figures("EKF", ekf), u = figures("UKF", ukf);

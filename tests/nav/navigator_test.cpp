@@ -77,12 +77,20 @@ TEST(NavState, LocalOfRetractReturnsTheIncrement) {
   }
 }
 
-TEST(Unscented, WeightsSumToOneAndPointsReproduceTheCovariance) {
+TEST(Unscented, WeightsOfTheScaledTransform) {
+  // GIVEN the default spread (α = 1, β = 2, κ = 0: λ = 0), by hand for n = 21
+  const InsUkf::Weights d = InsUkf::weights(UnscentedParams{}, kNumStates);
+  EXPECT_DOUBLE_EQ(d.spread, std::sqrt(static_cast<double>(kNumStates)));
+  EXPECT_DOUBLE_EQ(d.m0, 0.0);
+  EXPECT_DOUBLE_EQ(d.c0, 2.0);
+  EXPECT_DOUBLE_EQ(d.i, 1.0 / (2.0 * kNumStates));
   for (const UnscentedParams p : {UnscentedParams{}, UnscentedParams{0.5, 2.0, 0.0}, UnscentedParams{1.0, 0.0, 3.0}}) {
     const InsUkf::Weights w = InsUkf::weights(p, kNumStates);
-    // THEN the mean weights sum to 1, and ±spread·L columns with weight i give back P
+    // THEN the mean weights sum to 1, the covariance weights to 2 − α² + β, and the ±spread·L
+    // points with weight i carry exactly the covariance L Lᵀ (2 · i · spread² = 1)
     EXPECT_NEAR(w.m0 + 2 * kNumStates * w.i, 1.0, 1e-12);
-    EXPECT_NEAR(2.0 * w.i * w.spread * w.spread, 1.0, 1e-12);  // Σ W_i (√(n+λ) L_j)(…)ᵀ = L Lᵀ
+    EXPECT_NEAR(w.c0 + 2 * kNumStates * w.i, 2.0 - p.alpha * p.alpha + p.beta, 1e-12);
+    EXPECT_NEAR(2.0 * w.i * w.spread * w.spread, 1.0, 1e-12);
   }
   // AND invalid spreads are refused with the field and the rule
   EXPECT_THROW((UnscentedParams{0.0, 2.0, 0.0}.validate(kNumStates)), ConfigError);

@@ -54,7 +54,7 @@ constexpr double kRad2Deg = 180.0 / std::numbers::pi;
 constexpr double kArwToDegPerRootHour = kRad2Deg * 60.0;   // rad/√s -> deg/√h
 constexpr double kRateToDegPerHour = kRad2Deg * 3600.0;    // rad/s -> deg/h
 constexpr double kVrwToMpsPerRootHour = 60.0;              // m/s/√s -> m/s/√h
-constexpr double kAccelToMicroG = 1.0 / (units::kStandardGravity * 1e-6);      // m/s² -> µg
+constexpr double kAccelToMicroG = 1.0 / units::kMicroG_mps2;      // m/s² -> µg
 
 // ---- navmc imu presets ------------------------------------------------------------------------
 
