@@ -225,6 +225,7 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
   }
 
   double sats_sum = 0.0, pdop_sum = 0.0;  // over the GNSS solutions
+  analysis::CompensatedSum egi_pos2, egi_vel2, egi_att2;  // over the EGI outputs
   const std::size_t N = sensors->radar_imu.size();
   for (std::size_t k = 0; k < N; ++k) {
     const Ticks t = static_cast<Ticks>(k + 1) * dt;
@@ -261,12 +262,25 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         out.sigma_att_n = setup.assumed.egi.sigma_att_rad;
         message = out;
       }
+      if (slot.aiding == AidingSource::egi) {
+        const EgiOutput& out = std::get<EgiOutput>(message);
+        ++r.egi_output.outputs;
+        egi_pos2.add(nav::position_error_n(out.pva.pos, ts.pva.pos).squaredNorm());
+        egi_vel2.add((out.pva.v_eb_n - ts.pva.v_eb_n).squaredNorm());
+        const double att = att::angle_between(out.pva.q_b_n, ts.pva.q_b_n);
+        egi_att2.add(att * att);
+      }
       const std::span<const nav::InnovationRecord> records = n.update(message);
       recorders[i].after_update(n, egi_side ? filter_truth(ts.pva, *egi_imu) : filter_truth(sensors->radar[k + 1], radar_imu),
                                 records);
     }
   }
   for (Recorder& rec : recorders) rec.finish();
+  if (const auto n = static_cast<double>(r.egi_output.outputs); n > 0) {
+    r.egi_output.pos_rms_m = std::sqrt(egi_pos2.value() / n);
+    r.egi_output.vel_rms_mps = std::sqrt(egi_vel2.value() / n);
+    r.egi_output.att_rms_rad = std::sqrt(egi_att2.value() / n);
+  }
   if (loosely) {
     r.gnss.mean_satellites = r.gnss.fixes > 0 ? sats_sum / static_cast<double>(r.gnss.fixes) : kNaN;
     r.gnss.mean_pdop = r.gnss.fixes > 0 ? pdop_sum / static_cast<double>(r.gnss.fixes) : kNaN;

@@ -184,6 +184,16 @@ struct RunResult {
     double mean_satellites = 0.0;     ///< [-] satellites used, mean over the solutions (NaN: none; 0: not modelled)
     double mean_pdop = 0.0;           ///< [-] PDOP, mean over the solutions (NaN: none; 0: not modelled)
   } gnss;
+  /// What the radar filter was aided with: the EGI output (statistical, or the EGI filter's
+  /// estimate) against the body truth at every output, the aiding error the radar filter
+  /// sees. RMS of the 3-D position error [m], velocity error [m/s] and attitude error angle
+  /// [rad] over the outputs of the run (NaN: none reached, or the run did not end ok).
+  struct EgiOutputStats {
+    std::int64_t outputs = 0;  ///< [-] EGI outputs the radar filter was updated with
+    double pos_rms_m = std::numeric_limits<double>::quiet_NaN();
+    double vel_rms_mps = std::numeric_limits<double>::quiet_NaN();
+    double att_rms_rad = std::numeric_limits<double>::quiet_NaN();
+  } egi_output;
   /// The 6-DOF flight of the run (flown = false with the kinematic truth, or when the flight
   /// itself failed). Kept when the filter diverges: it is the truth's, not the filter's.
   FlightSummary flight;

@@ -179,6 +179,10 @@ struct ResultsWriter::Impl {
   Column<std::int64_t>* gnss_outages = nullptr;
   Column<double>* gnss_sats = nullptr;
   Column<double>* gnss_pdop = nullptr;
+  Column<std::int64_t>* egi_outputs = nullptr;
+  Column<double>* egi_pos_rms = nullptr;
+  Column<double>* egi_vel_rms = nullptr;
+  Column<double>* egi_att_rms = nullptr;
   Column<double>* flight_lateral = nullptr;  ///< 6-DOF campaigns only
   Column<double>* flight_vertical = nullptr;
   Column<std::int64_t>* flight_passed = nullptr;
@@ -306,6 +310,10 @@ void ResultsWriter::Impl::build(bool reopen) {
   reason = &cols->add<std::string>("runs/reason", {}, "", run_cols);
   end_time = &cols->add<double>("runs/end_time_s", {}, "s", run_cols);
   wall_time = &cols->add<double>("timing/wall_time_s", {}, "s", run_cols);
+  egi_outputs = &cols->add<std::int64_t>("runs/egi_output/outputs", {}, "1", run_cols);
+  egi_pos_rms = &cols->add<double>("runs/egi_output/pos_rms_m", {}, "m", run_cols);
+  egi_vel_rms = &cols->add<double>("runs/egi_output/vel_rms_mps", {}, "m/s", run_cols);
+  egi_att_rms = &cols->add<double>("runs/egi_output/att_rms_rad", {}, "rad", run_cols);
   if (c.nominal.truth.egi_mode == SensorSpec::EgiMode::loosely_coupled) {
     gnss_fixes = &cols->add<std::int64_t>("runs/gnss/fixes", {}, "1", run_cols);
     gnss_outages = &cols->add<std::int64_t>("runs/gnss/outages", {}, "1", run_cols);
@@ -609,6 +617,10 @@ void ResultsWriter::add(const RunResult& r) {
   m.reason->push(r.reason);
   m.end_time->push(r.end_time_s);
   m.wall_time->push(r.wall_time_s);
+  m.egi_outputs->push(r.egi_output.outputs);
+  m.egi_pos_rms->push(r.egi_output.pos_rms_m);
+  m.egi_vel_rms->push(r.egi_output.vel_rms_mps);
+  m.egi_att_rms->push(r.egi_output.att_rms_rad);
   if (m.gnss_fixes) {
     m.gnss_fixes->push(r.gnss.fixes);
     m.gnss_outages->push(r.gnss.outages);

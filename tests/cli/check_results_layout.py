@@ -255,6 +255,17 @@ class Checker:
         if wall is not None and np.any(~np.isfinite(wall) | (wall < 0)):
             self.bad("/timing/wall_time_s: negative or non-finite values")
         self.params(n, lenient, col)
+        outputs = cut(col("runs/egi_output/outputs", "<i8", units="1"))
+        for name, unit in (("pos_rms_m", "m"), ("vel_rms_mps", "m/s"), ("att_rms_rad", "rad")):
+            v = cut(col(f"runs/egi_output/{name}", "<f8", units=unit))
+            if v is not None and np.any(v[np.isfinite(v)] < 0):
+                self.bad(f"/runs/egi_output/{name}: negative RMS")
+            if v is not None and status is not None and outputs is not None and np.any(
+                    np.isnan(v[:len(status)]) & (status[:len(v)] == 0) & (outputs[:len(v)] > 0)):
+                self.bad(f"/runs/egi_output/{name}: NaN in a run that ended ok with EGI outputs")
+        if outputs is not None and np.any(outputs < 0):
+            self.bad("/runs/egi_output/outputs: negative counts")
+        self.members("runs/egi_output", ("outputs", "pos_rms_m", "vel_rms_mps", "att_rms_rad"))
         if "egi" in self.f.get("runs", {}):
             fixes = cut(col("runs/gnss/fixes", "<i8", units="1"))
             outages = cut(col("runs/gnss/outages", "<i8", units="1"))
@@ -278,7 +289,7 @@ class Checker:
                     self.bad(f"/runs/flight/{name}: NaN exactly where no waypoint was passed — violated")
             self.members("runs/flight", ("max_lateral_miss_m", "max_vertical_miss_m", "waypoints_passed",
                                          "route_complete", "saturated_steps", "trim_residual"))
-        self.members("runs", ("index", "status", "reason", "end_time_s", "params", "gnss", "flight")
+        self.members("runs", ("index", "status", "reason", "end_time_s", "params", "egi_output", "gnss", "flight")
                      + tuple(FILTER_TYPES))
         self.members("timing", ("wall_time_s",))
         return status, rows

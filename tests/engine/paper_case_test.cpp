@@ -1,46 +1,78 @@
-// The paper's §2.6 case study (engine/paper_case.hpp): the radar's integrated navigation on
-// a tactical IMU in the nose, aided by a statistical EGI (Table 1) through the lever arm,
-// over the 100 s weave. And the campaign file campaigns/paper_case.toml, whose truth is the
-// 6-DOF F-16 on the same route in a steady wind with light turbulence.
+// The paper's §2.6 case study through the campaign pipeline: the built-in campaign
+// campaigns/paper_case_kinematic.toml (what `navmc demo` flies) — the radar's integrated
+// navigation on a tactical IMU in the nose, aided by a statistical EGI (Table 1) through the
+// lever arm, over the 100 s kinematic weave. And the campaign file campaigns/paper_case.toml,
+// whose truth is the 6-DOF F-16 on the same route in a steady wind with light turbulence.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
+#include "engine/builtin_campaigns.hpp"
 #include "engine/campaign.hpp"
-#include "engine/paper_case.hpp"
 #include "engine/pipeline.hpp"
 
 namespace navmc {
 namespace {
 
+engine::RunResult paper_case_run(const std::vector<std::string>& overrides = {}) {
+  const engine::Campaign c =
+      engine::parse_campaign(engine::builtin_campaign("paper_case_kinematic").text, "paper_case_kinematic", overrides);
+  return engine::run_one(c, engine::make_sampler(c), 0, engine::make_shared_truth(c));
+}
+
+TEST(PaperCase, BuiltInCampaignIsTheCommittedFile) {
+  std::ifstream in(std::filesystem::path(NAVMC_SOURCE_DIR) / "campaigns" / "paper_case_kinematic.toml");
+  ASSERT_TRUE(in) << "campaigns/paper_case_kinematic.toml";
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(engine::builtin_campaign("paper_case_kinematic").text, text.str());
+  EXPECT_THROW(engine::builtin_campaign("no_such_case"), std::out_of_range);
+}
+
 TEST(PaperCase, RadarNavigationWithinThreeSigmaAndBetterThanTheEgi) {
   // GIVEN the paper's case with its fixed seed and the EGI at 50 Hz
   // WHEN the radar filter flies it
-  const engine::PaperCaseResult r = engine::run_paper_case();
-  // THEN every state's error is inside ±3σ at ≥ 99 % of the EGI epochs
-  const char* names[7] = {"pos", "vel", "att", "b_a", "b_g", "s_a", "s_g"};
-  for (int i = 0; i < nav::kNumStates; ++i) {
-    if (i % 3 == 0) std::printf("  %-3s inside ±3σ:", names[i / 3]);
-    std::printf(" %.1f %%", 100.0 * r.inside_3sigma[i]);
-    if (i % 3 == 2) std::printf("\n");
-    EXPECT_GE(r.inside_3sigma[i], 0.99) << "state " << i;
+  const engine::RunResult r = paper_case_run();
+  ASSERT_EQ(r.status, engine::RunStatus::ok) << r.reason;
+  const engine::FilterRun& f = r.filter("radar");
+  // THEN every EGI epoch is recorded
+  EXPECT_EQ(f.recorded, 5000);
+  EXPECT_EQ(r.egi_output.outputs, 5000);
+  // AND every state's error is inside ±3σ at ≥ 99 % of them
+  const auto n = static_cast<std::size_t>(f.states()), K = static_cast<std::size_t>(f.recorded);
+  for (const StateBlock& b : f.layout.blocks()) {
+    std::printf("  %-3s inside ±3σ:", b.name.c_str());
+    for (int a = 0; a < b.size; ++a) {
+      const auto i = static_cast<std::size_t>(b.offset + a);
+      std::size_t inside = 0;
+      for (std::size_t k = 0; k < K; ++k) inside += std::abs(f.error[k * n + i]) <= 3.0 * f.sigma[k * n + i] ? 1 : 0;
+      const double frac = static_cast<double>(inside) / static_cast<double>(K);
+      std::printf(" %.1f %%", 100.0 * frac);
+      EXPECT_GE(frac, 0.99) << b.name << "[" << a << "]";
+    }
+    std::printf("\n");
   }
-  // AND the radar filter's position RMS is below the EGI's (the paper: 0.685 m vs 2.171 m)
-  std::printf("paper case: radar filter position RMS %.3f m, EGI output position RMS %.3f m (%d epochs)\n",
-              r.rms_radar_pos_m, r.rms_egi_pos_m, r.epochs);
-  EXPECT_LT(r.rms_radar_pos_m, r.rms_egi_pos_m);
-  EXPECT_EQ(r.epochs, 5000);
+  // AND the radar filter's position RMS is below the EGI output's (the paper: 0.685 m vs 2.171 m)
+  const double radar_rms = f.blocks[static_cast<std::size_t>(f.layout.index_of("pos"))].rms;
+  std::printf("paper case: radar filter position RMS %.3f m, EGI output position RMS %.3f m (%lld epochs)\n",
+              radar_rms, r.egi_output.pos_rms_m, static_cast<long long>(f.recorded));
+  EXPECT_LT(radar_rms, r.egi_output.pos_rms_m);
+  // AND the EGI output's error is the Table 1 σ it was drawn with: √(1.2² + 1.2² + 1.9²) = 2.55 m
+  // 3-D RMS, within the sampling spread of 5000 white draws: the mean square 6.49 m² has a
+  // standard error of √(2 Σσ⁴ / 5000) = 0.083 m² (1.3 %), so ±3 % on the RMS is ±4.7 of them
+  EXPECT_NEAR(r.egi_output.pos_rms_m, std::sqrt(1.2 * 1.2 + 1.2 * 1.2 + 1.9 * 1.9), 0.03 * 2.55);
 }
 
 TEST(PaperCase, SameSeedIsBitIdentical) {
-  const engine::PaperCaseResult a = engine::run_paper_case(), b = engine::run_paper_case();
-  EXPECT_EQ(a.final_error, b.final_error);
-  engine::PaperCaseOptions o;
-  o.seed = 1;
-  EXPECT_NE(engine::run_paper_case(o).final_error, a.final_error);
+  const engine::RunResult a = paper_case_run(), b = paper_case_run();
+  EXPECT_EQ(a.filter("radar").error, b.filter("radar").error);
+  EXPECT_EQ(a.filter("radar").sigma, b.filter("radar").sigma);
+  EXPECT_NE(paper_case_run({"campaign.seed=1"}).filter("radar").error, a.filter("radar").error);
 }
 
 // The acceptance at each waypoint crossing (as tests/aircraft/autopilot_test.cpp).

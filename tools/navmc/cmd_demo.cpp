@@ -1,4 +1,6 @@
-// navmc demo / navmc trajectory: the chain that exists before the campaign engine.
+// navmc demo / navmc trajectory: the kinematic truth through the inverse INS and the
+// strapdown (a closure check), and the paper's case study flown by the campaign pipeline from
+// the built-in campaign campaigns/paper_case_kinematic.toml.
 
 #include <cmath>
 #include <cstdio>
@@ -14,7 +16,9 @@
 #include "commands.hpp"
 #include "core/attitude.hpp"
 #include "core/error.hpp"
-#include "engine/paper_case.hpp"
+#include "engine/builtin_campaigns.hpp"
+#include "engine/campaign.hpp"
+#include "engine/pipeline.hpp"
 #include "earth/earth.hpp"
 #include "imu/inverse_ins.hpp"
 #include "nav/strapdown.hpp"
@@ -36,9 +40,68 @@ struct DemoOptions {
   std::string preset = "paper_weave_north";
   double rate_hz = 100.0;
   bool json = false;
+  bool print_campaign = false;
+  std::vector<std::string> overrides;  ///< --set, on the built-in campaign
 };
 
+constexpr const char* kPaperCase = "paper_case_kinematic";
+
+/// The paper's §2.6 case: one run of the built-in campaign, reduced to the demo's figures.
+struct PaperCaseFigures {
+  std::int64_t epochs = 0;        ///< record epochs reached (every EGI output)
+  double radar_pos_rms_m = 0.0;   ///< [m] the radar filter's 3-D position error RMS over them
+  double egi_pos_rms_m = 0.0;     ///< [m] the EGI output's, over every output
+  double min_inside = 1.0;        ///< [-] the smallest fraction of epochs with |e_i| ≤ 3σ_i over the states
+  std::string worst_state;        ///< the state of min_inside ("att[2]")
+  std::vector<double> final_error, final_sigma;  ///< the last epoch's error and 1σ
+  int pos = 0, vel = 0, heading = 0;  ///< offsets in them of the position and velocity blocks, and of the heading
+  engine::RunStatus status = engine::RunStatus::ok;
+  std::string reason;
+  int egi_rate_hz = 0;
+};
+
+PaperCaseFigures run_paper_case(const std::vector<std::string>& overrides) {
+  const engine::BuiltinCampaign& b = engine::builtin_campaign(kPaperCase);
+  const engine::Campaign c =
+      engine::parse_campaign(b.text, "<built-in campaigns/" + std::string(b.name) + ".toml>", overrides);
+  const engine::RunResult r = engine::run_one(c, engine::make_sampler(c), 0, engine::make_shared_truth(c));
+  PaperCaseFigures p;
+  p.status = r.status;
+  p.reason = r.reason;
+  p.egi_rate_hz = static_cast<int>(c.nominal.truth.egi.rate_hz);
+  const engine::FilterRun& f = r.filter("radar");
+  p.epochs = f.recorded;
+  p.egi_pos_rms_m = r.egi_output.pos_rms_m;
+  p.radar_pos_rms_m = f.blocks.empty() ? std::nan("") : f.blocks[static_cast<std::size_t>(0)].rms;
+  const auto n = static_cast<std::size_t>(f.states()), K = static_cast<std::size_t>(f.recorded);
+  for (const StateBlock& blk : f.layout.blocks()) {
+    for (int a = 0; a < blk.size; ++a) {
+      const auto i = static_cast<std::size_t>(blk.offset + a);
+      std::size_t inside = 0;
+      for (std::size_t k = 0; k < K; ++k) inside += std::abs(f.error[k * n + i]) <= 3.0 * f.sigma[k * n + i] ? 1 : 0;
+      const double frac = K > 0 ? static_cast<double>(inside) / static_cast<double>(K) : 0.0;
+      if (p.worst_state.empty() || frac < p.min_inside) {
+        p.min_inside = frac;
+        p.worst_state = blk.name + "[" + std::to_string(a) + "]";
+      }
+    }
+  }
+  p.pos = f.layout.at("pos").offset;
+  p.vel = f.layout.at("vel").offset;
+  p.heading = f.layout.at("att").offset + 2;
+  if (K > 0) {
+    p.final_error.assign(f.error.end() - static_cast<std::ptrdiff_t>(n), f.error.end());
+    p.final_sigma.assign(f.sigma.end() - static_cast<std::ptrdiff_t>(n), f.sigma.end());
+  }
+  return p;
+}
+
 int run_demo(const DemoOptions& o) {
+  if (o.print_campaign) {
+    std::fwrite(engine::builtin_campaign(kPaperCase).text.data(), 1, engine::builtin_campaign(kPaperCase).text.size(),
+                stdout);
+    return 0;
+  }
   const Ticks period = period_from_rate_hz(o.rate_hz, "--rate-hz");
   const double dt = to_seconds(period);
   const aircraft::KinematicTrajectory traj(preset(o.preset));
@@ -71,19 +134,22 @@ int run_demo(const DemoOptions& o) {
   const double fin_pos = earth::ned_offset(b.pos, s.pva.pos).norm();
   const double fin_vel = (s.pva.v_eb_n - b.v_eb_n).norm();
   const double fin_att = att::angle_between(s.pva.q_b_n, b.q_b_n);
-  // The paper's §2.6 case: IMU errors, statistical EGI and the radar's integrated navigation.
+  // The paper's §2.6 case: IMU errors, statistical EGI and the radar's integrated navigation,
+  // flown by the campaign pipeline (the demo's own trajectory options do not change it).
   const bool paper = o.preset == "paper_weave_north" && o.rate_hz == 100.0;
-  engine::PaperCaseResult pc;
-  double min_inside = 1.0;
-  if (paper) {
-    pc = engine::run_paper_case();
-    for (double v : pc.inside_3sigma) min_inside = std::min(min_inside, v);
+  PaperCaseFigures pc;
+  if (paper) pc = run_paper_case(o.overrides);
+  if (paper && pc.status != engine::RunStatus::ok) {
+    std::fprintf(stderr, "navmc demo: the paper case's run ended %s: %s\n", engine::to_string(pc.status),
+                 pc.reason.c_str());
+    return 1;
   }
   if (o.json) {
     if (paper) {
       std::printf("{\"paper_case\": {\"radar_position_rms_m\": %.17g, \"egi_position_rms_m\": %.17g, "
-                  "\"min_fraction_inside_3sigma\": %.17g, \"epochs\": %d}, ",
-                  pc.rms_radar_pos_m, pc.rms_egi_pos_m, min_inside, pc.epochs);
+                  "\"min_fraction_inside_3sigma\": %.17g, \"worst_state\": \"%s\", \"epochs\": %lld}, ",
+                  pc.radar_pos_rms_m, pc.egi_pos_rms_m, pc.min_inside, pc.worst_state.c_str(),
+                  static_cast<long long>(pc.epochs));
     } else {
       std::printf("{");
     }
@@ -110,16 +176,18 @@ int run_demo(const DemoOptions& o) {
   std::printf("  closure      final: pos %.3e m  vel %.3e m/s  att %.3e rad\n", fin_pos, fin_vel, fin_att);
   std::printf("               max:   pos %.3e m  vel %.3e m/s  att %.3e rad\n", max_pos, max_vel, max_att);
   if (paper) {
-    std::printf("  paper case   radar IMU (tactical MEMS, nose) + statistical EGI (Table 1, 50 Hz) -> radar filter\n");
+    std::printf("  paper case   built-in campaign %s (navmc demo --print-campaign), run 0:\n", kPaperCase);
+    std::printf("               radar IMU (tactical MEMS, nose) + statistical EGI (Table 1, %d Hz) -> radar filter\n",
+                pc.egi_rate_hz);
     std::printf("               position RMS: radar filter %.3f m, EGI output %.3f m (paper: 0.685 m, 2.171 m)\n",
-                pc.rms_radar_pos_m, pc.rms_egi_pos_m);
-    std::printf("               every state inside +-3 sigma at >= %.1f %% of %d epochs\n", 100.0 * min_inside,
-                pc.epochs);
-    const nav::StateVec& e = pc.final_error;
-    const nav::StateVec& sg = pc.final_sigma;
+                pc.radar_pos_rms_m, pc.egi_pos_rms_m);
+    std::printf("               every state inside +-3 sigma at >= %.1f %% of %lld epochs (least: %s)\n",
+                100.0 * pc.min_inside, static_cast<long long>(pc.epochs), pc.worst_state.c_str());
+    const Eigen::Map<const Eigen::VectorXd> e(pc.final_error.data(), static_cast<Eigen::Index>(pc.final_error.size()));
+    const Eigen::Map<const Eigen::VectorXd> sg(pc.final_sigma.data(), static_cast<Eigen::Index>(pc.final_sigma.size()));
     std::printf("               final error (1 sigma): pos %.3f (%.3f) m, vel %.4f (%.4f) m/s, heading %.4f (%.4f) deg\n",
-                e.head<3>().norm(), sg.head<3>().norm(), e.segment<3>(3).norm(), sg.segment<3>(3).norm(),
-                e[8] * kRad2Deg, sg[8] * kRad2Deg);
+                e.segment<3>(pc.pos).norm(), sg.segment<3>(pc.pos).norm(), e.segment<3>(pc.vel).norm(),
+                sg.segment<3>(pc.vel).norm(), e[pc.heading] * kRad2Deg, sg[pc.heading] * kRad2Deg);
   }
   return 0;
 }
@@ -175,10 +243,13 @@ namespace navmc::cli {
 
 void register_demo(CLI::App& app, std::vector<Command>& commands) {
   auto demo = std::make_shared<DemoOptions>();
-  CLI::App* demo_cmd = app.add_subcommand("demo", "One run of the chain that exists: truth -> inverse INS -> strapdown, with figures");
+  CLI::App* demo_cmd = app.add_subcommand("demo", "The kinematic truth through inverse INS and strapdown, and one run of the paper case (built-in campaign), with figures");
   demo_cmd->add_option("--preset", demo->preset, "Trajectory preset: paper_weave_north, closure_2g")->capture_default_str();
   demo_cmd->add_option("--rate-hz", demo->rate_hz, "IMU and truth rate [Hz]")->capture_default_str();
   demo_cmd->add_flag("--json", demo->json, "Print one JSON object");
+  demo_cmd->add_flag("--print-campaign", demo->print_campaign,
+                     "Print the built-in paper-case campaign the demo flies (campaigns/paper_case_kinematic.toml) and exit");
+  demo_cmd->add_option("--set", demo->overrides, "Override a key of the built-in campaign (key.path=value), repeatable");
   commands.push_back({demo_cmd, [demo] { return run_demo(*demo); }});
 
   auto trj = std::make_shared<TrajectoryOptions>();
