@@ -39,6 +39,6 @@ add_library(navmc_engine
   summary.cpp
   toml_reader.cpp)
 target_include_directories(navmc_engine PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(navmc_engine PUBLIC navmc_imu navmc_gnss navmc_analysis navmc_aircraft navmc_io
+target_link_libraries(navmc_engine PUBLIC navmc_nav navmc_imu navmc_gnss navmc_analysis navmc_aircraft navmc_io
   tomlplusplus::tomlplusplus TBB::tbb)
 navmc_target_options(navmc_engine)

@@ -5,7 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/time.hpp"
-#include "imu/inverse_ins.hpp"
+#include "nav/inverse_ins.hpp"
 
 namespace navmc::engine {
 
@@ -26,7 +26,7 @@ StaticAllanResult static_imu_allan(const imu::ImuErrorConfig& cfg, const StaticA
   // The true increments of a motionless, level IMU: Earth rate and the reaction to gravity.
   earth::Pva still;
   still.pos = o.site;
-  imu::InverseIns inverse({}, still);
+  nav::InverseIns inverse({}, still);
   (void)inverse.step(still, dt);  // first interval has no history; the second is the steady one
   const nav::ImuIncrement truth = inverse.step(still, dt);
 

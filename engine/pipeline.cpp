@@ -17,7 +17,7 @@
 #include "gnss/gnss_fix_source.hpp"
 #include "imu/error_model.hpp"
 #include "imu/grades.hpp"
-#include "imu/inverse_ins.hpp"
+#include "nav/inverse_ins.hpp"
 #include "nav/egi_statistical.hpp"
 #include "nav/fix_source.hpp"
 #include "nav/navigators.hpp"
@@ -387,7 +387,7 @@ std::shared_ptr<const BodyTruth> make_body_truth(const ScenarioSpec& scenario, s
   std::vector<earth::Pva> pva;
   pva.reserve(out->body.size());
   for (const auto& s : out->body) pva.push_back(s.pva);
-  out->egi_imu = imu::inverse_ins({}, pva, to_seconds(out->period));
+  out->egi_imu = nav::inverse_ins({}, pva, to_seconds(out->period));
   return out;
 }
 
@@ -410,7 +410,7 @@ std::shared_ptr<const SensorTruth> make_sensor_truth(const BodyTruth& body, cons
       out->radar.push_back(nav::sensor_pva(s.pva, s.omega_nb_b, mount, v.d_m, v.theta_rad, v.v_mps));
     }
   }
-  out->radar_imu = imu::inverse_ins({}, out->radar, to_seconds(body.period));
+  out->radar_imu = nav::inverse_ins({}, out->radar, to_seconds(body.period));
   return out;
 }
 

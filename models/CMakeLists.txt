@@ -17,6 +17,7 @@ navmc_target_options(navmc_earth)
 
 add_library(navmc_nav
   nav/strapdown.cpp
+  nav/inverse_ins.cpp
   nav/error_state.cpp
   nav/nav_state.cpp
   nav/measurement.cpp
@@ -32,10 +33,9 @@ target_link_libraries(navmc_nav PUBLIC navmc_earth PRIVATE Boost::headers)
 navmc_target_options(navmc_nav)
 
 add_library(navmc_imu
-  imu/inverse_ins.cpp
   imu/error_model.cpp
   imu/grades.cpp)
-target_link_libraries(navmc_imu PUBLIC navmc_nav)
+target_link_libraries(navmc_imu PUBLIC navmc_earth)
 navmc_target_options(navmc_imu)
 
 add_library(navmc_aircraft
@@ -66,5 +66,5 @@ add_library(navmc_gnss
   gnss/pvt.cpp
   gnss/orbit_check.cpp
   gnss/gnss_fix_source.cpp)
-target_link_libraries(navmc_gnss PUBLIC navmc_nav)
+target_link_libraries(navmc_gnss PUBLIC navmc_earth)
 navmc_target_options(navmc_gnss)

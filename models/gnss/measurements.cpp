@@ -122,6 +122,19 @@ MeasurementGenerator::MeasurementGenerator(const GnssReceiverConfig& cfg, std::s
   gm_coefficients(cfg_.errors.prr_common_tau_s, dt_s_, phi_c_, drive_c_);
 }
 
+GnssObservationEpoch ObservationEpoch::message(Ticks t_sim) const {
+  GnssObservationEpoch m;
+  m.t = t_sim;
+  const std::int64_t whole = std::llround(receiver_time_offset_s * 1e9);
+  m.time_tag_gps_ns = t.ns + whole;
+  m.time_tag_frac_s = receiver_time_offset_s - static_cast<double>(whole) * 1e-9;
+  m.count = count;
+  for (int i = 0; i < count; ++i) {
+    m.meas[static_cast<std::size_t>(i)] = static_cast<const GnssMeasurement&>(obs[static_cast<std::size_t>(i)]);
+  }
+  return m;
+}
+
 const ObservationEpoch& MeasurementGenerator::generate(GpsTime t, const Vec3& r_eb_e, const Vec3& v_eb_e) {
   const GnssErrorBudget& b = cfg_.errors;
   const double c = kSpeedOfLight_mps;

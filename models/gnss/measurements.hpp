@@ -45,6 +45,7 @@
 #include <string>
 
 #include "core/random.hpp"
+#include "messages/messages.hpp"
 #include "gnss/atmosphere.hpp"
 #include "gnss/constellation.hpp"
 #include "gnss/receiver_clock.hpp"
@@ -96,13 +97,9 @@ struct GnssReceiverConfig {
   void validate() const;
 };
 
-/// One satellite's measurements at an epoch, and what made them (for analysis and tests).
-struct Observation {
-  int prn = 0;
-  double pseudorange_m = 0.0;       ///< [m] P
-  double range_rate_mps = 0.0;      ///< [m/s] pseudorange rate
-  double doppler_hz = 0.0;          ///< [Hz] L1 Doppler shift f_r − f_s = −rate/λ
-  double azimuth_rad = 0.0, elevation_rad = 0.0;
+/// One satellite's measurements at an epoch (the message part, messages.hpp), and what made
+/// them (truth, for analysis and tests).
+struct Observation : GnssMeasurement {
   // Components (truth):
   double range_m = 0.0;             ///< [m] geometric range ρ
   double iono_m = 0.0, tropo_m = 0.0;
@@ -117,7 +114,12 @@ struct ObservationEpoch {
   ClockState clock;                 ///< true receiver clock
   int count = 0;
   std::array<Observation, kMaxGpsPrn> obs{};
+
+  /// What the receiver reports of this epoch (no truth): its time tag and the measurements,
+  /// with `t` the simulation's time of validity.
+  GnssObservationEpoch message(Ticks t_sim) const;
 };
+static_assert(kMaxGpsPrn == kMaxGnssChannels);
 
 /// A vector of the ECEF frame of transmission resolved in the ECEF frame of reception, θ =
 /// ω_ie τ later: R_z(−θ) x (Groves eq. 8.36). θ < 1e-5 rad, so the sine and cosine are their

@@ -2,8 +2,13 @@
 /// @file messages.hpp
 /// The messages sensors deliver and navigators consume, shared by every model family
 /// (imu/, gnss/, nav/, the engine): an IMU's increments, a GNSS position/velocity fix and the
-/// interface of a fix source, an EGI's navigation output. Plain typed values, SI units.
-/// (A GNSS observation epoch, per-satellite pseudorange and rate, is gnss::ObservationEpoch.)
+/// interface of a fix source, an EGI's navigation output, a GNSS receiver's observation epoch.
+/// Plain typed values, SI units. Times of validity are the simulation's (true) time.
+/// interface of a fix source, an EGI's navigation output, and a GNSS receiver's observation
+/// epoch (per-satellite pseudorange and rate; gnss::ObservationEpoch adds what made them).
+
+#include <array>
+#include <cstdint>
 
 #include "core/time.hpp"
 #include "core/types.hpp"
@@ -47,6 +52,28 @@ struct EgiOutput {
   Vec3 sigma_pos_n = Vec3::Zero();  ///< [m] reported 1σ position error per NED axis
   Vec3 sigma_vel_n = Vec3::Zero();  ///< [m/s] reported 1σ velocity error per NED axis
   Vec3 sigma_att_n = Vec3::Zero();  ///< [rad] reported 1σ attitude error per NED rotation-vector axis
+};
+
+/// What a GNSS receiver measures on one tracked satellite at an epoch.
+struct GnssMeasurement {
+  int prn = 0;                      ///< [-] GPS PRN, 1 … kMaxGnssChannels
+  double pseudorange_m = 0.0;       ///< [m] P = c (t_receiver_tag − t_transmit_sv_time)
+  double range_rate_mps = 0.0;      ///< [m/s] pseudorange rate Ṗ (from the Doppler)
+  double doppler_hz = 0.0;          ///< [Hz] L1 Doppler shift f_r − f_s = −Ṗ/λ
+  double azimuth_rad = 0.0;         ///< [rad] of the line of sight, clockwise from north
+  double elevation_rad = 0.0;       ///< [rad] above the local horizon
+};
+
+inline constexpr int kMaxGnssChannels = 32;  ///< [-] one per GPS PRN
+
+/// One epoch of a GNSS receiver's measurements: what a tightly coupled filter consumes.
+struct GnssObservationEpoch {
+  Ticks t = 0;                      ///< [ns] time of validity (true receive time)
+  /// [ns GPST] the receiver's time tag of the epoch, t + its clock offset dT, whole nanoseconds…
+  std::int64_t time_tag_gps_ns = 0;
+  double time_tag_frac_s = 0.0;     ///< [s] … and the sub-nanosecond rest
+  int count = 0;                    ///< [-] satellites tracked: meas[0 … count−1]
+  std::array<GnssMeasurement, kMaxGnssChannels> meas{};
 };
 
 }  // namespace navmc

@@ -22,7 +22,7 @@
 /// attitude are both resolved in, and relative to, the NED frame at the sensor's own position,
 ///   v_es_n(s) = C_e_n(s) C_n_e(b) [v_eb_n + C_b_n (ω_eb_b × l_b)],
 ///   q_s_n(s)  = q_n(b)_n(s) ⊗ q_b_n ⊗ q_s_b,   C_n(b)_n(s) = C_e_n(s) C_n_e(b),
-/// so that it can feed the inverse INS (models/imu/inverse_ins.hpp) of a sensor's own IMU and
+/// so that it can feed the inverse INS (nav/inverse_ins.hpp) of a sensor's own IMU and
 /// is the exact time derivative of the sensor's position. In the body's NED frame the
 /// attitude is exactly q_b_n ⊗ q_s_b; the two differ by that ~|l|/R rotation.
 ///

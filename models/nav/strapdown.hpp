@@ -25,7 +25,7 @@
 ///
 /// Each step is an explicit function of the epoch-k state, the history carried from k−1
 /// and the increments, and steps 1, 2, 3, 5 are linear in (Δθ, Δv) given the states: the
-/// inverse INS (models/imu/inverse_ins.hpp) solves them exactly, so truth → inverse INS →
+/// inverse INS (nav/inverse_ins.hpp) solves them exactly, so truth → inverse INS →
 /// this mechanization closes to rounding and position-quadrature error.
 ///
 /// Vertical channel: `free` integrates h and v_D purely inertially (the vertical mode is

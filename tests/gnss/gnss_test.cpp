@@ -499,6 +499,35 @@ TEST(GnssMeasurements, SagnacTermEqualsItsClosedForm) {
   }
 }
 
+TEST(GnssMeasurements, TheMessageIsWhatTheReceiverReports) {
+  // GIVEN an epoch of a receiver with its clock errors on
+  MeasurementGenerator gen(GnssReceiverConfig{}, builtin_source(), 1, 0);
+  const Flight f;
+  const GpsTime t = GpsTime::from_calendar(2021, 2, 23, 3, 0, 0.0);
+  const ObservationEpoch& ep = gen.generate(t, f.r_e(0), f.v_e());
+  ASSERT_GE(ep.count, 5);
+  ASSERT_NE(ep.receiver_time_offset_s, 0.0);
+  // WHEN it becomes the message a navigator consumes
+  const GnssObservationEpoch m = ep.message(123'000'000'000);
+  // THEN it carries the simulation time, the receiver's time tag t + dT (whole ns plus the rest,
+  // exact to rounding) and every measured value, satellite by satellite
+  EXPECT_EQ(m.t, 123'000'000'000);
+  EXPECT_NEAR(static_cast<double>(m.time_tag_gps_ns - t.ns) * 1e-9 + m.time_tag_frac_s, ep.receiver_time_offset_s, 1e-18);
+  EXPECT_LE(std::abs(m.time_tag_frac_s), 0.5e-9);
+  ASSERT_EQ(m.count, ep.count);
+  for (int i = 0; i < ep.count; ++i) {
+    const GnssMeasurement& a = m.meas[static_cast<std::size_t>(i)];
+    const Observation& o = ep.obs[static_cast<std::size_t>(i)];
+    EXPECT_EQ(a.prn, o.prn);
+    EXPECT_EQ(a.pseudorange_m, o.pseudorange_m);
+    EXPECT_EQ(a.range_rate_mps, o.range_rate_mps);
+    EXPECT_EQ(a.doppler_hz, o.doppler_hz);
+    EXPECT_EQ(a.elevation_rad, o.elevation_rad);
+    EXPECT_EQ(a.azimuth_rad, o.azimuth_rad);
+  }
+  EXPECT_EQ(m.meas[static_cast<std::size_t>(ep.count)].prn, 0);  // nothing past the tracked ones
+}
+
 TEST(GnssMeasurements, PseudorangeRateIsTheDerivativeOfThePseudorange) {
   GnssReceiverConfig cfg = error_free_receiver();
   cfg.ionosphere = cfg.troposphere = false;

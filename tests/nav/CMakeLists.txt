@@ -1,6 +1,6 @@
 # Navigation: strapdown mechanisation, the error-state filter, navigation sources, and the
 # filter's consistency against Monte Carlo.
-navmc_add_test(nav_test SOURCES strapdown_test.cpp LIBS navmc_imu navmc_aircraft)
+navmc_add_test(nav_test SOURCES strapdown_test.cpp LIBS navmc_nav navmc_aircraft)
 navmc_add_test(nav_sources_test SOURCES nav_sources_test.cpp LIBS navmc_nav)
 navmc_add_test(filter_test SOURCES error_state_test.cpp LIBS navmc_nav)
 navmc_add_test(filter_consistency_test SOURCES filter_consistency_test.cpp

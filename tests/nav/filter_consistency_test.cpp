@@ -40,7 +40,7 @@
 #include "core/attitude.hpp"
 #include "core/random.hpp"
 #include "imu/error_model.hpp"
-#include "imu/inverse_ins.hpp"
+#include "nav/inverse_ins.hpp"
 #include "nav/egi_statistical.hpp"
 #include "nav/fix_source.hpp"
 #include "nav/ins_filter.hpp"
@@ -236,7 +236,7 @@ Consistency egi_matched_model(nav::EstimatorType type, const char* label, double
   const Flight& fl = flight();
   std::vector<earth::Pva> truth;
   for (const auto& s : fl.body) truth.push_back(s.pva);
-  const std::vector<nav::ImuIncrement> inc = imu::inverse_ins({}, truth, kDt);
+  const std::vector<nav::ImuIncrement> inc = nav::inverse_ins({}, truth, kDt);
   const MatchedImu mi = matched_imu(0.125, 0.0198, 10.0, 1.0, 500.0);
   nav::SensorMount antenna;
   antenna.lever_arm_b = Vec3(-2.0, 0.0, -1.5);
@@ -288,7 +288,7 @@ void radar_matched_model(nav::EstimatorType type, const char* label) {
   radar.q_s_b = att::quat_from_euler({0.0, 3.0 * units::kDeg_rad, 1.0 * units::kDeg_rad});
   std::vector<earth::Pva> truth;  // the radar IMU's own trajectory
   for (const auto& s : fl.body) truth.push_back(nav::sensor_pva(s.pva, s.omega_nb_b, radar));
-  const std::vector<nav::ImuIncrement> inc = imu::inverse_ins({}, truth, kDt);
+  const std::vector<nav::ImuIncrement> inc = nav::inverse_ins({}, truth, kDt);
   const MatchedImu mi = matched_imu(0.15, 0.06, 10.0, 1.0, 500.0);
   nav::StatisticalEgiConfig egi_cfg;
   egi_cfg.rate_hz = 10.0;

@@ -16,7 +16,7 @@
 #include "core/error.hpp"
 #include "earth/earth.hpp"
 #include "earth/wgs84.hpp"
-#include "imu/inverse_ins.hpp"
+#include "nav/inverse_ins.hpp"
 #include "nav/strapdown.hpp"
 #include "core/units.hpp"
 
@@ -35,7 +35,7 @@ struct ClosureErrors {
 
 ClosureErrors run_closure(const std::vector<earth::Pva>& truth, double dt,
                           const nav::StrapdownConfig& cfg = {}) {
-  const std::vector<nav::ImuIncrement> inc = imu::inverse_ins(cfg, truth, dt);
+  const std::vector<nav::ImuIncrement> inc = nav::inverse_ins(cfg, truth, dt);
   nav::StrapdownState s = nav::make_strapdown_state(truth.front());
   ClosureErrors e;
   for (std::size_t k = 0; k < inc.size(); ++k) {
@@ -111,7 +111,7 @@ TEST(InverseIns, StationaryIncrementsAreEarthRateAndMinusGravity) {
   // both are constant in body axes).
   const earth::Pva p = stationary_pva(45.0 * units::kDeg_rad, 7.0 * units::kDeg_rad, 250.0);
   constexpr double dt = 0.01;
-  imu::InverseIns inv({}, p);
+  nav::InverseIns inv({}, p);
   const Mat3 C_n_b = p.q_b_n.toRotationMatrix().transpose();
   const Vec3 dtheta_true = C_n_b * earth::omega_ie_n(p.pos.lat) * dt;
   const Vec3 dv_true = -C_n_b * earth::gravity_n(p.pos.lat, p.pos.h) * dt;
@@ -140,7 +140,7 @@ TEST(InverseIns, IncrementsAreIntegralsOfTrueRateAndSpecificForce) {
     // f = a + (2ω_ie + ω_en) × v − g = a − a_gc
     f_ib_b = C_n_b * (s.a_eb_n - e.a_gc_n);
   };
-  imu::InverseIns inv({}, fine.front().pva);
+  nav::InverseIns inv({}, fine.front().pva);
   double max_dtheta_err = 0.0, max_dv_err = 0.0;
   for (std::size_t k = 0; k + kSub < fine.size(); k += kSub) {
     // WHEN the inverse INS gives the increments over [k, k + 10 ms]
@@ -178,7 +178,7 @@ TEST(StrapdownPhysics, SchulerPeriodFromInitialTilt) {
   // channel diverges with a ~570 s time constant and would swamp the test)
   const earth::Pva p0 = stationary_pva(45.0 * units::kDeg_rad, 7.0 * units::kDeg_rad, 0.0);
   constexpr double dt = 0.01;
-  imu::InverseIns inv({}, p0);
+  nav::InverseIns inv({}, p0);
   inv.step(p0, dt);
   const nav::ImuIncrement inc = inv.step(p0, dt);  // steady-state increments
   earth::Pva start = p0;

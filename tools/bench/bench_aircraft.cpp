@@ -24,7 +24,7 @@
 #include "aircraft/f16_trim.hpp"
 #include "aircraft/flight.hpp"
 #include "aircraft/six_dof.hpp"
-#include "imu/inverse_ins.hpp"
+#include "nav/inverse_ins.hpp"
 #include "nav/sensor_mount.hpp"
 #include "aircraft/vibration.hpp"
 #include "core/units.hpp"
@@ -179,8 +179,8 @@ void paper_case_truth(benchmark::State& state, Buffers buffers, bool with_invers
     if (with_inverse_ins) {
       body.clear();
       for (const TruthSample& s : f.body) body.push_back(s.pva);
-      inc_body = imu::inverse_ins({}, body, 0.01);
-      inc_radar = imu::inverse_ins({}, radar, 0.01);
+      inc_body = nav::inverse_ins({}, body, 0.01);
+      inc_radar = nav::inverse_ins({}, radar, 0.01);
       benchmark::DoNotOptimize(inc_body.back());
       benchmark::DoNotOptimize(inc_radar.back());
     }

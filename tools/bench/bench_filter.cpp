@@ -9,7 +9,7 @@
 #include "aircraft/kinematic_trajectory.hpp"
 #include "imu/error_model.hpp"
 #include "imu/grades.hpp"
-#include "imu/inverse_ins.hpp"
+#include "nav/inverse_ins.hpp"
 #include "nav/fix_source.hpp"
 #include "nav/estimators.hpp"
 
@@ -30,7 +30,7 @@ const Inputs& inputs() {
     std::vector<earth::Pva> pva;
     for (const auto& s : truth) pva.push_back(s.pva);
     out.start = pva.front();
-    const auto inc = imu::inverse_ins({}, pva, 0.01);
+    const auto inc = nav::inverse_ins({}, pva, 0.01);
     imu::ImuErrorModel m(imu::grade_preset("tactical_rlg").config, 1, 0, 0, 10'000'000);
     nav::GaussMarkovFixSource gnss({}, 1, 0, 0);
     for (std::size_t k = 0; k < inc.size(); ++k) {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "aircraft/kinematic_trajectory.hpp"
-#include "imu/inverse_ins.hpp"
+#include "nav/inverse_ins.hpp"
 #include "nav/strapdown.hpp"
 
 namespace {
@@ -25,7 +25,7 @@ const Flight& flight() {
     Flight out;
     const aircraft::KinematicTrajectory traj(aircraft::closure_2g());
     for (const auto& s : traj.sample(10'000'000)) out.truth.push_back(s.pva);
-    out.inc = imu::inverse_ins({}, out.truth, out.dt);
+    out.inc = nav::inverse_ins({}, out.truth, out.dt);
     return out;
   }();
   return f;
@@ -50,14 +50,14 @@ BENCHMARK(BM_StrapdownStep);
 
 void BM_InverseInsStep(benchmark::State& state) {
   const Flight& f = flight();
-  imu::InverseIns inv({}, f.truth.front());
+  nav::InverseIns inv({}, f.truth.front());
   std::size_t k = 1;
   for (auto _ : state) {
     nav::ImuIncrement inc = inv.step(f.truth[k], f.dt);
     benchmark::DoNotOptimize(inc);
     if (++k == f.truth.size()) {
       k = 1;
-      inv = imu::InverseIns({}, f.truth.front());
+      inv = nav::InverseIns({}, f.truth.front());
     }
   }
   state.SetItemsProcessed(state.iterations());

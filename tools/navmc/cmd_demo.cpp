@@ -20,7 +20,7 @@
 #include "engine/campaign.hpp"
 #include "engine/pipeline.hpp"
 #include "earth/earth.hpp"
-#include "imu/inverse_ins.hpp"
+#include "nav/inverse_ins.hpp"
 #include "nav/strapdown.hpp"
 #include "navmc/version.hpp"
 #include "core/units.hpp"
@@ -111,7 +111,7 @@ int run_demo(const DemoOptions& o) {
   for (const auto& s : samples) truth.push_back(s.pva);
 
   const nav::StrapdownConfig cfg;
-  const std::vector<nav::ImuIncrement> inc = imu::inverse_ins(cfg, truth, dt);
+  const std::vector<nav::ImuIncrement> inc = nav::inverse_ins(cfg, truth, dt);
   nav::StrapdownState s = nav::make_strapdown_state(truth.front());
   double max_pos = 0.0, max_vel = 0.0, max_att = 0.0, path_m = 0.0, max_bank = 0.0, max_n = 0.0;
   double min_hdg = 1e9, max_hdg = -1e9;
@@ -214,7 +214,7 @@ int run_trajectory(const TrajectoryOptions& o) {
   os << "t_s,lat_deg,lon_deg,h_m,v_n_mps,v_e_mps,v_d_mps,roll_deg,pitch_deg,yaw_deg";
   if (o.imu) os << ",dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dv_x_mps,dv_y_mps,dv_z_mps";
   os << '\n';
-  imu::InverseIns inv({}, samples.front().pva);
+  nav::InverseIns inv({}, samples.front().pva);
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const earth::Pva& p = samples[k].pva;
     const att::Euler321 e = att::euler_from_quat(p.q_b_n);

@@ -1,8 +1,8 @@
-#include "imu/inverse_ins.hpp"
+#include "nav/inverse_ins.hpp"
 
 #include "core/attitude.hpp"
 
-namespace navmc::imu {
+namespace navmc::nav {
 
 namespace {
 
@@ -14,16 +14,16 @@ Vec3 solve_i_plus_skew(const Vec3& c, const Vec3& b) {
 
 }  // namespace
 
-InverseIns::InverseIns(const nav::StrapdownConfig& cfg, const earth::Pva& initial)
-    : coning_sculling_(cfg.coning_sculling), mirror_(nav::make_strapdown_state(initial)) {}
+InverseIns::InverseIns(const StrapdownConfig& cfg, const earth::Pva& initial)
+    : coning_sculling_(cfg.coning_sculling), mirror_(make_strapdown_state(initial)) {}
 
-nav::ImuIncrement InverseIns::step(const earth::Pva& next_in, double dt) {
+ImuIncrement InverseIns::step(const earth::Pva& next_in, double dt) {
   earth::Pva next = next_in;
   next.q_b_n.normalize();
-  const nav::StrapdownState& s = mirror_;
-  const nav::ImuIncrement& prev = s.prev_increment;
-  const nav::EpochTerms e1 = nav::epoch_terms(next);
-  nav::ImuIncrement inc;
+  const StrapdownState& s = mirror_;
+  const ImuIncrement& prev = s.prev_increment;
+  const EpochTerms e1 = epoch_terms(next);
+  ImuIncrement inc;
 
   // Attitude: exp(φ) = q(k)^-1 ⊗ exp(ζ) ⊗ q(k+1).
   const Vec3 zeta = 0.5 * (s.now.omega_in_n + e1.omega_in_n) * dt;
@@ -35,8 +35,8 @@ nav::ImuIncrement InverseIns::step(const earth::Pva& next_in, double dt) {
   }
 
   // Velocity: Δv_sf_n, back to b(k), then undo rotation compensation and sculling.
-  const Vec3 zeta_v = nav::detail::velocity_frame_rotation(s, dt);
-  const Vec3 dv_sf_n = next.v_eb_n - s.pva.v_eb_n - nav::detail::gravity_coriolis_mid(s) * dt;
+  const Vec3 zeta_v = detail::velocity_frame_rotation(s, dt);
+  const Vec3 dv_sf_n = next.v_eb_n - s.pva.v_eb_n - detail::gravity_coriolis_mid(s) * dt;
   const Vec3 dv_sf_n0 = solve_i_plus_skew(-0.5 * zeta_v, dv_sf_n);
   Vec3 rhs = s.pva.q_b_n.conjugate() * dv_sf_n0;
   Vec3 c = 0.5 * inc.dtheta_ib_b;
@@ -46,13 +46,13 @@ nav::ImuIncrement InverseIns::step(const earth::Pva& next_in, double dt) {
   }
   inc.dv_ib_b = solve_i_plus_skew(c, rhs);
 
-  nav::advance_history(mirror_, next, e1, inc);
+  advance_history(mirror_, next, e1, inc);
   return inc;
 }
 
-std::vector<nav::ImuIncrement> inverse_ins(const nav::StrapdownConfig& cfg,
+std::vector<ImuIncrement> inverse_ins(const StrapdownConfig& cfg,
                                            const std::vector<earth::Pva>& truth, double dt) {
-  std::vector<nav::ImuIncrement> out;
+  std::vector<ImuIncrement> out;
   if (truth.size() < 2) return out;
   out.reserve(truth.size() - 1);
   InverseIns inv(cfg, truth.front());
@@ -60,4 +60,4 @@ std::vector<nav::ImuIncrement> inverse_ins(const nav::StrapdownConfig& cfg,
   return out;
 }
 
-}  // namespace navmc::imu
+}  // namespace navmc::nav

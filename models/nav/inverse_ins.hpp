@@ -31,24 +31,24 @@
 #include "earth/pva.hpp"
 #include "nav/strapdown.hpp"
 
-namespace navmc::imu {
+namespace navmc::nav {
 
 class InverseIns {
  public:
   /// `cfg` must match the forward mechanization's (coning/sculling on or off); the
   /// vertical-channel option is not inverted (truth has no reference-height loop).
-  InverseIns(const nav::StrapdownConfig& cfg, const earth::Pva& initial);
+  InverseIns(const StrapdownConfig& cfg, const earth::Pva& initial);
 
   /// The increments over [k, k+1] given the true PVA at k+1; advances to k+1.
-  nav::ImuIncrement step(const earth::Pva& next, double dt);
+  ImuIncrement step(const earth::Pva& next, double dt);
 
  private:
   bool coning_sculling_;
-  nav::StrapdownState mirror_;  ///< the forward algorithm's state, carried on the truth
+  StrapdownState mirror_;  ///< the forward algorithm's state, carried on the truth
 };
 
 /// Convenience: increments for a whole sampled trajectory (size N-1 for N samples).
-std::vector<nav::ImuIncrement> inverse_ins(const nav::StrapdownConfig& cfg,
+std::vector<ImuIncrement> inverse_ins(const StrapdownConfig& cfg,
                                            const std::vector<earth::Pva>& truth, double dt);
 
-}  // namespace navmc::imu
+}  // namespace navmc::nav
