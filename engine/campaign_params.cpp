@@ -376,7 +376,7 @@ void add_filter_params(std::vector<Param>& v) {
       return p;
     };
     // The estimator (nav/estimators.hpp) and the unscented filter's sigma-point spread
-    // (nav/unscented.hpp; its rules for the n = nav::kNumStates states of these filters).
+    // (nav/unscented.hpp; its rules for the n states of these filters' layout, ins_error_layout()).
     Param type = entry(at + "type", ParamKind::preset, kNoUnit, Range::any(), "ekf: extended, ukf: unscented");
     type.side = Side::filter;
     type.options = estimator_type_names();
@@ -390,14 +390,14 @@ void add_filter_params(std::vector<Param>& v) {
       Param p = entry(at + key, ParamKind::number, kOne, std::move(range), std::move(comment));
       p.side = Side::filter;
       p.number = [m, field](RunSetup& s, SensorSpec&) -> double& { return (s.*m).unscented.*field; };
-      p.validate = [m, at](RunSetup& s, SensorSpec&) { (s.*m).unscented.validate(nav::kNumStates, at + "ukf"); };
+      p.validate = [m, at](RunSetup& s, SensorSpec&) { (s.*m).unscented.validate(ins_error_layout().dim(), at + "ukf"); };
       return p;
     };
     v.push_back(sigma_point("ukf_alpha", Range::open_closed(0.0, 1.0), &nav::UnscentedParams::alpha,
                             "1, sigma-point spread (ukf only)"));
     v.push_back(sigma_point("ukf_beta", Range::non_negative(), &nav::UnscentedParams::beta,
                             "1, prior distribution (2: Gaussian; ukf only)"));
-    v.push_back(sigma_point("ukf_kappa", Range::greater_than(-static_cast<double>(nav::kNumStates)),
+    v.push_back(sigma_point("ukf_kappa", Range::greater_than(-static_cast<double>(ins_error_layout().dim())),
                             &nav::UnscentedParams::kappa, "1, secondary scaling, n + kappa > 0 (ukf only)"));
     Param rate = number("covariance_rate_hz", kHertz, Range::positive(), &FilterSpec::covariance_rate_hz, "Hz");
     rate.is_rate = true;

@@ -31,11 +31,14 @@ import h5py
 import numpy as np
 
 FORMAT = "navmc-results 1"
-BLOCKS = ("pos", "vel", "att", "b_a", "b_g", "s_a", "s_g")
-BLOCK_UNITS = {"pos": "m", "vel": "m/s", "att": "rad", "b_a": "m/s2", "b_g": "rad/s", "s_a": "1", "s_g": "1"}
-FILTER_TYPES = {
-    "radar": ("egi_position", "egi_velocity", "egi_attitude"),
-    "egi": ("gnss_position", "gnss_velocity"),
+# Every filter's columns follow its /layout/<filter> (blocks, sizes, units, measurement types);
+# nothing below assumes a state count. What results/README.md documents of today's filters
+# (the 21-state inertial error layout, 3 components per measurement type) is checked against it.
+INS_BLOCKS = (("pos", 3, "m"), ("vel", 3, "m/s"), ("att", 3, "rad"), ("b_a", 3, "m/s2"), ("b_g", 3, "rad/s"),
+              ("s_a", 3, "1"), ("s_g", 3, "1"))
+DOCUMENTED = {
+    "radar": (INS_BLOCKS, (("egi_position", 3, "m"), ("egi_velocity", 3, "m/s"), ("egi_attitude", 3, "rad"))),
+    "egi": (INS_BLOCKS, (("gnss_position", 3, "m"), ("gnss_velocity", 3, "m/s"))),
 }
 STATUSES = ("running", "interrupted", "complete", "rerun")
 STR, U64, I64, F64 = "str", "u64", "i64", "f64"
@@ -290,7 +293,7 @@ class Checker:
             self.members("runs/flight", ("max_lateral_miss_m", "max_vertical_miss_m", "waypoints_passed",
                                          "route_complete", "saturated_steps", "trim_residual"))
         self.members("runs", ("index", "status", "reason", "end_time_s", "params", "egi_output", "gnss", "flight")
-                     + tuple(FILTER_TYPES))
+                     + tuple(self.layout))
         self.members("timing", ("wall_time_s",))
         return status, rows
 
@@ -321,16 +324,50 @@ class Checker:
 
         g.visititems(visit)
 
-    def filters(self):
-        names = []
-        for top in ("runs", "timeseries", "stats"):
-            g = self.f.get(top)
-            if isinstance(g, h5py.Group):
-                names += [k for k in g.keys() if k in FILTER_TYPES and isinstance(g[k], h5py.Group)]
-        found = sorted(set(names), key=list(FILTER_TYPES).index)
-        if "radar" not in found:
-            self.bad("no radar filter group under /runs, /timeseries or /stats")
-        return found or ["radar"]
+    def layouts(self):
+        """Reads /layout: {filter: {"states", "blocks": [(name, size, unit)], "types": [(name, dim, unit)]}},
+        in the order a run runs the filters."""
+        g = self.f.get("layout")
+        if not isinstance(g, h5py.Group):
+            self.bad("/layout: missing (every filter's columns follow it)")
+            return {}
+        order = self.attr(g, "filters", STR, "/layout")
+        names = order.split() if order else []
+        if sorted(names) != sorted(k for k in g.keys() if isinstance(g[k], h5py.Group)):
+            self.bad(f"/layout: attribute filters '{order}' does not list its groups {sorted(g.keys())}")
+        out = {}
+        for flt in names:
+            lg = g.get(flt)
+            if not isinstance(lg, h5py.Group):
+                continue
+            read = lambda k: lg[k][()] if isinstance(lg.get(k), h5py.Dataset) else None
+            text = lambda v: [x.decode() if isinstance(x, bytes) else str(x) for x in v]
+            blk, off, size, unit = read("block"), read("block_offset"), read("block_size"), read("block_unit")
+            mt, md, mu = read("measurement_type"), read("measurement_dim"), read("measurement_unit")
+            states = self.attr(lg, "states", I64, f"/layout/{flt}")
+            self.attr(lg, "aiding_period_s", F64, f"/layout/{flt}")
+            if any(v is None for v in (blk, off, size, unit, mt, md, mu)) or states is None:
+                self.bad(f"/layout/{flt}: incomplete (block, block_offset, block_size, block_unit, "
+                         "measurement_type, measurement_dim, measurement_unit, attribute states)")
+                continue
+            blocks = list(zip(text(blk), (int(x) for x in size), text(unit)))
+            types = list(zip(text(mt), (int(x) for x in md), text(mu)))
+            expect = 0
+            for (name, sz, _), o in zip(blocks, off):
+                if int(o) != expect or sz < 1:
+                    self.bad(f"/layout/{flt}: block {name} at offset {int(o)} size {sz}: blocks not contiguous from 0")
+                expect = int(o) + sz
+            if expect != states:
+                self.bad(f"/layout/{flt}: blocks cover {expect} states, attribute states is {states}")
+            if any(d < 1 for _, d, _ in types):
+                self.bad(f"/layout/{flt}: a measurement type of dimension < 1")
+            doc = DOCUMENTED.get(flt)
+            if doc is not None and (tuple(blocks) != doc[0] or tuple(types) != doc[1]):
+                self.bad(f"/layout/{flt}: {blocks} / {types} differs from results/README.md's {doc}")
+            out[flt] = {"states": states, "blocks": blocks, "types": types}
+        if "radar" not in out:
+            self.bad("/layout: no radar filter")
+        return out
 
     def run_metrics(self, flt, n, lenient):
         r = f"runs/{flt}/"
@@ -345,20 +382,22 @@ class Checker:
             return d
 
         col(r + "nees_mean", "<f8", units="1")
-        for b in BLOCKS:
+        for b, _, unit in self.layout[flt]["blocks"]:
             col(r + f"nees_block_mean/{b}", "<f8", units="1")
             for what in ("rms", "final", "max"):
-                col(r + f"{what}/{b}", "<f8", units=BLOCK_UNITS[b])
-        for t in FILTER_TYPES[flt]:
+                col(r + f"{what}/{b}", "<f8", units=unit)
+        for t, _, _ in self.layout[flt]["types"]:
             col(r + f"nis_mean/{t}", "<f8", units="1")
             cnt = col(r + f"nis_count/{t}", "<i8", units="1")
             if cnt is not None and np.any(cnt < 0):
                 self.bad(f"/{r}nis_count/{t}: negative counts")
-        for blk in ("s_a", "s_g"):
+        for blk, size, _ in self.layout[flt]["blocks"]:
+            if blk not in ("s_a", "s_g"):  # the blocks whose convergence a campaign measures
+                continue
             c = r + f"convergence/{blk}/"
             for how in ("covariance", "error"):
-                t = col(c + f"by_{how}_s", "<f8", (3,), "s")
-                flag = col(c + f"converged_by_{how}", "u1", (3,), "1")
+                t = col(c + f"by_{how}_s", "<f8", (size,), "s")
+                flag = col(c + f"converged_by_{how}", "u1", (size,), "1")
                 if flag is not None:
                     fl = flag[:n] if n is not None else flag
                     if np.any((fl != 0) & (fl != 1)):
@@ -393,14 +432,14 @@ class Checker:
                 self.bad(f"/{s}run: not 0, 1, … {R - 1} in a record-series file")
             if index is not None and not np.all(np.isin(run, index)):
                 self.bad(f"/{s}run: run indices not in /runs/index")
-        for b in BLOCKS:
-            self.dataset(s + f"error/{b}", "<f8", (R, T, 3), BLOCK_UNITS[b], appendable=True)
-            sig = self.dataset(s + f"sigma/{b}", "<f8", (R, T, 3), BLOCK_UNITS[b], appendable=True)
+        for b, size, unit in self.layout[flt]["blocks"]:
+            self.dataset(s + f"error/{b}", "<f8", (R, T, size), unit, appendable=True)
+            sig = self.dataset(s + f"sigma/{b}", "<f8", (R, T, size), unit, appendable=True)
             if sig is not None and np.any(sig[np.isfinite(sig)] < 0):
                 self.bad(f"/{s}sigma/{b}: negative σ")
             self.dataset(s + f"nees_block/{b}", "<f8", (R, T), "1", appendable=True)
         self.dataset(s + "nees", "<f8", (R, T), "1", appendable=True)
-        for ty in FILTER_TYPES[flt]:
+        for ty, _, _ in self.layout[flt]["types"]:
             self.dataset(s + f"nis/{ty}", "<f8", (R, T), "1", appendable=True)
         self.members(s.rstrip("/"), ("t_s", "run", "error", "sigma", "nees_block", "nees", "nis"))
         return R, T, t
@@ -485,15 +524,16 @@ class Checker:
             runs = self.dataset(s + "/runs", "<i8", (E,), "1")
             if runs is not None and counts["ok"] is not None and (np.any(runs < 0) or np.any(runs > counts["ok"])):
                 self.bad(f"/{s}/runs: outside [0, runs_ok]")
-            self.chi2(s + "/anees", E, 21, prob, counts["ok"])
-            for b in BLOCKS:
-                self.chi2(s + f"/anees_block/{b}", E, 3, prob, counts["ok"])
-            for ty in FILTER_TYPES[flt]:
-                self.chi2(s + f"/anis/{ty}", E, 3, prob, counts["ok"])
-            for b in BLOCKS:
-                rms = self.dataset(s + f"/rms/{b}", "<f8", (E, 3), BLOCK_UNITS[b])
-                self.dataset(s + f"/mean_error/{b}", "<f8", (E, 3), BLOCK_UNITS[b])
-                m3 = self.dataset(s + f"/mean_3sigma/{b}", "<f8", (E, 3), BLOCK_UNITS[b])
+            L = self.layout[flt]
+            self.chi2(s + "/anees", E, L["states"], prob, counts["ok"])
+            for b, size, _ in L["blocks"]:
+                self.chi2(s + f"/anees_block/{b}", E, size, prob, counts["ok"])
+            for ty, dim, _ in L["types"]:
+                self.chi2(s + f"/anis/{ty}", E, dim, prob, counts["ok"])
+            for b, size, unit in L["blocks"]:
+                rms = self.dataset(s + f"/rms/{b}", "<f8", (E, size), unit)
+                self.dataset(s + f"/mean_error/{b}", "<f8", (E, size), unit)
+                m3 = self.dataset(s + f"/mean_3sigma/{b}", "<f8", (E, size), unit)
                 for name, x in (("rms", rms), ("mean_3sigma", m3)):
                     if x is not None and np.any(x[np.isfinite(x)] < 0):
                         self.bad(f"/{s}/{name}/{b}: negative values")
@@ -551,11 +591,12 @@ class Checker:
     def run(self):
         a = self.root()
         n, lenient = self.row_count(a)
+        self.layout = self.layouts()
         status, rows = self.runs(a, n, lenient)
         index = self.f["runs/index"][()] if isinstance(self.f.get("runs/index"), h5py.Dataset) else None
         if index is not None and n is not None:
             index = index[:n]
-        flts = self.filters()
+        flts = list(self.layout)
         mode = self.campaign_egi_mode(a)
         if mode is not None and ("egi" in flts) != (mode == "loosely_coupled"):
             self.notes.append(f"EGI mode from the campaign text looks like '{mode}' but the egi filter group is "
@@ -578,7 +619,7 @@ class Checker:
         self.checkpoint(a, status, kept)
         for top in ("runs", "timing", "timeseries", "stats"):
             self.units_everywhere(top)
-        self.members("/", ("runs", "timing", "timeseries", "stats", "checkpoint"))
+        self.members("/", ("runs", "timing", "timeseries", "stats", "checkpoint", "layout"))
         summary = {
             "status": a["status"], "series": a["series"], "runs": n, "filters": flts,
             "kept": kept, "epochs": {f: (None if t is None else len(t)) for f, t in series.items()},
