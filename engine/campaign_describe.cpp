@@ -38,6 +38,15 @@ void describe_section(std::ostringstream& os, const std::string& section, RunSet
   }
 }
 
+/// The keys of a section outside a RunSetup, from the table.
+void describe_campaign_section(std::ostringstream& os, const std::string& section, const Campaign& c) {
+  for (const Param& p : params()) {
+    if (p.section() == section && p.campaign_level()) {
+      line(os, p.key(), campaign_value_text(p, c), campaign_param_comment(p, c));
+    }
+  }
+}
+
 /// The kinematic truth's start and legs.
 void describe_kinematic(std::ostringstream& os, RunSetup& setup) {
   const ScenarioSpec& sc = setup.scenario;
@@ -187,12 +196,7 @@ std::string describe(const Campaign& c) {
   os << "# resolved values in SI units (the unit follows each value); dispersion parameters in the file's units\n";
 
   os << "\n[campaign]\n";
-  line(os, "name", quoted(c.name));
-  line(os, "runs", std::to_string(c.runs));
-  line(os, "seed", std::to_string(c.seed));
-  line(os, "sampling", quoted(name_of(kSamplingNames, c.sampling)));
-  line(os, "grid_repeats", std::to_string(c.grid_repeats),
-       c.sampling == SamplingMethod::grid ? "" : "unused (not grid)");
+  describe_campaign_section(os, "campaign", c);
 
   // The table's accessors serve the reader too; the description reads through them on a copy.
   RunSetup nominal = c.nominal;
@@ -224,16 +228,11 @@ std::string describe(const Campaign& c) {
   }
 
   os << "\n[record]\n";
-  line(os, "timeseries_rate_hz", num(c.record.timeseries_rate_hz), "Hz");
-  line(os, "full_timeseries_runs", std::to_string(c.record.full_timeseries_runs),
-       "the first " + std::to_string(std::min<std::uint64_t>(c.record.full_timeseries_runs, c.runs)) +
-           " run(s) keep their time series");
-
+  describe_campaign_section(os, "record", c);
   os << "\n[analysis]\n";
-  line(os, "scale_factor_converged", "{ accel = " + num(c.analysis.sf_threshold_accel) + ", gyro = " +
-                                         num(c.analysis.sf_threshold_gyro) + " }",
-       "1 (" + note(c.analysis.sf_threshold_accel / kPpm) + ", " + note(c.analysis.sf_threshold_gyro / kPpm) + " ppm)");
-  line(os, "chi2_probability", num(c.analysis.chi2_probability), "two-sided");
+  describe_campaign_section(os, "analysis", c);
+  os << "\n[analysis.scale_factor_converged]  # SI (the file's scale_factor_converged_ppm)\n";
+  describe_campaign_section(os, "analysis.scale_factor_converged_ppm", c);
 
   os << "\n[dispersions]  # " << c.dispersions.size() << ", sampled by "
      << name_of(kSamplingNames, c.sampling) << "\n";

@@ -444,6 +444,83 @@ std::vector<std::string> preset_names() {
   return names;
 }
 
+namespace {
+
+/// The sections outside a RunSetup: the campaign itself, what is recorded, the statistics.
+void add_campaign_params(std::vector<Param>& v) {
+  const Unit ppm{"1e-6", "ppm", "1", kPpm, "", ""};
+  const auto fixed = [](Param p) {
+    p.dispersible = false;
+    return p;
+  };
+
+  Param name = fixed(entry("campaign.name", ParamKind::string, kNoUnit, Range::any(), "recorded in the results"));
+  name.required = true;
+  name.get_campaign_text = [](const Campaign& c) { return c.name; };
+  name.set_campaign_text = [](Campaign& c, const std::string& x) { c.name = x; };
+  name.campaign_rule = [](const Campaign& c) { return c.name.empty() ? std::string("must not be empty") : std::string(); };
+  v.push_back(std::move(name));
+
+  // Run indices are 40-bit (navmc run --runs has the same limit).
+  Param runs = fixed(entry("campaign.runs", ParamKind::integer, kOne, Range::in_range(1.0, 1099511627776.0), ""));
+  runs.required = true;
+  runs.get_campaign_integer = [](const Campaign& c) { return static_cast<std::int64_t>(c.runs); };
+  runs.set_campaign_integer = [](Campaign& c, std::int64_t x) { c.runs = static_cast<std::uint64_t>(x); };
+  v.push_back(std::move(runs));
+
+  Param seed = fixed(entry("campaign.seed", ParamKind::integer, kOne, Range::non_negative(),
+                           "run r's streams are keyed by (seed, r, source)"));
+  seed.required = true;
+  seed.get_campaign_integer = [](const Campaign& c) { return static_cast<std::int64_t>(c.seed); };
+  seed.set_campaign_integer = [](Campaign& c, std::int64_t x) { c.seed = static_cast<std::uint64_t>(x); };
+  v.push_back(std::move(seed));
+
+  Param sampling = fixed(entry("campaign.sampling", ParamKind::preset, kNoUnit, Range::any(), ""));
+  sampling.options = kSamplingNames;
+  sampling.get_campaign_text = [](const Campaign& c) { return name_of(kSamplingNames, c.sampling); };
+  sampling.set_campaign_text = [](Campaign& c, const std::string& x) {
+    c.sampling = enum_of<SamplingMethod>(kSamplingNames, x);
+  };
+  v.push_back(std::move(sampling));
+
+  Param repeats = fixed(entry("campaign.grid_repeats", ParamKind::integer, kOne, Range::in_range(1.0, 2147483647.0),
+                              "runs per grid combination (grid only)"));
+  repeats.get_campaign_integer = [](const Campaign& c) { return static_cast<std::int64_t>(c.grid_repeats); };
+  repeats.set_campaign_integer = [](Campaign& c, std::int64_t x) { c.grid_repeats = static_cast<int>(x); };
+  repeats.campaign_comment = [](const Campaign& c) {
+    return c.sampling == SamplingMethod::grid ? std::string() : std::string("unused (not grid)");
+  };
+  v.push_back(std::move(repeats));
+
+  Param rate = fixed(entry("record.timeseries_rate_hz", ParamKind::number, kHertz, Range::positive(), "Hz"));
+  rate.is_rate = true;
+  rate.campaign_number = [](Campaign& c) -> double& { return c.record.timeseries_rate_hz; };
+  v.push_back(std::move(rate));
+
+  Param full = fixed(entry("record.full_timeseries_runs", ParamKind::integer, kOne, Range::non_negative(), ""));
+  full.get_campaign_integer = [](const Campaign& c) { return c.record.full_timeseries_runs; };
+  full.set_campaign_integer = [](Campaign& c, std::int64_t x) { c.record.full_timeseries_runs = x; };
+  full.campaign_comment = [](const Campaign& c) {
+    const auto kept = std::min<std::uint64_t>(static_cast<std::uint64_t>(c.record.full_timeseries_runs), c.runs);
+    return "the first " + std::to_string(kept) + " run(s) keep their time series";
+  };
+  v.push_back(std::move(full));
+
+  Param chi2 = fixed(entry("analysis.chi2_probability", ParamKind::number, kOne, Range::open(0.0, 1.0),
+                           "two-sided, of the ANEES/ANIS bounds"));
+  chi2.campaign_number = [](Campaign& c) -> double& { return c.analysis.chi2_probability; };
+  v.push_back(std::move(chi2));
+  for (const auto& [key, field] : {std::pair{"accel", &AnalysisSpec::sf_threshold_accel},
+                                   std::pair{"gyro", &AnalysisSpec::sf_threshold_gyro}}) {
+    Param t = fixed(entry(std::string("analysis.scale_factor_converged_ppm.") + key, ParamKind::number, ppm,
+                          Range::positive(), "1 ({file}), the scale-factor convergence threshold"));
+    t.campaign_number = [f = field](Campaign& c) -> double& { return c.analysis.*f; };
+    v.push_back(std::move(t));
+  }
+}
+
+}  // namespace
+
 std::string Param::si_key() const {
   const std::string k = key();
   if (unit.file_suffix.empty() || !k.ends_with(unit.file_suffix)) return k;
@@ -456,6 +533,7 @@ const std::vector<Param>& params() {
     add_sensor_params(v);
     add_scenario_params(v);
     add_filter_params(v);
+    add_campaign_params(v);
     return v;
   }();
   return kParams;
@@ -501,6 +579,8 @@ void read_param(Section& s, const Param& p, RunSetup& setup, SensorSpec& sensors
       field = s.r.boolean(key, field);
       break;
     }
+    case ParamKind::string:
+      throw std::logic_error("read_param: " + p.path + ": a string key is campaign-level");
     case ParamKind::time:
       if (const toml::node* n = s.node(key)) {
         s.mark(key);
@@ -515,7 +595,58 @@ void read_param(Section& s, const Param& p, RunSetup& setup, SensorSpec& sensors
 
 void read_section(Section& s, const std::string& section, RunSetup& setup, SensorSpec& sensors, TruthSource truth) {
   for (const Param& p : params()) {
-    if (p.section() == section && p.applies_to(truth)) read_param(s, p, setup, sensors);
+    if (p.section() == section && p.applies_to(truth) && !p.campaign_level()) read_param(s, p, setup, sensors);
+  }
+}
+
+void read_campaign_section(Section& s, const std::string& section, Campaign& c) {
+  for (const Param& p : params()) {
+    if (p.section() != section || !p.campaign_level()) continue;
+    const std::string key = p.key();
+    switch (p.kind) {
+      case ParamKind::number: {
+        double& field = p.campaign_number(c);
+        field = (p.required ? s.r.number(key, p.range) : s.r.number(key, field / p.unit.to_si, p.range)) * p.unit.to_si;
+        if (p.is_rate) (void)rate_period(s, key, field);
+        break;
+      }
+      case ParamKind::integer:
+        p.set_campaign_integer(c, p.required ? s.r.integer(key, p.range)
+                                             : s.r.integer(key, p.get_campaign_integer(c), p.range));
+        break;
+      case ParamKind::string:
+        p.set_campaign_text(c, p.required ? s.r.string(key) : s.r.string(key, p.get_campaign_text(c)));
+        break;
+      case ParamKind::preset:
+        p.set_campaign_text(c, p.required ? s.r.choice(key, p.options)
+                                          : s.r.choice(key, p.options, p.get_campaign_text(c)));
+        break;
+      default:
+        throw std::logic_error("read_campaign_section: " + p.path + ": no campaign-level reading of this kind");
+    }
+    if (p.campaign_rule) {
+      if (const std::string rule = p.campaign_rule(c); !rule.empty()) s.fail(key, rule);
+    }
+  }
+}
+
+std::string campaign_param_comment(const Param& p, const Campaign& c) {
+  if (p.campaign_comment) return p.campaign_comment(c);
+  std::string text = p.comment;
+  if (const std::size_t at = text.find("{file}"); at != std::string::npos) {
+    const double x = p.campaign_number(const_cast<Campaign&>(c)) / p.unit.to_si;  // the accessor only reads here
+    text.replace(at, 6, note(x) + " " + p.unit.short_name);
+  }
+  return text;
+}
+
+std::string campaign_value_text(const Param& p, const Campaign& c) {
+  switch (p.kind) {
+    case ParamKind::number: return num(p.campaign_number(const_cast<Campaign&>(c)));  // the accessor only reads here
+    case ParamKind::integer: return std::to_string(p.get_campaign_integer(c));
+    case ParamKind::string:
+    case ParamKind::preset: return quoted(p.get_campaign_text(c));
+    default: return {};
   }
 }
 
@@ -542,6 +673,7 @@ std::string param_value_text(const Param& p, RunSetup& setup, SensorSpec& sensor
     case ParamKind::preset: return quoted(p.get_preset(setup, sensors));
     case ParamKind::flag: return bool_text(p.flag(setup, sensors));
     case ParamKind::time: return format_epoch_utc(p.time(setup, sensors));
+    case ParamKind::string: return {};
   }
   return {};
 }
@@ -592,7 +724,8 @@ void apply_one(RunSetup& s, const Param& p, Prefix prefix, const SampledValue& v
       case ParamKind::preset: p.set_preset(s, sn, v.label); break;
       case ParamKind::time: p.time(s, sn) = v.time_ns; break;
       case ParamKind::integer:
-      case ParamKind::flag: break;  // never dispersible
+      case ParamKind::flag:
+      case ParamKind::string: break;  // never dispersible
     }
     if (p.validate) p.validate(s, sn);
   };

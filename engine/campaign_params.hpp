@@ -8,9 +8,11 @@
 /// the dispersion targets and apply_sample (campaign_params.cpp) all iterate it, and
 /// tests/engine/campaign_readme_test.cpp checks campaigns/README.md's key tables against it.
 ///
+/// The keys of the sections outside a RunSetup ([campaign], [record], [analysis]) are in the
+/// same table and reach the Campaign instead (campaign_level()); they are never dispersible.
 /// Keys that are not one field (the truth source and the route, which decide what the other
-/// keys mean, the legs and waypoint arrays, the satellite files) and the sections outside a
-/// RunSetup (campaign, record, analysis) keep their own reading code.
+/// keys mean, the legs and waypoint arrays, the satellite files, the dispersions) keep their
+/// own reading code.
 
 #include <cstdint>
 #include <functional>
@@ -43,7 +45,7 @@ enum class Side {
   sensors,  ///< sensors.*: both, or one with a truth./filter. prefix
 };
 
-enum class ParamKind { number, integer, vec3, preset, flag, time };
+enum class ParamKind { number, integer, vec3, preset, flag, time, string };
 
 /// One key of the file.
 struct Param {
@@ -79,6 +81,19 @@ struct Param {
   /// The model's own validation after a dispersion set the value; throws ConfigError.
   std::function<void(RunSetup&, SensorSpec&)> validate;
 
+  // Keys outside a RunSetup ([campaign], [record], [analysis]) reach the Campaign instead.
+  bool required = false;  ///< the file must give it (no default)
+  std::function<double&(Campaign&)> campaign_number;
+  std::function<std::int64_t(const Campaign&)> get_campaign_integer;
+  std::function<void(Campaign&, std::int64_t)> set_campaign_integer;
+  std::function<std::string(const Campaign&)> get_campaign_text;  ///< string and preset kinds
+  std::function<void(Campaign&, const std::string&)> set_campaign_text;
+  /// A rule of the value beyond its range (e.g. a name must not be empty): "" if it holds.
+  std::function<std::string(const Campaign&)> campaign_rule;
+  /// The description's comment computed from the campaign (replaces `comment`).
+  std::function<std::string(const Campaign&)> campaign_comment;
+  bool campaign_level() const { return campaign_number || get_campaign_integer || get_campaign_text; }
+
   std::string section() const { return path.substr(0, path.rfind('.')); }
   std::string key() const { return path.substr(path.rfind('.') + 1); }
   /// The key the description names the SI value by ("mask_deg" → "mask_rad").
@@ -98,6 +113,13 @@ const Param* find_param(std::string_view path);
 void read_param(Section& s, const Param& p, RunSetup& setup, SensorSpec& sensors);
 /// Every key of `section` that applies to `truth`, in table order.
 void read_section(Section& s, const std::string& section, RunSetup& setup, SensorSpec& sensors, TruthSource truth);
+
+/// Phase 1 of every key of a section outside a RunSetup ("campaign", "record", "analysis",
+/// "analysis.scale_factor_converged_ppm") into `c`, in table order.
+void read_campaign_section(Section& s, const std::string& section, Campaign& c);
+/// The description's value of such a key (SI) and its comment.
+std::string campaign_value_text(const Param& p, const Campaign& c);
+std::string campaign_param_comment(const Param& p, const Campaign& c);
 
 /// The description's value of a key (SI; presets quoted, epochs as RFC 3339) and its comment.
 /// They only read, through the same accessors the reader writes with (the description works

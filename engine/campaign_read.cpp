@@ -493,16 +493,7 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     Readers rd;
     rd.root = Section{TableReader(root, file)};
     rd.campaign = rd.root.sub("campaign", Presence::required);
-    Section& cs = rd.campaign;
-    c.name = cs.r.string("name");
-    if (c.name.empty()) cs.fail("name", "must not be empty");
-    c.runs = static_cast<std::uint64_t>(cs.r.integer("runs", Range::positive()));
-    c.seed = static_cast<std::uint64_t>(cs.r.integer("seed", Range::non_negative()));
-    const std::string sampling = cs.r.choice("sampling", kSamplingNames, "monte_carlo");
-    c.sampling = enum_of<SamplingMethod>(kSamplingNames, sampling);
-    const std::int64_t repeats = cs.r.integer("grid_repeats", 1, Range::positive());
-    if (repeats > std::numeric_limits<int>::max()) cs.fail("grid_repeats", "must be <= 2147483647");
-    c.grid_repeats = static_cast<int>(repeats);
+    read_campaign_section(rd.campaign, "campaign", c);
 
     rd.scenario = rd.root.sub("scenario");
     read_scenario(rd, c.nominal);
@@ -524,21 +515,11 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     read_section(rd.filters_egi, "filters.egi", c.nominal, c.nominal.truth, c.nominal.scenario.truth);
 
     rd.record = rd.root.sub("record");
-    c.record.timeseries_rate_hz =
-        rd.record.r.number("timeseries_rate_hz", c.record.timeseries_rate_hz, Range::positive());
-    (void)rate_period(rd.record, "timeseries_rate_hz", c.record.timeseries_rate_hz);
-    c.record.full_timeseries_runs =
-        rd.record.r.integer("full_timeseries_runs", c.record.full_timeseries_runs, Range::non_negative());
-
+    read_campaign_section(rd.record, "record", c);
     Section analysis = rd.root.sub("analysis");
+    read_campaign_section(analysis, "analysis", c);
     Section sf = analysis.sub("scale_factor_converged_ppm");
-    c.analysis.sf_threshold_accel =
-        sf.r.number("accel", c.analysis.sf_threshold_accel / kPpm, Range::positive()) * kPpm;
-    c.analysis.sf_threshold_gyro = sf.r.number("gyro", c.analysis.sf_threshold_gyro / kPpm, Range::positive()) * kPpm;
-    c.analysis.chi2_probability = analysis.r.number("chi2_probability", c.analysis.chi2_probability);
-    if (!(c.analysis.chi2_probability > 0.0 && c.analysis.chi2_probability < 1.0)) {
-      analysis.fail("chi2_probability", "must be in (0, 1) (got " + num(c.analysis.chi2_probability) + ")");
-    }
+    read_campaign_section(sf, "analysis.scale_factor_converged_ppm", c);
 
     rd.dispersions = rd.root.sub("dispersions");
     std::vector<ParsedDispersion> parsed;

@@ -136,6 +136,13 @@ Range Range::open_closed(double lo, double hi) {
   return r;
 }
 
+Range Range::open(double lo, double hi) {
+  Range r = in_range(lo, hi);
+  r.lo_open_ = r.hi_open_ = true;
+  r.rule_ = "must be in (" + number_text(lo) + ", " + number_text(hi) + ")";
+  return r;
+}
+
 Range Range::greater_than(double lo) {
   Range r;
   r.has_lo_ = true;

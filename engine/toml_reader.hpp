@@ -68,6 +68,7 @@ class Range {
   static Range half_open(double lo, double hi);  ///< [lo, hi)
   static Range open_closed(double lo, double hi);  ///< (lo, hi]
   static Range greater_than(double lo);            ///< > lo
+  static Range open(double lo, double hi);         ///< (lo, hi)
 
   bool contains(double v) const noexcept;
   const std::string& rule() const noexcept { return rule_; }  ///< e.g. "must be > 0"

@@ -131,6 +131,7 @@ std::string readme_type(const Param& p) {
     case ParamKind::preset: return "string";
     case ParamKind::flag: return "bool";
     case ParamKind::time: return "date-time";
+    case ParamKind::string: return "string";
   }
   return {};
 }
@@ -143,6 +144,7 @@ std::string kind_name(ParamKind k) {
     case ParamKind::preset: return "preset";
     case ParamKind::flag: return "flag";
     case ParamKind::time: return "time";
+    case ParamKind::string: return "string";
   }
   return {};
 }

@@ -779,7 +779,13 @@ TEST(CampaignOverrides, ErrorsNameTheOverride) {
             "must be one of:");
   expect_at(parse_error(text, {"campaign.runs=5", "sensors.radar_imu.lever_arm_m=[1, 2]"}), "--set[1]", 1, 31,
             "sensors.radar_imu.lever_arm_m", "must be an array of 3 numbers (got 2 elements)");
-  expect_at(parse_error(text, {"campaign.runs=0"}), "--set[0]", 1, 15, "campaign.runs", "must be > 0 (got 0)");
+  expect_at(parse_error(text, {"campaign.runs=0"}), "--set[0]", 1, 15, "campaign.runs", "must be in [1, 1099511627776] (got 0)");
+  // Run indices are 40-bit, as navmc run --runs: 2^63 − 1 is refused at the key.
+  expect_at(parse_error(text, {"campaign.runs=9223372036854775807"}), "--set[0]", 1, 15, "campaign.runs",
+            "must be in [1, 1099511627776]");
+  expect_at(parse_error(text, {"analysis.chi2_probability=1"}), "--set[0]", 1, 27, "analysis.chi2_probability",
+            "must be in (0, 1) (got 1)");
+  expect_at(parse_error(text, {"campaign.name=\"\""}), "--set[0]", 1, 15, "campaign.name", "must not be empty");
   // Rules checked after reading (here: the truth rate divides the covariance rate) too.
   expect_at(parse_error(text, {"filters.radar.covariance_rate_hz=40"}), "--set[0]", 1, 34,
             "filters.radar.covariance_rate_hz", "must divide truth_rate_hz");
