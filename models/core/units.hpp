@@ -10,6 +10,7 @@
 namespace navmc::units {
 
 inline constexpr double kDeg_rad = std::numbers::pi / 180.0;   ///< [rad] one degree
+inline constexpr double kRad_deg = 180.0 / std::numbers::pi;   ///< [deg] one radian (for output in degrees)
 inline constexpr double kFoot_m = 0.3048;                      ///< [m] one international foot (exact)
 inline constexpr double kKnot_mps = 1852.0 / 3600.0;           ///< [m/s] one knot (exact)
 inline constexpr double kHour_s = 3600.0;                      ///< [s] one hour

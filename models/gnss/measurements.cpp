@@ -101,7 +101,7 @@ double GnssErrorBudget::range_rate_sigma_mps() const {
 void GnssReceiverConfig::validate() const {
   require(std::isfinite(rate_hz) && rate_hz > 0.0, "rate_hz", rate_hz, "must be finite and > 0");
   require(std::isfinite(mask_rad) && mask_rad >= 0.0 && mask_rad < 0.5 * std::numbers::pi, "mask_deg",
-          mask_rad * 180.0 / std::numbers::pi, "must be in [0, 90) degrees");
+          mask_rad * units::kRad_deg, "must be in [0, 90) degrees");
   errors.validate();
   clock.validate();
 }

@@ -45,6 +45,7 @@
 #include <string>
 
 #include "core/random.hpp"
+#include "core/units.hpp"
 #include "messages/messages.hpp"
 #include "gnss/atmosphere.hpp"
 #include "gnss/constellation.hpp"
@@ -89,7 +90,7 @@ struct GnssErrorBudget {
 
 struct GnssReceiverConfig {
   double rate_hz = 1.0;                ///< [Hz] measurement epochs per second
-  double mask_rad = 10.0 * std::numbers::pi / 180.0;  ///< [rad] elevation mask
+  double mask_rad = 10.0 * units::kDeg_rad;  ///< [rad] elevation mask
   bool ionosphere = true;              ///< the signal carries the Klobuchar delay
   bool troposphere = true;             ///< the signal carries the Saastamoinen/Niell delay
   GnssErrorBudget errors;

@@ -28,7 +28,7 @@
 namespace {
 
 using namespace navmc;
-constexpr double kRad2Deg = 180.0 / std::numbers::pi;
+
 
 aircraft::KinematicTrajectoryConfig preset(const std::string& name) {
   if (name == "paper_weave_north") return aircraft::paper_weave_north();
@@ -160,19 +160,19 @@ int run_demo(const DemoOptions& o) {
         "\"closure\": {\"final_pos_m\": %.17g, \"final_vel_mps\": %.17g, \"final_att_rad\": %.17g, "
         "\"max_pos_m\": %.17g, \"max_vel_mps\": %.17g, \"max_att_rad\": %.17g}}\n",
         o.preset.c_str(), o.rate_hz, to_seconds(traj.duration()), samples.size(), path_m, b.pos.h - a.pos.h,
-        min_hdg * kRad2Deg, max_hdg * kRad2Deg, max_bank * kRad2Deg, max_n, fin_pos, fin_vel, fin_att,
+        min_hdg * units::kRad_deg, max_hdg * units::kRad_deg, max_bank * units::kRad_deg, max_n, fin_pos, fin_vel, fin_att,
         max_pos, max_vel, max_att);
     return 0;
   }
   std::printf("navmc %s (%s) — demo: one run of truth -> inverse INS -> strapdown\n", kVersion, kBuildId);
   std::printf("  flight       %s: %.1f s at %.0f Hz (%zu samples)\n", o.preset.c_str(),
               to_seconds(traj.duration()), o.rate_hz, samples.size());
-  std::printf("  start        lat %.6f deg  lon %.6f deg  h %.1f m  speed %.1f m/s\n", a.pos.lat * kRad2Deg,
-              a.pos.lon * kRad2Deg, a.pos.h, a.v_eb_n.norm());
-  std::printf("  end          lat %.6f deg  lon %.6f deg  h %.1f m  speed %.1f m/s\n", b.pos.lat * kRad2Deg,
-              b.pos.lon * kRad2Deg, b.pos.h, b.v_eb_n.norm());
+  std::printf("  start        lat %.6f deg  lon %.6f deg  h %.1f m  speed %.1f m/s\n", a.pos.lat * units::kRad_deg,
+              a.pos.lon * units::kRad_deg, a.pos.h, a.v_eb_n.norm());
+  std::printf("  end          lat %.6f deg  lon %.6f deg  h %.1f m  speed %.1f m/s\n", b.pos.lat * units::kRad_deg,
+              b.pos.lon * units::kRad_deg, b.pos.h, b.v_eb_n.norm());
   std::printf("  path         %.1f m, climb %.1f m, track %.1f .. %.1f deg, max bank %.1f deg, max |f| %.2f g\n",
-              path_m, b.pos.h - a.pos.h, min_hdg * kRad2Deg, max_hdg * kRad2Deg, max_bank * kRad2Deg, max_n);
+              path_m, b.pos.h - a.pos.h, min_hdg * units::kRad_deg, max_hdg * units::kRad_deg, max_bank * units::kRad_deg, max_n);
   std::printf("  closure      final: pos %.3e m  vel %.3e m/s  att %.3e rad\n", fin_pos, fin_vel, fin_att);
   std::printf("               max:   pos %.3e m  vel %.3e m/s  att %.3e rad\n", max_pos, max_vel, max_att);
   if (paper) {
@@ -187,7 +187,7 @@ int run_demo(const DemoOptions& o) {
     const Eigen::Map<const Eigen::VectorXd> sg(pc.final_sigma.data(), static_cast<Eigen::Index>(pc.final_sigma.size()));
     std::printf("               final error (1 sigma): pos %.3f (%.3f) m, vel %.4f (%.4f) m/s, heading %.4f (%.4f) deg\n",
                 e.segment<3>(pc.pos).norm(), sg.segment<3>(pc.pos).norm(), e.segment<3>(pc.vel).norm(),
-                sg.segment<3>(pc.vel).norm(), e[pc.heading] * kRad2Deg, sg[pc.heading] * kRad2Deg);
+                sg.segment<3>(pc.vel).norm(), e[pc.heading] * units::kRad_deg, sg[pc.heading] * units::kRad_deg);
   }
   return 0;
 }
@@ -218,9 +218,9 @@ int run_trajectory(const TrajectoryOptions& o) {
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const earth::Pva& p = samples[k].pva;
     const att::Euler321 e = att::euler_from_quat(p.q_b_n);
-    os << to_seconds(samples[k].t) << ',' << p.pos.lat * kRad2Deg << ',' << p.pos.lon * kRad2Deg << ','
+    os << to_seconds(samples[k].t) << ',' << p.pos.lat * units::kRad_deg << ',' << p.pos.lon * units::kRad_deg << ','
        << p.pos.h << ',' << p.v_eb_n.x() << ',' << p.v_eb_n.y() << ',' << p.v_eb_n.z() << ','
-       << e.roll * kRad2Deg << ',' << e.pitch * kRad2Deg << ',' << e.yaw * kRad2Deg;
+       << e.roll * units::kRad_deg << ',' << e.pitch * units::kRad_deg << ',' << e.yaw * units::kRad_deg;
     if (o.imu) {
       // Row k carries the increments over [t_{k-1}, t_k] (none on the first row).
       if (k == 0) {

@@ -50,9 +50,9 @@ std::string json_string(const std::string& s) {
 namespace {
 
 // Display units of the Allan report (SI inside; GRADES.md §4 conversions).
-constexpr double kRad2Deg = 180.0 / std::numbers::pi;
-constexpr double kArwToDegPerRootHour = kRad2Deg * 60.0;   // rad/√s -> deg/√h
-constexpr double kRateToDegPerHour = kRad2Deg * 3600.0;    // rad/s -> deg/h
+
+constexpr double kArwToDegPerRootHour = units::kRad_deg * 60.0;   // rad/√s -> deg/√h
+constexpr double kRateToDegPerHour = units::kRad_deg * 3600.0;    // rad/s -> deg/h
 constexpr double kVrwToMpsPerRootHour = 60.0;              // m/s/√s -> m/s/√h
 constexpr double kAccelToMicroG = 1.0 / units::kMicroG_mps2;      // m/s² -> µg
 
