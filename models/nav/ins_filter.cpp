@@ -26,7 +26,9 @@ void InsFilter::propagate(const ImuIncrement& measured) {
   if (interval_.steps() >= imu_per_cov_) flush_covariance();
 }
 
-void InsFilter::flush_covariance() {
+// Flattened: the error dynamics, the noise density and the propagation inline into one loop nest
+// (as when this filter was the only caller of them), saving their 21 × 21 temporaries.
+[[gnu::flatten]] void InsFilter::flush_covariance() {
   if (interval_.steps() == 0) return;
   const DynamicsPoint x = interval_.point(x_);
   const double T = interval_.steps() * dt_;
