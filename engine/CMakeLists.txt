@@ -31,6 +31,7 @@ add_library(navmc_engine
   campaign_satellites.cpp
   campaign_spec.cpp
   dispersion.cpp
+  groups.cpp
   imu_allan.cpp
   pipeline.cpp
   navigator_factory.cpp

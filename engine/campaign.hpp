@@ -199,6 +199,10 @@ struct AnalysisSpec {
   double sf_threshold_accel = 100e-6;  ///< [-] scale-factor convergence threshold (file: ppm)
   double sf_threshold_gyro = 100e-6;   ///< [-]
   double chi2_probability = 0.95;      ///< two-sided probability of the ANEES/ANIS bounds
+  /// Dispersed targets (or `target[i]`, or "cell") whose groups of runs get their own
+  /// statistics (engine/groups.hpp); empty: none, or "cell" for a grid campaign.
+  std::vector<std::string> group_by;
+  int group_bins = 4;  ///< equal-probability bins of a continuous target in group_by
 };
 
 struct Campaign {

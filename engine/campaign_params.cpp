@@ -510,6 +510,19 @@ void add_campaign_params(std::vector<Param>& v) {
                            "two-sided, of the ANEES/ANIS bounds"));
   chi2.campaign_number = [](Campaign& c) -> double& { return c.analysis.chi2_probability; };
   v.push_back(std::move(chi2));
+  Param group_by = fixed(entry("analysis.group_by", ParamKind::strings, kNoUnit, Range::any(),
+                               "targets whose groups of runs get their own statistics"));
+  group_by.campaign_strings = [](Campaign& c) -> std::vector<std::string>& { return c.analysis.group_by; };
+  group_by.campaign_comment = [](const Campaign& c) {
+    return c.analysis.group_by.empty() && c.sampling == SamplingMethod::grid ? std::string("none given: by grid cell")
+                                                                              : std::string();
+  };
+  v.push_back(std::move(group_by));
+  Param bins = fixed(entry("analysis.group_bins", ParamKind::integer, kOne, Range::in_range(2.0, 100.0),
+                           "equal-probability bins of a continuous target in group_by"));
+  bins.get_campaign_integer = [](const Campaign& c) { return static_cast<std::int64_t>(c.analysis.group_bins); };
+  bins.set_campaign_integer = [](Campaign& c, std::int64_t x) { c.analysis.group_bins = static_cast<int>(x); };
+  v.push_back(std::move(bins));
   for (const auto& [key, field] : {std::pair{"accel", &AnalysisSpec::sf_threshold_accel},
                                    std::pair{"gyro", &AnalysisSpec::sf_threshold_gyro}}) {
     Param t = fixed(entry(std::string("analysis.scale_factor_converged_ppm.") + key, ParamKind::number, ppm,
@@ -580,6 +593,7 @@ void read_param(Section& s, const Param& p, RunSetup& setup, SensorSpec& sensors
       break;
     }
     case ParamKind::string:
+    case ParamKind::strings:
       throw std::logic_error("read_param: " + p.path + ": a string key is campaign-level");
     case ParamKind::time:
       if (const toml::node* n = s.node(key)) {
@@ -617,6 +631,7 @@ void read_campaign_section(Section& s, const std::string& section, Campaign& c) 
       case ParamKind::string:
         p.set_campaign_text(c, p.required ? s.r.string(key) : s.r.string(key, p.get_campaign_text(c)));
         break;
+      case ParamKind::strings: p.campaign_strings(c) = s.r.strings(key, p.campaign_strings(c)); break;
       case ParamKind::preset:
         p.set_campaign_text(c, p.required ? s.r.choice(key, p.options)
                                           : s.r.choice(key, p.options, p.get_campaign_text(c)));
@@ -646,6 +661,11 @@ std::string campaign_value_text(const Param& p, const Campaign& c) {
     case ParamKind::integer: return std::to_string(p.get_campaign_integer(c));
     case ParamKind::string:
     case ParamKind::preset: return quoted(p.get_campaign_text(c));
+    case ParamKind::strings: {
+      std::string out;
+      for (const std::string& x : p.campaign_strings(const_cast<Campaign&>(c))) out += (out.empty() ? "" : ", ") + quoted(x);
+      return "[" + out + "]";
+    }
     default: return {};
   }
 }
@@ -673,7 +693,8 @@ std::string param_value_text(const Param& p, RunSetup& setup, SensorSpec& sensor
     case ParamKind::preset: return quoted(p.get_preset(setup, sensors));
     case ParamKind::flag: return bool_text(p.flag(setup, sensors));
     case ParamKind::time: return format_epoch_utc(p.time(setup, sensors));
-    case ParamKind::string: return {};
+    case ParamKind::string:
+    case ParamKind::strings: return {};
   }
   return {};
 }
@@ -725,7 +746,8 @@ void apply_one(RunSetup& s, const Param& p, Prefix prefix, const SampledValue& v
       case ParamKind::time: p.time(s, sn) = v.time_ns; break;
       case ParamKind::integer:
       case ParamKind::flag:
-      case ParamKind::string: break;  // never dispersible
+      case ParamKind::string:
+      case ParamKind::strings: break;  // never dispersible
     }
     if (p.validate) p.validate(s, sn);
   };

@@ -45,7 +45,7 @@ enum class Side {
   sensors,  ///< sensors.*: both, or one with a truth./filter. prefix
 };
 
-enum class ParamKind { number, integer, vec3, preset, flag, time, string };
+enum class ParamKind { number, integer, vec3, preset, flag, time, string, strings };
 
 /// One key of the file.
 struct Param {
@@ -88,11 +88,12 @@ struct Param {
   std::function<void(Campaign&, std::int64_t)> set_campaign_integer;
   std::function<std::string(const Campaign&)> get_campaign_text;  ///< string and preset kinds
   std::function<void(Campaign&, const std::string&)> set_campaign_text;
+  std::function<std::vector<std::string>&(Campaign&)> campaign_strings;  ///< strings kind
   /// A rule of the value beyond its range (e.g. a name must not be empty): "" if it holds.
   std::function<std::string(const Campaign&)> campaign_rule;
   /// The description's comment computed from the campaign (replaces `comment`).
   std::function<std::string(const Campaign&)> campaign_comment;
-  bool campaign_level() const { return campaign_number || get_campaign_integer || get_campaign_text; }
+  bool campaign_level() const { return campaign_number || get_campaign_integer || get_campaign_text || campaign_strings; }
 
   std::string section() const { return path.substr(0, path.rfind('.')); }
   std::string key() const { return path.substr(path.rfind('.') + 1); }

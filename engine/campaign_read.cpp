@@ -15,6 +15,7 @@
 
 #include "engine/campaign_internal.hpp"
 #include "engine/campaign_params.hpp"
+#include "engine/groups.hpp"
 
 namespace navmc::engine {
 namespace campaign_detail {
@@ -538,6 +539,11 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     check_rates(rd, c);
     check_dispersions(rd, root, file, parsed, c);
     check_gnss_coverage(rd, c, parsed);
+    try {
+      (void)make_groupings(c);
+    } catch (const ConfigError& e) {
+      analysis.fail("group_by", e.value() + " " + e.rule());
+    }
   } catch (const CampaignError& e) {
     throw relocate(e, root);
   }

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "engine/io/hdf5.hpp"
+#include "engine/groups.hpp"
 #include "engine/navigator_factory.hpp"
 
 namespace navmc::engine {
@@ -119,6 +120,12 @@ class Columns {
 
 // ---- Per-filter layout --------------------------------------------------------------------------
 
+/// The campaign statistics of one set of runs (all of them, or one group) for one filter.
+struct FilterStats {
+  std::vector<analysis::EpochAccumulator> acc;  ///< [0] full NEES, [1..B] blocks, then one per type
+  std::unique_ptr<analysis::ErrorEnvelopeAccumulator> env;
+};
+
 struct FilterColumns {
   NavigatorPlan plan;          ///< name, layout, measurement types, aiding period
   std::int64_t epochs = 0;     ///< record epochs
@@ -140,13 +147,31 @@ struct FilterColumns {
   Column<double>* ts_nees = nullptr;
   std::vector<Column<double>*> ts_nis;
 
-  // Statistics.
-  std::vector<analysis::EpochAccumulator> acc;  ///< [0] full NEES, [1..B] blocks, then one per type
-  std::unique_ptr<analysis::ErrorEnvelopeAccumulator> env;
+  FilterStats stats;  ///< over every run
 
+  /// Empty statistics of this filter's layout.
+  FilterStats make_stats() const {
+    FilterStats st;
+    for (std::size_t i = 0; i < 1 + num_blocks() + plan.types.size(); ++i) st.acc.emplace_back(epochs);
+    st.env = std::make_unique<analysis::ErrorEnvelopeAccumulator>(epochs, plan.layout.dim());
+    return st;
+  }
   const std::string& name() const { return plan.name; }
   const StateLayout& layout() const { return plan.layout; }
   std::size_t num_blocks() const { return static_cast<std::size_t>(plan.layout.num_blocks()); }
+};
+
+/// One group of a grouping: its run counts and its statistics per filter.
+struct GroupStats {
+  RunCounts counts;
+  std::vector<FilterStats> filters;  ///< in the order of the writer's filters
+};
+
+/// A grouping (engine/groups.hpp), its /runs/group column and its groups.
+struct GroupingColumns {
+  Grouping grouping;
+  Column<std::int64_t>* column = nullptr;
+  std::vector<GroupStats> groups;
 };
 
 }  // namespace
@@ -193,6 +218,7 @@ struct ResultsWriter::Impl {
   std::vector<ColumnBase*> params;  ///< one per dispersion (typed by its target kind)
   std::vector<TargetKind> param_kind;
   std::vector<FilterColumns> filters;
+  std::vector<GroupingColumns> groupings;
 
   void build(bool reopen);
   void add_filter_columns(FilterColumns& f);
@@ -203,7 +229,8 @@ struct ResultsWriter::Impl {
   void create_slots();
   void write_checkpoint();
   void write_stats();
-  void write_filter_stats(const io::Group& g, const FilterColumns& f) const;
+  void write_filter_stats(const io::Group& g, const FilterColumns& f, const FilterStats& st) const;
+  void write_groups();
 };
 
 namespace {
@@ -297,9 +324,7 @@ void ResultsWriter::Impl::add_filter_columns(FilterColumns& f) {
     f.ts_nis.push_back(&cols->add<double>(s + "nis/" + t.name, {T}, "1", series_cols));
   }
 
-  f.acc.clear();
-  for (std::size_t i = 0; i < 1 + f.num_blocks() + f.plan.types.size(); ++i) f.acc.emplace_back(f.epochs);
-  f.env = std::make_unique<analysis::ErrorEnvelopeAccumulator>(f.epochs, f.layout().dim());
+  f.stats = f.make_stats();
 }
 
 void ResultsWriter::Impl::build(bool reopen) {
@@ -378,6 +403,16 @@ void ResultsWriter::Impl::build(bool reopen) {
     for (const NavigatorPlan& p : plans) names += (names.empty() ? "" : " ") + p.name;
     io::write_attribute(io::Group::open(file, "layout"), "filters", names);
   }
+  groupings.clear();
+  for (Grouping& g : make_groupings(c)) {
+    GroupingColumns& gc = groupings.emplace_back();
+    gc.column = &cols->add<std::int64_t>("runs/group/" + g.name, {}, "1", run_cols);
+    gc.groups.resize(g.size());
+    for (GroupStats& gs : gc.groups) {
+      for (const FilterColumns& f : filters) gs.filters.push_back(f.make_stats());
+    }
+    gc.grouping = std::move(g);
+  }
 }
 
 void ResultsWriter::Impl::state(std::vector<double>& d, std::vector<std::int64_t>& n) const {
@@ -389,9 +424,17 @@ void ResultsWriter::Impl::state(std::vector<double>& d, std::vector<std::int64_t
     n.insert(n.end(), st.count.begin(), st.count.end());
     n.insert(n.end(), st.last_run.begin(), st.last_run.end());
   };
-  for (const FilterColumns& f : filters) {
-    for (const auto& a : f.acc) put(a.state());
-    put(f.env->state());
+  const auto put_stats = [&](const FilterStats& st) {
+    for (const auto& a : st.acc) put(a.state());
+    put(st.env->state());
+  };
+  for (const FilterColumns& f : filters) put_stats(f.stats);
+  for (const GroupingColumns& gc : groupings) {
+    for (const GroupStats& gs : gc.groups) {
+      n.insert(n.end(), {static_cast<std::int64_t>(gs.counts.ok), static_cast<std::int64_t>(gs.counts.diverged),
+                         static_cast<std::int64_t>(gs.counts.failed)});
+      for (const FilterStats& st : gs.filters) put_stats(st);
+    }
   }
 }
 
@@ -413,9 +456,9 @@ void ResultsWriter::Impl::restore_state(const std::vector<double>& d, const std:
     ni += k;
     return v;
   };
-  for (FilterColumns& f : filters) {
+  const auto take_stats = [&](const FilterColumns& f, FilterStats& out) {
     const auto E = static_cast<std::size_t>(f.epochs);
-    for (auto& a : f.acc) {
+    for (auto& a : out.acc) {
       analysis::EpochAccumulator::State st;
       st.sums = take_d(2 * E);
       st.count = take_n(E);
@@ -427,7 +470,15 @@ void ResultsWriter::Impl::restore_state(const std::vector<double>& d, const std:
     st.sums = take_d(6 * E * static_cast<std::size_t>(st.states));
     st.count = take_n(E);
     st.last_run = take_n(E);
-    f.env = std::make_unique<analysis::ErrorEnvelopeAccumulator>(analysis::ErrorEnvelopeAccumulator::from_state(st));
+    out.env = std::make_unique<analysis::ErrorEnvelopeAccumulator>(analysis::ErrorEnvelopeAccumulator::from_state(st));
+  };
+  for (FilterColumns& f : filters) take_stats(f, f.stats);
+  for (GroupingColumns& gc : groupings) {
+    for (GroupStats& gs : gc.groups) {
+      const std::vector<std::int64_t> c3 = take_n(3);
+      gs.counts = {static_cast<std::uint64_t>(c3[0]), static_cast<std::uint64_t>(c3[1]), static_cast<std::uint64_t>(c3[2])};
+      for (std::size_t i = 0; i < filters.size(); ++i) take_stats(filters[i], gs.filters[i]);
+    }
   }
   if (di != d.size() || ni != n.size()) bad();
 }
@@ -462,21 +513,22 @@ void ResultsWriter::Impl::write_checkpoint() {
   committed = next;
 }
 
-void ResultsWriter::Impl::write_filter_stats(const io::Group& parent, const FilterColumns& f) const {
+void ResultsWriter::Impl::write_filter_stats(const io::Group& parent, const FilterColumns& f,
+                                             const FilterStats& st) const {
   const io::Group g = io::Group::create(parent, f.name());
   const double p = campaign->analysis.chi2_probability;
   const StateLayout& layout = f.layout();
   io::write_dataset(g, "t_s", std::span<const double>(f.t_s), {}, "s");
-  chi2_group(g, "anees", f.acc[0].finalize(layout.dim(), p));
+  chi2_group(g, "anees", st.acc[0].finalize(layout.dim(), p));
   const io::Group blocks = io::Group::create(g, "anees_block");
   for (int b = 0; b < layout.num_blocks(); ++b) {
-    chi2_group(blocks, layout.block(b).name, f.acc[static_cast<std::size_t>(1 + b)].finalize(layout.block(b).size, p));
+    chi2_group(blocks, layout.block(b).name, st.acc[static_cast<std::size_t>(1 + b)].finalize(layout.block(b).size, p));
   }
   const io::Group nis = io::Group::create(g, "anis");
   for (std::size_t i = 0; i < f.plan.types.size(); ++i) {
-    chi2_group(nis, f.plan.types[i].name, f.acc[1 + f.num_blocks() + i].finalize(f.plan.types[i].dim, p));
+    chi2_group(nis, f.plan.types[i].name, st.acc[1 + f.num_blocks() + i].finalize(f.plan.types[i].dim, p));
   }
-  const analysis::ErrorEnvelope env = f.env->finalize();
+  const analysis::ErrorEnvelope env = st.env->finalize();
   io::write_dataset(g, "runs", std::span<const std::int64_t>(env.runs), {}, "1");
   const auto E = static_cast<std::size_t>(f.epochs);
   std::vector<double> buf;
@@ -505,7 +557,41 @@ void ResultsWriter::Impl::write_stats() {
   io::write_attribute(g, "runs_diverged", counts.diverged);
   io::write_attribute(g, "runs_failed", counts.failed);
   io::write_attribute(g, "chi2_probability", campaign->analysis.chi2_probability);
-  for (const FilterColumns& f : filters) write_filter_stats(g, f);
+  for (const FilterColumns& f : filters) write_filter_stats(g, f, f.stats);
+  write_groups();
+}
+
+void ResultsWriter::Impl::write_groups() {
+  if (io::exists(file, "groups")) io::remove(file, "groups");
+  if (groupings.empty()) return;
+  const io::Group top = io::Group::create(file, "groups");
+  for (const GroupingColumns& gc : groupings) {
+    const Grouping& gr = gc.grouping;
+    const io::Group g = io::Group::create(top, gr.name);
+    io::write_attribute(g, "target", gr.target);
+    io::write_attribute(g, "method", gr.method_name());
+    io::write_attribute(g, "unit", gr.unit);
+    io::write_dataset(g, "label", std::span<const std::string>(gr.labels));
+    if (!gr.edges.empty()) io::write_dataset(g, "edges", std::span<const double>(gr.edges), {}, gr.unit.empty() ? "1" : gr.unit);
+    std::vector<std::int64_t> ok, diverged, failed;
+    for (const GroupStats& gs : gc.groups) {
+      ok.push_back(static_cast<std::int64_t>(gs.counts.ok));
+      diverged.push_back(static_cast<std::int64_t>(gs.counts.diverged));
+      failed.push_back(static_cast<std::int64_t>(gs.counts.failed));
+    }
+    io::write_dataset(g, "runs_ok", std::span<const std::int64_t>(ok), {}, "1");
+    io::write_dataset(g, "runs_diverged", std::span<const std::int64_t>(diverged), {}, "1");
+    io::write_dataset(g, "runs_failed", std::span<const std::int64_t>(failed), {}, "1");
+    for (std::size_t k = 0; k < gc.groups.size(); ++k) {
+      const io::Group gk = io::Group::create(g, std::to_string(k));
+      io::write_attribute(gk, "label", gr.labels[k]);
+      io::write_attribute(gk, "runs_ok", gc.groups[k].counts.ok);
+      io::write_attribute(gk, "runs_diverged", gc.groups[k].counts.diverged);
+      io::write_attribute(gk, "runs_failed", gc.groups[k].counts.failed);
+      io::write_attribute(gk, "chi2_probability", campaign->analysis.chi2_probability);
+      for (std::size_t i = 0; i < filters.size(); ++i) write_filter_stats(gk, filters[i], gc.groups[k].filters[i]);
+    }
+  }
 }
 
 // ---- Public API ---------------------------------------------------------------------------------
@@ -605,6 +691,40 @@ bool ResultsWriter::complete() const { return impl_->next >= impl_->campaign->ru
 RunCounts ResultsWriter::counts() const { return impl_->counts; }
 double ResultsWriter::busy_seconds() const { return impl_->busy; }
 
+namespace {
+
+/// Adds one ok run of a filter to a set of statistics (the campaign's, or a group's).
+void accumulate(FilterStats& st, const FilterRun& fr, std::int64_t run) {
+  const auto K = static_cast<std::size_t>(fr.recorded);
+  const auto B = static_cast<std::size_t>(fr.num_blocks()), NT = static_cast<std::size_t>(fr.num_types());
+  st.acc[0].add_run(run, std::span<const double>(fr.nees.data(), K));
+  std::vector<double> v(K);
+  for (std::size_t b = 0; b < B; ++b) {
+    for (std::size_t k = 0; k < K; ++k) v[k] = fr.nees_block[k * B + b];
+    st.acc[1 + b].add_run(run, v);
+  }
+  for (std::size_t i = 0; i < NT; ++i) {
+    for (std::size_t k = 0; k < K; ++k) {
+      const double x = fr.nis[k * NT + i];
+      if (std::isfinite(x)) st.acc[1 + B + i].add(run, static_cast<std::int64_t>(k), x);
+    }
+  }
+  using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const Eigen::Map<const RowMat> e(fr.error.data(), fr.recorded, fr.states());
+  const Eigen::Map<const RowMat> s(fr.sigma.data(), fr.recorded, fr.states());
+  st.env->add_run(run, e, s);
+}
+
+void count(RunCounts& c, RunStatus s) {
+  switch (s) {
+    case RunStatus::ok: ++c.ok; break;
+    case RunStatus::diverged: ++c.diverged; break;
+    case RunStatus::failed: ++c.failed; break;
+  }
+}
+
+}  // namespace
+
 void ResultsWriter::add(const RunResult& r) {
   Impl& m = *impl_;
   BusyTimer timer(m.busy);
@@ -646,7 +766,14 @@ void ResultsWriter::add(const RunResult& r) {
   }
   const bool keep = m.kept < m.keep_limit && (m.series == Series::full_rate || r.run < m.keep_limit);
   const bool ok = r.status == RunStatus::ok;
-  for (FilterColumns& f : m.filters) {
+  std::vector<GroupStats*> groups;  // the run's group in each grouping
+  for (GroupingColumns& gc : m.groupings) {
+    const std::size_t k = gc.grouping.group_of(r.sample, r.run, m.campaign->grid_repeats);
+    gc.column->push(static_cast<std::int64_t>(k));
+    groups.push_back(&gc.groups.at(k));
+  }
+  for (std::size_t fi = 0; fi < m.filters.size(); ++fi) {
+    FilterColumns& f = m.filters[fi];
     const FilterRun* found = r.find_filter(f.name());
     const FilterRun& fr = found ? *found : f.missing;
     if (!(fr.layout == f.layout()) || fr.types.size() != f.plan.types.size()) {
@@ -717,32 +844,13 @@ void ResultsWriter::add(const RunResult& r) {
       }
     }
     if (ok) {
-      const auto run = static_cast<std::int64_t>(r.run);
-      const auto K = static_cast<std::size_t>(fr.recorded);
-      f.acc[0].add_run(run, std::span<const double>(fr.nees.data(), K));
-      std::vector<double> v(K);
-      for (std::size_t b = 0; b < B; ++b) {
-        for (std::size_t k = 0; k < K; ++k) v[k] = fr.nees_block[k * B + b];
-        f.acc[1 + b].add_run(run, v);
-      }
-      for (std::size_t i = 0; i < NT; ++i) {
-        for (std::size_t k = 0; k < K; ++k) {
-          const double x = fr.nis[k * NT + i];
-          if (std::isfinite(x)) f.acc[1 + B + i].add(run, static_cast<std::int64_t>(k), x);
-        }
-      }
-      using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-      const Eigen::Map<const RowMat> e(fr.error.data(), fr.recorded, layout.dim());
-      const Eigen::Map<const RowMat> s(fr.sigma.data(), fr.recorded, layout.dim());
-      f.env->add_run(run, e, s);
+      accumulate(f.stats, fr, static_cast<std::int64_t>(r.run));
+      for (GroupStats* g : groups) accumulate(g->filters[fi], fr, static_cast<std::int64_t>(r.run));
     }
   }
   if (keep) ++m.kept;
-  switch (r.status) {
-    case RunStatus::ok: ++m.counts.ok; break;
-    case RunStatus::diverged: ++m.counts.diverged; break;
-    case RunStatus::failed: ++m.counts.failed; break;
-  }
+  count(m.counts, r.status);
+  for (GroupStats* g : groups) count(g->counts, r.status);
   ++m.next;
 }
 

@@ -388,6 +388,22 @@ std::vector<double> TableReader::numbers(std::string_view key, std::vector<doubl
   return read_numbers(*node, key, range);
 }
 
+std::vector<std::string> TableReader::strings(std::string_view key, std::vector<std::string> fallback) {
+  const toml::node* node = find(key);
+  if (!node) return fallback;
+  const std::string key_path = join_path(state_->prefix, key);
+  const auto* arr = node->as_array();
+  if (!arr) fail_at(node, key_path, "must be an array of strings (got " + type_name(*node) + ")");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const toml::node* e = arr->get(i);
+    const auto* s = e->as_string();
+    if (!s) fail_at(e, key_path + "[" + std::to_string(i) + "]", "must be a string (got " + type_name(*e) + ")");
+    out.push_back(s->get());
+  }
+  return out;
+}
+
 TableReader TableReader::child(const toml::table* table, const std::string& prefix,
                                const toml::source_region& where) {
   for (const auto& c : state_->children) {

@@ -124,6 +124,9 @@ class TableReader {
   std::vector<double> numbers(std::string_view key, std::vector<double> fallback,
                               const Range& range = Range::any());
 
+  /// An array of strings of any length (each element's position in errors).
+  std::vector<std::string> strings(std::string_view key, std::vector<std::string> fallback);
+
   /// A sub-table (a `[section]` or an inline table). Missing: an empty reader if optional,
   /// an error if required. Its keys are checked by this reader's `finish()`.
   TableReader table(std::string_view key, Presence presence = Presence::optional);

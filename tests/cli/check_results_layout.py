@@ -292,7 +292,7 @@ class Checker:
                     self.bad(f"/runs/flight/{name}: NaN exactly where no waypoint was passed — violated")
             self.members("runs/flight", ("max_lateral_miss_m", "max_vertical_miss_m", "waypoints_passed",
                                          "route_complete", "saturated_steps", "trim_residual"))
-        self.members("runs", ("index", "status", "reason", "end_time_s", "params", "egi_output", "gnss", "flight")
+        self.members("runs", ("index", "status", "reason", "end_time_s", "params", "egi_output", "group", "gnss", "flight")
                      + tuple(self.layout))
         self.members("timing", ("wall_time_s",))
         return status, rows
@@ -512,36 +512,94 @@ class Checker:
             self.bad(f"/stats: runs_ok + runs_diverged + runs_failed = {sum(counts.values())} != runs_committed {n}")
         out = {}
         for flt in flts:
-            s = f"stats/{flt}"
-            if s not in self.f:
-                self.bad(f"/{s}: missing")
-                continue
-            t = self.dataset(s + "/t_s", "<f8", (None,), "s")
-            E = None if t is None else t.shape[0]
-            if t is not None and E and (np.any(~np.isfinite(t)) or np.any(np.diff(t) <= 0) or t[0] <= 0):
-                self.bad(f"/{s}/t_s: not finite, positive and strictly increasing")
-            out[flt] = t
-            runs = self.dataset(s + "/runs", "<i8", (E,), "1")
-            if runs is not None and counts["ok"] is not None and (np.any(runs < 0) or np.any(runs > counts["ok"])):
-                self.bad(f"/{s}/runs: outside [0, runs_ok]")
-            L = self.layout[flt]
-            self.chi2(s + "/anees", E, L["states"], prob, counts["ok"])
-            for b, size, _ in L["blocks"]:
-                self.chi2(s + f"/anees_block/{b}", E, size, prob, counts["ok"])
-            for ty, dim, _ in L["types"]:
-                self.chi2(s + f"/anis/{ty}", E, dim, prob, counts["ok"])
-            for b, size, unit in L["blocks"]:
-                rms = self.dataset(s + f"/rms/{b}", "<f8", (E, size), unit)
-                self.dataset(s + f"/mean_error/{b}", "<f8", (E, size), unit)
-                m3 = self.dataset(s + f"/mean_3sigma/{b}", "<f8", (E, size), unit)
-                for name, x in (("rms", rms), ("mean_3sigma", m3)):
-                    if x is not None and np.any(x[np.isfinite(x)] < 0):
-                        self.bad(f"/{s}/{name}/{b}: negative values")
-            self.members(s, ("t_s", "runs", "anees", "anees_block", "anis", "rms", "mean_error", "mean_3sigma"))
+            out[flt] = self.filter_stats(f"stats/{flt}", flt, prob, counts["ok"])
         extra = sorted(set(k for k in g.keys() if isinstance(g[k], h5py.Group)) - set(flts))
         if extra:
             self.bad(f"/stats: filter groups {extra} with no /runs or /timeseries counterpart")
         return out
+
+    def filter_stats(self, s, flt, prob, runs_ok):
+        """Checks one filter's reductions under `s` (/stats/<filter> or /groups/<g>/<k>/<filter>);
+        returns its t_s."""
+        if s not in self.f:
+            self.bad(f"/{s}: missing")
+            return None
+        t = self.dataset(s + "/t_s", "<f8", (None,), "s")
+        E = None if t is None else t.shape[0]
+        if t is not None and E and (np.any(~np.isfinite(t)) or np.any(np.diff(t) <= 0) or t[0] <= 0):
+            self.bad(f"/{s}/t_s: not finite, positive and strictly increasing")
+        runs = self.dataset(s + "/runs", "<i8", (E,), "1")
+        if runs is not None and runs_ok is not None and (np.any(runs < 0) or np.any(runs > runs_ok)):
+            self.bad(f"/{s}/runs: outside [0, runs_ok]")
+        L = self.layout[flt]
+        self.chi2(s + "/anees", E, L["states"], prob, runs_ok)
+        for b, size, _ in L["blocks"]:
+            self.chi2(s + f"/anees_block/{b}", E, size, prob, runs_ok)
+        for ty, dim, _ in L["types"]:
+            self.chi2(s + f"/anis/{ty}", E, dim, prob, runs_ok)
+        for b, size, unit in L["blocks"]:
+            rms = self.dataset(s + f"/rms/{b}", "<f8", (E, size), unit)
+            self.dataset(s + f"/mean_error/{b}", "<f8", (E, size), unit)
+            m3 = self.dataset(s + f"/mean_3sigma/{b}", "<f8", (E, size), unit)
+            for name, x in (("rms", rms), ("mean_3sigma", m3)):
+                if x is not None and np.any(x[np.isfinite(x)] < 0):
+                    self.bad(f"/{s}/{name}/{b}: negative values")
+        self.members(s, ("t_s", "runs", "anees", "anees_block", "anis", "rms", "mean_error", "mean_3sigma"))
+        return t
+
+    def groups(self, flts, a, status, n):
+        """/groups/<grouping> and /runs/group/<grouping>."""
+        rg = self.f.get("runs/group")
+        g = self.f.get("groups")
+        if g is None:
+            if rg is not None and a["status"] in ("complete", "interrupted", "rerun"):
+                self.bad("/groups: missing although /runs/group is present")
+            return
+        if rg is None:
+            self.bad("/runs/group: missing although /groups is present")
+        for name in g.keys():
+            gg = g[name]
+            self.attr(gg, "target", STR)
+            method = self.attr(gg, "method", STR)
+            self.attr(gg, "unit", STR)
+            if method not in (None, "choice", "grid_values", "quantile_bins", "cell"):
+                self.bad(f"/groups/{name}: method '{method}' unknown")
+            label = self.dataset(f"groups/{name}/label", STR, (None,))
+            G = None if label is None else label.shape[0]
+            if method == "quantile_bins":
+                self.dataset(f"groups/{name}/edges", "<f8", (None if G is None else G - 1,))
+            elif method == "grid_values":
+                self.dataset(f"groups/{name}/edges", "<f8", (G,))
+            cnt = {k: self.dataset(f"groups/{name}/runs_{k}", "<i8", (G,), "1") for k in ("ok", "diverged", "failed")}
+            col = self.f.get(f"runs/group/{name}")
+            if not isinstance(col, h5py.Dataset):
+                self.bad(f"/runs/group/{name}: missing")
+                continue
+            k_of = col[()] if n is None else col[:n]
+            if G is not None and np.any((k_of < 0) | (k_of >= G)):
+                self.bad(f"/runs/group/{name}: group indices outside [0, {G})")
+            if status is not None and G is not None and len(k_of) == len(status):
+                for code, kind in enumerate(("ok", "diverged", "failed")):
+                    want = np.array([np.sum((k_of == k) & (status == code)) for k in range(G)])
+                    if cnt[kind] is not None and not np.array_equal(cnt[kind], want):
+                        self.bad(f"/groups/{name}/runs_{kind}: {cnt[kind].tolist()} != the /runs counts {want.tolist()}")
+            prob = self.f["stats"].attrs.get("chi2_probability") if "stats" in self.f else None
+            for k in range(G or 0):
+                gk = f"groups/{name}/{k}"
+                if gk not in self.f:
+                    self.bad(f"/{gk}: missing")
+                    continue
+                self.attr(self.f[gk], "label", STR)
+                ok = self.attr(self.f[gk], "runs_ok", U64)
+                if cnt["ok"] is not None and ok is not None and ok != cnt["ok"][k]:
+                    self.bad(f"/{gk}: runs_ok {ok} != runs_ok[{k}] {cnt['ok'][k]}")
+                for flt in flts:
+                    self.filter_stats(f"{gk}/{flt}", flt, prob, ok)
+            self.members(f"groups/{name}", ("label", "edges", "runs_ok", "runs_diverged", "runs_failed")
+                         + tuple(str(k) for k in range(G or 0)))
+        extra = sorted(set(rg.keys()) - set(g.keys())) if rg is not None else []
+        if extra:
+            self.bad(f"/runs/group: groupings {extra} without a /groups entry")
 
     def checkpoint(self, a, status, kept):
         g = self.f.get("checkpoint")
@@ -612,6 +670,7 @@ class Checker:
         if len(set(rows.values()) | set(run_rows.values())) > 1:
             self.bad(f"per-run datasets differ in row count: {sorted(set(rows.values()) | set(run_rows.values()))}")
         stat_t = self.stats(flts, a, status, n)
+        self.groups(flts, a, status, n)
         for flt in flts:
             t, e = series.get(flt), stat_t.get(flt)
             if a["series"] == "record" and t is not None and e is not None and not np.array_equal(t, e):
@@ -619,7 +678,7 @@ class Checker:
         self.checkpoint(a, status, kept)
         for top in ("runs", "timing", "timeseries", "stats"):
             self.units_everywhere(top)
-        self.members("/", ("runs", "timing", "timeseries", "stats", "checkpoint", "layout"))
+        self.members("/", ("runs", "timing", "timeseries", "stats", "checkpoint", "layout", "groups"))
         summary = {
             "status": a["status"], "series": a["series"], "runs": n, "filters": flts,
             "kept": kept, "epochs": {f: (None if t is None else len(t)) for f, t in series.items()},

@@ -132,6 +132,7 @@ std::string readme_type(const Param& p) {
     case ParamKind::flag: return "bool";
     case ParamKind::time: return "date-time";
     case ParamKind::string: return "string";
+    case ParamKind::strings: return "[strings]";
   }
   return {};
 }
@@ -145,6 +146,7 @@ std::string kind_name(ParamKind k) {
     case ParamKind::flag: return "flag";
     case ParamKind::time: return "time";
     case ParamKind::string: return "string";
+    case ParamKind::strings: return "strings";
   }
   return {};
 }

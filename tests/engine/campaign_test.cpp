@@ -8,6 +8,7 @@
 /// entries `navmc_validate_*` (tests/cli/CMakeLists.txt), which run `navmc validate` on them.
 
 #include "engine/campaign.hpp"
+#include "engine/groups.hpp"
 
 #include <gtest/gtest.h>
 
@@ -1294,6 +1295,74 @@ TEST(CampaignFilters, InvalidSigmaPointParametersNameTheKeyAndTheRule) {
   expect_at(parse_error(kappa), "test.toml", 6, column_of(kappa, 6, "-21.0"), "filters.radar.ukf_kappa", "> -21");
   const std::string type = kHead + "[filters.radar]\ntype = \"pf\"\n";
   expect_at(parse_error(type), "test.toml", 6, column_of(type, 6, "\"pf\""), "filters.radar.type", "ekf");
+}
+
+}  // namespace
+}  // namespace navmc::engine
+
+namespace navmc::engine {
+namespace {
+
+TEST(CampaignGroups, EachKindOfTargetGroupsAsItsDistributionSays) {
+  // GIVEN a campaign grouped by a choice, a normal (4 equal-probability bins), a vector's
+  // component and a uniform epoch
+  const Campaign c = parse(kHead +
+                           "[analysis]\ngroup_by = [\"sensors.radar_imu.grade\", \"filters.radar.r_inflation\", "
+                           "\"truth.sensors.radar_imu.lever_arm_m[1]\", \"scenario.epoch\"]\n"
+                           "[dispersions]\n"
+                           "\"sensors.radar_imu.grade\" = { choice = [\"tactical_mems\", \"consumer\", \"navigation\"] }\n"
+                           "\"filters.radar.r_inflation\" = { normal = { mean = 2.0, sigma = 0.5 } }\n"
+                           "\"truth.sensors.radar_imu.lever_arm_m\" = { uniform = { lo = [6.0, -0.1, 0.3], hi = [6.4, 0.1, 0.5] } }\n"
+                           "\"scenario.epoch\" = { uniform_time = [2021-02-23T00:00:00Z, 2021-02-24T00:00:00Z] }\n");
+  const std::vector<Grouping> g = make_groupings(c);
+  ASSERT_EQ(g.size(), 4u);
+  // THEN the choice has one group per option, in option order
+  EXPECT_EQ(g[0].method, Grouping::Method::choice);
+  EXPECT_EQ(g[0].labels, (std::vector<std::string>{"tactical_mems", "consumer", "navigation"}));
+  // AND the normal's bins are split at its quartiles, mean ± 0.6745 σ
+  ASSERT_EQ(g[1].edges.size(), 3u);
+  EXPECT_NEAR(g[1].edges[0], 2.0 - 0.5 * 0.6744897501960817, 1e-12);
+  EXPECT_NEAR(g[1].edges[1], 2.0, 1e-12);
+  EXPECT_NEAR(g[1].edges[2], 2.0 + 0.5 * 0.6744897501960817, 1e-12);
+  EXPECT_EQ(g[1].labels.front(), "[-inf, 1.66276)");
+  // AND the vector's component 1 is binned on [−0.1, 0.1] at −0.05, 0, 0.05
+  EXPECT_EQ(g[2].component, 1);
+  EXPECT_NEAR(g[2].edges[0], -0.05, 1e-15);
+  EXPECT_EQ(g[2].labels[3], "[0.05, inf) m");
+  // AND the epoch in 6-hour bins, labelled in UTC
+  EXPECT_TRUE(g[3].time);
+  EXPECT_EQ(g[3].labels[1], "[2021-02-23T06:00:00Z, 2021-02-23T12:00:00Z)");
+  // AND every run of the sampler falls in the group its value says
+  const DispersionSampler sampler = make_sampler(c);
+  for (std::uint64_t r = 0; r < c.runs; ++r) {
+    const auto s = sampler.sample(r);
+    EXPECT_EQ(g[0].group_of(s, r, 1), static_cast<std::size_t>(s[0].values[0]));
+    const std::size_t k = g[1].group_of(s, r, 1);
+    if (k > 0) EXPECT_GE(s[1].values[0], g[1].edges[k - 1]);
+    if (k < 3) EXPECT_LT(s[1].values[0], g[1].edges[k]);
+  }
+}
+
+TEST(CampaignGroups, GridCampaignsGroupByCellAndBadEntriesAreRefusedAtTheKey) {
+  const Campaign grid = parse(
+      "[campaign]\nname = \"t\"\nruns = 12\nseed = 1\nsampling = \"grid\"\ngrid_repeats = 2\n"
+      "[dispersions]\n\"filters.radar.process_noise_scale\" = { grid = [0.5, 1.0, 2.0] }\n"
+      "\"filters.radar.r_inflation\" = { grid = [1.0, 4.0] }\n");
+  const std::vector<Grouping> g = make_groupings(grid);
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_EQ(g[0].name, "cell");
+  ASSERT_EQ(g[0].size(), 6u);
+  EXPECT_EQ(g[0].labels[4], "process_noise_scale = 1, r_inflation = 4");
+  EXPECT_EQ(g[0].group_of({}, 9, 2), 4u);  // runs 8 and 9 fly combination 4
+  const std::string disp = "[dispersions]\n\"truth.sensors.radar_imu.lever_arm_m\" = { normal = { mean = [6.2, 0.0, 0.4], sigma = 0.01 } }\n";
+  expect_at(parse_error(kHead + "[analysis]\ngroup_by = [\"sensors.radar_imu.grade\"]\n" + disp), "test.toml", 6, 12,
+            "analysis.group_by", "is not a dispersed target of this campaign");
+  expect_at(parse_error(kHead + "[analysis]\ngroup_by = [\"truth.sensors.radar_imu.lever_arm_m\"]\n" + disp), "test.toml",
+            6, 12, "analysis.group_by", "group by one, e.g. \"truth.sensors.radar_imu.lever_arm_m[0]\"");
+  expect_at(parse_error(kHead + "[analysis]\ngroup_by = [\"cell\"]\n" + disp), "test.toml", 6, 12, "analysis.group_by",
+            "the campaign's sampling must be \"grid\"");
+  expect_at(parse_error(kHead + "[analysis]\ngroup_bins = 1\n"), "test.toml", 6, 14, "analysis.group_bins",
+            "must be in [2, 100]");
 }
 
 }  // namespace

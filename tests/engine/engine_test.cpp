@@ -35,6 +35,8 @@ std::string campaign_text(int runs, const std::string& extra = "") {
          "[scenario]\nduration_s = 20.0\n"
          "[sensors.egi]\nrate_hz = 10\n"
          "[record]\ntimeseries_rate_hz = 1\nfull_timeseries_runs = 5\n"
+         "[analysis]\ngroup_by = [\"sensors.radar_imu.grade\", \"filters.radar.process_noise_scale\", "
+         "\"truth.sensors.radar_imu.lever_arm_m[2]\"]\ngroup_bins = 3\n"
          "[dispersions]\n"
          "\"truth.sensors.radar_imu.lever_arm_m\" = { normal = { mean = [6.2, 0.0, 0.4], sigma = [0.01, 0.01, 0.01] } }\n"
          "\"sensors.radar_imu.grade\" = { choice = [\"tactical_mems\", \"tactical_rlg\"], weights = [0.7, 0.3] }\n"
@@ -84,11 +86,11 @@ TEST(CampaignEngine, ThreadCountDoesNotChangeAnyResult) {
   // WHEN it runs on one thread and on two
   const CampaignOutcome r1 = run(c, one, 1);
   const CampaignOutcome r2 = run(c, two, 2);
-  // THEN every run ends and /runs, /stats and /timeseries are bit-identical
+  // THEN every run ends and /runs, /stats, /groups and /timeseries are bit-identical
   EXPECT_EQ(r1.counts.total(), 200u);
   EXPECT_EQ(r2.counts.total(), 200u);
   EXPECT_EQ(r1.counts.ok, 200u) << "diverged " << r1.counts.diverged << " failed " << r1.counts.failed;
-  for (const char* g : {"/runs", "/stats", "/timeseries"}) {
+  for (const char* g : {"/runs", "/stats", "/groups", "/timeseries"}) {
     const auto d = differences(one, two, g);
     EXPECT_TRUE(d.empty()) << g << ": " << d.size() << " datasets differ, first " << (d.empty() ? "" : d[0]);
   }
@@ -116,7 +118,7 @@ TEST(CampaignEngine, InterruptedAndResumedEqualsUninterrupted) {
   // THEN exactly the missing runs were executed and the file equals the uninterrupted one
   EXPECT_EQ(second.executed, 120u - first.runs_in_file);
   EXPECT_FALSE(second.interrupted);
-  for (const char* g : {"/runs", "/stats", "/timeseries"}) {
+  for (const char* g : {"/runs", "/stats", "/groups", "/timeseries"}) {
     const auto d = differences(whole, parts, g);
     EXPECT_TRUE(d.empty()) << g << ": " << d.size() << " datasets differ, first " << (d.empty() ? "" : d[0]);
   }
@@ -124,6 +126,62 @@ TEST(CampaignEngine, InterruptedAndResumedEqualsUninterrupted) {
   const CampaignOutcome third = run(c, parts, 1, nullptr, {}, true);
   EXPECT_TRUE(third.already_complete);
   EXPECT_EQ(third.executed, 0u);
+}
+
+TEST(CampaignEngine, GroupedStatisticsAreThoseOfTheGroupsRunsAlone) {
+  // GIVEN a campaign grouped by a choice, by quantile bins of a continuous target and of a
+  // vector component, written with every run
+  const Campaign c = parse_campaign(campaign_text(24), "engine_test.toml");
+  const DispersionSampler sampler = make_sampler(c);
+  const SharedTruth shared = make_shared_truth(c);
+  std::vector<RunResult> runs;
+  for (std::uint64_t r = 0; r < c.runs; ++r) runs.push_back(run_one(c, sampler, r, shared));
+  const fs::path all = temp_file("groups_all.h5");
+  {
+    auto w = ResultsWriter::create(all, c, {"test", "test"}, true);
+    for (const RunResult& r : runs) w->add(r);
+    w->finish();
+  }
+  const io::File fa = io::File::open_read_only(all);
+  const std::vector<std::string> groupings = io::child_names(io::Group::open(fa, "groups"));
+  ASSERT_EQ(groupings.size(), 3u);
+  int compared = 0;
+  for (const std::string& name : groupings) {
+    const io::Group g = io::Group::open(fa, "groups/" + name);
+    const std::vector<std::int64_t> group = io::read_dataset<std::int64_t>(fa, "runs/group/" + name).data;
+    const std::size_t G = io::read_dataset<std::string>(g, "label").data.size();
+    ASSERT_GE(G, 2u) << name;
+    for (std::size_t k = 0; k < G; ++k) {
+      // WHEN the group's runs alone, in index order, are written as a campaign of their own
+      std::vector<RunResult> mine;
+      for (const RunResult& r : runs) {
+        if (group.at(r.run) == static_cast<std::int64_t>(k)) mine.push_back(run_one(c, sampler, r.run, shared));
+      }
+      if (mine.empty()) continue;
+      const fs::path part = temp_file("groups_part.h5");
+      {
+        auto w = ResultsWriter::create(part, c, {"test", "test"}, true);
+        for (std::size_t i = 0; i < mine.size(); ++i) {
+          mine[i].run = i;  // consecutive indices, the same order
+          w->add(mine[i]);
+        }
+        w->finish();
+      }
+      // THEN the group's statistics are that campaign's /stats, bit for bit
+      const io::File fp = io::File::open_read_only(part);
+      const std::string gk = "groups/" + name + "/" + std::to_string(k);
+      EXPECT_EQ(io::read_attribute_uint64(io::Group::open(fa, gk), "runs_ok"),
+                io::read_attribute_uint64(io::Group::open(fp, "stats"), "runs_ok"));
+      for (const std::string& p : io::dataset_paths(fp, "/stats")) {
+        const std::string q = "/" + gk + p.substr(std::string("/stats").size());
+        ASSERT_TRUE(io::exists(fa, q)) << q;
+        EXPECT_TRUE(io::datasets_identical(io::Dataset::open(fa, q), io::Dataset::open(fp, p))) << q;
+        ++compared;
+      }
+    }
+  }
+  std::printf("%d grouped datasets equal to their group's own statistics\n", compared);
+  EXPECT_GT(compared, 100);
 }
 
 TEST(CampaignEngine, ResumeRefusesAnotherCampaign) {
