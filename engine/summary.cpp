@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "analysis/consistency.hpp"
+#include "core/error.hpp"
+#include "engine/groups.hpp"
 #include "engine/io/hdf5.hpp"
 
 namespace navmc::engine {
@@ -50,16 +52,184 @@ Chi2Summary chi2(const io::File& f, const std::string& path, const std::string& 
   s.time_average = io::read_attribute_double(g, "time_average");
   s.fraction_inside = io::read_attribute_double(g, "fraction_inside");
   s.epochs = io::read_attribute_int64(g, "epochs_with_data");
+  const auto avg = io::read_dataset<double>(g, "average").data;
   const auto lo = io::read_dataset<double>(g, "lo").data;
   const auto hi = io::read_dataset<double>(g, "hi").data;
-  s.lo = lo.empty() ? kNaN : lo.back();
-  s.hi = hi.empty() ? kNaN : hi.back();
+  s.lo = kNaN;
+  s.hi = kNaN;
+  std::int64_t above = 0, below = 0, with_data = 0;
+  for (std::size_t k = 0; k < avg.size(); ++k) {
+    if (!std::isfinite(avg[k]) || !std::isfinite(lo[k]) || !std::isfinite(hi[k])) continue;
+    ++with_data;
+    above += avg[k] > hi[k];
+    below += avg[k] < lo[k];
+    s.lo = lo[k];  // the last epoch with data
+    s.hi = hi[k];
+  }
+  s.fraction_above = with_data ? static_cast<double>(above) / static_cast<double>(with_data) : kNaN;
+  s.fraction_below = with_data ? static_cast<double>(below) / static_cast<double>(with_data) : kNaN;
+  s.verdict = chi2_verdict(s.fraction_inside, s.fraction_above, s.fraction_below, s.epochs);
   return s;
+}
+
+std::vector<std::string> words(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const std::size_t j = std::min(text.find(' ', i), text.size());
+    if (j > i) out.push_back(text.substr(i, j - i));
+    i = j + 1;
+  }
+  return out;
+}
+
+/// The summary of one filter over the runs `select` marks (ok runs of the set summarized),
+/// with the χ² statistics under `stats` ("" for none: a post-hoc group).
+FilterSummary filter_summary(const io::File& f, const std::string& name, std::size_t n, const std::vector<char>& select,
+                             const std::string& stats) {
+  const auto only = [&](const std::vector<double>& v) {
+    std::vector<double> out;
+    for (std::size_t i = 0; i < v.size() && i < select.size(); ++i) {
+      if (select[i]) out.push_back(v[i]);
+    }
+    return out;
+  };
+  const std::string lay = "layout/" + name + "/";
+  const std::vector<std::string> block_names = io::read_dataset<std::string>(f, lay + "block").data;
+  const std::vector<std::string> block_units = io::read_dataset<std::string>(f, lay + "block_unit").data;
+  FilterSummary fs;
+  fs.name = name;
+  fs.states = io::read_attribute_int64(io::Group::open(f, "layout/" + name), "states");
+  const std::string r = "runs/" + name + "/";
+  for (std::size_t b = 0; b < block_names.size(); ++b) {
+    BlockSummary bs;
+    bs.block = block_names[b];
+    bs.units = block_units.at(b);
+    const auto rms = only(rows<double>(f, r + "rms/" + bs.block, n));
+    bs.rms_median = quantile(rms, 0.5);
+    bs.rms_mean = mean(rms);
+    bs.rms_p95 = quantile(rms, 0.95);
+    bs.final_median = quantile(only(rows<double>(f, r + "final/" + bs.block, n)), 0.5);
+    bs.max_median = quantile(only(rows<double>(f, r + "max/" + bs.block, n)), 0.5);
+    fs.blocks.push_back(bs);
+  }
+  fs.nees_mean_median = quantile(only(rows<double>(f, r + "nees_mean", n)), 0.5);
+  const std::vector<std::string> converging =
+      io::exists(f, r + "convergence") ? io::child_names(io::Group::open(f, r + "convergence"))
+                                       : std::vector<std::string>{};
+  for (const std::string& st : block_names) {
+    if (std::find(converging.begin(), converging.end(), st) == converging.end()) continue;
+    const std::string c = r + "convergence/" + st + "/";
+    const io::Dataset cov_ds = io::Dataset::open(f, c + "by_covariance_s");
+    const std::size_t axes = cov_ds.dims().size() > 1 ? cov_ds.dims()[1] : 1;
+    const auto cov_s = rows<double>(f, c + "by_covariance_s", n);
+    const auto err_s = rows<double>(f, c + "by_error_s", n);
+    for (std::size_t a = 0; a < axes; ++a) {
+      ConvergenceSummary cs;
+      cs.state = st;
+      cs.axis = static_cast<int>(a);
+      std::vector<double> tc, te;
+      for (std::size_t i = 0; i < select.size() && axes * i + a < cov_s.size(); ++i) {
+        if (!select[i]) continue;
+        tc.push_back(cov_s[axes * i + a]);
+        te.push_back(err_s[axes * i + a]);
+      }
+      const auto fraction = [](const std::vector<double>& v) {
+        if (v.empty()) return kNaN;
+        return static_cast<double>(std::count_if(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) /
+               static_cast<double>(v.size());
+      };
+      cs.fraction_by_covariance = fraction(tc);
+      cs.median_by_covariance_s = quantile(tc, 0.5);
+      cs.fraction_by_error = fraction(te);
+      cs.median_by_error_s = quantile(te, 0.5);
+      fs.convergence.push_back(cs);
+    }
+  }
+  fs.has_stats = !stats.empty() && io::exists(f, stats + "/anees");
+  if (fs.has_stats) {
+    fs.anees = chi2(f, stats + "/anees", "anees");
+    for (const std::string& b : block_names) {
+      fs.anees_block.push_back(chi2(f, stats + "/anees_block/" + b, b));
+      if (fs.anees_block.back().verdict != "consistent" && fs.anees_block.back().verdict != "no data") {
+        fs.inconsistent_blocks.push_back(b + " " + fs.anees_block.back().verdict);
+      }
+    }
+    for (const std::string& t : io::read_dataset<std::string>(f, lay + "measurement_type").data) {
+      fs.anis.push_back(chi2(f, stats + "/anis/" + t, t));
+    }
+  }
+  return fs;
+}
+
+/// The groups of `/runs/params/<target>` (component `c`) drawn: distinct values (≤ 12), else 4
+/// equal-count bins of the values. Returns the group of each run and the labels.
+std::pair<std::vector<std::size_t>, std::vector<std::string>> post_hoc_groups(const io::File& f, const std::string& target,
+                                                                           int c, std::size_t n) {
+  const std::string path = "runs/params/" + target;
+  const io::Dataset ds = io::Dataset::open(f, path);
+  std::vector<std::size_t> group;
+  std::vector<std::string> labels;
+  if (ds.element_class() == io::Dataset::ElementClass::string) {
+    const std::vector<std::string> v = rows<std::string>(f, path, n);
+    std::vector<std::string> distinct = v;
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    for (const std::string& x : v) {
+      group.push_back(static_cast<std::size_t>(std::lower_bound(distinct.begin(), distinct.end(), x) - distinct.begin()));
+    }
+    return {group, distinct};
+  }
+  std::vector<double> v;
+  if (ds.dims().size() > 1) {
+    const std::size_t k = ds.dims()[1];
+    if (c < 0 || static_cast<std::size_t>(c) >= k) {
+      throw ConfigError("--by", target, "is a vector of " + std::to_string(k) + " components: group by one, e.g. " +
+                                            target + "[0]");
+    }
+    const std::vector<double> all = rows<double>(f, path, n);
+    for (std::size_t i = 0; i * k + static_cast<std::size_t>(c) < all.size(); ++i) v.push_back(all[i * k + static_cast<std::size_t>(c)]);
+  } else if (ds.element_class() == io::Dataset::ElementClass::integer) {
+    for (std::int64_t x : rows<std::int64_t>(f, path, n)) v.push_back(static_cast<double>(x));
+  } else {
+    v = rows<double>(f, path, n);
+  }
+  std::vector<double> distinct = v;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  char buf[64];
+  if (distinct.size() <= 12) {
+    for (double x : distinct) {
+      std::snprintf(buf, sizeof buf, "%.6g", x);
+      labels.push_back(buf);
+    }
+    for (double x : v) {
+      group.push_back(static_cast<std::size_t>(std::lower_bound(distinct.begin(), distinct.end(), x) - distinct.begin()));
+    }
+    return {group, labels};
+  }
+  std::vector<double> edges;
+  for (int k = 1; k < 4; ++k) edges.push_back(quantile(v, k / 4.0));
+  for (std::size_t k = 0; k <= edges.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "[%s, %s)", k == 0 ? "-inf" : std::to_string(edges[k - 1]).c_str(),
+                  k == edges.size() ? "inf" : std::to_string(edges[k]).c_str());
+    labels.push_back(buf);
+  }
+  for (double x : v) group.push_back(static_cast<std::size_t>(std::upper_bound(edges.begin(), edges.end(), x) - edges.begin()));
+  return {group, labels};
 }
 
 }  // namespace
 
-ResultsSummary summarize_results(const std::filesystem::path& path) {
+std::string chi2_verdict(double inside, double above, double below, std::int64_t epochs) {
+  if (epochs <= 0 || !std::isfinite(inside)) return "no data";
+  if (above > 0.5) return "optimistic";
+  if (below > 0.5) return "pessimistic";
+  if (inside >= 0.8) return "consistent";
+  return "marginal";
+}
+
+ResultsSummary summarize_results(const std::filesystem::path& path, const std::string& by) {
   const io::File f = io::File::open_read_only(path);
   ResultsSummary s;
   s.file = path.string();
@@ -73,7 +243,7 @@ ResultsSummary summarize_results(const std::filesystem::path& path) {
   const auto status = rows<std::uint8_t>(f, "runs/status", n);
   const auto index = rows<std::uint64_t>(f, "runs/index", n);
   const auto reason = rows<std::string>(f, "runs/reason", n);
-  std::vector<char> ok(status.size(), 0);
+  std::vector<char> ok(status.size(), 0);  // the ok runs: the set the pooled summary is over
   for (std::size_t i = 0; i < status.size(); ++i) {
     if (status[i] == 0) {
       ++s.ok;
@@ -105,86 +275,63 @@ ResultsSummary summarize_results(const std::filesystem::path& path) {
     for (std::uint8_t x : rows<std::uint8_t>(f, "runs/flight/route_complete", n)) s.flight_routes_complete += x;
     for (std::int64_t x : rows<std::int64_t>(f, "runs/flight/saturated_steps", n)) s.flight_runs_saturated += x > 0;
   }
-  const auto ok_only = [&](std::vector<double> v) {
-    std::vector<double> out;
-    for (std::size_t i = 0; i < v.size() && i < ok.size(); ++i) {
-      if (ok[i]) out.push_back(v[i]);
-    }
-    return out;
-  };
-  const auto words = [](const std::string& text) {
-    std::vector<std::string> out;
-    std::size_t i = 0;
-    while (i < text.size()) {
-      const std::size_t j = std::min(text.find(' ', i), text.size());
-      if (j > i) out.push_back(text.substr(i, j - i));
-      i = j + 1;
-    }
-    return out;
-  };
-  for (const std::string& name : words(io::read_attribute_string(io::Group::open(f, "layout"), "filters"))) {
-    const std::string lay = "layout/" + name + "/";
-    const std::vector<std::string> block_names = io::read_dataset<std::string>(f, lay + "block").data;
-    const std::vector<std::string> block_units = io::read_dataset<std::string>(f, lay + "block_unit").data;
-    FilterSummary fs;
-    fs.name = name;
-    fs.states = io::read_attribute_int64(io::Group::open(f, "layout/" + name), "states");
-    const std::string r = "runs/" + name + "/";
-    for (std::size_t b = 0; b < block_names.size(); ++b) {
-      BlockSummary bs;
-      bs.block = block_names[b];
-      bs.units = block_units.at(b);
-      const auto rms = ok_only(rows<double>(f, r + "rms/" + bs.block, n));
-      bs.rms_median = quantile(rms, 0.5);
-      bs.rms_mean = mean(rms);
-      bs.rms_p95 = quantile(rms, 0.95);
-      bs.final_median = quantile(ok_only(rows<double>(f, r + "final/" + bs.block, n)), 0.5);
-      bs.max_median = quantile(ok_only(rows<double>(f, r + "max/" + bs.block, n)), 0.5);
-      fs.blocks.push_back(bs);
-    }
-    fs.nees_mean_median = quantile(ok_only(rows<double>(f, r + "nees_mean", n)), 0.5);
-    const std::vector<std::string> converging =
-        io::exists(f, r + "convergence") ? io::child_names(io::Group::open(f, r + "convergence"))
-                                         : std::vector<std::string>{};
-    for (const std::string& st : block_names) {
-      if (std::find(converging.begin(), converging.end(), st) == converging.end()) continue;
-      const std::string c = r + "convergence/" + st + "/";
-      const io::Dataset cov_ds = io::Dataset::open(f, c + "by_covariance_s");
-      const std::size_t axes = cov_ds.dims().size() > 1 ? cov_ds.dims()[1] : 1;
-      const auto cov_s = rows<double>(f, c + "by_covariance_s", n);
-      const auto err_s = rows<double>(f, c + "by_error_s", n);
-      for (std::size_t a = 0; a < axes; ++a) {
-        ConvergenceSummary cs;
-        cs.state = st;
-        cs.axis = static_cast<int>(a);
-        std::vector<double> tc, te;
-        for (std::size_t i = 0; i < ok.size(); ++i) {
-          if (!ok[i]) continue;
-          tc.push_back(cov_s[axes * i + a]);
-          te.push_back(err_s[axes * i + a]);
+  const std::vector<std::string> filter_names =
+      words(io::read_attribute_string(io::Group::open(f, "layout"), "filters"));
+  for (const std::string& name : filter_names) s.filters.push_back(filter_summary(f, name, n, ok, "stats/" + name));
+
+  // Groups: the declared groupings (or the one asked for), then a post-hoc one.
+  const std::vector<std::string> declared =
+      io::exists(f, "groups") ? io::child_names(io::Group::open(f, "groups")) : std::vector<std::string>{};
+  std::vector<std::string> wanted = declared;
+  if (!by.empty()) wanted = {by};
+  for (const std::string& name : wanted) {
+    GroupingSummary gs;
+    gs.name = name;
+    std::vector<std::size_t> group;
+    std::vector<std::string> labels;
+    const bool is_declared = std::find(declared.begin(), declared.end(), name) != declared.end();
+    if (is_declared) {
+      const io::Group g = io::Group::open(f, "groups/" + name);
+      gs.target = io::read_attribute_string(g, "target");
+      gs.method = io::read_attribute_string(g, "method");
+      labels = io::read_dataset<std::string>(g, "label").data;
+      for (std::int64_t k : rows<std::int64_t>(f, "runs/group/" + name, n)) group.push_back(static_cast<std::size_t>(k));
+    } else {
+      const auto [target, component] = split_component(name);
+      if (!io::exists(f, "runs/params/" + target)) {
+        std::string known;
+        if (io::exists(f, "runs/params")) {
+          for (const std::string& p : io::child_names(io::Group::open(f, "runs/params"))) known += (known.empty() ? "" : ", ") + p;
         }
-        const auto fraction = [](const std::vector<double>& v) {
-          if (v.empty()) return kNaN;
-          return static_cast<double>(std::count_if(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) /
-                 static_cast<double>(v.size());
-        };
-        cs.fraction_by_covariance = fraction(tc);
-        cs.median_by_covariance_s = quantile(tc, 0.5);
-        cs.fraction_by_error = fraction(te);
-        cs.median_by_error_s = quantile(te, 0.5);
-        fs.convergence.push_back(cs);
+        throw ConfigError("--by", name,
+                          "is neither a grouping of this file nor a dispersed target (dispersed: " +
+                              (known.empty() ? std::string("none") : known) + ")");
       }
+      gs.target = target;
+      gs.method = "post_hoc";
+      gs.post_hoc = true;
+      std::tie(group, labels) = post_hoc_groups(f, target, component, n);
     }
-    const std::string st = "stats/" + name;
-    fs.has_stats = io::exists(f, st + "/anees");
-    if (fs.has_stats) {
-      fs.anees = chi2(f, st + "/anees", "anees");
-      for (const std::string& b : block_names) fs.anees_block.push_back(chi2(f, st + "/anees_block/" + b, b));
-      for (const std::string& t : io::read_dataset<std::string>(f, lay + "measurement_type").data) {
-        fs.anis.push_back(chi2(f, st + "/anis/" + t, t));
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      GroupSummary g;
+      g.label = labels[k];
+      std::vector<char> sel(status.size(), 0);
+      for (std::size_t i = 0; i < status.size() && i < group.size(); ++i) {
+        if (group[i] != k) continue;
+        if (status[i] == 0) {
+          ++g.ok;
+          sel[i] = 1;
+        } else {
+          (status[i] == 1 ? g.diverged : g.failed) += 1;
+        }
       }
+      const std::string stats = is_declared ? "groups/" + name + "/" + std::to_string(k) + "/" : std::string();
+      for (const std::string& fname : filter_names) {
+        g.filters.push_back(filter_summary(f, fname, n, sel, stats.empty() ? std::string() : stats + fname));
+      }
+      gs.groups.push_back(std::move(g));
     }
-    s.filters.push_back(std::move(fs));
+    s.groupings.push_back(std::move(gs));
   }
   return s;
 }

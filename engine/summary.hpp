@@ -7,6 +7,17 @@
 /// the scale-factor convergence per axis (fraction of ok runs converged, median time).
 /// Works on complete, interrupted and killed files (a killed file is read up to its last
 /// checkpoint, and has no /stats).
+///
+/// Groups: the file's declared groupings (`/groups`, engine/groups.hpp) are summarized group by
+/// group with their own χ² statistics; `by` names a grouping to summarize — a declared one, or
+/// post hoc any dispersed target (`/runs/params/<target>`, `target[i]` for a component): its
+/// distinct values when there are at most 12 (presets, grids), else 4 equal-count bins of the
+/// values drawn. Post-hoc groups have per-run metrics only (the per-epoch χ² statistics exist
+/// only for declared groups).
+///
+/// Verdicts: each χ² line says what it means, from the fraction of epochs whose average lies
+/// above its upper bound (the filter claims errors smaller than they are: optimistic), below
+/// its lower bound (pessimistic), or inside (consistent when at least 80 % are).
 
 #include <cstdint>
 #include <filesystem>
@@ -28,8 +39,15 @@ struct Chi2Summary {
   double time_average = 0;     ///< mean over epochs of the run-averaged statistic
   double lo = 0, hi = 0;       ///< bounds at the last epoch (its N)
   double fraction_inside = 0;  ///< of epochs with data
+  double fraction_above = 0;   ///< of epochs with data: average > hi
+  double fraction_below = 0;   ///< of epochs with data: average < lo
   std::int64_t epochs = 0;
+  /// "consistent" (≥ 80 % inside), "optimistic" (> 50 % above: errors larger than the filter's
+  /// σ), "pessimistic" (> 50 % below), "marginal" otherwise, "no data" without epochs.
+  std::string verdict;
 };
+/// The verdict of a χ² line from its fractions (see Chi2Summary::verdict).
+std::string chi2_verdict(double inside, double above, double below, std::int64_t epochs);
 
 struct ConvergenceSummary {
   std::string state;  ///< "s_a" or "s_g"
@@ -47,6 +65,22 @@ struct FilterSummary {
   Chi2Summary anees;
   std::vector<Chi2Summary> anees_block, anis;
   std::vector<ConvergenceSummary> convergence;
+  /// The blocks whose ANEES is not consistent, with their verdicts ("pos optimistic").
+  std::vector<std::string> inconsistent_blocks;
+};
+
+/// One group of runs and its summary.
+struct GroupSummary {
+  std::string label;
+  std::uint64_t ok = 0, diverged = 0, failed = 0;
+  std::vector<FilterSummary> filters;
+};
+
+/// One grouping: declared (`/groups/<name>`, with χ² statistics per group) or post hoc.
+struct GroupingSummary {
+  std::string name, target, method;
+  bool post_hoc = false;
+  std::vector<GroupSummary> groups;
 };
 
 struct ResultsSummary {
@@ -55,6 +89,7 @@ struct ResultsSummary {
   double run_wall_mean_s = 0;  ///< mean wall time per run
   std::vector<std::pair<std::uint64_t, std::string>> first_failures;  ///< up to 5: run, reason
   std::vector<FilterSummary> filters;
+  std::vector<GroupingSummary> groupings;  ///< the declared ones, or the one asked for by `by`
   /// The loosely coupled EGI's GNSS receiver, over all runs in the file (has_gnss = false
   /// for statistical-EGI campaigns).
   bool has_gnss = false;
@@ -67,7 +102,9 @@ struct ResultsSummary {
   std::int64_t flight_routes_complete = 0, flight_runs_saturated = 0;
 };
 
-/// Reads the summary of a results file; throws io::Hdf5Error for an unreadable file.
-ResultsSummary summarize_results(const std::filesystem::path& path);
+/// Reads the summary of a results file; throws io::Hdf5Error for an unreadable file. With `by`
+/// not empty, only that grouping is summarized (declared, or post hoc from /runs/params);
+/// throws ConfigError naming `--by` if the file has neither.
+ResultsSummary summarize_results(const std::filesystem::path& path, const std::string& by = {});
 
 }  // namespace navmc::engine

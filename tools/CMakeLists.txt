@@ -1,4 +1,4 @@
-add_executable(navmc navmc/main.cpp navmc/cmd_demo.cpp navmc/cmd_imu.cpp navmc/cmd_validate.cpp navmc/cmd_run.cpp navmc/cmd_gnss.cpp navmc/cmd_aircraft.cpp)
+add_executable(navmc navmc/main.cpp navmc/cmd_demo.cpp navmc/cmd_imu.cpp navmc/cmd_validate.cpp navmc/cmd_run.cpp navmc/cmd_gnss.cpp navmc/cmd_aircraft.cpp navmc/summary_format.cpp)
 target_include_directories(navmc PRIVATE "${CMAKE_BINARY_DIR}/generated")
 target_link_libraries(navmc PRIVATE navmc_engine navmc_io CLI11::CLI11)
 add_dependencies(navmc navmc_version)

@@ -678,6 +678,18 @@ Dims Dataset::dims() const {
 
 std::size_t Dataset::element_count() const { return product(dims()); }
 
+Dataset::ElementClass Dataset::element_class() const {
+  const QuietErrors quiet;
+  const Where w{file_name(), path(), "read dataset type"};
+  const Hid type = checked(H5Dget_type(id()), w);
+  switch (H5Tget_class(type.get())) {
+    case H5T_FLOAT: return ElementClass::floating;
+    case H5T_INTEGER: return ElementClass::integer;
+    case H5T_STRING: return ElementClass::string;
+    default: return ElementClass::other;
+  }
+}
+
 // ---- Whole datasets ---------------------------------------------------------------------------
 
 namespace {

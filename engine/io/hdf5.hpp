@@ -217,6 +217,9 @@ class Dataset : public Object {
   Dims dims() const;
   /// The shape's number of elements.
   std::size_t element_count() const;
+  /// What its elements are, as stored.
+  enum class ElementClass { floating, integer, string, other };
+  ElementClass element_class() const;
 
  protected:
   template <Element T>

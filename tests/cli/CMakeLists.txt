@@ -34,6 +34,9 @@ add_test(NAME cli_run_rerun_summarize_layout_plots
                  ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_run_loosely_coupled_layout
          COMMAND bash ${NAVMC_CLI_DIR}/run_loosely_coupled_layout.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+# Grouped statistics, verdicts and display units in navmc summarize (the tuning grid, shortened).
+add_test(NAME cli_summarize_groups
+         COMMAND bash ${NAVMC_CLI_DIR}/summarize_groups.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
 # A bad campaign file exits 2 with file:line:col and `expect`, and leaves no results file behind.
 function(navmc_bad_campaign_test name text expect)
   add_test(NAME cli_run_bad_input_${name}_exits_2

@@ -21,6 +21,7 @@
 #include "engine/pipeline.hpp"
 #include "engine/results.hpp"
 #include "engine/runner.hpp"
+#include "engine/summary.hpp"
 #include "nav/strapdown.hpp"
 
 namespace navmc::engine {
@@ -597,6 +598,21 @@ TEST(CampaignEngine, UnscentedRadarFilterDropsIn) {
     EXPECT_EQ(again.filter("radar").error, fu.error);
     EXPECT_EQ(std::memcmp(&again.filter("radar").nees_mean, &fu.nees_mean, sizeof(double)), 0);
   }
+}
+
+}  // namespace
+}  // namespace navmc::engine
+
+namespace navmc::engine {
+namespace {
+
+TEST(SummaryVerdicts, SayWhatTheBoundsMean) {
+  // Most epochs above the upper bound: the errors are larger than P claims.
+  EXPECT_EQ(chi2_verdict(0.3, 0.7, 0.0, 100), "optimistic");
+  EXPECT_EQ(chi2_verdict(0.4, 0.0, 0.6, 100), "pessimistic");
+  EXPECT_EQ(chi2_verdict(0.8, 0.1, 0.1, 100), "consistent");
+  EXPECT_EQ(chi2_verdict(0.79, 0.2, 0.01, 100), "marginal");
+  EXPECT_EQ(chi2_verdict(0.0, 0.0, 0.0, 0), "no data");
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include "engine/runner.hpp"
 #include "engine/summary.hpp"
 #include "navmc/version.hpp"
+#include "summary_format.hpp"
 
 namespace navmc::cli {
 namespace {
@@ -90,138 +91,6 @@ class ProgressPrinter {
   bool tty_;
   double last_ = -1e9;
 };
-
-std::string fmt(double v, const char* f = "%.4g") {
-  if (!std::isfinite(v)) return "-";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-std::string summary_text(const engine::ResultsSummary& s) {
-  std::ostringstream o;
-  o << "campaign " << s.campaign << " (" << s.file << "): status " << s.status << ", " << s.runs_in_file << " of "
-    << s.runs_requested << " runs, seed " << s.seed << "\n";
-  o << "runs: ok " << s.ok << ", diverged " << s.diverged << ", failed " << s.failed << "; mean wall time per run "
-    << fmt(1e3 * s.run_wall_mean_s, "%.2f") << " ms\n";
-  for (const auto& [run, why] : s.first_failures) o << "  run " << run << ": " << why << "\n";
-  if (s.has_gnss) {
-    o << "gnss receiver: " << s.gnss_fixes << " fixes, " << s.gnss_outages << " outage epochs; mean satellites "
-      << fmt(s.gnss_mean_satellites, "%.2f") << ", mean PDOP " << fmt(s.gnss_mean_pdop, "%.2f") << "\n";
-  }
-  if (s.has_flight) {
-    o << "6-DOF flights: " << s.flight_routes_complete << " routes complete; worst waypoint miss "
-      << fmt(s.flight_max_lateral_miss_m, "%.2f") << " m lateral, " << fmt(s.flight_max_vertical_miss_m, "%.2f")
-      << " m vertical; " << s.flight_runs_saturated << " runs with a saturated control\n";
-  }
-  for (const engine::FilterSummary& f : s.filters) {
-    o << "\n" << f.name << " filter — error over ok runs (RMS over each run's record epochs)\n";
-    o << "  block  units   RMS median      mean       p95  final median  max median\n";
-    for (const engine::BlockSummary& b : f.blocks) {
-      char line[200];
-      std::snprintf(line, sizeof line, "  %-5s  %-6s %10s %9s %9s %13s %11s\n", b.block.c_str(), b.units.c_str(),
-                    fmt(b.rms_median).c_str(), fmt(b.rms_mean).c_str(), fmt(b.rms_p95).c_str(),
-                    fmt(b.final_median).c_str(), fmt(b.max_median).c_str());
-      o << line;
-    }
-    o << "  median of per-run mean NEES: " << fmt(f.nees_mean_median, "%.3f") << " (dof " << f.states << ")\n";
-    if (f.has_stats) {
-      o << "  consistency (per-epoch averages over ok runs, two-sided bounds)\n";
-      o << "  statistic            dof   time avg   bounds (last epoch)   epochs inside\n";
-      const auto row = [&](const std::string& label, const engine::Chi2Summary& c) {
-        char line[200];
-        std::snprintf(line, sizeof line, "  %-20s %3lld %10s   [%7s, %7s]   %6s %% of %lld\n", label.c_str(),
-                      static_cast<long long>(c.dof), fmt(c.time_average, "%.3f").c_str(), fmt(c.lo, "%.3f").c_str(),
-                      fmt(c.hi, "%.3f").c_str(), fmt(100.0 * c.fraction_inside, "%.1f").c_str(),
-                      static_cast<long long>(c.epochs));
-        o << line;
-      };
-      row("ANEES", f.anees);
-      for (const auto& c : f.anees_block) row("ANEES " + c.name, c);
-      for (const auto& c : f.anis) row("ANIS " + c.name, c);
-    } else {
-      o << "  (no /stats: the file was not finished; run with --resume to complete it)\n";
-    }
-    o << "  scale-factor convergence (ok runs): fraction converged, median time [s]\n";
-    o << "  state axis  by covariance        by error\n";
-    for (const auto& c : f.convergence) {
-      char line[200];
-      std::snprintf(line, sizeof line, "  %-5s %4d  %5s %% %8s   %5s %% %8s\n", c.state.c_str(), c.axis,
-                    fmt(100.0 * c.fraction_by_covariance, "%.1f").c_str(), fmt(c.median_by_covariance_s, "%.1f").c_str(),
-                    fmt(100.0 * c.fraction_by_error, "%.1f").c_str(), fmt(c.median_by_error_s, "%.1f").c_str());
-      o << line;
-    }
-  }
-  return o.str();
-}
-
-std::string summary_json(const engine::ResultsSummary& s) {
-  std::ostringstream o;
-  o << "{\"file\": " << json_string(s.file) << ", \"campaign\": " << json_string(s.campaign)
-    << ", \"status\": " << json_string(s.status) << ", \"seed\": " << s.seed
-    << ", \"runs_requested\": " << s.runs_requested << ", \"runs_in_file\": " << s.runs_in_file
-    << ", \"ok\": " << s.ok << ", \"diverged\": " << s.diverged << ", \"failed\": " << s.failed
-    << ", \"run_wall_mean_s\": " << json_number(s.run_wall_mean_s);
-  if (s.has_gnss) {
-    o << ", \"gnss\": {\"fixes\": " << s.gnss_fixes << ", \"outages\": " << s.gnss_outages
-      << ", \"mean_satellites\": " << json_number(s.gnss_mean_satellites)
-      << ", \"mean_pdop\": " << json_number(s.gnss_mean_pdop) << "}";
-  }
-  if (s.has_flight) {
-    o << ", \"flight\": {\"routes_complete\": " << s.flight_routes_complete
-      << ", \"max_lateral_miss_m\": " << json_number(s.flight_max_lateral_miss_m)
-      << ", \"max_vertical_miss_m\": " << json_number(s.flight_max_vertical_miss_m)
-      << ", \"runs_saturated\": " << s.flight_runs_saturated << "}";
-  }
-  o << ", \"first_failures\": [";
-  for (std::size_t i = 0; i < s.first_failures.size(); ++i) {
-    o << (i ? ", " : "") << "{\"run\": " << s.first_failures[i].first
-      << ", \"reason\": " << json_string(s.first_failures[i].second) << "}";
-  }
-  o << "], \"filters\": {";
-  const auto chi = [&](const engine::Chi2Summary& c) {
-    std::ostringstream q;
-    q << "{\"dof\": " << c.dof << ", \"time_average\": " << json_number(c.time_average)
-      << ", \"lo\": " << json_number(c.lo) << ", \"hi\": " << json_number(c.hi)
-      << ", \"fraction_inside\": " << json_number(c.fraction_inside) << ", \"epochs\": " << c.epochs << "}";
-    return q.str();
-  };
-  for (std::size_t k = 0; k < s.filters.size(); ++k) {
-    const engine::FilterSummary& f = s.filters[k];
-    o << (k ? ", " : "") << json_string(f.name) << ": {\"blocks\": {";
-    for (std::size_t i = 0; i < f.blocks.size(); ++i) {
-      const auto& b = f.blocks[i];
-      o << (i ? ", " : "") << json_string(b.block) << ": {\"units\": " << json_string(b.units)
-        << ", \"rms_median\": " << json_number(b.rms_median) << ", \"rms_mean\": " << json_number(b.rms_mean)
-        << ", \"rms_p95\": " << json_number(b.rms_p95) << ", \"final_median\": " << json_number(b.final_median)
-        << ", \"max_median\": " << json_number(b.max_median) << "}";
-    }
-    o << "}, \"states\": " << f.states << ", \"nees_mean_median\": " << json_number(f.nees_mean_median);
-    if (f.has_stats) {
-      o << ", \"anees\": " << chi(f.anees) << ", \"anees_block\": {";
-      for (std::size_t i = 0; i < f.anees_block.size(); ++i) {
-        o << (i ? ", " : "") << json_string(f.anees_block[i].name) << ": " << chi(f.anees_block[i]);
-      }
-      o << "}, \"anis\": {";
-      for (std::size_t i = 0; i < f.anis.size(); ++i) {
-        o << (i ? ", " : "") << json_string(f.anis[i].name) << ": " << chi(f.anis[i]);
-      }
-      o << "}";
-    }
-    o << ", \"convergence\": [";
-    for (std::size_t i = 0; i < f.convergence.size(); ++i) {
-      const auto& c = f.convergence[i];
-      o << (i ? ", " : "") << "{\"state\": " << json_string(c.state) << ", \"axis\": " << c.axis
-        << ", \"fraction_by_covariance\": " << json_number(c.fraction_by_covariance)
-        << ", \"median_by_covariance_s\": " << json_number(c.median_by_covariance_s)
-        << ", \"fraction_by_error\": " << json_number(c.fraction_by_error)
-        << ", \"median_by_error_s\": " << json_number(c.median_by_error_s) << "}";
-    }
-    o << "]}";
-  }
-  o << "}}\n";
-  return o.str();
-}
 
 // ---- run ----------------------------------------------------------------------------------------
 
@@ -402,16 +271,19 @@ void register_run(CLI::App& app, std::vector<Command>& commands) {
   commands.push_back({rerun, [rr] { return do_rerun(rr->results, rr->run, rr->output, rr->overwrite, rr->quiet); }});
 
   struct SumArgs {
-    std::string results;
+    std::string results, by;
     bool json = false;
   };
   auto sa = std::make_shared<SumArgs>();
   CLI::App* sum = app.add_subcommand("summarize", "Print the first tables of a results file");
   sum->add_option("results", sa->results, "Results file")->required()->check(CLI::ExistingFile);
   sum->add_flag("--json", sa->json, "Machine-readable output");
+  sum->add_option("--by", sa->by,
+                  "Full tables per group: a grouping of the file (analysis.group_by, \"cell\"), or any dispersed "
+                  "target grouped after the fact (target[i] for a vector's component)");
   commands.push_back({sum, [sa] {
-                        const engine::ResultsSummary s = engine::summarize_results(sa->results);
-                        std::cout << (sa->json ? summary_json(s) : summary_text(s));
+                        const engine::ResultsSummary s = engine::summarize_results(sa->results, sa->by);
+                        std::cout << (sa->json ? summary_json(s) : summary_text(s, !sa->by.empty()));
                         return 0;
                       }});
 }
