@@ -312,10 +312,20 @@ ParsedDispersion read_dispersion(Section& ds, const std::string& target, Samplin
   const std::string base(base_view);
   const TargetInfo* info = find_base(base);
   if (!info) {
-    std::vector<std::string> known;
-    for (const TargetInfo& t : dispersion_targets()) known.push_back(t.target);
-    ds.fail(target, "unknown dispersion target (known: " + list_text(known) +
-                        "; sensors.* also as truth.sensors.* or filter.sensors.*)");
+    std::vector<std::string> known, spellings;  // spellings: with the prefixes a target takes
+    for (const TargetInfo& t : dispersion_targets()) {
+      known.push_back(t.target);
+      spellings.push_back(t.target);
+      if (t.prefixable) {
+        spellings.push_back("truth." + t.target);
+        spellings.push_back("filter." + t.target);
+      }
+    }
+    const std::string hint = did_you_mean(target, spellings);
+    ds.fail(target, "unknown dispersion target (" +
+                        (hint.empty() ? "known: " + list_text(known) + "; sensors.* also as truth.sensors.* or filter.sensors.*"
+                                      : hint) +
+                        ")");
   }
   if (!info->truth_only.empty() && info->truth_only != truth) {
     ds.fail(target, "applies to truth = \"" + info->truth_only + "\" only (this campaign's scenario.truth is \"" +

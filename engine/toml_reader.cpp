@@ -71,7 +71,54 @@ const toml::table& empty_table() {
   return kEmpty;
 }
 
+/// The optimal-string-alignment distance between `a` and `b` (Boytsev, "Indexing methods for
+/// approximate dictionary searching", J. Exp. Algorithmics 16, 2011, §2.2): Levenshtein's
+/// insertions, deletions and substitutions plus transpositions of adjacent characters, each
+/// costing 1, on three rolling rows. No dependency of the project offers one.
+std::size_t osa_distance(std::string_view a, std::string_view b) {
+  const std::size_t m = a.size(), n = b.size();
+  std::vector<std::size_t> before(n + 1), prev(n + 1), cur(n + 1);
+  for (std::size_t j = 0; j <= n; ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= m; ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= n; ++j) {
+      const std::size_t substitution = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, substitution});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        cur[j] = std::min(cur[j], before[j - 2] + 1);
+      }
+    }
+    std::swap(before, prev);
+    std::swap(prev, cur);
+  }
+  return prev[n];
+}
+
 }  // namespace
+
+std::vector<std::string> closest_names(std::string_view word, const std::vector<std::string>& known,
+                                       std::size_t max_names) {
+  // A third of the word: one slip in a short key, a few in a long dotted target.
+  const std::size_t limit = std::clamp<std::size_t>(word.size() / 3, 1, 5);
+  std::size_t best = limit + 1;
+  std::vector<std::string> out;
+  for (const std::string& k : known) {
+    const std::size_t d = osa_distance(word, k);
+    if (d == 0 || d > limit || d > best) continue;  // d == 0: the word itself is not a suggestion
+    if (d < best) {
+      best = d;
+      out.clear();
+    }
+    if (out.size() < max_names && std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
+  }
+  return out;
+}
+
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& known) {
+  const std::vector<std::string> names = closest_names(word, known);
+  if (names.empty()) return "";
+  return "did you mean " + names[0] + (names.size() > 1 ? " or " + names[1] : std::string()) + "?";
+}
 
 CampaignError::CampaignError(std::string file, std::uint32_t line, std::uint32_t column,
                              std::string key_path, std::string rule)
@@ -458,12 +505,15 @@ void TableReader::finish() const {
     return std::tie(a.where.begin.line, a.where.begin.column) <
            std::tie(b.where.begin.line, b.where.begin.column);
   });
-  std::string known;
-  for (const auto& a : first->state->asked) known += (known.empty() ? "" : ", ") + a;
-  if (known.empty()) known = "none";
+  const std::vector<std::string>& asked = first->state->asked;
+  std::string hint = did_you_mean(first->key, asked);
+  if (hint.empty()) {
+    hint = "known here: ";
+    for (std::size_t i = 0; i < asked.size(); ++i) hint += (i ? ", " : "") + asked[i];
+    if (asked.empty()) hint += "none";
+  }
   throw CampaignError(state_->file, first->where.begin.line, first->where.begin.column,
-                      join_path(first->state->prefix, first->key),
-                      "unknown key (known here: " + known + ")");
+                      join_path(first->state->prefix, first->key), "unknown key (" + hint + ")");
 }
 
 }  // namespace navmc::engine

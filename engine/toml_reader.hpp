@@ -10,7 +10,8 @@
 /// Usage: parse the file, wrap the root table in a TableReader, read every key the campaign
 /// knows (with a default or as required), then call `finish()` on the root reader: any key
 /// present in the file but never asked for, in the root or in any sub-table reached through
-/// `table()` / `tables()`, is reported as "unknown key (known here: ...)".
+/// `table()` / `tables()`, is reported as "unknown key (did you mean KEY?)" when a key known
+/// there is a likely misspelling of it (closest_names()), else "unknown key (known here: ...)".
 ///
 /// This layer knows nothing of navmc's models and does no unit conversion: values come back
 /// exactly as written (degrees stay degrees); the caller converts to SI once, and can report
@@ -56,6 +57,18 @@ toml::table parse_toml_file(const std::filesystem::path& path);
 
 /// Parses TOML text; `source_name` is the file name used in positions and errors.
 toml::table parse_toml_string(std::string_view text, std::string source_name);
+
+/// The names of `known` closest to `word` by edit distance, for "did you mean" messages: the
+/// optimal-string-alignment distance (insertions, deletions, substitutions and transpositions of
+/// two adjacent characters, each counting 1; Damerau 1964, Boytsev 2011), over bytes and case
+/// sensitive. A name is a likely misspelling when its distance is at most a third of the
+/// word's length (at least 1, at most 5). Returns the closest such names, at most `max_names`
+/// (those at the smallest distance, in `known`'s order); empty if none is close.
+std::vector<std::string> closest_names(std::string_view word, const std::vector<std::string>& known,
+                                       std::size_t max_names = 2);
+
+/// "did you mean a?" or "did you mean a or b?" for closest_names(word, known); "" if none.
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& known);
 
 /// An allowed interval for a number, checked after the type. Built only by the named
 /// constructors, so that a braced list never silently converts into one.
@@ -150,7 +163,8 @@ class TableReader {
   [[noreturn]] void fail(std::string_view key, const std::string& rule) const;
 
   /// Throws a CampaignError for the first key in the file (in this table or any sub-table
-  /// reached through this reader) that was never asked for:
+  /// reached through this reader) that was never asked for: "unknown key (did you mean b?)"
+  /// when a key asked for there is close to it (closest_names()), else
   /// "unknown key (known here: a, b, c)".
   void finish() const;
 

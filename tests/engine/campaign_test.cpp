@@ -546,6 +546,10 @@ TEST(CampaignErrors, MalformedToml) {
 TEST(CampaignErrors, MisspeltKeyInASection) {
   const std::string text = kHead + "[sensors.radar_imu]\nlever_arm = [6.2, 0.0, 0.4]\n";
   expect_at(parse_error(text), "test.toml", 6, 1, "sensors.radar_imu.lever_arm",
+            "unknown key (did you mean lever_arm_m?)");
+  // A key close to none of the section's keys lists them all.
+  const std::string far = kHead + "[sensors.radar_imu]\nantenna = [6.2, 0.0, 0.4]\n";
+  expect_at(parse_error(far), "test.toml", 6, 1, "sensors.radar_imu.antenna",
             "unknown key (known here: grade, misalignment, lever_arm_m, mount_deg, vibration)");
 }
 
@@ -607,10 +611,21 @@ TEST(CampaignErrors, NegativeSigmaInADispersion) {
             "dispersions.\"sensors.gnss.sigma_pos_m\".normal.sigma", "[0] = -1: must be >= 0");
 }
 
-TEST(CampaignErrors, UnknownTargetListsTheKnownOnes) {
+TEST(CampaignErrors, UnknownTargetSuggestsTheClosestOrListsTheKnownOnes) {
+  // GIVEN a misspelt target THEN the closest known target, and only it
   const std::string text =
       kHead + "[dispersions]\n\"sensors.radar_imu.lever_arm\" = { normal = { mean = 1.0, sigma = 0.1 } }\n";
-  expect_at(parse_error(text), "test.toml", 6, column_of(text, 6, "{"), "dispersions.\"sensors.radar_imu.lever_arm\"",
+  const CampaignError e = parse_error(text);
+  expect_at(e, "test.toml", 6, column_of(text, 6, "{"), "dispersions.\"sensors.radar_imu.lever_arm\"",
+            "unknown dispersion target (did you mean sensors.radar_imu.lever_arm_m?)");
+  EXPECT_EQ(e.rule(), "unknown dispersion target (did you mean sensors.radar_imu.lever_arm_m?)");
+  // a misspelt prefix: the prefixed spelling
+  const std::string prefixed =
+      kHead + "[dispersions]\n\"truht.sensors.egi.tau_s\" = { uniform = [0.0, 1.0] }\n";
+  EXPECT_EQ(parse_error(prefixed).rule(), "unknown dispersion target (did you mean truth.sensors.egi.tau_s?)");
+  // GIVEN a target close to none THEN the list of the known ones
+  const std::string far = kHead + "[dispersions]\n\"sensors.radome.loss_db\" = { uniform = [0.0, 1.0] }\n";
+  expect_at(parse_error(far), "test.toml", 6, column_of(far, 6, "{"), "dispersions.\"sensors.radome.loss_db\"",
             "unknown dispersion target (known: sensors.radar_imu.grade, sensors.radar_imu.lever_arm_m,");
   const std::string prefix = kHead + "[dispersions]\n\"truth.filters.radar.r_inflation\" = { fixed = 1.0 }\n";
   expect_at(parse_error(prefix), "test.toml", 6, column_of(prefix, 6, "{"),

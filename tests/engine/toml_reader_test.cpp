@@ -123,9 +123,39 @@ duraton_s = 100.0
   EXPECT_EQ(e.line(), 5u);
   EXPECT_EQ(e.column(), 1u);
   EXPECT_EQ(e.key_path(), "scenario.duraton_s");
-  EXPECT_EQ(e.rule(), "unknown key (known here: duration_s, truth)");
+  EXPECT_EQ(e.rule(), "unknown key (did you mean duration_s?)");
   EXPECT_EQ(std::string(e.what()),
-            file.string() + ":5:1: scenario.duraton_s: unknown key (known here: duration_s, truth)");
+            file.string() + ":5:1: scenario.duraton_s: unknown key (did you mean duration_s?)");
+}
+
+TEST(ClosestNames, OneSlipInAKeyIsAMisspelling) {
+  const std::vector<std::string> known{"duration_s", "truth", "truth_rate_hz", "route"};
+  // GIVEN one insertion, deletion, substitution or adjacent transposition
+  // THEN the key it came from is the only suggestion
+  for (const char* typo : {"duraton_s", "durations_s", "duratiom_s", "durtaion_s", "Duration_s"}) {
+    EXPECT_EQ(closest_names(typo, known), std::vector<std::string>{"duration_s"}) << typo;
+  }
+  EXPECT_EQ(did_you_mean("truht", known), "did you mean truth?");
+  // A word far from every key (more than a third of its length away) has no suggestion.
+  EXPECT_TRUE(closest_names("gust", known).empty());
+  EXPECT_TRUE(closest_names("wind_speed", known).empty());
+  EXPECT_EQ(did_you_mean("gust", known), "");
+  // An exact key is no suggestion of itself.
+  EXPECT_TRUE(closest_names("route", {"route"}).empty());
+}
+
+TEST(ClosestNames, TiesGiveTwoInKnownOrderAndLongTargetsAllowMoreSlips) {
+  // "rate" is one edit from both "rte" and "ratee": both, in the order known, at most two.
+  EXPECT_EQ(closest_names("rate", {"x", "ratee", "rte", "rat"}), (std::vector<std::string>{"ratee", "rte"}));
+  EXPECT_EQ(did_you_mean("rate", {"ratee", "rte"}), "did you mean ratee or rte?");
+  EXPECT_EQ(closest_names("rate", {"ratee", "rte", "rat"}, 1), std::vector<std::string>{"ratee"});
+  // The closer one wins over a farther one listed first.
+  EXPECT_EQ(closest_names("lever_arm", {"lever_arm_xyz", "lever_arm_m"}), std::vector<std::string>{"lever_arm_m"});
+  // A dotted dispersion target of 27 characters tolerates 5 edits (the cap), not 6.
+  const std::string target = "sensors.radar_imu.lever_arm";
+  EXPECT_EQ(closest_names(target, {"sensors.radar_imu.lever_arm_m"}).size(), 1u);
+  EXPECT_EQ(closest_names(target, {"sensors.radar_imu.lever_arm_abcd"}).size(), 1u);
+  EXPECT_TRUE(closest_names(target, {"sensors.radar_imu.lever_arm_abcde"}).empty());
 }
 
 TEST_F(TomlReaderTest, UnknownSectionAndFirstUnknownInFileOrder) {
@@ -285,7 +315,7 @@ lon_deg = 127.0
   const CampaignError e = expect_error([&] { r.finish(); });  // choice unread, lon_deg unread
   EXPECT_EQ(e.key_path(), "scenario.waypoints[1].lon_deg");
   EXPECT_EQ(e.line(), 5u);
-  EXPECT_EQ(e.rule(), "unknown key (known here: lat_deg)");
+  EXPECT_EQ(e.rule(), "unknown key (did you mean lat_deg?)");
 
   const CampaignError c = expect_error([&] { d.fail("choice", "must name known grades"); });
   EXPECT_EQ(c.key_path(), "dispersions.\"sensors.radar_imu.grade\".choice");
