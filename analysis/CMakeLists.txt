@@ -1,7 +1,8 @@
-# Statistics and reductions over simulated data. Includes: #include "analysis/allan.hpp"
+# Statistics and reductions over simulated data (Allan variance, consistency, sensitivity). Includes: #include "analysis/allan.hpp"
 add_library(navmc_analysis
   allan.cpp
-  consistency.cpp)
+  consistency.cpp
+  sensitivity.cpp)
 target_include_directories(navmc_analysis PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(navmc_analysis PUBLIC navmc_core PRIVATE Boost::headers)
 navmc_target_options(navmc_analysis)

@@ -1,3 +1,4 @@
-# Analysis: Allan variance, consistency statistics (NEES/NIS bounds).
+# Analysis: Allan variance, consistency statistics (NEES/NIS bounds), sensitivity statistics.
 navmc_add_test(analysis_test SOURCES allan_test.cpp LIBS navmc_analysis Boost::headers)
 navmc_add_test(consistency_stats_test SOURCES consistency_stats_test.cpp LIBS navmc_analysis Boost::headers)
+navmc_add_test(sensitivity_test SOURCES sensitivity_test.cpp LIBS navmc_analysis navmc_core)
