@@ -1,6 +1,7 @@
 #include "engine/results.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "engine/campaign_params.hpp"
 #include "engine/io/hdf5.hpp"
 #include "engine/navigator_factory.hpp"
 
@@ -302,6 +304,38 @@ void ResultsWriter::Impl::add_filter_columns(FilterColumns& f) {
   f.env = std::make_unique<analysis::ErrorEnvelopeAccumulator>(f.epochs, f.layout().dim());
 }
 
+namespace {
+
+/// The attribute `nominal` of /runs/params/<target>: the campaign's nominal value of the
+/// target, in the unit its samples are stored in (the file's: SI ÷ the parameter table's
+/// to_si), of the side the target sets (a filter. target: the software's; otherwise the
+/// world's, which an unprefixed sensors.* target shares with the software). Presets: the
+/// preset's name; epochs: ns since 1970.
+void write_nominal(const io::Dataset& ds, const Campaign& c, const std::string& target) {
+  using namespace campaign_detail;
+  const auto [prefix, base] = split_prefix(target);
+  const Param* p = find_param(base);
+  if (!p) return;
+  RunSetup nominal = c.nominal;  // the table's accessors take a setup they could write
+  SensorSpec& side = prefix == Prefix::filter ? nominal.assumed : nominal.truth;
+  switch (p->kind) {
+    case ParamKind::number: io::write_attribute(ds, "nominal", p->number(nominal, side) / p->unit.to_si); break;
+    case ParamKind::vec3: {
+      const Vec3 v = p->vec3(nominal, side) / p->unit.to_si;
+      const std::array<double, 3> a{v.x(), v.y(), v.z()};
+      io::write_attribute(ds, "nominal", std::span<const double>(a));
+      break;
+    }
+    case ParamKind::preset: io::write_attribute(ds, "nominal", p->get_preset(nominal, side)); break;
+    case ParamKind::time: io::write_attribute(ds, "nominal", p->time(nominal, side)); break;
+    case ParamKind::integer:
+    case ParamKind::flag:
+    case ParamKind::string: break;  // never dispersible
+  }
+}
+
+}  // namespace
+
 void ResultsWriter::Impl::build(bool reopen) {
   const Campaign& c = *campaign;
   cols = std::make_unique<Columns>(file, reopen);
@@ -347,6 +381,7 @@ void ResultsWriter::Impl::build(bool reopen) {
     for (const Dispersion& d : c.dispersions) {
       const io::Dataset ds = io::Dataset::open(rg, "params/" + d.target);
       io::write_attribute(ds, "distribution", d.dist.name());
+      write_nominal(ds, c, d.target);
       if (const TargetInfo* info = find_target(d.target); info && info->kind == TargetKind::time) {
         io::write_attribute(ds, "epoch", "1970-01-01T00:00:00Z (UTC, no leap seconds)");
       }
