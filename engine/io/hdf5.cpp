@@ -607,6 +607,13 @@ File File::create(const std::filesystem::path& path, Overwrite overwrite) {
   return File(std::move(id), w.file, false);
 }
 
+bool is_hdf5_file(const std::filesystem::path& path) {
+  const QuietErrors quiet;
+  const htri_t r = H5Fis_hdf5(path.string().c_str());
+  if (r < 0) H5Eclear2(H5E_DEFAULT);
+  return r > 0;
+}
+
 File File::open_read_only(const std::filesystem::path& path) {
   const QuietErrors quiet;
   const Where w{path.string(), "/", "open file read-only"};
@@ -677,6 +684,18 @@ Dims Dataset::dims() const {
 }
 
 std::size_t Dataset::element_count() const { return product(dims()); }
+
+ElementKind Dataset::element_kind() const {
+  const QuietErrors quiet;
+  const Hid type = checked(H5Dget_type(id()), Where{file_name(), path(), "read dataset type"});
+  switch (H5Tget_class(type.get())) {
+    case H5T_FLOAT: return ElementKind::floating;
+    case H5T_INTEGER:
+      return H5Tget_sign(type.get()) == H5T_SGN_NONE ? ElementKind::unsigned_integer : ElementKind::signed_integer;
+    case H5T_STRING: return ElementKind::string;
+    default: return ElementKind::other;
+  }
+}
 
 // ---- Whole datasets ---------------------------------------------------------------------------
 

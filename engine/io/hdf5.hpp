@@ -203,6 +203,16 @@ concept Element = std::same_as<T, double> || std::same_as<T, float> || std::same
 template <Element T>
 class AppendableDataset;
 
+/// The class of a dataset's stored elements, for readers that follow what a file holds:
+/// each reads losslessly with read_dataset/read_rows as the type named.
+enum class ElementKind {
+  floating,          ///< f32 or f64: read as double
+  signed_integer,    ///< signed integers: read as std::int64_t
+  unsigned_integer,  ///< unsigned integers: read as std::uint64_t
+  string,            ///< fixed- or variable-length strings: read as std::string
+  other,             ///< anything else (compound, enum, array, ...)
+};
+
 /// An open dataset of any type.
 class Dataset : public Object {
  public:
@@ -217,6 +227,8 @@ class Dataset : public Object {
   Dims dims() const;
   /// The shape's number of elements.
   std::size_t element_count() const;
+  /// The class of the stored elements.
+  ElementKind element_kind() const;
 
  protected:
   template <Element T>
@@ -322,6 +334,10 @@ std::vector<double> read_attribute_doubles(const Object& object, std::string_vie
 std::vector<std::string> attribute_names(const Object& object);
 
 // ---- Navigation ---------------------------------------------------------------------------------
+
+/// True if `path` is a readable HDF5 file (H5Fis_hdf5: the HDF5 signature is where HDF5
+/// looks for it); false for any other file, an empty one, or one that cannot be read.
+bool is_hdf5_file(const std::filesystem::path& path);
 
 /// True if `path` (relative to `parent` or absolute) names a group or dataset. A missing
 /// intermediate group is not an error, and "/" always exists.

@@ -22,6 +22,7 @@
 #include "engine/runner.hpp"
 #include "engine/summary.hpp"
 #include "navmc/version.hpp"
+#include "results_input.hpp"
 
 namespace navmc::cli {
 namespace {
@@ -235,6 +236,27 @@ struct RunArgs {
   bool resume = false, overwrite = false, quiet = false, no_summary = false;
 };
 
+/// `s` as one POSIX shell word: unchanged if it holds only characters no shell treats
+/// specially, else in single quotes (a ' inside as '\'').
+std::string shell_word(const std::string& s) {
+  const bool plain = !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                       "0123456789_-+=.,/:@%") == std::string::npos;
+  if (plain) return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// The command that completes an interrupted run: the same campaign, output and overrides
+/// (every --set, --runs and --seed, which --resume checks against the file), with --resume.
+std::string resume_command(const RunArgs& a, const std::filesystem::path& out) {
+  std::string cmd = "navmc run " + shell_word(a.campaign) + " -o " + shell_word(out.string());
+  if (a.runs > 0) cmd += " --runs " + std::to_string(a.runs);
+  if (a.seed >= 0) cmd += " --seed " + std::to_string(a.seed);
+  for (const std::string& set : a.sets) cmd += " --set " + shell_word(set);
+  return cmd + " --resume";
+}
+
 int do_run(const RunArgs& a) {
   std::vector<std::string> overrides = a.sets;
   if (a.runs > 0) overrides.push_back("campaign.runs=" + std::to_string(a.runs));
@@ -271,9 +293,9 @@ int do_run(const RunArgs& a) {
                  r.wall_s > 0 ? 100.0 * r.writer_s / r.wall_s : 0.0);
   }
   if (r.interrupted) {
-    std::fprintf(stderr, "navmc: interrupted after %llu of %llu runs; complete it with: navmc run %s -o %s --resume\n",
+    std::fprintf(stderr, "navmc: interrupted after %llu of %llu runs; complete it with: %s\n",
                  static_cast<unsigned long long>(r.runs_in_file), static_cast<unsigned long long>(r.runs_total),
-                 a.campaign.c_str(), out.string().c_str());
+                 resume_command(a, out).c_str());
     return 128 + (g_signal ? static_cast<int>(g_signal) : SIGINT);
   }
   if (!a.no_summary) std::cout << summary_text(engine::summarize_results(out));
@@ -312,7 +334,7 @@ std::vector<std::string> differing_rows(const io::File& a, std::size_t ra, const
 int do_rerun(const std::string& results, std::uint64_t run, std::string output, bool overwrite, bool quiet) {
   std::string text, file, overrides;
   {
-    const io::File f = io::File::open_read_only(results);
+    const io::File f = open_results_file(results);
     text = io::read_attribute_string(f, "campaign_toml");
     file = io::read_attribute_string(f, "campaign_file");
     overrides = io::read_attribute_string(f, "campaign_overrides");
@@ -410,6 +432,7 @@ void register_run(CLI::App& app, std::vector<Command>& commands) {
   sum->add_option("results", sa->results, "Results file")->required()->check(CLI::ExistingFile);
   sum->add_flag("--json", sa->json, "Machine-readable output");
   commands.push_back({sum, [sa] {
+                        check_results_file(sa->results);  // not HDF5, not ours: an input error (exit 2)
                         const engine::ResultsSummary s = engine::summarize_results(sa->results);
                         std::cout << (sa->json ? summary_json(s) : summary_text(s));
                         return 0;

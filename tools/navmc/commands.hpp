@@ -20,6 +20,8 @@ void register_validate(CLI::App& app, std::vector<Command>& commands);
 void register_run(CLI::App& app, std::vector<Command>& commands);
 void register_gnss(CLI::App& app, std::vector<Command>& commands);
 void register_aircraft(CLI::App& app, std::vector<Command>& commands);
+void register_export(CLI::App& app, std::vector<Command>& commands);
+void register_sensitivity(CLI::App& app, std::vector<Command>& commands);
 
 /// A double as JSON: shortest round-trip form, or null for NaN/inf.
 std::string json_number(double v);

@@ -13,6 +13,47 @@
 #include "engine/toml_reader.hpp"
 #include "navmc/version.hpp"
 
+namespace {
+
+/// The (sub)command that left `extra` unparsed: the deepest parsed one holding extras.
+const CLI::App* app_with_extras(const CLI::App& app) {
+  for (const CLI::App* sub : app.get_subcommands()) {
+    if (const CLI::App* found = app_with_extras(*sub)) return found;
+  }
+  return app.remaining_size() > 0 ? &app : nullptr;
+}
+
+/// For an unexpected argument, the message with a suggestion: a mistyped subcommand
+/// (`navmc summarise` → summarize) or option (`--overwrit` → --overwrite) of the command that
+/// received it. "" when nothing known is close (CLI11's own message is printed then).
+std::string extras_hint(const CLI::App& app) {
+  const CLI::App* at = app_with_extras(app);
+  if (!at) return "";
+  std::string who;  // "gnss sky: "
+  for (const CLI::App* a = at; a->get_parent(); a = a->get_parent()) who = a->get_name() + (who.empty() ? ": " : " ") + who;
+  for (const std::string& extra : at->remaining()) {
+    const std::string word = extra.substr(0, extra.find('='));  // --opt=value
+    std::vector<std::string> known;
+    if (word.starts_with("-")) {
+      for (const CLI::Option* o : at->get_options()) {
+        for (const std::string& n : o->get_lnames()) known.push_back("--" + n);
+        for (const std::string& n : o->get_snames()) known.push_back("-" + n);
+      }
+    } else {
+      for (const CLI::App* sub : at->get_subcommands([](const CLI::App*) { return true; })) {
+        known.push_back(sub->get_name());
+      }
+    }
+    const std::string hint = navmc::engine::did_you_mean(word, known);
+    if (hint.empty()) continue;
+    const char* what = word.starts_with("-") ? "unknown option " : "unknown command ";
+    return who + what + word + " (" + hint + ")";
+  }
+  return "";
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"navmc — Monte Carlo campaign engine for integrated GPS/INS navigation"};
   app.require_subcommand(0, 1);
@@ -25,10 +66,18 @@ int main(int argc, char** argv) {
   navmc::cli::register_run(app, commands);
   navmc::cli::register_gnss(app, commands);
   navmc::cli::register_aircraft(app, commands);
+  navmc::cli::register_export(app, commands);
+  navmc::cli::register_sensitivity(app, commands);
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    // An unexpected word, or a missing subcommand after one (`navmc gnss skyy`): suggest.
+    const bool unexpected = dynamic_cast<const CLI::ExtrasError*>(&e) || dynamic_cast<const CLI::RequiredError*>(&e);
+    if (const std::string hint = unexpected ? extras_hint(app) : ""; !hint.empty()) {
+      std::cerr << "navmc: error: " << hint << "\nRun with --help for more information.\n";
+      return 2;
+    }
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
