@@ -100,6 +100,19 @@ add_test(NAME cli_aircraft_fly_h5_json
 add_test(NAME cli_run_wind_turbulence_layout
          COMMAND bash ${NAVMC_CLI_DIR}/run_wind_turbulence_layout.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
 
+# Did you mean: a mistyped subcommand, option, campaign key, --set key or dispersion target.
+add_test(NAME cli_did_you_mean COMMAND bash ${NAVMC_CLI_DIR}/did_you_mean.sh ${NAVMC_CLI} ${PROJECT_SOURCE_DIR})
+# A file that is not HDF5 (or not a results file) given to any reading command exits 2 naming it.
+add_test(NAME cli_not_hdf5_exits_2 COMMAND bash ${NAVMC_CLI_DIR}/not_hdf5_exits_2.sh ${NAVMC_CLI} ${NAVMC_PYTHON})
+# Ctrl-C: the resume hint repeats the overrides and resumes to the uninterrupted file.
+add_test(NAME cli_sigint_hint_resumes
+         COMMAND bash ${NAVMC_CLI_DIR}/sigint_hint_resumes.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+# navmc export --csv equals the file bit for bit; navmc sensitivity ranks a clear driver first.
+add_test(NAME cli_export_csv_equals_the_file
+         COMMAND bash ${NAVMC_CLI_DIR}/export_csv_equals_the_file.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_sensitivity_ranks_the_driver
+         COMMAND bash ${NAVMC_CLI_DIR}/sensitivity_ranks_the_driver.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+
 # Every test of this folder carries the label cli (ctest -L cli).
 get_property(navmc_cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${navmc_cli_tests} PROPERTIES LABELS cli)

@@ -8,7 +8,7 @@ The ground truth is engine/results.cpp (ResultsWriter). Checked:
 - every root attribute, with its HDF5 type (string / u64 / i64 / f64) and allowed values
   (format, series, sampling, status, checkpoint_slot), and campaign_toml not empty;
 - /runs/{index,status,reason,end_time_s}, /timing/wall_time_s and /runs/params/*: present,
-  documented dtypes, first dimension runs_committed (>= while the status is "running": a file
+  documented dtypes (and each parameter's `distribution` and `nominal` attributes), first dimension runs_committed (>= while the status is "running": a file
   killed inside a checkpoint may hold rows past it), status codes in {0, 1, 2};
 - /runs/<filter>/… for radar (always) and egi (optional): every metric, dtype and shape;
 - /timeseries/<filter>/…: (R,), (R,T), (R,T,3) against its t_s of length T;
@@ -312,13 +312,24 @@ class Checker:
             self.attr(obj, "distribution", STR)
             if h5py.check_string_dtype(obj.dtype) is not None:
                 col(path, STR)
+                self.attr(obj, "nominal", STR)  # the nominal preset's name
             elif obj.dtype == np.dtype("<i8"):
                 col(path, "<i8", units="ns")
                 self.attr(obj, "epoch", STR)
+                self.attr(obj, "nominal", I64)  # ns, like the samples
             elif obj.dtype == np.dtype("<f8"):
                 col(path, "<f8", (3,) if obj.ndim == 2 else ())
                 if obj.ndim == 2 and obj.shape[1] != 3:
                     self.bad(f"/{path}: vector parameter with {obj.shape[1]} components, expected 3")
+                if obj.ndim == 1:
+                    self.attr(obj, "nominal", F64)  # in the samples' unit
+                elif "nominal" not in obj.attrs:
+                    self.bad(f"/{path}: attribute 'nominal' missing")
+                else:
+                    aid = obj.attrs.get_id("nominal")
+                    if aid.dtype != np.dtype("<f8") or aid.shape != (obj.shape[1],):
+                        self.bad(f"/{path}: attribute 'nominal' should be f64 ({obj.shape[1]},), "
+                                 f"is {aid.dtype} {aid.shape}")
             else:
                 self.bad(f"/{path}: dtype {obj.dtype}, expected f64, i64 (time) or string (preset)")
 
