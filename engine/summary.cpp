@@ -170,7 +170,7 @@ std::pair<std::vector<std::size_t>, std::vector<std::string>> post_hoc_groups(co
   const io::Dataset ds = io::Dataset::open(f, path);
   std::vector<std::size_t> group;
   std::vector<std::string> labels;
-  if (ds.element_class() == io::Dataset::ElementClass::string) {
+  if (ds.element_kind() == io::ElementKind::string) {
     const std::vector<std::string> v = rows<std::string>(f, path, n);
     std::vector<std::string> distinct = v;
     std::sort(distinct.begin(), distinct.end());
@@ -189,7 +189,7 @@ std::pair<std::vector<std::size_t>, std::vector<std::string>> post_hoc_groups(co
     }
     const std::vector<double> all = rows<double>(f, path, n);
     for (std::size_t i = 0; i * k + static_cast<std::size_t>(c) < all.size(); ++i) v.push_back(all[i * k + static_cast<std::size_t>(c)]);
-  } else if (ds.element_class() == io::Dataset::ElementClass::integer) {
+  } else if (ds.element_kind() == io::ElementKind::signed_integer) {
     for (std::int64_t x : rows<std::int64_t>(f, path, n)) v.push_back(static_cast<double>(x));
   } else {
     v = rows<double>(f, path, n);
