@@ -76,6 +76,22 @@ const std::vector<std::string>& truth_source_names();
 /// The routes as the file spells them, in ScenarioSpec::Route order.
 const std::vector<std::string>& route_names();
 
+/// A scheduled aiding outage (`[[scenario.outages]]`): during [start, start + duration) the
+/// aiding named is not delivered. The source itself keeps running (the statistical EGI's and
+/// the receiver's error processes advance at every epoch as without the outage: the world
+/// goes on); only its messages are dropped. A message exactly at start + duration is delivered.
+struct AidingOutage {
+  enum class Aiding {
+    egi,   ///< the radar filter gets no EGI outputs
+    gnss,  ///< the loosely coupled EGI's filter gets no GNSS fixes (loosely coupled EGI only)
+  };
+  Aiding aiding = Aiding::egi;
+  double start_s = 0.0;     ///< [s] from the flight's start, ≥ 0 (taken to the nearest ns)
+  double duration_s = 0.0;  ///< [s] > 0; start + duration ≤ scenario.duration_s (the end to the nearest ns)
+};
+/// The aiding kinds as the file spells them, in AidingOutage::Aiding order.
+const std::vector<std::string>& outage_aiding_names();
+
 /// The flight.
 struct ScenarioSpec {
   TruthSource truth = TruthSource::kinematic;  ///< truth source
@@ -91,6 +107,9 @@ struct ScenarioSpec {
   /// Recorded with each run; it places the flight among the satellites (the satellite GNSS
   /// source works in GPS time = UTC + leap seconds). Neither truth depends on it.
   std::int64_t epoch_ns = 0;
+  /// Aiding outages, in file order (their start and duration are dispersible targets
+  /// `scenario.outages[i].start_s`, `scenario.outages[i].duration_s`).
+  std::vector<AidingOutage> outages;
 
   bool is_six_dof() const { return truth == TruthSource::aircraft_6dof; }
 };
@@ -185,14 +204,23 @@ struct RunSetup {
 
 /// What the results file keeps.
 struct RecordSpec {
-  /// [Hz] rate of the decimated time series and of the /stats epochs; must divide the
-  /// aiding rate of each filter (the EGI output rate for the radar filter, the GNSS rate
-  /// for the loosely coupled EGI).
+  /// [Hz] rate of the record epochs (the decimated time series, the per-run metrics over
+  /// record epochs, the /stats epochs). For each filter its period must be a whole number of
+  /// the filter's aiding periods (every record epoch is an aiding epoch), or, when the
+  /// filter's covariance period divides its aiding period, a whole number of covariance
+  /// periods (the covariance is current at every one of them; pipeline.hpp).
   double timeseries_rate_hz = 1.0;
   /// The first N runs (by index) keep their decimated time series in /timeseries; 0 = none.
   /// Capped at the number of runs.
   std::int64_t full_timeseries_runs = 20;
 };
+
+/// Whether a filter's covariance is current at every record epoch without the record
+/// touching the filter: the record period is a whole number of its aiding periods (every
+/// record epoch is an aiding epoch, where the pipeline brings P to the epoch), or its
+/// covariance period divides its aiding period and the record period (P is propagated on
+/// that grid). [ns] each.
+bool record_period_fits(Ticks record_period, Ticks aiding_period, Ticks covariance_period);
 
 /// Campaign statistics settings.
 struct AnalysisSpec {

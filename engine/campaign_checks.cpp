@@ -11,6 +11,7 @@
 
 #include "aircraft/f16_trim.hpp"
 #include "engine/campaign_internal.hpp"
+#include "engine/campaign_params.hpp"
 #include "gnss/constellation.hpp"
 
 namespace navmc::engine::campaign_detail {
@@ -174,12 +175,26 @@ void check_rates(Readers& rd, const Campaign& c) {
   require_divides(rd.filters_egi, "covariance_rate_hz",
                   period_from_rate_hz(n.egi_filter.covariance_rate_hz, "covariance_rate_hz"), truth, truth_rate);
   const Ticks record = period_from_rate_hz(c.record.timeseries_rate_hz, "timeseries_rate_hz");
-  require_divides(rd.record, "timeseries_rate_hz", record, egi,
-                  "the EGI rate sensors.egi.rate_hz = " + num(n.truth.egi.rate_hz) + " Hz (the radar filter's aiding)");
-  if (lc) {
-    require_divides(rd.record, "timeseries_rate_hz", record, gnss,
-                    "the GNSS rate sensors.gnss.rate_hz = " + num(n.truth.gnss.rate_hz) +
-                        " Hz (the loosely coupled EGI's aiding)");
+  require_divides(rd.record, "timeseries_rate_hz", record, truth, truth_rate);
+  // The covariance must be current at every record epoch (record_period_fits()).
+  const auto fits = [&](const char* filter, Ticks aiding, const std::string& aiding_key, double aiding_hz,
+                        double cov_hz) {
+    const Ticks cov = period_from_rate_hz(cov_hz, "covariance_rate_hz");
+    if (record_period_fits(record, aiding, cov)) return;
+    rd.record.fail("timeseries_rate_hz",
+                   "its period must be a whole number of the " + std::string(filter) + " filter's aiding periods (" +
+                       aiding_key + " = " + num(aiding_hz) + " Hz), or of its covariance periods (filters." + filter +
+                       ".covariance_rate_hz = " + num(cov_hz) +
+                       " Hz) when those divide the aiding period: the filter's covariance must be current at "
+                       "every record epoch (got " + num(to_seconds(record)) + " s)");
+  };
+  fits("radar", egi, "sensors.egi.rate_hz", n.truth.egi.rate_hz, n.radar_filter.covariance_rate_hz);
+  if (lc) fits("egi", gnss, "sensors.gnss.rate_hz", n.truth.gnss.rate_hz, n.egi_filter.covariance_rate_hz);
+}
+
+void check_outages(Readers& rd, const Campaign& c) {
+  for (std::size_t i = 0; i < c.nominal.scenario.outages.size(); ++i) {
+    if (const auto bad = outage_violation(c.nominal, i)) rd.outages[i].fail(bad->first, bad->second);
   }
 }
 
@@ -264,6 +279,15 @@ void check_dispersions(Readers& rd, const toml::table& root, const std::string& 
     if (e.field().starts_with("dispersions")) fail_config(root, file, e.field(), e);
     fail_config(root, file, "campaign.sampling", e);
   };
+  for (const ParsedDispersion& p : parsed) {
+    if (const auto [param, index] = find_target_param(p.base); param && param->element()) {
+      const std::size_t have = c.nominal.scenario.outages.size();
+      if (index >= have) {
+        rd.dispersions.fail(p.d.target, "names element " + std::to_string(index) + " of " + param->array + ", which has " +
+                                            std::to_string(have) + " element(s) (counted from 0)");
+      }
+    }
+  }
   for (const ParsedDispersion& p : parsed) {
     try {
       p.d.validate();

@@ -103,6 +103,23 @@ void describe_six_dof_route(std::ostringstream& os, RunSetup& setup) {
   describe_section(os, "scenario.wind", setup, setup.truth);
 }
 
+/// The aiding outages: the kind, and the numbers from the table.
+void describe_outages(std::ostringstream& os, RunSetup& setup) {
+  for (std::size_t i = 0; i < setup.scenario.outages.size(); ++i) {
+    const AidingOutage& o = setup.scenario.outages[i];
+    os << "\n[[scenario.outages]]  # " << i << "\n";
+    line(os, "aiding", quoted(name_of(outage_aiding_names(), o.aiding)),
+         o.aiding == AidingOutage::Aiding::egi ? "the radar filter gets no EGI outputs"
+                                               : "the EGI filter gets no GNSS fixes");
+    for (const Param& p : params()) {
+      if (p.array != "scenario.outages") continue;
+      const bool end = p.key() == "duration_s";
+      line(os, p.key(), num(p.element_number(setup, i)),
+           end ? p.comment + ", until " + note(o.start_s + o.duration_s) + " s (a message then is delivered)" : p.comment);
+    }
+  }
+}
+
 void describe_sensors(std::ostringstream& os, const std::string& prefix, RunSetup& setup, SensorSpec& s) {
   os << "\n[" << prefix << "sensors.radar_imu]\n";
   describe_section(os, "sensors.radar_imu", setup, s);
@@ -207,6 +224,7 @@ std::string describe(const Campaign& c) {
   describe_section(os, "scenario", nominal, nominal.truth);
   if (sc.is_six_dof()) describe_six_dof_route(os, nominal);
   if (!sc.is_six_dof()) describe_kinematic(os, nominal);
+  describe_outages(os, nominal);
 
   // Truth and assumption agree unless the campaign was built otherwise in code.
   std::ostringstream truth, assumed;

@@ -5,6 +5,7 @@
 #include "engine/campaign_params.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 
 #include "engine/campaign_internal.hpp"
@@ -348,6 +349,33 @@ void add_scenario_params(std::vector<Param>& v) {
     }
   }
 
+  // [[scenario.outages]]: the start and length of each aiding outage (its `aiding` kind is
+  // read with the array). Dispersible per element; they change no trajectory.
+  const auto outage_number = [&](std::string key, Range range, double AidingOutage::*member, std::string comment) {
+    Param p = entry("scenario.outages." + key, ParamKind::number, kSecond, std::move(range), std::move(comment));
+    p.side = Side::world;
+    p.array = "scenario.outages";
+    p.element_number = [member](RunSetup& s, std::size_t i) -> double& {
+      std::vector<AidingOutage>& o = s.scenario.outages;
+      require(i < o.size(), "scenario.outages", i,
+              ("must name one of the campaign's " + std::to_string(o.size()) + " outage(s)").c_str());
+      return o[i].*member;
+    };
+    p.validate = [](RunSetup& s, SensorSpec&) {
+      for (std::size_t i = 0; i < s.scenario.outages.size(); ++i) {
+        if (const auto bad = outage_violation(s, i)) {
+          const AidingOutage& o = s.scenario.outages[i];
+          throw ConfigError("scenario.outages[" + std::to_string(i) + "]." + bad->first,
+                            bad->first == "aiding" ? name_of(outage_aiding_names(), o.aiding) : num(o.duration_s),
+                            bad->second);
+        }
+      }
+    };
+    v.push_back(std::move(p));
+  };
+  outage_number("start_s", Range::non_negative(), &AidingOutage::start_s, "s from the flight's start");
+  outage_number("duration_s", Range::positive(), &AidingOutage::duration_s, "s");
+
   Param epoch = entry("scenario.epoch", ParamKind::time, kNanosecond, Range::any(), {});
   epoch.side = Side::world;
   epoch.time = [](RunSetup& s, SensorSpec&) -> std::int64_t& { return s.scenario.epoch_ns; };
@@ -546,6 +574,44 @@ const Param* find_param(std::string_view path) {
   return nullptr;
 }
 
+std::pair<const Param*, std::size_t> find_target_param(std::string_view target) {
+  const std::size_t open = target.find('[');
+  if (open == std::string_view::npos) {
+    const Param* p = find_param(target);
+    return {p && !p->element() ? p : nullptr, 0};
+  }
+  const std::size_t close = target.find(']', open);
+  if (close == std::string_view::npos || close + 1 >= target.size() || target[close + 1] != '.') return {nullptr, 0};
+  std::size_t index = 0;
+  const char* first = target.data() + open + 1;
+  const char* last = target.data() + close;
+  const auto r = std::from_chars(first, last, index);
+  if (r.ec != std::errc{} || r.ptr != last) return {nullptr, 0};
+  const std::string path = std::string(target.substr(0, open)) + std::string(target.substr(close + 1));
+  const Param* p = find_param(path);
+  return {p && p->element() ? p : nullptr, index};
+}
+
+std::optional<std::pair<std::string, std::string>> outage_violation(const RunSetup& setup, std::size_t i) {
+  const AidingOutage& o = setup.scenario.outages.at(i);
+  const double end_s = o.start_s + o.duration_s;
+  if (!(end_s <= setup.scenario.duration_s)) {
+    return std::pair{std::string("duration_s"), "the outage must end within the flight: start_s + duration_s = " +
+                                                    num(end_s) + " s > scenario.duration_s = " +
+                                                    num(setup.scenario.duration_s) + " s"};
+  }
+  if (o.aiding == AidingOutage::Aiding::gnss && setup.truth.egi_mode != SensorSpec::EgiMode::loosely_coupled) {
+    return std::pair{std::string("aiding"), "\"gnss\" needs sensors.egi.mode = \"loosely_coupled\" (the statistical "
+                                            "EGI has no GNSS fixes to lose; use \"egi\")"};
+  }
+  return std::nullopt;
+}
+
+void read_element_param(Section& s, const Param& p, RunSetup& setup, std::size_t index) {
+  if (p.kind != ParamKind::number) throw std::logic_error("read_element_param: " + p.path + ": numbers only");
+  p.element_number(setup, index) = s.r.number(p.key(), p.range) * p.unit.to_si;
+}
+
 void read_param(Section& s, const Param& p, RunSetup& setup, SensorSpec& sensors) {
   const std::string key = p.key();
   switch (p.kind) {
@@ -699,8 +765,8 @@ std::string range_rule(const Param& p) {
 }
 
 /// Applies one sampled value (in the file's unit); throws ConfigError with the key's name.
-void apply_one(RunSetup& s, const Param& p, Prefix prefix, const SampledValue& v) {
-  const std::string key = p.key();
+void apply_one(RunSetup& s, const Param& p, Prefix prefix, const SampledValue& v, std::size_t index) {
+  const std::string key = p.element() ? p.element_path(std::to_string(index)) : p.key();
   const std::size_t n = p.kind == ParamKind::vec3 ? 3 : 1;
   if ((p.kind == ParamKind::number || p.kind == ParamKind::vec3) && v.values.size() != n) {
     throw ConfigError("values", std::to_string(v.values.size()),
@@ -719,7 +785,9 @@ void apply_one(RunSetup& s, const Param& p, Prefix prefix, const SampledValue& v
   }
   const auto set = [&](SensorSpec& sn) {
     switch (p.kind) {
-      case ParamKind::number: p.number(s, sn) = v.values[0] * p.unit.to_si; break;
+      case ParamKind::number:
+        (p.element() ? p.element_number(s, index) : p.number(s, sn)) = v.values[0] * p.unit.to_si;
+        break;
       case ParamKind::vec3: p.vec3(s, sn) = Vec3(v.values[0], v.values[1], v.values[2]) * p.unit.to_si; break;
       case ParamKind::preset: p.set_preset(s, sn, v.label); break;
       case ParamKind::time: p.time(s, sn) = v.time_ns; break;
@@ -749,7 +817,7 @@ const std::vector<TargetInfo>& dispersion_targets() {
     for (const Param& p : params()) {
       if (!p.dispersible) continue;
       TargetInfo t;
-      t.target = p.path;
+      t.target = p.element() ? p.element_path("i") : p.path;
       t.kind = p.kind == ParamKind::vec3     ? TargetKind::vec3
                : p.kind == ParamKind::preset ? TargetKind::preset
                : p.kind == ParamKind::time   ? TargetKind::time
@@ -768,8 +836,11 @@ const std::vector<TargetInfo>& dispersion_targets() {
 
 const TargetInfo* find_target(std::string_view target) {
   const auto [prefix, base] = split_prefix(target);
+  const Param* p = find_target_param(base).first;
+  if (!p || !p->dispersible) return nullptr;
+  const std::string name = p->element() ? p->element_path("i") : p->path;
   for (const TargetInfo& t : dispersion_targets()) {
-    if (t.target == base) return prefix != Prefix::none && !t.prefixable ? nullptr : &t;
+    if (t.target == name) return prefix != Prefix::none && !t.prefixable ? nullptr : &t;
   }
   return nullptr;
 }
@@ -785,11 +856,11 @@ RunSetup apply_sample(const Campaign& campaign, const std::vector<SampledValue>&
       throw ConfigError("sample[" + std::to_string(i) + "].target", v.target,
                         "must be the dispersion's target " + target);
     }
-    const TargetInfo* info = find_target(target);
-    const Param* p = info ? find_param(info->target) : nullptr;
+    const auto [prefix, base] = split_prefix(target);
+    const auto [p, index] = find_target(target) ? find_target_param(base) : std::pair<const Param*, std::size_t>{};
     if (!p) throw ConfigError(target, sample_text(v), "unknown dispersion target");
     try {
-      apply_one(setup, *p, split_prefix(target).first, v);
+      apply_one(setup, *p, prefix, v, index);
     } catch (const ConfigError& e) {
       const std::string value = p->kind == ParamKind::time ? format_epoch_utc(v.time_ns) : sample_text(v);
       throw ConfigError(target, value, e.what());

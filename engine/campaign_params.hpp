@@ -12,13 +12,16 @@
 /// same table and reach the Campaign instead (campaign_level()); they are never dispersible.
 /// Keys that are not one field (the truth source and the route, which decide what the other
 /// keys mean, the legs and waypoint arrays, the satellite files, the dispersions) keep their
-/// own reading code.
+/// own reading code. The numbers of the `[[scenario.outages]]` array are in the table as
+/// element keys (Param::array): one entry serves every element, and its dispersion target
+/// names the element (`scenario.outages[0].start_s`).
 
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "engine/campaign.hpp"
@@ -94,6 +97,15 @@ struct Param {
   std::function<std::string(const Campaign&)> campaign_comment;
   bool campaign_level() const { return campaign_number || get_campaign_integer || get_campaign_text; }
 
+  // Keys of an element of an array of tables (`[[scenario.outages]]`): `array` is the
+  // array's path (= section()); element i's key and dispersion target is `array[i].key`.
+  std::string array;
+  /// The value of element i (number kind); throws ConfigError if the setup has no element i.
+  std::function<double&(RunSetup&, std::size_t)> element_number;
+  bool element() const { return !array.empty(); }
+  /// `array[index].key`; with index "i" the pattern campaigns/README.md lists under Targets.
+  std::string element_path(const std::string& index) const { return array + "[" + index + "]." + key(); }
+
   std::string section() const { return path.substr(0, path.rfind('.')); }
   std::string key() const { return path.substr(path.rfind('.') + 1); }
   /// The key the description names the SI value by ("mask_deg" → "mask_rad").
@@ -106,6 +118,16 @@ struct Param {
 const std::vector<Param>& params();
 /// The entry of `path` (no prefix); nullptr if the table has none.
 const Param* find_param(std::string_view path);
+/// The entry a dispersion target (no prefix) sets, and for an element key its index:
+/// "scenario.outages[2].start_s" → (scenario.outages.start_s, 2). Null if none.
+std::pair<const Param*, std::size_t> find_target_param(std::string_view target);
+
+/// The rule outage `i` of `setup` breaks, as (its key, the rule with the values), or nullopt:
+/// start + duration ≤ scenario.duration_s, and `gnss` only with the loosely coupled EGI (the
+/// ranges are the table's). Shared by phase 3 and apply_sample (a dispersed start or duration).
+std::optional<std::pair<std::string, std::string>> outage_violation(const RunSetup& setup, std::size_t i);
+/// Phase 1 of one element key of element `index` of its array into `setup`.
+void read_element_param(Section& s, const Param& p, RunSetup& setup, std::size_t index);
 
 /// Phase 1 of one key into `setup` (`sensors`: the side read, normally setup.truth): its
 /// type, range, options, and for rates a whole-ns period. An absent key keeps the value

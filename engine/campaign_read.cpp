@@ -260,6 +260,18 @@ void read_scenario(Readers& rd, RunSetup& setup) {
   }
   if (six) read_six_dof(rd, setup);
 
+  // [[scenario.outages]]: the aiding kind here, the numbers through the table.
+  rd.outages = s.subs("outages");
+  for (std::size_t i = 0; i < rd.outages.size(); ++i) {
+    Section& o = rd.outages[i];
+    AidingOutage out;
+    out.aiding = enum_of<AidingOutage::Aiding>(outage_aiding_names(), o.r.choice("aiding", outage_aiding_names()));
+    sc.outages.push_back(out);
+    for (const Param& p : params()) {
+      if (p.array == "scenario.outages") read_element_param(o, p, setup, i);
+    }
+  }
+
   sc.epoch_ns = kDefaultEpoch_ns;
   read_param(s, *find_param("scenario.epoch"), setup, setup.truth);
 }
@@ -273,12 +285,8 @@ void read_sensors(Readers& rd, RunSetup& setup) {
 
 // ---- dispersions ----------------------------------------------------------------------------
 
-const TargetInfo* find_base(std::string_view base) {
-  for (const TargetInfo& t : dispersion_targets()) {
-    if (t.target == base) return &t;
-  }
-  return nullptr;
-}
+/// The target of a base (no prefix): a table key, or an element key with its index.
+const TargetInfo* find_base(std::string_view base) { return find_target(base); }
 
 /// A distribution parameter: one number (a scalar target, or broadcast to every component
 /// of a vec3 target) or one per component.
@@ -536,6 +544,7 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     check_scenario(rd, root, file, c.nominal.scenario);
     check_models(root, file, c.nominal.truth);
     check_rates(rd, c);
+    check_outages(rd, c);
     check_dispersions(rd, root, file, parsed, c);
     check_gnss_coverage(rd, c, parsed);
   } catch (const CampaignError& e) {

@@ -282,6 +282,16 @@ const std::vector<std::string>& turbulence_spec_names() {
   return kNames;
 }
 
+bool record_period_fits(Ticks record_period, Ticks aiding_period, Ticks covariance_period) {
+  return record_period % aiding_period == 0 ||
+         (aiding_period % covariance_period == 0 && record_period % covariance_period == 0);
+}
+
+const std::vector<std::string>& outage_aiding_names() {
+  static const std::vector<std::string> kNames = {"egi", "gnss"};
+  return kNames;
+}
+
 const std::vector<std::string>& truth_source_names() {
   static const std::vector<std::string> kNames = {"kinematic", "aircraft_6dof"};
   return kNames;

@@ -1,5 +1,6 @@
 #include "engine/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -22,6 +23,7 @@
 #include "nav/fix_source.hpp"
 #include "nav/navigators.hpp"
 #include "nav/sensor_mount.hpp"
+#include "engine/campaign_params.hpp"
 #include "engine/navigator_factory.hpp"
 
 namespace navmc::engine {
@@ -56,15 +58,47 @@ void set_all_nan(FilterRun& f) {
   std::fill(f.nees_block_mean.begin(), f.nees_block_mean.end(), kNaN);
   std::fill(f.nis_mean.begin(), f.nis_mean.end(), kNaN);
   for (BlockConvergence& c : f.convergence) std::fill(c.axes.begin(), c.axes.end(), analysis::ConvergenceResult{});
+  std::fill(f.rms_prior.begin(), f.rms_prior.end(), kNaN);
+  std::fill(f.max_prior.begin(), f.max_prior.end(), kNaN);
+  f.nees_prior_mean = kNaN;
+  for (FilterRun::OutageDrift& d : f.outages) {
+    std::fill(d.final.begin(), d.final.end(), kNaN);
+    std::fill(d.max.begin(), d.max.end(), kNaN);
+    d.nees_end = kNaN;
+  }
 }
 
-/// Records one navigator at its record epochs and accumulates its NIS.
+/// A scheduled aiding outage of a run, in simulation time.
+struct OutageWindow {
+  AidingSource aiding = AidingSource::egi;
+  Ticks start = 0, end = 0;  ///< [ns] messages at start ≤ t < end are not delivered
+  bool cuts(AidingSource a, Ticks t) const { return a == aiding && t >= start && t < end; }
+};
+
+std::vector<OutageWindow> outage_windows(const ScenarioSpec& sc) {
+  std::vector<OutageWindow> w;
+  for (const AidingOutage& o : sc.outages) {
+    OutageWindow x;
+    x.aiding = o.aiding == AidingOutage::Aiding::gnss ? AidingSource::gnss : AidingSource::egi;
+    // To the nearest ns (a dispersed start or length is any real number of seconds).
+    x.start = static_cast<Ticks>(std::llround(o.start_s * static_cast<double>(kTicksPerSecond)));
+    x.end = static_cast<Ticks>(std::llround((o.start_s + o.duration_s) * static_cast<double>(kTicksPerSecond)));
+    w.push_back(x);
+  }
+  return w;
+}
+
+/// Records one navigator at its record epochs, accumulates its NIS and its a priori errors,
+/// and follows its drift over the aiding outages. Every buffer is sized once: nothing is
+/// allocated per step.
 class Recorder {
  public:
-  Recorder(FilterRun& out, std::int64_t epochs, Ticks record_period, bool full_rate)
+  Recorder(FilterRun& out, std::int64_t epochs, Ticks record_period, bool full_rate, std::span<const OutageWindow> outages)
       : out_(out), record_period_(record_period), n_(out.states()), B_(out.num_blocks()), T_(out.num_types()),
         e_(n_), s_(n_), P_(n_, n_), nis_(static_cast<std::size_t>(T_)), blocks_(static_cast<std::size_t>(B_)),
-        nis_sum_(static_cast<std::size_t>(T_)) {
+        nis_sum_(static_cast<std::size_t>(T_)), norms_(static_cast<std::size_t>(B_)),
+        prior_sum_(static_cast<std::size_t>(B_)), prior_max_(static_cast<std::size_t>(B_), 0.0), outages_(outages),
+        closed_(outages.size(), 0) {
     out_.epochs = epochs;
     const auto n = static_cast<std::size_t>(epochs);
     out_.error.reserve(n * static_cast<std::size_t>(n_));
@@ -72,12 +106,63 @@ class Recorder {
     out_.nees.reserve(n);
     out_.nees_block.reserve(n * static_cast<std::size_t>(B_));
     out_.nis.reserve(n * static_cast<std::size_t>(T_));
+    out_.aided.reserve(n);
+    for (FilterRun::OutageDrift& d : out_.outages) std::fill(d.max.begin(), d.max.end(), 0.0);
     if (full_rate) out_.full = std::make_unique<FilterRun::Full>();
+  }
+
+  /// Whether t is one of the campaign's record epochs not yet recorded.
+  bool record_epoch(Ticks t) const { return t % record_period_ == 0 && out_.recorded < out_.epochs; }
+  /// Whether an outage's drift is being followed at t (started, its closing update not yet seen).
+  bool drifting(Ticks t) const {
+    for (std::size_t k = 0; k < outages_.size(); ++k) {
+      if (!closed_[k] && t >= outages_[k].start) return true;
+    }
+    return false;
+  }
+
+  /// At an IMU step that is not an aiding epoch, a record epoch or inside an outage: the
+  /// propagated estimate (P is current at a record epoch, record_period_fits()).
+  void between_aiding(const nav::Navigator& nav, const nav::NavigatorTruth& truth) {
+    nav.error_against(truth, e_);
+    block_norms();
+    follow_outages(nav.time(), false);
+    if (record_epoch(nav.time())) row(nav, false, true, false);
+  }
+
+  /// At an aiding epoch whose message was not delivered (an outage); P is current.
+  void without_update(const nav::Navigator& nav, const nav::NavigatorTruth& truth) {
+    std::fill(nis_.begin(), nis_.end(), kNaN);
+    nav.error_against(truth, e_);
+    block_norms();
+    follow_outages(nav.time(), false);
+    const bool record = record_epoch(nav.time());
+    if (record || out_.full) row(nav, false, record, true);
+  }
+
+  /// Just before an update (the covariance brought to the epoch): the a priori error and NEES,
+  /// kept until after_update() knows whether the message updated the filter.
+  void before_update(const nav::Navigator& nav, const nav::NavigatorTruth& truth) {
+    nav.error_against(truth, e_);
+    P_ = nav.covariance();
+    prior_nees_ = analysis::nees_dynamic(e_, P_);
+    block_norms();
   }
 
   /// After the updates `rec` at time t of navigator `nav`, whose truth is `truth`.
   void after_update(const nav::Navigator& nav, const nav::NavigatorTruth& truth,
                     std::span<const nav::InnovationRecord> rec) {
+    const Ticks t = nav.time();
+    const bool updated = !rec.empty();
+    if (updated) {
+      ++updates_;
+      prior_nees_sum_.add(prior_nees_);
+      for (std::size_t b = 0; b < norms_.size(); ++b) {
+        prior_sum_[b].add(norms_[b] * norms_[b]);
+        prior_max_[b] = std::max(prior_max_[b], norms_[b]);
+      }
+    }
+    follow_outages(t, updated);
     std::fill(nis_.begin(), nis_.end(), kNaN);
     for (const nav::InnovationRecord& r : rec) {
       const auto type = static_cast<std::size_t>(r.type);
@@ -85,40 +170,25 @@ class Recorder {
       nis_sum_[type].add(r.nis);
       ++out_.nis_count[type];
     }
-    const Ticks t = nav.time();
-    const bool record = t % record_period_ == 0 && out_.recorded < out_.epochs;
+    const bool record = record_epoch(t);
     if (!record && !out_.full) return;
     nav.error_against(truth, e_);
-    P_ = nav.covariance();
-    s_ = P_.diagonal().cwiseSqrt();
-    const double nees = analysis::nees_dynamic(e_, P_);
-    analysis::nees_blocks(e_, P_, out_.layout, blocks_);
-    const auto append = [&](std::vector<double>& to, const double* from, int count) {
-      to.insert(to.end(), from, from + count);
-    };
-    if (out_.full) {
-      FilterRun::Full& full = *out_.full;
-      append(full.nees_block, blocks_.data(), B_);
-      full.t_s.push_back(to_seconds(t));
-      append(full.error, e_.data(), n_);
-      append(full.sigma, s_.data(), n_);
-      full.nees.push_back(nees);
-      append(full.nis, nis_.data(), T_);
-    }
-    if (!record) return;
-    append(out_.error, e_.data(), n_);
-    append(out_.sigma, s_.data(), n_);
-    out_.nees.push_back(nees);
-    append(out_.nees_block, blocks_.data(), B_);
-    append(out_.nis, nis_.data(), T_);
-    t_s_.push_back(to_seconds(t));
-    ++out_.recorded;
+    row(nav, updated, record, true);
   }
 
   /// The per-run metrics of a run that ended ok.
   void finish() {
     for (std::size_t k = 0; k < static_cast<std::size_t>(T_); ++k) {
       out_.nis_mean[k] = out_.nis_count[k] > 0 ? nis_sum_[k].value() / static_cast<double>(out_.nis_count[k]) : kNaN;
+    }
+    const double updates = static_cast<double>(updates_);
+    out_.nees_prior_mean = updates_ > 0 ? prior_nees_sum_.value() / updates : kNaN;
+    for (std::size_t b = 0; b < prior_sum_.size(); ++b) {
+      out_.rms_prior[b] = updates_ > 0 ? std::sqrt(prior_sum_[b].value() / updates) : kNaN;
+      out_.max_prior[b] = updates_ > 0 ? prior_max_[b] : kNaN;
+    }
+    for (std::size_t k = 0; k < outages_.size(); ++k) {
+      if (!closed_[k]) std::fill(out_.outages[k].max.begin(), out_.outages[k].max.end(), kNaN);
     }
     const auto K = static_cast<std::size_t>(out_.recorded);
     if (K == 0) {
@@ -152,6 +222,61 @@ class Recorder {
   }
 
  private:
+  /// ‖e_block‖ of each block of e_ into norms_.
+  void block_norms() {
+    for (int b = 0; b < B_; ++b) {
+      const StateBlock& blk = out_.layout.block(b);
+      norms_[static_cast<std::size_t>(b)] = e_.segment(blk.offset, blk.size).norm();
+    }
+  }
+
+  /// The outages' drift at t from norms_ (the a priori ones at an update): the max of every
+  /// open outage; an update at or after an outage's end closes it with its final values.
+  void follow_outages(Ticks t, bool updated) {
+    for (std::size_t k = 0; k < outages_.size(); ++k) {
+      if (closed_[k] || t < outages_[k].start) continue;
+      FilterRun::OutageDrift& d = out_.outages[k];
+      for (std::size_t b = 0; b < norms_.size(); ++b) d.max[b] = std::max(d.max[b], norms_[b]);
+      if (updated && t >= outages_[k].end) {
+        std::copy(norms_.begin(), norms_.end(), d.final.begin());
+        d.nees_end = prior_nees_;
+        closed_[k] = 1;
+      }
+    }
+  }
+
+  /// One row of the record (and of the full-rate history) from e_ and the navigator's P.
+  void row(const nav::Navigator& nav, bool aided, bool record, bool aiding_epoch) {
+    const Ticks t = nav.time();
+    P_ = nav.covariance();
+    s_ = P_.diagonal().cwiseSqrt();
+    const double nees = analysis::nees_dynamic(e_, P_);
+    analysis::nees_blocks(e_, P_, out_.layout, blocks_);
+    const auto append = [&](std::vector<double>& to, const double* from, int count) {
+      to.insert(to.end(), from, from + count);
+    };
+    if (out_.full && aiding_epoch) {
+      FilterRun::Full& full = *out_.full;
+      append(full.nees_block, blocks_.data(), B_);
+      full.t_s.push_back(to_seconds(t));
+      append(full.error, e_.data(), n_);
+      append(full.sigma, s_.data(), n_);
+      full.nees.push_back(nees);
+      append(full.nis, nis_.data(), T_);
+      full.aided.push_back(aided ? 1 : 0);
+    }
+    if (!record) return;
+    if (!aiding_epoch) std::fill(nis_.begin(), nis_.end(), kNaN);
+    append(out_.error, e_.data(), n_);
+    append(out_.sigma, s_.data(), n_);
+    out_.nees.push_back(nees);
+    append(out_.nees_block, blocks_.data(), B_);
+    append(out_.nis, nis_.data(), T_);
+    out_.aided.push_back(aided ? 1 : 0);
+    t_s_.push_back(to_seconds(t));
+    ++out_.recorded;
+  }
+
   FilterRun& out_;
   Ticks record_period_;
   int n_, B_, T_;
@@ -160,6 +285,14 @@ class Recorder {
   std::vector<double> nis_, blocks_;  ///< per record, reused
   std::vector<analysis::CompensatedSum> nis_sum_;
   std::vector<double> t_s_;
+  std::vector<double> norms_;                       ///< ‖e_block‖ of the last error taken
+  double prior_nees_ = kNaN;                        ///< the last a priori NEES
+  std::int64_t updates_ = 0;                        ///< updates so far
+  analysis::CompensatedSum prior_nees_sum_;
+  std::vector<analysis::CompensatedSum> prior_sum_;  ///< Σ ‖e_block‖² a priori
+  std::vector<double> prior_max_;
+  std::span<const OutageWindow> outages_;
+  std::vector<std::uint8_t> closed_;                ///< per outage: its closing update seen
 };
 
 /// The simulation proper; throws on divergence or bad settings.
@@ -176,8 +309,14 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
   const Ticks egi_period = period_from_rate_hz(setup.truth.egi.rate_hz, "sensors.egi.rate_hz");
   const Ticks record_period = period_from_rate_hz(c.record.timeseries_rate_hz, "record.timeseries_rate_hz");
   require(egi_period % dt == 0, "sensors.egi.rate_hz", setup.truth.egi.rate_hz, "must divide the truth rate");
-  require(record_period % egi_period == 0, "record.timeseries_rate_hz", c.record.timeseries_rate_hz,
-          "must divide the EGI rate");
+  require(record_period % dt == 0, "record.timeseries_rate_hz", c.record.timeseries_rate_hz,
+          "must divide the truth rate");
+  for (std::size_t i = 0; i < setup.scenario.outages.size(); ++i) {
+    if (const auto bad = campaign_detail::outage_violation(setup, i)) {
+      throw ConfigError("scenario.outages[" + std::to_string(i) + "]." + bad->first, "", bad->second);
+    }
+  }
+  const std::vector<OutageWindow> outages = outage_windows(setup.scenario);
 
   // The IMUs (instance 0 = EGI IMU, 1 = radar IMU); the EGI IMU runs only under an EGI filter.
   imu::ImuErrorModel radar_imu(imu_errors(setup.truth.radar_imu, "sensors.radar_imu.grade"), seed, run, 1, dt);
@@ -204,8 +343,6 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
     }
     const Ticks gnss_period = gnss->period();
     require(gnss_period % dt == 0, "sensors.gnss.rate_hz", setup.truth.gnss.rate_hz, "must divide the truth rate");
-    require(record_period % gnss_period == 0, "record.timeseries_rate_hz", c.record.timeseries_rate_hz,
-            "must divide the GNSS rate");
     antenna.lever_arm_b = setup.truth.antenna_lever_arm_m;
   } else {
     stat_egi.emplace(setup.truth.egi, seed, run);
@@ -219,9 +356,20 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
   recorders.reserve(slots.size());
   for (std::size_t i = 0; i < slots.size(); ++i) {
     const nav::Navigator& n = *slots[i].navigator;
-    r.filters[i] = make_filter_run(n.name(), n.layout(), n.measurement_types(), c.analysis);
-    recorders.emplace_back(r.filters[i], record_epochs(duration, record_period), record_period, options.full_rate);
-    if (slots[i].imu == ImuSource::egi_imu) egi_navigator = &n;
+    const bool egi_side = slots[i].imu == ImuSource::egi_imu;
+    const FilterSpec& tuning = egi_side ? setup.egi_filter : setup.radar_filter;
+    const char* cov_key = egi_side ? "filters.egi.covariance_rate_hz" : "filters.radar.covariance_rate_hz";
+    require(record_period_fits(record_period, slots[i].aiding_period,
+                               period_from_rate_hz(tuning.covariance_rate_hz, cov_key)),
+            cov_key, tuning.covariance_rate_hz,
+            ("must be a whole multiple of the " + n.name() +
+             " filter's aiding rate and of the record rate, unless the record period is a whole number of aiding "
+             "periods (its covariance must be current at every record epoch)")
+                .c_str());
+    r.filters[i] = make_filter_run(n.name(), n.layout(), n.measurement_types(), c.analysis, outages.size());
+    recorders.emplace_back(r.filters[i], record_epochs(duration, record_period), record_period, options.full_rate,
+                           outages);
+    if (egi_side) egi_navigator = &n;
   }
 
   double sats_sum = 0.0, pdop_sum = 0.0;  // over the GNSS solutions
@@ -236,7 +384,19 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
       const bool egi_side = slot.imu == ImuSource::egi_imu;
       n.propagate(egi_side ? egi_imu->apply(body->egi_imu[k]) : radar_imu.apply(sensors->radar_imu[k]));
       if (i + 1 == slots.size()) sim_time = t;
-      if (t % slot.aiding_period != 0) continue;
+      Recorder& rec = recorders[i];
+      const auto truth = [&] {
+        return egi_side ? filter_truth(ts.pva, *egi_imu) : filter_truth(sensors->radar[k + 1], radar_imu);
+      };
+      if (t % slot.aiding_period != 0) {
+        if (rec.record_epoch(t) || rec.drifting(t)) rec.between_aiding(n, truth());
+        continue;
+      }
+      // Every aiding epoch, updated or not, brings P to the epoch (what an update does first).
+      n.flush_covariance();
+      // The source produces its message in an outage too (its errors advance); it is not delivered.
+      const bool delivered = std::none_of(outages.begin(), outages.end(),
+                                          [&](const OutageWindow& w) { return w.cuts(slot.aiding, t); });
       nav::AidingMessage message;
       if (slot.aiding == AidingSource::gnss) {
         const earth::Pva ant = nav::sensor_pva(ts.pva, ts.omega_nb_b, antenna);
@@ -245,11 +405,11 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
           fix.sigma_pos_n = setup.assumed.gnss.sigma_pos_m;  // what the receiver reports
           fix.sigma_vel_n = setup.assumed.gnss.sigma_vel_mps;
         }
-        if (fix.valid) {
+        if (delivered && fix.valid) {  // the receiver's figures over the epochs delivered
           ++r.gnss.fixes;
           sats_sum += fix.num_sats;
           pdop_sum += fix.pdop;
-        } else {
+        } else if (delivered) {
           ++r.gnss.outages;
         }
         message = fix;
@@ -262,6 +422,10 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         out.sigma_att_n = setup.assumed.egi.sigma_att_rad;
         message = out;
       }
+      if (!delivered) {
+        rec.without_update(n, truth());
+        continue;
+      }
       if (slot.aiding == AidingSource::egi) {
         const EgiOutput& out = std::get<EgiOutput>(message);
         ++r.egi_output.outputs;
@@ -270,9 +434,10 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         const double att = att::angle_between(out.pva.q_b_n, ts.pva.q_b_n);
         egi_att2.add(att * att);
       }
+      const nav::NavigatorTruth x = truth();
+      rec.before_update(n, x);
       const std::span<const nav::InnovationRecord> records = n.update(message);
-      recorders[i].after_update(n, egi_side ? filter_truth(ts.pva, *egi_imu) : filter_truth(sensors->radar[k + 1], radar_imu),
-                                records);
+      rec.after_update(n, x, records);
     }
   }
   for (Recorder& rec : recorders) rec.finish();
@@ -290,7 +455,7 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
 }  // namespace
 
 FilterRun make_filter_run(const std::string& name, const StateLayout& layout, std::span<const MeasurementTypeInfo> types,
-                          const AnalysisSpec& a) {
+                          const AnalysisSpec& a, std::size_t outages) {
   FilterRun f;
   f.name = name;
   f.layout = layout;
@@ -300,6 +465,9 @@ FilterRun make_filter_run(const std::string& name, const StateLayout& layout, st
   f.nees_block_mean.assign(B, 0.0);
   f.nis_mean.assign(T, 0.0);
   f.nis_count.assign(T, 0);
+  f.rms_prior.assign(B, 0.0);
+  f.max_prior.assign(B, 0.0);
+  f.outages.assign(outages, FilterRun::OutageDrift{std::vector<double>(B), std::vector<double>(B), 0.0});
   for (const auto& [block, threshold] : convergence_thresholds(a)) {
     if (const StateBlock* b = layout.find(block)) {
       f.convergence.push_back(

@@ -19,14 +19,31 @@
 ///     assumed σ), whose estimate (σ from its P) is the EGI output at the EGI rate.
 ///  3. Radar filter: nav::RadarNavigator on the radar IMU with the assumed lever arm and
 ///     mounting, aided at every EGI output.
-///  4. Analysis at the record epochs (multiples of 1 / record.timeseries_rate_hz, which
-///     coincide with aiding updates): the error against truth in the filter's error-state
-///     coordinates (after that epoch's update), its 1σ from P, the full NEES and the NEES of
-///     each 3-state block, and the NIS of each measurement type updated at that epoch. Per-run
-///     metrics are reductions over the record epochs (analysis::block_error_stats_all,
-///     analysis::convergence_time; mean NEES), except the mean NIS of each type, which is over
-///     every update. The metrics therefore depend only on (campaign, seed, run), never on
-///     whether full-rate series are kept (rerun) — a rerun reproduces a row bit for bit.
+///  4. Analysis at the record epochs (t = k / record.timeseries_rate_hz, k = 1 … T, whether or
+///     not a filter is aided then): the error against truth in the filter's error-state
+///     coordinates — after that epoch's update if the filter is updated at it, else the
+///     propagated estimate — its 1σ from P, the full NEES and the NEES of each 3-state block,
+///     the NIS of each measurement type updated at that epoch, and whether it was updated
+///     (`aided`). Per-run metrics are reductions over the record epochs
+///     (analysis::block_error_stats_all, analysis::convergence_time; mean NEES), except the
+///     mean NIS of each type, which is over every update, and the a priori metrics: ‖e‖ of each
+///     block and the NEES just before every update (RMS, max, mean over the run's updates).
+///     The metrics depend only on (campaign, seed, run), never on whether full-rate series are
+///     kept (rerun) — a rerun reproduces a row bit for bit.
+///  5. Aiding outages (ScenarioSpec::outages): an aiding epoch of a filter inside an outage of
+///     its aiding delivers nothing (the source still produces its message, so its error
+///     processes advance as without the outage). Every filter's drift over each outage k is
+///     measured: ‖e‖ of each block at every IMU step from the outage's start until the
+///     filter's first update at or after its end (the max), ‖e‖ and the NEES just before that
+///     update (final, nees_end); NaN if the run ends first.
+///
+/// The covariance. At every aiding epoch of a filter — an update or not (an outage, an
+/// invalid fix) — the pipeline brings its covariance to the epoch (Navigator::
+/// flush_covariance, what an update does first), so the a priori P is current and an outage
+/// does not change the covariance's schedule. Between aiding epochs P is current on the
+/// covariance grid when the covariance period divides the aiding period; a record epoch that
+/// is not an aiding epoch must lie on that grid (record_period_fits()), so recording never
+/// touches a filter. Campaigns whose record epochs are all update epochs are unchanged.
 ///
 /// The filters assume the IMU model of the *assumed* grade: white-noise PSDs from ARW/VRW;
 /// biases as a random walk whose initial σ covers the turn-on bias, the flicker generator's
@@ -139,6 +156,7 @@ struct FilterRun {
   std::vector<double> nees;         ///< (recorded) full-state NEES
   std::vector<double> nees_block;   ///< (recorded × B) NEES per block
   std::vector<double> nis;          ///< (recorded × T) NIS per measurement type at that epoch (NaN if none)
+  std::vector<std::uint8_t> aided;  ///< (recorded) 1 if the filter was updated at that epoch
 
   // Metrics (NaN when the run did not end ok).
   std::vector<analysis::BlockErrorStats> blocks;  ///< B
@@ -147,10 +165,22 @@ struct FilterRun {
   std::vector<double> nis_mean;                   ///< T, over every update of that type (NaN if none)
   std::vector<std::int64_t> nis_count;            ///< T, updates of that type
   std::vector<BlockConvergence> convergence;      ///< the layout's blocks of convergence_thresholds()
+  // A priori: just before each update, over every update of the run.
+  std::vector<double> rms_prior;  ///< B [block unit] √(mean over updates of ‖e_block‖²)
+  std::vector<double> max_prior;  ///< B [block unit] max over updates of ‖e_block‖
+  double nees_prior_mean = 0.0;   ///< [-] mean over updates of the full NEES
+  /// The drift over one aiding outage (ScenarioSpec::outages; NaN: not reached).
+  struct OutageDrift {
+    std::vector<double> final;  ///< B [block unit] ‖e_block‖ just before the first update at or after its end
+    std::vector<double> max;    ///< B [block unit] max ‖e_block‖ over every IMU step from its start to then
+    double nees_end = 0.0;      ///< [-] the full NEES just before that update
+  };
+  std::vector<OutageDrift> outages;  ///< one per outage of the campaign, in file order
 
-  /// Full-rate history (rerun only): every aiding update.
+  /// Full-rate history (rerun only): every aiding epoch (updated or not).
   struct Full {
-    std::vector<double> t_s, error, sigma, nees, nees_block, nis;  ///< as above, one row per update
+    std::vector<double> t_s, error, sigma, nees, nees_block, nis;  ///< as above, one row per aiding epoch
+    std::vector<std::uint8_t> aided;
   };
   std::unique_ptr<Full> full;
 
@@ -160,9 +190,11 @@ struct FilterRun {
 };
 
 /// A FilterRun laid out for a navigator (its name, layout and measurement types), with the
-/// convergence blocks of `analysis` that its layout has, every metric NaN and no history.
+/// convergence blocks of `analysis` that its layout has, `outages` outage drifts, every metric
+/// NaN and no history.
 FilterRun make_filter_run(const std::string& name, const StateLayout& layout,
-                          std::span<const MeasurementTypeInfo> types, const AnalysisSpec& analysis);
+                          std::span<const MeasurementTypeInfo> types, const AnalysisSpec& analysis,
+                          std::size_t outages);
 
 struct RunResult {
   std::uint64_t run = 0;

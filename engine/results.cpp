@@ -134,11 +134,20 @@ struct FilterColumns {
   std::vector<Column<std::int64_t>*> nis_count;
   std::vector<Column<double>*> conv_cov_s, conv_err_s;
   std::vector<Column<std::uint8_t>*> conv_cov, conv_err;
+  Column<double>* nees_prior_mean = nullptr;
+  std::vector<Column<double>*> rms_prior, max_prior;  ///< B
+  /// outage/<k>/...: per outage, B final and B max columns and the NEES at its end.
+  struct OutageColumns {
+    std::vector<Column<double>*> final_, max;
+    Column<double>* nees_end = nullptr;
+  };
+  std::vector<OutageColumns> outage;
   // /timeseries/<f>/...
   Column<std::uint64_t>* ts_run = nullptr;
   std::vector<Column<double>*> ts_error, ts_sigma, ts_nees_block;
   Column<double>* ts_nees = nullptr;
   std::vector<Column<double>*> ts_nis;
+  Column<std::uint8_t>* ts_aided = nullptr;
 
   // Statistics.
   std::vector<analysis::EpochAccumulator> acc;  ///< [0] full NEES, [1..B] blocks, then one per type
@@ -283,6 +292,20 @@ void ResultsWriter::Impl::add_filter_columns(FilterColumns& f) {
     f.conv_cov.push_back(&cols->add<std::uint8_t>(p + "converged_by_covariance", n, "1", run_cols));
     f.conv_err.push_back(&cols->add<std::uint8_t>(p + "converged_by_error", n, "1", run_cols));
   }
+  f.nees_prior_mean = &cols->add<double>(r + "nees_prior_mean", {}, "1", run_cols);
+  for (const StateBlock& b : f.layout().blocks()) {
+    f.rms_prior.push_back(&cols->add<double>(r + "rms_prior/" + b.name, {}, b.unit, run_cols));
+    f.max_prior.push_back(&cols->add<double>(r + "max_prior/" + b.name, {}, b.unit, run_cols));
+  }
+  for (std::size_t k = 0; k < f.missing.outages.size(); ++k) {
+    const std::string o = r + "outage/" + std::to_string(k) + "/";
+    FilterColumns::OutageColumns& oc = f.outage.emplace_back();
+    for (const StateBlock& b : f.layout().blocks()) {
+      oc.final_.push_back(&cols->add<double>(o + "final/" + b.name, {}, b.unit, run_cols));
+      oc.max.push_back(&cols->add<double>(o + "max/" + b.name, {}, b.unit, run_cols));
+    }
+    oc.nees_end = &cols->add<double>(o + "nees_end", {}, "1", run_cols);
+  }
   const std::string s = "timeseries/" + f.name() + "/";
   const auto T = static_cast<std::size_t>(f.series_epochs);
   f.ts_run = &cols->add<std::uint64_t>(s + "run", {}, "1", series_cols);
@@ -296,6 +319,7 @@ void ResultsWriter::Impl::add_filter_columns(FilterColumns& f) {
   for (const MeasurementTypeInfo& t : f.plan.types) {
     f.ts_nis.push_back(&cols->add<double>(s + "nis/" + t.name, {T}, "1", series_cols));
   }
+  f.ts_aided = &cols->add<std::uint8_t>(s + "aided", {T}, "1", series_cols);
 
   f.acc.clear();
   for (std::size_t i = 0; i < 1 + f.num_blocks() + f.plan.types.size(); ++i) f.acc.emplace_back(f.epochs);
@@ -361,7 +385,7 @@ void ResultsWriter::Impl::build(bool reopen) {
   for (const NavigatorPlan& plan : plans) {
     FilterColumns& f = filters.emplace_back();
     f.plan = plan;
-    f.missing = make_filter_run(plan.name, plan.layout, plan.types, c.analysis);
+    f.missing = make_filter_run(plan.name, plan.layout, plan.types, c.analysis, c.nominal.scenario.outages.size());
     f.epochs = record_epochs(duration, record);
     for (std::int64_t k = 0; k < f.epochs; ++k) f.t_s.push_back(to_seconds((k + 1) * record));
     const Ticks sp = series == Series::full_rate ? plan.aiding_period : record;
@@ -681,6 +705,19 @@ void ResultsWriter::add(const RunResult& r) {
       f.conv_cov[w]->push(std::span<const std::uint8_t>(cf));
       f.conv_err[w]->push(std::span<const std::uint8_t>(ef));
     }
+    f.nees_prior_mean->push(fr.nees_prior_mean);
+    for (std::size_t b = 0; b < B; ++b) {
+      f.rms_prior[b]->push(fr.rms_prior[b]);
+      f.max_prior[b]->push(fr.max_prior[b]);
+    }
+    for (std::size_t k = 0; k < f.outage.size(); ++k) {
+      const FilterRun::OutageDrift& d = fr.outages.at(k);
+      for (std::size_t b = 0; b < B; ++b) {
+        f.outage[k].final_[b]->push(d.final[b]);
+        f.outage[k].max[b]->push(d.max[b]);
+      }
+      f.outage[k].nees_end->push(d.nees_end);
+    }
     if (keep) {
       const bool full = m.series == Series::full_rate && fr.full;
       const std::vector<double>& err = full ? fr.full->error : fr.error;
@@ -688,6 +725,7 @@ void ResultsWriter::add(const RunResult& r) {
       const std::vector<double>& nees = full ? fr.full->nees : fr.nees;
       const std::vector<double>& nb = full ? fr.full->nees_block : fr.nees_block;
       const std::vector<double>& nis = full ? fr.full->nis : fr.nis;
+      const std::vector<std::uint8_t>& aided = full ? fr.full->aided : fr.aided;
       const auto T = static_cast<std::size_t>(f.series_epochs);
       const std::size_t have = std::min(T, nees.size());
       f.ts_run->push(r.run);
@@ -715,6 +753,9 @@ void ResultsWriter::add(const RunResult& r) {
         for (std::size_t k = 0; k < have; ++k) v[k] = nis[k * NT + i];
         f.ts_nis[i]->push(std::span<const double>(v));
       }
+      std::vector<std::uint8_t> a(T, 0);
+      std::copy_n(aided.begin(), std::min(have, aided.size()), a.begin());
+      f.ts_aided->push(std::span<const std::uint8_t>(a));
     }
     if (ok) {
       const auto run = static_cast<std::int64_t>(r.run);

@@ -43,6 +43,13 @@ class Navigator {
   /// until the next update. Throws ConfigError for a message of a kind it does not take.
   virtual std::span<const InnovationRecord> update(const AidingMessage& message) = 0;
 
+  /// Brings its covariance (and an unscented filter's estimate, which moves with it) to the
+  /// current time, as update() does first: its estimator propagates P at its own rate and at
+  /// every update, so between those P may lag the estimate. Calling it just before update()
+  /// changes nothing; calling it at every aiding epoch (an update or not) keeps the
+  /// covariance's schedule the same through an aiding outage.
+  virtual void flush_covariance() = 0;
+
   virtual Ticks time() const = 0;
   /// The navigation solution (position, velocity, attitude and the sensor estimates).
   virtual const InsState& solution() const = 0;

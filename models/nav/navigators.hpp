@@ -29,6 +29,7 @@ class InsNavigator : public Navigator {
   const StateLayout& layout() const override { return ins_error_layout(); }
   std::span<const MeasurementTypeInfo> measurement_types() const override { return types_; }
   void propagate(const ImuIncrement& measured) override { estimator_->propagate(measured); }
+  void flush_covariance() override { estimator_->flush_covariance(); }
   Ticks time() const override { return estimator_->time(); }
   const InsState& solution() const override { return estimator_->state(); }
   Eigen::Ref<const Eigen::MatrixXd> covariance() const override { return estimator_->P(); }

@@ -10,8 +10,10 @@ The ground truth is engine/results.cpp (ResultsWriter). Checked:
 - /runs/{index,status,reason,end_time_s}, /timing/wall_time_s and /runs/params/*: present,
   documented dtypes, first dimension runs_committed (>= while the status is "running": a file
   killed inside a checkpoint may hold rows past it), status codes in {0, 1, 2};
-- /runs/<filter>/… for radar (always) and egi (optional): every metric, dtype and shape;
-- /timeseries/<filter>/…: (R,), (R,T), (R,T,3) against its t_s of length T;
+- /runs/<filter>/… for radar (always) and egi (optional): every metric, dtype and shape,
+  the a priori metrics (RMS ≤ max) and one outage/<k> group per [[scenario.outages]] of the
+  campaign text and overrides (final ≤ max, NaN in the same runs);
+- /timeseries/<filter>/…: (R,), (R,T), (R,T,3) against its t_s of length T, aided in {0, 1};
 - /stats/<filter>/… (when present; a killed file has none): (E,), (E,3) against its t_s,
   lo <= hi where finite, inside in {0, 1} and consistent with average/lo/hi, the group
   attributes, and the status counts against /runs/status;
@@ -406,8 +408,37 @@ class Checker:
                         tt = t[:n] if n is not None else t
                         if np.any(np.isfinite(tt) != (fl == 1)):
                             self.bad(f"/{c}: by_{how}_s is NaN exactly where converged_by_{how} is 0 — violated")
+        # A priori metrics (just before every update): RMS ≤ max where both are finite.
+        col(r + "nees_prior_mean", "<f8", units="1")
+        for b, _, unit in self.layout[flt]["blocks"]:
+            rms, mx = col(r + f"rms_prior/{b}", "<f8", units=unit), col(r + f"max_prior/{b}", "<f8", units=unit)
+            if rms is not None and mx is not None and rms.shape == mx.shape:
+                both = np.isfinite(rms) & np.isfinite(mx)
+                if np.any(rms[both] > mx[both] * (1 + 1e-12)):
+                    self.bad(f"/{r}rms_prior/{b}: larger than max_prior/{b}")
+        # The drift over each aiding outage: k = 0 … K−1, K the campaign's [[scenario.outages]].
+        og = self.f.get(r + "outage")
+        keys = sorted(og.keys(), key=lambda k: int(k) if k.isdigit() else -1) if isinstance(og, h5py.Group) else []
+        if keys != [str(k) for k in range(len(keys))]:
+            self.bad(f"/{r}outage: groups {keys}, expected 0 … K−1")
+        if self.outages is not None and len(keys) != self.outages:
+            self.bad(f"/{r}outage: {len(keys)} outage group(s), the campaign has {self.outages} [[scenario.outages]]")
+        for k in keys:
+            o = f"{r}outage/{k}/"
+            end = col(o + "nees_end", "<f8", units="1")
+            for b, _, unit in self.layout[flt]["blocks"]:
+                fin, mx = col(o + f"final/{b}", "<f8", units=unit), col(o + f"max/{b}", "<f8", units=unit)
+                if fin is None or mx is None or end is None or not fin.shape == mx.shape == end.shape:
+                    continue
+                if np.any(np.isfinite(fin) != np.isfinite(mx)) or np.any(np.isfinite(fin) != np.isfinite(end)):
+                    self.bad(f"/{o}: final/{b}, max/{b} and nees_end are not NaN in the same runs")
+                both = np.isfinite(fin) & np.isfinite(mx)
+                if np.any(fin[both] > mx[both]):
+                    self.bad(f"/{o}final/{b}: larger than max/{b} (the final error is one of the samples)")
+            self.members(o.rstrip("/"), ("final", "max", "nees_end"))
         self.members(f"runs/{flt}", ("nees_mean", "nees_block_mean", "rms", "final", "max", "nis_mean",
-                                     "nis_count", "convergence"))
+                                     "nis_count", "convergence", "rms_prior", "max_prior", "nees_prior_mean")
+                     + (("outage",) if keys else ()))
         return {k: v.shape[0] for k, v in data.items()}
 
     def timeseries(self, flt, a, n, index):
@@ -441,7 +472,10 @@ class Checker:
         self.dataset(s + "nees", "<f8", (R, T), "1", appendable=True)
         for ty, _, _ in self.layout[flt]["types"]:
             self.dataset(s + f"nis/{ty}", "<f8", (R, T), "1", appendable=True)
-        self.members(s.rstrip("/"), ("t_s", "run", "error", "sigma", "nees_block", "nees", "nis"))
+        aided = self.dataset(s + "aided", "u1", (R, T), "1", appendable=True)
+        if aided is not None and np.any((aided[()] != 0) & (aided[()] != 1)):
+            self.bad(f"/{s}aided: values outside {{0, 1}}")
+        self.members(s.rstrip("/"), ("t_s", "run", "error", "sigma", "nees_block", "nees", "nis", "aided"))
         return R, T, t
 
     def chi2(self, path, E, dof, prob, runs_ok):
@@ -588,10 +622,26 @@ class Checker:
                 mode = value.strip().strip('"')
         return mode or "statistical"
 
+    def campaign_outages(self, a):
+        """The number of [[scenario.outages]] of the campaign text and overrides, None if unknown."""
+        try:
+            import tomllib
+        except ImportError:
+            return None
+        try:
+            count = len(tomllib.loads(a["campaign_toml"] or "").get("scenario", {}).get("outages", []))
+            for line in (a["campaign_overrides"] or "").splitlines():
+                if line.partition("=")[0].strip() == "scenario.outages":
+                    count = len(tomllib.loads("x = " + line.partition("=")[2])["x"])
+        except (tomllib.TOMLDecodeError, AttributeError, TypeError):
+            return None
+        return count
+
     def run(self):
         a = self.root()
         n, lenient = self.row_count(a)
         self.layout = self.layouts()
+        self.outages = self.campaign_outages(a)
         status, rows = self.runs(a, n, lenient)
         index = self.f["runs/index"][()] if isinstance(self.f.get("runs/index"), h5py.Dataset) else None
         if index is not None and n is not None:

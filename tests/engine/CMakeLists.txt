@@ -9,3 +9,6 @@ navmc_add_test(engine_test SOURCES engine_test.cpp LIBS navmc_engine)
 # The paper case's campaign file itself, run by the library (paper_case_test: PaperCaseCampaign.*).
 navmc_add_test(paper_case_test SOURCES paper_case_test.cpp LIBS navmc_engine)
 target_compile_definitions(paper_case_test PRIVATE NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Record epochs apart from the aiding, a priori metrics, aiding outages and the IMU grades'
+# drift through one (on the built-in kinematic paper case).
+navmc_add_test(outage_test SOURCES outage_test.cpp LIBS navmc_engine)

@@ -2,7 +2,8 @@
 /// (engine/campaign_params.hpp), which the reader, `navmc validate` and the dispersions use:
 /// every key of the table is documented in its section with the same type, unit and range
 /// (and its options, for presets), every dispersible key is listed under "Targets" with its
-/// kind, unit, prefix and trajectory flag, and every listed target is a dispersible key of
+/// kind, unit, prefix and trajectory flag (an element key of an array of tables as its
+/// pattern, `scenario.outages[i].start_s`), and every listed target is a dispersible key of
 /// the table. The documentation follows the code: a failure here means README.md is stale.
 
 #include <gtest/gtest.h>
@@ -173,7 +174,8 @@ TEST(CampaignReadme, TargetsListTheDispersibleKeysExactly) {
   const Readme readme = read_readme();
   ASSERT_FALSE(readme.targets.empty());
   for (const Param& p : params()) {
-    const auto it = readme.targets.find(p.path);
+    // An element key of an array of tables is listed as its pattern, scenario.outages[i].start_s.
+    const auto it = readme.targets.find(p.element() ? p.element_path("i") : p.path);
     if (!p.dispersible) {
       EXPECT_TRUE(it == readme.targets.end()) << p.path << " is listed as a target but cannot be dispersed";
       continue;
@@ -192,9 +194,12 @@ TEST(CampaignReadme, TargetsListTheDispersibleKeysExactly) {
     }
   }
   for (const auto& [target, row] : readme.targets) {
-    const Param* p = campaign_detail::find_param(target);
+    // A pattern's element i stands for any element: element 0 here.
+    std::string concrete = target;
+    if (const std::size_t at = concrete.find("[i]"); at != std::string::npos) concrete.replace(at, 3, "[0]");
+    const Param* p = campaign_detail::find_target_param(concrete).first;
     EXPECT_TRUE(p && p->dispersible) << target << " is listed under Targets but is not a dispersible key";
-    EXPECT_NE(find_target(target), nullptr) << target;
+    EXPECT_NE(find_target(concrete), nullptr) << target;
   }
 }
 

@@ -342,8 +342,10 @@ TEST(CampaignDispersions, TargetRegistry) {
   EXPECT_EQ(find_target("sensors.radar_imu.lever_arm"), nullptr);
   for (const TargetInfo& t : dispersion_targets()) {
     EXPECT_EQ(t.prefixable, t.target.starts_with("sensors.")) << t.target;
-    // Every world setting of the flight but its epoch changes the trajectory.
-    EXPECT_EQ(t.changes_trajectory, t.target.starts_with("scenario.") && t.target != "scenario.epoch") << t.target;
+    // Every world setting of the flight but its epoch and its aiding outages changes the trajectory.
+    EXPECT_EQ(t.changes_trajectory, t.target.starts_with("scenario.") && t.target != "scenario.epoch" &&
+                                        !t.target.starts_with("scenario.outages["))
+        << t.target;
     EXPECT_EQ(t.kind == TargetKind::preset, !t.options.empty()) << t.target;
     // Only the flight's own settings belong to one truth source.
     if (!t.truth_only.empty()) {
@@ -734,10 +736,19 @@ bank_deg = 30
 }
 
 TEST(CampaignErrors, RatesMustDivideEachOther) {
-  // 8 Hz (125 ms) is not a whole number of 20 Hz (50 ms) EGI periods.
+  // 8 Hz (125 ms) is not a whole number of 100 Hz truth periods.
   const std::string record = kHead + "[record]\ntimeseries_rate_hz = 8\n[sensors.egi]\nrate_hz = 20\n";
   expect_at(parse_error(record), "test.toml", 6, column_of(record, 6, "8"), "record.timeseries_rate_hz",
-            "must divide the EGI rate");
+            "must divide truth_rate_hz = 100 Hz");
+  // 20 Hz (50 ms) is not a whole number of 50 Hz (20 ms) EGI periods, nor of the radar
+  // filter's 10 Hz covariance periods (which do not divide the aiding period either).
+  const std::string aiding = kHead + "[record]\ntimeseries_rate_hz = 20\n[sensors.egi]\nrate_hz = 50\n";
+  expect_at(parse_error(aiding), "test.toml", 6, column_of(aiding, 6, "20"), "record.timeseries_rate_hz",
+            "must be a whole number of the radar filter's aiding periods");
+  // With the covariance at 100 Hz (10 ms: it divides the 20 ms aiding and the 50 ms record
+  // periods), P is current at every record epoch.
+  const Campaign c = parse_campaign(aiding + "[filters.radar]\ncovariance_rate_hz = 100\n", "test.toml");
+  EXPECT_DOUBLE_EQ(c.record.timeseries_rate_hz, 20.0);
   const std::string whole = kHead + "[scenario]\ntruth_rate_hz = 3\n";
   expect_at(parse_error(whole), "test.toml", 6, column_of(whole, 6, "3"), "scenario.truth_rate_hz",
             "must divide one second into a whole number of nanoseconds");
@@ -1294,6 +1305,77 @@ TEST(CampaignFilters, InvalidSigmaPointParametersNameTheKeyAndTheRule) {
   expect_at(parse_error(kappa), "test.toml", 6, column_of(kappa, 6, "-21.0"), "filters.radar.ukf_kappa", "> -21");
   const std::string type = kHead + "[filters.radar]\ntype = \"pf\"\n";
   expect_at(parse_error(type), "test.toml", 6, column_of(type, 6, "\"pf\""), "filters.radar.type", "ekf");
+}
+
+}  // namespace
+}  // namespace navmc::engine
+
+namespace navmc::engine {
+namespace {
+
+// [[scenario.outages]]: read, described, dispersed per element, and every rule at its key.
+const std::string kOutage = kHead + R"([[scenario.outages]]
+aiding = "egi"
+start_s = 50.0
+duration_s = 20.0
+)";
+
+TEST(CampaignOutages, ReadDescribedAndDispersible) {
+  const Campaign c = parse(kOutage);
+  ASSERT_EQ(c.nominal.scenario.outages.size(), 1u);
+  const AidingOutage& o = c.nominal.scenario.outages[0];
+  EXPECT_EQ(o.aiding, AidingOutage::Aiding::egi);
+  EXPECT_DOUBLE_EQ(o.start_s, 50.0);
+  EXPECT_DOUBLE_EQ(o.duration_s, 20.0);
+  EXPECT_NE(describe(c).find("[[scenario.outages]]  # 0"), std::string::npos);
+
+  const TargetInfo* t = find_target("scenario.outages[0].duration_s");
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->target, "scenario.outages[i].duration_s");
+  EXPECT_EQ(t->units, "s");
+  EXPECT_FALSE(t->changes_trajectory);
+  EXPECT_EQ(find_target("truth.scenario.outages[0].start_s"), nullptr);  // a world key takes no prefix
+  EXPECT_EQ(find_target("scenario.outages[x].start_s"), nullptr);
+
+  const Campaign d = parse(kOutage + "[dispersions]\n\"scenario.outages[0].start_s\" = { uniform = [10.0, 60.0] }\n");
+  const DispersionSampler sampler = make_sampler(d);
+  for (std::uint64_t run = 0; run < 5; ++run) {
+    const std::vector<SampledValue> v = sampler.sample(run);
+    const RunSetup s = apply_sample(d, v);
+    EXPECT_DOUBLE_EQ(s.scenario.outages[0].start_s, v[0].values[0]);
+    EXPECT_DOUBLE_EQ(s.scenario.outages[0].duration_s, 20.0);
+  }
+  // A sampled start that pushes the outage past the flight's end fails that run, naming the rule.
+  const Campaign late = parse(kOutage + "[dispersions]\n\"scenario.outages[0].start_s\" = { fixed = 90.0 }\n");
+  try {
+    (void)apply_sample(late, make_sampler(late).sample(0));
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("the outage must end within the flight"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CampaignOutages, ErrorsNameTheElementKey) {
+  const std::string gnss = kHead + "[[scenario.outages]]\naiding = \"gnss\"\nstart_s = 1.0\nduration_s = 2.0\n";
+  expect_at(parse_error(gnss), "test.toml", 6, column_of(gnss, 6, "\"gnss\""), "scenario.outages[0].aiding",
+            "needs sensors.egi.mode");
+  const std::string late = kHead + "[[scenario.outages]]\naiding = \"egi\"\nstart_s = 90.0\nduration_s = 20.0\n";
+  expect_at(parse_error(late), "test.toml", 8, column_of(late, 8, "20.0"), "scenario.outages[0].duration_s",
+            "start_s + duration_s = 110 s > scenario.duration_s = 100 s");
+  const std::string negative = kHead + "[[scenario.outages]]\naiding = \"egi\"\nstart_s = -1.0\nduration_s = 2.0\n";
+  expect_at(parse_error(negative), "test.toml", 7, column_of(negative, 7, "-1.0"), "scenario.outages[0].start_s",
+            "must be >= 0");
+  const std::string zero = kHead + "[[scenario.outages]]\naiding = \"egi\"\nstart_s = 1.0\nduration_s = 0.0\n";
+  expect_at(parse_error(zero), "test.toml", 8, column_of(zero, 8, "0.0"), "scenario.outages[0].duration_s",
+            "must be > 0");
+  const std::string kind = kHead + "[[scenario.outages]]\naiding = \"radar\"\nstart_s = 1.0\nduration_s = 2.0\n";
+  expect_at(parse_error(kind), "test.toml", 6, column_of(kind, 6, "\"radar\""), "scenario.outages[0].aiding",
+            "must be one of: egi, gnss");
+  const std::string missing = kHead + "[[scenario.outages]]\naiding = \"egi\"\nstart_s = 1.0\n";
+  EXPECT_NE(std::string(parse_error(missing).what()).find("scenario.outages[0].duration_s"), std::string::npos);
+  const std::string index = kOutage + "[dispersions]\n\"scenario.outages[1].start_s\" = { uniform = [0.0, 1.0] }\n";
+  expect_at(parse_error(index), "test.toml", 10, column_of(index, 10, "{"), "dispersions.\"scenario.outages[1].start_s\"",
+            "names element 1 of scenario.outages, which has 1 element(s)");
 }
 
 }  // namespace
