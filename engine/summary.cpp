@@ -114,6 +114,27 @@ FilterSummary filter_summary(const io::File& f, const std::string& name, std::si
     fs.blocks.push_back(bs);
   }
   fs.nees_mean_median = quantile(only(rows<double>(f, r + "nees_mean", n)), 0.5);
+  const std::string pos = block_names.empty() ? std::string() : block_names.front();
+  if (io::exists(f, r + "rms_prior/" + pos)) {
+    fs.has_prior = true;
+    fs.rms_prior_pos_median = quantile(only(rows<double>(f, r + "rms_prior/" + pos, n)), 0.5);
+    fs.nees_prior_mean_median = quantile(only(rows<double>(f, r + "nees_prior_mean", n)), 0.5);
+  }
+  for (int k = 0; io::exists(f, r + "outage/" + std::to_string(k)); ++k) {
+    const std::string o = r + "outage/" + std::to_string(k) + "/";
+    OutageSummary os;
+    os.index = k;
+    os.units = block_units.empty() ? std::string() : block_units.front();
+    const auto fin = only(rows<double>(f, o + "final/" + pos, n));
+    os.final_pos_median = quantile(fin, 0.5);
+    os.final_pos_p95 = quantile(fin, 0.95);
+    std::vector<double> sq;
+    for (double x : fin) sq.push_back(x * x);
+    os.final_pos_rms = std::sqrt(mean(sq));
+    os.max_pos_median = quantile(only(rows<double>(f, o + "max/" + pos, n)), 0.5);
+    os.nees_end_mean = mean(only(rows<double>(f, o + "nees_end", n)));
+    fs.outages.push_back(os);
+  }
   const std::vector<std::string> converging =
       io::exists(f, r + "convergence") ? io::child_names(io::Group::open(f, r + "convergence"))
                                        : std::vector<std::string>{};

@@ -56,6 +56,15 @@ struct ConvergenceSummary {
   double fraction_by_error = 0, median_by_error_s = 0;
 };
 
+/// The drift through one aiding outage (`/runs/<filter>/outage/<k>`), over the ok runs.
+struct OutageSummary {
+  int index = 0;                        ///< k, in the campaign's order
+  std::string units;                    ///< of the position block
+  double final_pos_median = 0, final_pos_p95 = 0, final_pos_rms = 0;  ///< ‖δp‖ at the outage's end
+  double max_pos_median = 0;            ///< max ‖δp‖ through the outage, median over runs
+  double nees_end_mean = 0;             ///< full NEES at the end, mean over runs (χ²(n) if consistent)
+};
+
 struct FilterSummary {
   std::string name;
   std::int64_t states = 0;  ///< the filter's error-state dimension (its layout's, /layout/<name>)
@@ -67,6 +76,11 @@ struct FilterSummary {
   std::vector<ConvergenceSummary> convergence;
   /// The blocks whose ANEES is not consistent, with their verdicts ("pos optimistic").
   std::vector<std::string> inconsistent_blocks;
+  std::vector<OutageSummary> outages;  ///< one per [[scenario.outages]] element
+  /// The a priori error (just before each update), when the file has it: the position RMS
+  /// median over runs, and the median of the per-run mean a priori NEES.
+  bool has_prior = false;
+  double rms_prior_pos_median = 0, nees_prior_mean_median = 0;
 };
 
 /// One group of runs and its summary.

@@ -65,6 +65,16 @@ void filter_tables(std::ostringstream& o, const engine::FilterSummary& f, const 
     o << line;
   }
   o << indent << "median of per-run mean NEES: " << fmt(f.nees_mean_median, "%.3f") << " (dof " << f.states << ")\n";
+  if (f.has_prior && !disp.empty()) {
+    o << indent << "a priori (just before each update): position RMS median " << fmt(disp[0].scale * f.rms_prior_pos_median)
+      << " " << disp[0].unit << ", median of per-run mean NEES " << fmt(f.nees_prior_mean_median, "%.3f") << "\n";
+  }
+  for (const engine::OutageSummary& u : f.outages) {
+    o << indent << "outage " << u.index << ": position error at its end median " << fmt(u.final_pos_median, "%.3g")
+      << ", p95 " << fmt(u.final_pos_p95, "%.3g") << ", RMS " << fmt(u.final_pos_rms, "%.3g") << " " << u.units
+      << "; max through it (median) " << fmt(u.max_pos_median, "%.3g") << " " << u.units << "; mean NEES at its end "
+      << fmt(u.nees_end_mean, "%.1f") << " (dof " << f.states << ")\n";
+  }
   if (f.has_stats) {
     o << indent << "consistency (per-epoch averages over ok runs, two-sided bounds)\n";
     o << indent << "statistic            dof   time avg   bounds (last epoch)   epochs inside  verdict\n";
@@ -140,7 +150,12 @@ void compact_grouping(std::ostringstream& o, const engine::GroupingSummary& gs,
       if (h.size() < 14) h.insert(0, 14 - h.size(), ' ');
       head += "  " + h;
     }
-    o << "  " << pf.name << " filter (RMS: median over the group's ok runs)\n" << head << "      ANEES  verdict\n";
+    for (const engine::OutageSummary& u : pf.outages) {
+      head += "  outage " + std::to_string(u.index) + " end [" + u.units + "]  NEES end";
+    }
+    o << "  " << pf.name << " filter (RMS: median over the group's ok runs"
+      << (pf.outages.empty() ? "" : "; outage: median position error at its end, mean NEES there") << ")\n"
+      << head << "      ANEES  verdict\n";
     for (const engine::GroupSummary& g : gs.groups) {
       const engine::FilterSummary& f = g.filters[fi];
       std::string label = g.label;
@@ -151,6 +166,12 @@ void compact_grouping(std::ostringstream& o, const engine::GroupingSummary& gs,
       for (std::size_t b = 0; b < nb; ++b) {
         at += std::snprintf(line + at, sizeof line - static_cast<std::size_t>(at), "  %14s",
                             fmt(disp[fi][b].scale * f.blocks[b].rms_median).c_str());
+      }
+      for (const engine::OutageSummary& u : f.outages) {
+        const std::string w = "  outage " + std::to_string(u.index) + " end [" + u.units + "]";
+        at += std::snprintf(line + at, sizeof line - static_cast<std::size_t>(at), "  %*s  %8s",
+                            static_cast<int>(w.size()) - 2, fmt(u.final_pos_median, "%.3g").c_str(),
+                            fmt(u.nees_end_mean, "%.1f").c_str());
       }
       std::snprintf(line + at, sizeof line - static_cast<std::size_t>(at), "  %9s  %s%s\n",
                     f.has_stats ? fmt(f.anees.time_average, "%.3f").c_str() : "-",
@@ -182,6 +203,20 @@ std::string filter_json(const engine::FilterSummary& f) {
       << ", \"max_median\": " << json_number(b.max_median) << "}";
   }
   o << "}, \"states\": " << f.states << ", \"nees_mean_median\": " << json_number(f.nees_mean_median);
+  if (f.has_prior) {
+    o << ", \"rms_prior_pos_median\": " << json_number(f.rms_prior_pos_median)
+      << ", \"nees_prior_mean_median\": " << json_number(f.nees_prior_mean_median);
+  }
+  o << ", \"outages\": [";
+  for (std::size_t i = 0; i < f.outages.size(); ++i) {
+    const engine::OutageSummary& u = f.outages[i];
+    o << (i ? ", " : "") << "{\"index\": " << u.index << ", \"units\": " << json_string(u.units)
+      << ", \"final_pos_median\": " << json_number(u.final_pos_median)
+      << ", \"final_pos_p95\": " << json_number(u.final_pos_p95) << ", \"final_pos_rms\": " << json_number(u.final_pos_rms)
+      << ", \"max_pos_median\": " << json_number(u.max_pos_median) << ", \"nees_end_mean\": " << json_number(u.nees_end_mean)
+      << "}";
+  }
+  o << "]";
   if (f.has_stats) {
     o << ", \"anees\": " << chi_json(f.anees) << ", \"anees_block\": {";
     for (std::size_t i = 0; i < f.anees_block.size(); ++i) {
