@@ -275,6 +275,15 @@ ResultsSummary summarize_results(const std::filesystem::path& path, const std::s
     }
   }
   s.run_wall_mean_s = mean(rows<double>(f, "timing/wall_time_s", n));
+  const std::vector<double> egi_rms =
+      io::exists(f, "runs/egi_output/pos_rms_m") ? rows<double>(f, "runs/egi_output/pos_rms_m", n) : std::vector<double>{};
+  const auto median_of = [&](const std::vector<char>& sel) {
+    std::vector<double> v;
+    for (std::size_t i = 0; i < egi_rms.size() && i < sel.size(); ++i) {
+      if (sel[i]) v.push_back(egi_rms[i]);
+    }
+    return quantile(v, 0.5);
+  };
   if (io::exists(f, "runs/gnss/fixes")) {
     s.has_gnss = true;
     for (std::int64_t x : rows<std::int64_t>(f, "runs/gnss/fixes", n)) s.gnss_fixes += x;
@@ -296,6 +305,7 @@ ResultsSummary summarize_results(const std::filesystem::path& path, const std::s
     for (std::uint8_t x : rows<std::uint8_t>(f, "runs/flight/route_complete", n)) s.flight_routes_complete += x;
     for (std::int64_t x : rows<std::int64_t>(f, "runs/flight/saturated_steps", n)) s.flight_runs_saturated += x > 0;
   }
+  s.egi_output_pos_rms_median = median_of(ok);
   const std::vector<std::string> filter_names =
       words(io::read_attribute_string(io::Group::open(f, "layout"), "filters"));
   for (const std::string& name : filter_names) s.filters.push_back(filter_summary(f, name, n, ok, "stats/" + name));
@@ -346,6 +356,7 @@ ResultsSummary summarize_results(const std::filesystem::path& path, const std::s
           (status[i] == 1 ? g.diverged : g.failed) += 1;
         }
       }
+      g.egi_output_pos_rms_median = median_of(sel);
       const std::string stats = is_declared ? "groups/" + name + "/" + std::to_string(k) + "/" : std::string();
       for (const std::string& fname : filter_names) {
         g.filters.push_back(filter_summary(f, fname, n, sel, stats.empty() ? std::string() : stats + fname));

@@ -87,6 +87,7 @@ struct FilterSummary {
 struct GroupSummary {
   std::string label;
   std::uint64_t ok = 0, diverged = 0, failed = 0;
+  double egi_output_pos_rms_median = 0;  ///< [m] the aiding error the radar filter saw (ResultsSummary's)
   std::vector<FilterSummary> filters;
 };
 
@@ -101,6 +102,9 @@ struct ResultsSummary {
   std::string file, campaign, status;
   std::uint64_t seed = 0, runs_requested = 0, runs_in_file = 0, ok = 0, diverged = 0, failed = 0;
   double run_wall_mean_s = 0;  ///< mean wall time per run
+  /// [m] median over ok runs of the EGI output's 3-D position error RMS (/runs/egi_output): the
+  /// aiding error the radar filter saw (NaN in files without it).
+  double egi_output_pos_rms_median = 0;
   std::vector<std::pair<std::uint64_t, std::string>> first_failures;  ///< up to 5: run, reason
   std::vector<FilterSummary> filters;
   std::vector<GroupingSummary> groupings;  ///< the declared ones, or the one asked for by `by`

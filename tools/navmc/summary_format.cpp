@@ -143,7 +143,7 @@ void compact_grouping(std::ostringstream& o, const engine::GroupingSummary& gs,
   for (const engine::GroupSummary& g : gs.groups) width = std::max(width, g.label.size());
   for (std::size_t fi = 0; fi < pooled.size(); ++fi) {
     const engine::FilterSummary& pf = pooled[fi];
-    std::string head = "  " + std::string("group") + std::string(width - 5, ' ') + "   ok  div fail";
+    std::string head = "  " + std::string("group") + std::string(width - 5, ' ') + "   ok  div fail  EGI out [m]";
     const std::size_t nb = std::min<std::size_t>(3, pf.blocks.size());
     for (std::size_t b = 0; b < nb; ++b) {
       std::string h = pf.blocks[b].block + " RMS [" + disp[fi][b].unit + "]";
@@ -161,8 +161,9 @@ void compact_grouping(std::ostringstream& o, const engine::GroupingSummary& gs,
       std::string label = g.label;
       label.resize(width, ' ');
       char line[400];
-      int at = std::snprintf(line, sizeof line, "  %s %5llu %4llu %4llu", label.c_str(), static_cast<unsigned long long>(g.ok),
-                             static_cast<unsigned long long>(g.diverged), static_cast<unsigned long long>(g.failed));
+      int at = std::snprintf(line, sizeof line, "  %s %5llu %4llu %4llu  %11s", label.c_str(),
+                             static_cast<unsigned long long>(g.ok), static_cast<unsigned long long>(g.diverged),
+                             static_cast<unsigned long long>(g.failed), fmt(g.egi_output_pos_rms_median, "%.3f").c_str());
       for (std::size_t b = 0; b < nb; ++b) {
         at += std::snprintf(line + at, sizeof line - static_cast<std::size_t>(at), "  %14s",
                             fmt(disp[fi][b].scale * f.blocks[b].rms_median).c_str());
@@ -263,6 +264,8 @@ std::string summary_text(const engine::ResultsSummary& s, bool full_groups) {
       << fmt(s.flight_max_lateral_miss_m, "%.2f") << " m lateral, " << fmt(s.flight_max_vertical_miss_m, "%.2f")
       << " m vertical; " << s.flight_runs_saturated << " runs with a saturated control\n";
   }
+  o << "EGI output (the radar filter's aiding): position error RMS, median over ok runs "
+    << fmt(s.egi_output_pos_rms_median, "%.3f") << " m\n";
   std::vector<std::vector<Display>> disp;
   for (const engine::FilterSummary& f : s.filters) disp.push_back(displays(f));
   const bool grouped = !s.groupings.empty();
@@ -299,7 +302,8 @@ std::string summary_json(const engine::ResultsSummary& s) {
     << ", \"status\": " << json_string(s.status) << ", \"seed\": " << s.seed
     << ", \"runs_requested\": " << s.runs_requested << ", \"runs_in_file\": " << s.runs_in_file
     << ", \"ok\": " << s.ok << ", \"diverged\": " << s.diverged << ", \"failed\": " << s.failed
-    << ", \"run_wall_mean_s\": " << json_number(s.run_wall_mean_s);
+    << ", \"run_wall_mean_s\": " << json_number(s.run_wall_mean_s)
+    << ", \"egi_output_pos_rms_median_m\": " << json_number(s.egi_output_pos_rms_median);
   if (s.has_gnss) {
     o << ", \"gnss\": {\"fixes\": " << s.gnss_fixes << ", \"outages\": " << s.gnss_outages
       << ", \"mean_satellites\": " << json_number(s.gnss_mean_satellites)
@@ -329,6 +333,7 @@ std::string summary_json(const engine::ResultsSummary& s) {
     for (std::size_t k = 0; k < gs.groups.size(); ++k) {
       const engine::GroupSummary& g = gs.groups[k];
       o << (k ? ", " : "") << "{\"label\": " << json_string(g.label) << ", \"ok\": " << g.ok
+        << ", \"egi_output_pos_rms_median_m\": " << json_number(g.egi_output_pos_rms_median)
         << ", \"diverged\": " << g.diverged << ", \"failed\": " << g.failed << ", \"filters\": {";
       for (std::size_t fi = 0; fi < g.filters.size(); ++fi) {
         o << (fi ? ", " : "") << json_string(g.filters[fi].name) << ": " << filter_json(g.filters[fi]);
