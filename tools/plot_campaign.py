@@ -19,7 +19,23 @@ deg/h, scale factors ppm. A file without /stats (a killed campaign) or without k
 series gets the figures it can; the others are skipped with a note. Rows past the root
 attribute runs_committed (written after the last checkpoint of a killed file) are ignored.
 
-    tools/plot_campaign.py results/paper_case.h5 [-o OUTDIR] [--run K] [--filter radar|egi]
+    tools/plot_campaign.py results/paper_case.h5 [-o OUTDIR] [--run K] [--filter radar|egi] [--by GROUPING]
+
+With --by GROUPING (a declared grouping, /groups/GROUPING), the figures of its groups instead,
+<filter>_by_<grouping>_*.png (the grouping's name with every character other than letters, digits,
+_ and - replaced by _), with each group's label and run counts:
+
+- ..._mc_<block>.png: RMS (solid) and mean 3σ (dashed) histories per axis, one colour per group;
+  with more than 8 groups, small multiples of the root sum square over the axes, one panel per
+  group (laid out over the two dimensions for the cells of a 2-D grid).
+- ..._anees.png: ANEES of the full state per group with its own χ² bounds (its own N).
+- ..._anees_summary.png: time-averaged ANEES / dof, full state and per block, for every group.
+- ..._rms_runs.png: per-run RMS of each block by group (/runs/<filter>/rms, ok runs only): points,
+  a median, and a box of quartiles for groups of 10 or more runs.
+- ..._heatmap.png (the cells of a 2-D grid only): ANEES time average and the median per-run
+  position, velocity and attitude RMS over the grid's two dimensions.
+
+A grouping the file does not hold exits with status 2, naming the ones it does.
 
 OUTDIR defaults to <results stem>_plots/ next to the results file. Uses Debian's
 python3-h5py, python3-numpy and python3-matplotlib (run with /usr/bin/python3).
@@ -27,6 +43,7 @@ python3-h5py, python3-numpy and python3-matplotlib (run with /usr/bin/python3).
 import argparse
 import math
 import os
+import re
 import sys
 
 import h5py
@@ -34,6 +51,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+from matplotlib.ticker import FuncFormatter  # noqa: E402
 import numpy as np  # noqa: E402
 
 RAD2DEG = 180.0 / math.pi
@@ -292,12 +312,518 @@ class Plotter:
             self.save(fig, f"convergence_{blk}")
 
 
+# ---- groups (--by GROUPING) ----------------------------------------------------------------
+
+MAX_OVERLAY = 8  # groups drawn together on one axes; more get small multiples (and heat maps)
+MIN_BOX = 10  # ok runs a group needs for a box of quartiles; fewer are shown as points and a median
+
+
+def text_attr(value):
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def slug(name):
+    """A file-name fragment for a grouping name (`sensors.radar_imu.grade` -> sensors_radar_imu_grade)."""
+    return re.sub(r"[^A-Za-z0-9_-]+", "_", name).strip("_") or "group"
+
+
+def split_cell_label(label):
+    """'a = 1, b = [1, 2]' -> [('a', '1'), ('b', '[1, 2]')]; [] if the label is not of that form."""
+    out = []
+    for part in re.split(r", (?=[^,=\[\]]+ = )", label):
+        key, sep, value = part.partition(" = ")
+        if not sep:
+            return []
+        out.append((key.strip(), value.strip()))
+    return out
+
+
+def as_number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def log_if_wide(a, arrays, ratio=20.0):
+    """Log y scale when the positive finite values span more than `ratio`."""
+    vals = np.concatenate([np.ravel(x) for x in arrays]) if arrays else np.array([])
+    vals = vals[np.isfinite(vals) & (vals > 0)]
+    if vals.size and vals.max() / vals.min() > ratio:
+        a.set_yscale("log")
+        a.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+        if vals.max() / vals.min() < 100:  # less than two decades: label 2 and 5 too
+            a.yaxis.set_minor_formatter(FuncFormatter(lambda v, _: f"{v:g}" if str(f"{v:.0e}")[0] in "25" else ""))
+        return True
+    return False
+
+
+def fitted_unit(block, values):
+    """(factor, unit) for values already in DISPLAY's unit: cm and cm/s where they are small (as navmc summarize)."""
+    scale, unit = DISPLAY[block][0], DISPLAY[block][1]
+    vals = np.concatenate([np.ravel(v) for v in values]) if values else np.array([])
+    vals = np.abs(vals[np.isfinite(vals)])
+    if vals.size:
+        if block == "pos" and vals.max() < 1.0:
+            return 100.0, "cm"
+        if block == "vel" and vals.max() < 0.1:
+            return 100.0, "cm/s"
+    return 1.0, unit
+
+
+def counts_text(ok, diverged, failed):
+    parts = [f"{ok} ok"]
+    if diverged:
+        parts.append(f"{diverged} diverged")
+    if failed:
+        parts.append(f"{failed} failed")
+    return ", ".join(parts)
+
+
+class GroupPlotter(Plotter):
+    """Figures of one declared grouping (/groups/<grouping>): one colour per group."""
+
+    def __init__(self, f, flt, outdir, label, grouping):
+        super().__init__(f, flt, outdir, label)
+        self.grouping = grouping
+        self.g = f[f"groups/{grouping}"]
+        self.method = text_attr(self.g.attrs.get("method", ""))
+        unit = text_attr(self.g.attrs.get("unit", ""))
+        self.labels = [str(x) for x in self.g["label"].asstr()[()]]
+        self.ng = len(self.labels)
+        zeros = np.zeros(self.ng, np.int64)
+        self.ok = self.g["runs_ok"][()] if "runs_ok" in self.g else zeros
+        self.div = self.g["runs_diverged"][()] if "runs_diverged" in self.g else zeros
+        self.fail = self.g["runs_failed"][()] if "runs_failed" in self.g else zeros
+        self.counts = [counts_text(int(self.ok[k]), int(self.div[k]), int(self.fail[k])) for k in range(self.ng)]
+        # Short labels: a cell's values without the key names (named once, in the axis title).
+        pairs = [split_cell_label(s) for s in self.labels] if self.method == "cell" else []
+        keys = [k for k, _ in pairs[0]] if pairs and pairs[0] else []
+        if keys and all([k for k, _ in p] == keys for p in pairs):
+            self.short = [", ".join(v for _, v in p) for p in pairs]
+            self.what = ", ".join(keys)
+        else:
+            self.short = list(self.labels)
+            keys = []
+            self.what = grouping + (f" [{unit}]" if unit else "")
+        self.grid = self.decode_grid(keys, pairs)
+        ordered = self.method in ("grid_values", "quantile_bins")
+        if ordered or self.ng > 10:
+            cmap = plt.get_cmap("viridis")
+            self.colours = [cmap(0.88 * k / max(1, self.ng - 1)) for k in range(self.ng)]
+        else:
+            cmap = plt.get_cmap("tab10")
+            self.colours = [cmap(k) for k in range(self.ng)]
+
+    @staticmethod
+    def decode_grid(keys, pairs):
+        """A cell grouping of a 2-D grid: (names, values per dimension, (column, row) of each group)."""
+        if len(keys) != 2:
+            return None
+        values = [[], []]
+        for p in pairs:
+            for i in range(2):
+                if p[i][1] not in values[i]:
+                    values[i].append(p[i][1])
+        for i in range(2):
+            nums = [as_number(v) for v in values[i]]
+            if all(x is not None for x in nums):
+                values[i] = [v for _, v in sorted(zip(nums, values[i]))]
+        pos = [(values[0].index(p[0][1]), values[1].index(p[1][1])) for p in pairs]
+        if len(set(pos)) != len(pos) or len(pos) != len(values[0]) * len(values[1]):
+            return None
+        return keys, values, pos
+
+    def save(self, fig, name):
+        super().save(fig, f"by_{slug(self.grouping)}_{name}")
+
+    def suptitle(self, fig, text):
+        fig.suptitle(f"{text}\n{self.label}, {FILTER_TITLE[self.flt]}, by {self.what}", fontsize=10)
+
+    def stats(self, k):
+        return self.g.get(f"{k}/{self.flt}")
+
+    def group_handles(self):
+        return [Line2D([], [], color=self.colours[k], lw=2, label=f"{self.short[k]} ({self.counts[k]})")
+                for k in range(self.ng)]
+
+    def panels(self):
+        """Small multiples: (figure, axes of each group, axes left unused) in grid order for a 2-D cell grid."""
+        if self.grid:
+            names, values, pos = self.grid
+            ncol, nrow = len(values[0]), len(values[1])
+        else:
+            ncol = math.ceil(math.sqrt(self.ng))
+            nrow = math.ceil(self.ng / ncol)
+        fig, ax = plt.subplots(nrow, ncol, sharex=True, sharey=True, squeeze=False,
+                               figsize=(2.3 * ncol + 1.2, 1.9 * nrow + 1.4))
+        if self.grid:
+            per = [ax[r][c] for c, r in pos]
+            for c in range(ncol):
+                ax[0][c].set_title(f"{names[0]} = {values[0][c]}", fontsize=8)
+            for r in range(nrow):
+                ax[r][0].annotate(f"{names[1]} = {values[1][r]}", xy=(-0.42, 0.5), xycoords="axes fraction",
+                                  rotation=90, ha="center", va="center", fontsize=8)
+        else:
+            per = [ax.ravel()[k] for k in range(self.ng)]
+            for k in range(self.ng):
+                per[k].set_title(self.short[k], fontsize=8)
+        unused = [a for a in ax.ravel() if not any(a is p for p in per)]
+        for a in unused:
+            a.set_visible(False)
+        for k, a in enumerate(per):
+            a.text(0.97, 0.95, self.counts[k], transform=a.transAxes, ha="right", va="top", fontsize=7,
+                   bbox=dict(fc="white", ec="none", alpha=0.7, pad=1))
+            a.grid(True, which="both", alpha=0.3)
+            a.tick_params(labelsize=7)
+        return fig, ax, per
+
+    # RMS and mean 3σ histories per group
+
+    def mc_by(self):
+        for b in BLOCKS:
+            series = []
+            for k in range(self.ng):
+                s = self.stats(k)
+                if s is None or f"rms/{b}" not in s or f"mean_3sigma/{b}" not in s:
+                    series.append(None)
+                    continue
+                self.check_units(s[f"rms/{b}"], b)
+                scale = DISPLAY[b][0]
+                series.append((s["t_s"][()], s[f"rms/{b}"][()] * scale, s[f"mean_3sigma/{b}"][()] * scale))
+            if all(x is None for x in series):
+                self.note(f"/groups/{self.grouping}/*/{self.flt}/rms/{b} missing: skipped")
+                continue
+            scale, unit, title, axes = DISPLAY[b]
+            if self.ng <= MAX_OVERLAY:
+                fig, ax = plt.subplots(3, 1, sharex=True, figsize=(10, 7.5))
+                for j in range(3):
+                    for k, x in enumerate(series):
+                        if x is not None:
+                            ax[j].plot(x[0], x[1][:, j], color=self.colours[k], lw=1.2)
+                            ax[j].plot(x[0], x[2][:, j], color=self.colours[k], lw=1.0, ls="--")
+                    log_if_wide(ax[j], [x[1][:, j] for x in series if x] + [x[2][:, j] for x in series if x])
+                    ax[j].set_ylabel(f"{axes[j]} [{unit}]")
+                    ax[j].grid(True, which="both", alpha=0.3)
+                ax[-1].set_xlabel("time [s]")
+                styles = [Line2D([], [], color="k", lw=1.2, label="Monte Carlo RMS error"),
+                          Line2D([], [], color="k", lw=1.0, ls="--", label="mean 3σ (filter P)")]
+                fig.legend(handles=self.group_handles() + styles, loc="center right", fontsize=8,
+                           title=self.what, title_fontsize=8)
+                self.suptitle(fig, f"{title}: RMS over each group's ok runs vs mean 3σ")
+                fig.tight_layout(rect=(0, 0, 0.74, 1))
+            else:
+                fig, ax, per = self.panels()
+                for k, (a, x) in enumerate(zip(per, series)):
+                    if x is None or not np.isfinite(x[1]).any():
+                        a.text(0.5, 0.5, "no ok run", transform=a.transAxes, ha="center", va="center", fontsize=8)
+                        continue
+                    a.plot(x[0], np.sqrt(np.sum(x[1] ** 2, axis=1)), color="tab:blue", lw=1)
+                    a.plot(x[0], np.sqrt(np.sum(x[2] ** 2, axis=1)), color="r", lw=1, ls="--")
+                log_if_wide(per[0], [np.sqrt(np.sum(x[i] ** 2, axis=1)) for x in series if x for i in (1, 2)])
+                for a in ax[:, 0]:
+                    a.set_ylabel(f"[{unit}]", fontsize=8)
+                for a in ax[-1, :]:
+                    a.set_xlabel("time [s]", fontsize=8)
+                fig.legend(handles=[Line2D([], [], color="tab:blue", lw=1, label="Monte Carlo RMS error"),
+                                    Line2D([], [], color="r", lw=1, ls="--", label="mean 3σ (filter P)")],
+                           loc="lower center", ncol=2, fontsize=8)
+                self.suptitle(fig, f"{title}, root sum square of the {'/'.join(axes)} axes: "
+                                   f"RMS over each group's ok runs vs mean 3σ")
+                fig.tight_layout(rect=(0.02, 0.04, 1, 1))
+            self.save(fig, f"mc_{b}")
+
+    # ANEES per group with its own bounds
+
+    def anees_by(self):
+        have = [(k, self.stats(k)) for k in range(self.ng)]
+        have = [(k, s) for k, s in have if s is not None and "anees" in s]
+        if not have:
+            self.note(f"/groups/{self.grouping}/*/{self.flt}/anees missing: skipped")
+            return
+        prob = have[0][1]["anees"].attrs.get("probability", np.nan)
+        dof = have[0][1]["anees"].attrs.get("dof", "?")
+        if self.ng <= MAX_OVERLAY:
+            fig, a = plt.subplots(figsize=(10, 5))
+            bounds = [(s["anees/lo"][()], s["anees/hi"][()]) for _, s in have]
+            same = all(np.array_equal(lo, bounds[0][0], equal_nan=True) and np.array_equal(hi, bounds[0][1], equal_nan=True)
+                       for lo, hi in bounds)
+            handles = []
+            arrays = []
+            for (k, s), (lo, hi) in zip(have, bounds):
+                t, avg = s["t_s"][()], s["anees/average"][()]
+                m = np.isfinite(avg)
+                arrays += [avg[m], lo[m], hi[m]]
+                if not same:
+                    a.plot(t[m], lo[m], color=self.colours[k], lw=0.8, ls="--")
+                    a.plot(t[m], hi[m], color=self.colours[k], lw=0.8, ls="--")
+                a.plot(t[m], avg[m], color=self.colours[k], lw=1.2)
+                at = s["anees"].attrs
+                handles.append(Line2D([], [], color=self.colours[k], lw=2,
+                                      label=f"{self.short[k]} ({self.counts[k]}): mean {at.get('time_average', np.nan):.3g}, "
+                                            f"{100 * at.get('fraction_inside', np.nan):.0f} % inside"))
+            if same:
+                t = have[0][1]["t_s"][()]
+                m = np.isfinite(bounds[0][0])
+                a.fill_between(t[m], bounds[0][0][m], bounds[0][1][m], color="0.5", alpha=0.25, lw=0)
+                handles.append(Patch(color="0.5", alpha=0.4, label=f"{100 * prob:.0f} % χ² bounds (same N in every group)"))
+            else:
+                handles.append(Line2D([], [], color="k", lw=0.8, ls="--",
+                                      label=f"{100 * prob:.0f} % χ² bounds of each group's N"))
+            log_if_wide(a, arrays)
+            a.grid(True, which="both", alpha=0.3)
+            a.set_xlabel("time [s]")
+            a.set_ylabel("ANEES [-]")
+            a.legend(handles=handles, fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5),
+                     title=self.what, title_fontsize=8)
+            self.suptitle(fig, f"Average NEES over each group's ok runs, full state (dof {dof})")
+            fig.tight_layout()
+        else:
+            fig, ax, per = self.panels()
+            arrays = []
+            for k, a in enumerate(per):
+                s = self.stats(k)
+                avg = s["anees/average"][()] if s is not None and "anees" in s else None
+                if avg is None or not np.isfinite(avg).any():
+                    a.text(0.5, 0.5, "no ok run", transform=a.transAxes, ha="center", va="center", fontsize=8)
+                    continue
+                t, lo, hi = s["t_s"][()], s["anees/lo"][()], s["anees/hi"][()]
+                m = np.isfinite(avg)
+                a.fill_between(t[m], lo[m], hi[m], color="0.5", alpha=0.3, lw=0)
+                a.plot(t[m], avg[m], color="tab:blue", lw=0.9)
+                arrays += [avg[m], lo[m], hi[m]]
+                at = s["anees"].attrs
+                a.text(0.03, 0.95, f"mean {at.get('time_average', np.nan):.3g}, "
+                                   f"{100 * at.get('fraction_inside', np.nan):.0f} % inside",
+                       transform=a.transAxes, fontsize=7, va="top", bbox=dict(fc="white", ec="none", alpha=0.7, pad=1))
+            top = max(float(np.nanmax(x)) for x in arrays) if arrays else 1.0
+            if log_if_wide(per[0], arrays):
+                per[0].set_ylim(top=top * 2.5)
+            else:
+                per[0].set_ylim(0, top * 1.3)
+            for a in ax[:, 0]:
+                a.set_ylabel("ANEES [-]", fontsize=8)
+            for a in ax[-1, :]:
+                a.set_xlabel("time [s]", fontsize=8)
+            fig.legend(handles=[Line2D([], [], color="tab:blue", lw=1, label="ANEES"),
+                                Patch(color="0.5", alpha=0.4, label=f"{100 * prob:.0f} % χ² bounds of the group's N")],
+                       loc="lower center", ncol=2, fontsize=8)
+            self.suptitle(fig, f"Average NEES over each group's ok runs, full state (dof {dof})")
+            fig.tight_layout(rect=(0.02, 0.04, 1, 1))
+        self.save(fig, "anees")
+
+    def anees_summary_by(self):
+        """Time-averaged ANEES / dof of the full state and of each block, groups × blocks."""
+        rows = ["full state"] + [b for b in BLOCKS]
+        val = np.full((len(rows), self.ng), np.nan)
+        for k in range(self.ng):
+            s = self.stats(k)
+            if s is None:
+                continue
+            for i, r in enumerate(rows):
+                path = "anees" if i == 0 else f"anees_block/{r}"
+                if path in s:
+                    at = s[path].attrs
+                    val[i, k] = at.get("time_average", np.nan) / float(at.get("dof", np.nan))
+        if not np.isfinite(val).any():
+            self.note(f"/groups/{self.grouping}/*/{self.flt}/anees* missing: ANEES summary skipped")
+            return
+        lv = np.log10(val)
+        span = max(0.5, float(np.nanmax(np.abs(lv))))
+        fig, a = plt.subplots(figsize=(max(7.0, 0.62 * self.ng + 3.2), 4.6))
+        im = a.imshow(np.ma.masked_invalid(lv), cmap="RdBu_r", vmin=-span, vmax=span, aspect="auto")
+        a.set_facecolor("0.85")
+        for i in range(len(rows)):
+            for k in range(self.ng):
+                v = val[i, k]
+                a.text(k, i, f"{v:.2g}" if np.isfinite(v) else "–", ha="center", va="center", fontsize=7,
+                       color="white" if np.isfinite(v) and abs(lv[i, k]) > 0.6 * span else "black")
+        a.set_yticks(range(len(rows)), [r if i == 0 else f"{r}" for i, r in enumerate(rows)], fontsize=8)
+        a.set_xticks(range(self.ng), [f"{self.short[k]}\n{int(self.ok[k])} ok" for k in range(self.ng)],
+                     fontsize=7, rotation=0 if self.ng <= 6 else 90)
+        a.set_xlabel(self.what, fontsize=9)
+        cb = fig.colorbar(im, ax=a)
+        ticks = [x for x in (0.01, 0.03, 0.1, 0.3, 1, 3, 10, 30, 100) if abs(math.log10(x)) <= span + 1e-9]
+        cb.set_ticks([math.log10(x) for x in ticks], labels=[f"{x:g}" for x in ticks])
+        cb.set_label("time-averaged ANEES / dof\n(1 consistent, > 1 optimistic, < 1 pessimistic)", fontsize=8)
+        self.suptitle(fig, "Time-averaged ANEES over the record epochs, divided by its dof")
+        fig.tight_layout()
+        self.save(fig, "anees_summary")
+
+    # per-run RMS by group
+
+    def per_run(self, b):
+        """Per-run RMS of block b (in the file's SI unit) of each group's ok runs, or None."""
+        path = f"runs/{self.flt}/rms/{b}"
+        if path not in self.f or f"runs/group/{self.grouping}" not in self.f:
+            return None
+        self.check_units(self.f[path], b)
+        grp = self.f[f"runs/group/{self.grouping}"][: self.n]
+        status = self.f["runs/status"][: self.n]
+        v = self.f[path][: self.n]
+        return [v[(grp == k) & (status == 0)] for k in range(self.ng)]
+
+    def rms_runs_by(self):
+        data = {b: self.per_run(b) for b in BLOCKS}
+        data = {b: x for b, x in data.items() if x is not None}
+        if not data:
+            self.note(f"/runs/{self.flt}/rms or /runs/group/{self.grouping} missing: per-run RMS figure skipped")
+            return
+        many = self.ng > MAX_OVERLAY
+        if many:
+            fig, ax = plt.subplots(len(data), 1, sharex=True, figsize=(max(10.0, 0.42 * self.ng + 2.5), 2.0 * len(data) + 1.8))
+        else:
+            fig, ax = plt.subplots(4, 2, figsize=(11, 11))
+        flat = np.ravel(ax)
+        rng = np.random.default_rng(0)  # jitter of the points only
+        for i, (b, per) in enumerate(data.items()):
+            a = flat[i]
+            title = DISPLAY[b][2]
+            scale, unit = fitted_unit(b, [x * DISPLAY[b][0] for x in per])
+            per = [x * DISPLAY[b][0] * scale for x in per]
+            boxed = [k for k in range(self.ng) if per[k].size >= MIN_BOX]
+            if boxed:
+                a.boxplot([per[k] for k in boxed], positions=boxed, widths=0.6, showfliers=False,
+                          medianprops=dict(color="k"), whis=(5, 95))
+            for k in range(self.ng):
+                if per[k].size:
+                    x = k + rng.uniform(-0.18, 0.18, per[k].size)
+                    a.plot(x, per[k], ".", color=self.colours[k], ms=4, alpha=0.8)
+                    if per[k].size < MIN_BOX:
+                        a.plot([k - 0.25, k + 0.25], [np.median(per[k])] * 2, color="k", lw=1.2)
+                else:
+                    a.text(k, 0.5, "no ok run", transform=a.get_xaxis_transform(), rotation=90, ha="center",
+                           va="center", fontsize=7, color="0.4")
+            log_if_wide(a, per)
+            a.set_xlim(-0.6, self.ng - 0.4)
+            last = i == len(data) - 1 or (not many and i == len(data) - 2)
+            a.set_xticks(range(self.ng), self.short if last else [""] * self.ng,
+                         rotation=0 if self.ng <= 5 else 90, fontsize=7)
+            a.set_title(f"{b}: {title.replace(' error', '')}", fontsize=9)
+            a.set_ylabel(f"RMS [{unit}]")
+            a.grid(True, which="both", axis="y", alpha=0.3)
+        for a in flat[len(data):]:
+            a.set_visible(False)
+        flat[len(data) - 1].set_xlabel(self.what, fontsize=8)
+        if not many:
+            flat[len(data) - 2].set_xlabel(self.what, fontsize=8)
+        counts = ", ".join(f"{self.short[k]}: {self.counts[k]}" for k in range(self.ng)) if self.ng <= 6 else \
+            f"{int(self.ok.sum())} ok runs in {self.ng} groups"
+        note = f"boxes: quartiles, whiskers 5-95 % (groups of ≥ {MIN_BOX} ok runs); dots: runs; bar: median"
+        fig.text(0.5, 0.005, f"{note}\n{counts}", ha="center", va="bottom", fontsize=8)
+        self.suptitle(fig, "Per-run RMS error of each block (RMS over the record epochs of the 3-D error), ok runs")
+        fig.tight_layout(rect=(0, 0.04, 1, 1))
+        self.save(fig, "rms_runs")
+
+    # heat maps over a 2-D grid
+
+    def heatmap_by(self):
+        if not self.grid:
+            if self.method == "cell":
+                self.note(f"{self.grouping}: not a 2-D grid: heat map skipped")
+            return
+        names, values, pos = self.grid
+        ncol, nrow = len(values[0]), len(values[1])
+
+        def grid_of(v):
+            out = np.full((nrow, ncol), np.nan)
+            for k, (c, r) in enumerate(pos):
+                out[r, c] = v[k]
+            return out
+
+        anees = []
+        for k in range(self.ng):
+            s = self.stats(k)
+            anees.append(s["anees"].attrs.get("time_average", np.nan) if s is not None and "anees" in s else np.nan)
+        dof = next((float(self.stats(k)["anees"].attrs.get("dof")) for k in range(self.ng)
+                    if self.stats(k) is not None and "anees" in self.stats(k)), np.nan)
+        panels = [("ANEES time average, full state", np.array(anees), "", "anees")]
+        for b in ("pos", "vel", "att"):
+            per = self.per_run(b)
+            if per is None:
+                continue
+            med = np.array([np.median(x) if x.size else np.nan for x in per]) * DISPLAY[b][0]
+            scale, unit = fitted_unit(b, [med])
+            med = med * scale
+            panels.append((f"median per-run RMS, {b} [{unit}]", med, unit, b))
+        fig, ax = plt.subplots(2, 2, figsize=(2 * (0.8 * ncol + 2.0), 2 * (0.5 * nrow + 1.5)), squeeze=False)
+        for a, (title, v, unit, kind) in zip(ax.ravel(), panels):
+            z = grid_of(v)
+            if kind == "anees":
+                lz = np.log10(z / dof)
+                span = max(0.5, float(np.nanmax(np.abs(lz)))) if np.isfinite(lz).any() else 1.0
+                im = a.imshow(np.ma.masked_invalid(lz), cmap="RdBu_r", vmin=-span, vmax=span, origin="lower",
+                               aspect="auto")
+                cb = fig.colorbar(im, ax=a)
+                ticks = [x for x in (0.1, 0.3, 0.5, 1, 2, 3, 10) if abs(math.log10(x)) <= span + 1e-9]
+                cb.set_ticks([math.log10(x) for x in ticks], labels=[f"{x * dof:.3g}" for x in ticks])
+                cb.set_label(f"ANEES (dof {dof:g}: {dof:g} is consistent)", fontsize=8)
+                bright = np.abs(lz) > 0.6 * span
+            else:
+                im = a.imshow(np.ma.masked_invalid(z), cmap="viridis", origin="lower", aspect="auto")
+                cb = fig.colorbar(im, ax=a)
+                cb.set_label(f"[{unit}]", fontsize=8)
+                zmin, zmax = np.nanmin(z, initial=np.inf), np.nanmax(z, initial=-np.inf)
+                bright = z < zmin + 0.5 * (zmax - zmin) if np.isfinite(zmax) else np.zeros_like(z, bool)
+            a.set_facecolor("0.85")
+            for k, (c, r) in enumerate(pos):
+                extra = f"\n{int(self.div[k] + self.fail[k])} not ok" if self.div[k] + self.fail[k] else ""
+                txt = (f"{z[r, c]:.3g}" if np.isfinite(z[r, c]) else "no ok run") + extra
+                a.text(c, r, txt, ha="center", va="center", fontsize=7,
+                       color="white" if np.isfinite(z[r, c]) and bright[r, c] else "black")
+            a.set_xticks(range(ncol), values[0], fontsize=8)
+            a.set_yticks(range(nrow), values[1], fontsize=8)
+            a.set_xlabel(names[0], fontsize=9)
+            a.set_ylabel(names[1], fontsize=9)
+            a.set_title(title, fontsize=9)
+        for a in ax.ravel()[len(panels):]:
+            a.set_visible(False)
+        self.suptitle(fig, "Consistency and accuracy over the grid (ok runs of each cell)")
+        fig.tight_layout()
+        self.save(fig, "heatmap")
+
+    def draw(self):
+        self.mc_by()
+        self.anees_by()
+        self.anees_summary_by()
+        self.rms_runs_by()
+        self.heatmap_by()
+
+
+def plot_groups(f, args, outdir, label):
+    """--by GROUPING: the grouped figures; exit status 2 for a grouping the file does not hold."""
+    have = list(f["groups"].keys()) if "groups" in f else []
+    if args.by not in have:
+        if have:
+            why = f"no grouping '{args.by}' in /groups; this file's groupings: {', '.join(have)}"
+        else:
+            why = (f"no grouping '{args.by}': this file has no /groups (declare [analysis] group_by in the campaign; "
+                   "a killed campaign has none; `navmc summarize --by` groups the per-run metrics after the fact)")
+        print(f"{args.results}: {why}", file=sys.stderr)
+        return 2
+    g = f[f"groups/{args.by}"]
+    if "label" not in g or not any(f"{k}/{args.filter}" in g for k in range(len(g["label"]))):
+        print(f"{args.results}: /groups/{args.by} has no group statistics of the {args.filter} filter", file=sys.stderr)
+        return 2
+    if args.run is not None:
+        print("note: --run is not used with --by (the single-run figures are not grouped)")
+    os.makedirs(outdir, exist_ok=True)
+    p = GroupPlotter(f, args.filter, outdir, label, args.by)
+    p.draw()
+    print(f"wrote {len(p.written)} PNG(s) to {outdir}:")
+    for path in p.written:
+        print(f"  {path}")
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("results", help="campaign results file (HDF5) from `navmc run`")
     ap.add_argument("-o", "--outdir", help="output folder (default: <stem>_plots/ next to the results file)")
     ap.add_argument("--run", type=int, help="run index for the single-run figures (default: the first kept)")
     ap.add_argument("--filter", choices=("radar", "egi"), default="radar", help="which filter (default radar)")
+    ap.add_argument("--by", metavar="GROUPING",
+                    help="draw the groups of a declared grouping (/groups/GROUPING) instead of the pooled figures")
     args = ap.parse_args()
     if args.run is not None and args.run < 0:
         ap.error("--run must be >= 0")
@@ -321,6 +847,8 @@ def main():
             return 1
         status = f.attrs.get("status", "?")
         label = f"{f.attrs.get('campaign_name', '?')} [{status}, {int(f.attrs.get('runs_committed', 0))} runs]"
+        if args.by is not None:
+            return plot_groups(f, args, outdir, label)
         os.makedirs(outdir, exist_ok=True)
         p = Plotter(f, args.filter, outdir, label)
         try:
