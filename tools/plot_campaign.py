@@ -360,7 +360,7 @@ def log_if_wide(a, arrays, ratio=20.0):
 
 def fitted_unit(block, values):
     """(factor, unit) for values already in DISPLAY's unit: cm and cm/s where they are small (as navmc summarize)."""
-    scale, unit = DISPLAY[block][0], DISPLAY[block][1]
+    unit = DISPLAY[block][1]
     vals = np.concatenate([np.ravel(v) for v in values]) if values else np.array([])
     vals = np.abs(vals[np.isfinite(vals)])
     if vals.size:
@@ -378,6 +378,62 @@ def counts_text(ok, diverged, failed):
     if failed:
         parts.append(f"{failed} failed")
     return ", ".join(parts)
+
+
+
+def chi2_overlay(a, entries, what, widths=None):
+    """ANEES/ANIS of several sources on one axes, each with its χ² bounds: one shaded band when the
+    bounds are the same (same N), else dashed bounds in each source's colour. entries are (colour,
+    label, t, h5 group with average/lo/hi), widths their line widths (default 1.2); returns the
+    legend handles."""
+    bounds = [(g["lo"][()], g["hi"][()]) for _, _, _, g in entries]
+    same = all(np.array_equal(lo, bounds[0][0], equal_nan=True) and np.array_equal(hi, bounds[0][1], equal_nan=True)
+               for lo, hi in bounds)
+    prob = entries[0][3].attrs.get("probability", np.nan) if entries else np.nan
+    handles, arrays = [], []
+    widths = widths or [1.2] * len(entries)
+    for (colour, label, t, g), (lo, hi), lw in zip(entries, bounds, widths):
+        avg = g["average"][()]
+        m = np.isfinite(avg)
+        arrays += [avg[m], lo[m], hi[m]]
+        if not same:
+            a.plot(t[m], lo[m], color=colour, lw=0.8, ls="--")
+            a.plot(t[m], hi[m], color=colour, lw=0.8, ls="--")
+        sparse = m.sum() < 0.5 * m.size  # e.g. NIS of a type updated at few record epochs
+        style = dict(marker=".", ms=2 + 2 * lw, lw=0.6) if sparse else dict(lw=lw)
+        a.plot(t[m], avg[m], color=colour, **style)
+        handles.append(Line2D([], [], color=colour, lw=2,
+                              label=f"{label}: mean {g.attrs.get('time_average', np.nan):.3g}, "
+                                    f"{100 * g.attrs.get('fraction_inside', np.nan):.0f} % inside"))
+    if entries and same:
+        t = entries[0][2]
+        m = np.isfinite(bounds[0][0])
+        a.fill_between(t[m], bounds[0][0][m], bounds[0][1][m], color="0.5", alpha=0.25, lw=0)
+        handles.append(Patch(color="0.5", alpha=0.4, label=f"{100 * prob:.0f} % χ² bounds (the same N in every {what})"))
+    elif entries:
+        handles.append(Line2D([], [], color="k", lw=0.8, ls="--", label=f"{100 * prob:.0f} % χ² bounds of each {what}'s N"))
+    log_if_wide(a, arrays)
+    a.grid(True, which="both", alpha=0.3)
+    return handles
+
+
+def strip_plot(a, per, colours, rng):
+    """Per-run values of several sources side by side at x = 0, 1, ...: jittered points, a median bar,
+    and a box of quartiles with 5-95 % whiskers where a source has MIN_BOX values or more."""
+    boxed = [k for k in range(len(per)) if per[k].size >= MIN_BOX]
+    if boxed:
+        a.boxplot([per[k] for k in boxed], positions=boxed, widths=0.6, showfliers=False,
+                  medianprops=dict(color="k"), whis=(5, 95))
+    for k in range(len(per)):
+        if per[k].size:
+            x = k + rng.uniform(-0.18, 0.18, per[k].size)
+            a.plot(x, per[k], ".", color=colours[k], ms=4, alpha=0.8)
+            if per[k].size < MIN_BOX:
+                a.plot([k - 0.25, k + 0.25], [np.median(per[k])] * 2, color="k", lw=1.2)
+        else:
+            a.text(k, 0.5, "no ok run", transform=a.get_xaxis_transform(), rotation=90, ha="center",
+                   va="center", fontsize=7, color="0.4")
+    a.set_xlim(-0.6, len(per) - 0.4)
 
 
 class GroupPlotter(Plotter):
@@ -545,33 +601,8 @@ class GroupPlotter(Plotter):
         dof = have[0][1]["anees"].attrs.get("dof", "?")
         if self.ng <= MAX_OVERLAY:
             fig, a = plt.subplots(figsize=(10, 5))
-            bounds = [(s["anees/lo"][()], s["anees/hi"][()]) for _, s in have]
-            same = all(np.array_equal(lo, bounds[0][0], equal_nan=True) and np.array_equal(hi, bounds[0][1], equal_nan=True)
-                       for lo, hi in bounds)
-            handles = []
-            arrays = []
-            for (k, s), (lo, hi) in zip(have, bounds):
-                t, avg = s["t_s"][()], s["anees/average"][()]
-                m = np.isfinite(avg)
-                arrays += [avg[m], lo[m], hi[m]]
-                if not same:
-                    a.plot(t[m], lo[m], color=self.colours[k], lw=0.8, ls="--")
-                    a.plot(t[m], hi[m], color=self.colours[k], lw=0.8, ls="--")
-                a.plot(t[m], avg[m], color=self.colours[k], lw=1.2)
-                at = s["anees"].attrs
-                handles.append(Line2D([], [], color=self.colours[k], lw=2,
-                                      label=f"{self.short[k]} ({self.counts[k]}): mean {at.get('time_average', np.nan):.3g}, "
-                                            f"{100 * at.get('fraction_inside', np.nan):.0f} % inside"))
-            if same:
-                t = have[0][1]["t_s"][()]
-                m = np.isfinite(bounds[0][0])
-                a.fill_between(t[m], bounds[0][0][m], bounds[0][1][m], color="0.5", alpha=0.25, lw=0)
-                handles.append(Patch(color="0.5", alpha=0.4, label=f"{100 * prob:.0f} % χ² bounds (same N in every group)"))
-            else:
-                handles.append(Line2D([], [], color="k", lw=0.8, ls="--",
-                                      label=f"{100 * prob:.0f} % χ² bounds of each group's N"))
-            log_if_wide(a, arrays)
-            a.grid(True, which="both", alpha=0.3)
+            handles = chi2_overlay(a, [(self.colours[k], f"{self.short[k]} ({self.counts[k]})", s["t_s"][()], s["anees"])
+                                       for k, s in have], "group")
             a.set_xlabel("time [s]")
             a.set_ylabel("ANEES [-]")
             a.legend(handles=handles, fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5),
@@ -681,19 +712,7 @@ class GroupPlotter(Plotter):
             title = DISPLAY[b][2]
             scale, unit = fitted_unit(b, [x * DISPLAY[b][0] for x in per])
             per = [x * DISPLAY[b][0] * scale for x in per]
-            boxed = [k for k in range(self.ng) if per[k].size >= MIN_BOX]
-            if boxed:
-                a.boxplot([per[k] for k in boxed], positions=boxed, widths=0.6, showfliers=False,
-                          medianprops=dict(color="k"), whis=(5, 95))
-            for k in range(self.ng):
-                if per[k].size:
-                    x = k + rng.uniform(-0.18, 0.18, per[k].size)
-                    a.plot(x, per[k], ".", color=self.colours[k], ms=4, alpha=0.8)
-                    if per[k].size < MIN_BOX:
-                        a.plot([k - 0.25, k + 0.25], [np.median(per[k])] * 2, color="k", lw=1.2)
-                else:
-                    a.text(k, 0.5, "no ok run", transform=a.get_xaxis_transform(), rotation=90, ha="center",
-                           va="center", fontsize=7, color="0.4")
+            strip_plot(a, per, self.colours, rng)
             log_if_wide(a, per)
             a.set_xlim(-0.6, self.ng - 0.4)
             last = i == len(data) - 1 or (not many and i == len(data) - 2)
