@@ -511,8 +511,12 @@ class GroupPlotter(Plotter):
         else:
             ncol = math.ceil(math.sqrt(self.ng))
             nrow = math.ceil(self.ng / ncol)
-        fig, ax = plt.subplots(nrow, ncol, sharex=True, sharey=True, squeeze=False,
-                               figsize=(2.3 * ncol + 1.2, 1.9 * nrow + 1.4))
+        width, height = 2.3 * ncol + 1.3, 1.9 * nrow + 1.6
+        fig, ax = plt.subplots(nrow, ncol, sharex=True, sharey=True, squeeze=False, figsize=(width, height))
+        # Fixed margins [in] (tight_layout is slow on many log axes): row names and y labels on the
+        # left, two title lines and the column names on top, the x labels and the legend below.
+        fig.subplots_adjust(left=1.15 / width, right=1 - 0.15 / width, top=1 - 0.85 / height,
+                            bottom=0.8 / height, wspace=0.12, hspace=0.22)
         if self.grid:
             per = [ax[r][c] for c, r in pos]
             for c in range(ncol):
@@ -530,8 +534,8 @@ class GroupPlotter(Plotter):
         for k, a in enumerate(per):
             a.text(0.97, 0.95, self.counts[k], transform=a.transAxes, ha="right", va="top", fontsize=7,
                    bbox=dict(fc="white", ec="none", alpha=0.7, pad=1))
-            a.grid(True, which="both", alpha=0.3)
-            a.tick_params(labelsize=7)
+            a.grid(True, alpha=0.3)  # major lines only: minor ones in every panel of a log scale clutter it
+            a.tick_params(which="both", labelsize=7)
         return fig, ax, per
 
     # RMS and mean 3σ histories per group
@@ -586,7 +590,6 @@ class GroupPlotter(Plotter):
                            loc="lower center", ncol=2, fontsize=8)
                 self.suptitle(fig, f"{title}, root sum square of the {'/'.join(axes)} axes: "
                                    f"RMS over each group's ok runs vs mean 3σ")
-                fig.tight_layout(rect=(0.02, 0.04, 1, 1))
             self.save(fig, f"mc_{b}")
 
     # ANEES per group with its own bounds
@@ -640,7 +643,6 @@ class GroupPlotter(Plotter):
                                 Patch(color="0.5", alpha=0.4, label=f"{100 * prob:.0f} % χ² bounds of the group's N")],
                        loc="lower center", ncol=2, fontsize=8)
             self.suptitle(fig, f"Average NEES over each group's ok runs, full state (dof {dof})")
-            fig.tight_layout(rect=(0.02, 0.04, 1, 1))
         self.save(fig, "anees")
 
     def anees_summary_by(self):

@@ -116,6 +116,14 @@ add_test(NAME cli_export_csv_equals_the_file
 add_test(NAME cli_sensitivity_ranks_the_driver
          COMMAND bash ${NAVMC_CLI_DIR}/sensitivity_ranks_the_driver.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
 
+# The plotting scripts: plot_campaign.py --by a grouping (a 3 × 3 grid by cell and by one target),
+# plot_compare.py (EKF against UKF; files that are not comparable exit 2), plot_flight.py on
+# navmc aircraft fly; exactly the expected PNG files, each of a sensible pixel size.
+foreach(plot_test plot_campaign_by_groups plot_compare_files plot_flight_figures)
+  add_test(NAME cli_${plot_test}
+           COMMAND bash ${NAVMC_CLI_DIR}/${plot_test}.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+endforeach()
+
 # Every test of this folder carries the label cli (ctest -L cli).
 get_property(navmc_cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${navmc_cli_tests} PROPERTIES LABELS cli)
