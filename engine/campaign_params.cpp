@@ -132,8 +132,14 @@ void add_sensor_params(std::vector<Param>& v) {
       [](SensorSpec& s, const std::string& name) { s.egi_mode = enum_of<SensorSpec::EgiMode>(kEgiModeNames, name); });
   mode.dispersible = false;
   v.push_back(std::move(mode));
-  v.push_back(sensor_rate("sensors.egi.rate_hz", [](SensorSpec& s) -> double& { return s.egi.rate_hz; },
-                          "Hz, EGI output rate"));
+  // The EGI output rate is the world's (what the EGI delivers); the filters take what comes, so
+  // it has no filter side. Dispersible, e.g. over a grid of the rates the paper leaves open.
+  Param egi_rate = sensor_rate("sensors.egi.rate_hz", [](SensorSpec& s) -> double& { return s.egi.rate_hz; },
+                               "Hz, EGI output rate");
+  egi_rate.dispersible = true;
+  egi_rate.side = Side::world;
+  egi_rate.number = [](RunSetup& s, SensorSpec&) -> double& { return s.truth.egi.rate_hz; };
+  v.push_back(std::move(egi_rate));
   v.push_back(sensor_vec3("sensors.egi.sigma_pos_m", kMetre, Range::non_negative(),
                           [](SensorSpec& s) -> Vec3& { return s.egi.sigma_pos_m; }, "m, 1 sigma N, E, D"));
   v.push_back(sensor_vec3("sensors.egi.sigma_vel_mps", kMetrePerSecond, Range::non_negative(),

@@ -89,10 +89,12 @@ std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t 
   return out;
 }
 
-std::vector<NavigatorPlan> navigator_plans(const Campaign& c) {
+std::vector<NavigatorPlan> navigator_plans(const Campaign& c) { return navigator_plans(c, c.nominal); }
+
+std::vector<NavigatorPlan> navigator_plans(const Campaign& c, const RunSetup& setup) {
   const Ticks imu_period = period_from_rate_hz(c.nominal.scenario.truth_rate_hz, "scenario.truth_rate_hz");
   std::vector<NavigatorPlan> plans;
-  for (const NavigatorSlot& s : make_navigators(c.nominal, c.seed, 0, earth::Pva{}, earth::Pva{}, imu_period)) {
+  for (const NavigatorSlot& s : make_navigators(setup, c.seed, 0, earth::Pva{}, earth::Pva{}, imu_period)) {
     const nav::Navigator& n = *s.navigator;
     plans.push_back({n.name(), n.layout(), {n.measurement_types().begin(), n.measurement_types().end()},
                      s.aiding_period});

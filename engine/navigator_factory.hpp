@@ -58,8 +58,10 @@ std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t 
                                            const earth::Pva& egi_truth0, const earth::Pva& radar_truth0,
                                            Ticks imu_period);
 
-/// The navigators every run of `campaign` has (built for its nominal setup), in run order.
+/// The navigators every run of `campaign` has (built for its nominal setup, or for `setup`:
+/// a dispersed aiding rate changes a run's aiding period), in run order.
 std::vector<NavigatorPlan> navigator_plans(const Campaign& campaign);
+std::vector<NavigatorPlan> navigator_plans(const Campaign& campaign, const RunSetup& setup);
 
 /// The radar IMU's mount (lever arm from the EGI reference point, mounting rotation) as a
 /// sensor spec sets it: the truth's for its trajectory, the assumed one for its filter.

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -194,6 +195,7 @@ struct ResultsWriter::Impl {
   io::File file;
   const Campaign* campaign = nullptr;
   Series series = Series::record;
+  std::optional<RunSetup> series_setup;  ///< full_rate: the run's setup the plans follow
   std::unique_ptr<Columns> cols;
   std::vector<ColumnBase*> run_cols;     ///< one row per run
   std::vector<ColumnBase*> series_cols;  ///< one row per kept run
@@ -444,7 +446,7 @@ void ResultsWriter::Impl::build(bool reopen) {
 
   const Ticks record = period_of(c.record.timeseries_rate_hz, "record.timeseries_rate_hz");
   const Ticks duration = ticks_from_seconds(c.nominal.scenario.duration_s, "scenario.duration_s");
-  const std::vector<NavigatorPlan> plans = navigator_plans(c);
+  const std::vector<NavigatorPlan> plans = navigator_plans(c, series_setup ? *series_setup : c.nominal);
   filters.clear();
   filters.reserve(plans.size());
   for (const NavigatorPlan& plan : plans) {
@@ -665,8 +667,10 @@ ResultsWriter::ResultsWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)
 ResultsWriter::~ResultsWriter() = default;
 
 std::unique_ptr<ResultsWriter> ResultsWriter::create(const std::filesystem::path& path, const Campaign& campaign,
-                                                     const WriterInfo& info, bool overwrite, Series series) {
+                                                     const WriterInfo& info, bool overwrite, Series series,
+                                                     const RunSetup* series_setup) {
   auto impl = std::make_unique<Impl>();
+  if (series_setup) impl->series_setup = *series_setup;
   BusyTimer timer(impl->busy);
   impl->path = path.string();
   impl->campaign = &campaign;

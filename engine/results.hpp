@@ -47,9 +47,11 @@ class ResultsWriter {
 
   /// Creates a results file for `campaign`. Throws Hdf5Error if `path` exists and
   /// `overwrite` is false (before touching it).
+  /// `series_setup` (full_rate: the run's applied setup) sets the navigators' aiding periods the
+  /// full-rate series and /layout follow; null: the campaign's nominal.
   static std::unique_ptr<ResultsWriter> create(const std::filesystem::path& path, const Campaign& campaign,
                                                const WriterInfo& info, bool overwrite,
-                                               Series series = Series::record);
+                                               Series series = Series::record, const RunSetup* series_setup = nullptr);
   /// Reopens a file for `--resume`. Throws ConfigError naming `--resume` if the file was
   /// made from another campaign (text, overrides) or has no consistent checkpoint.
   static std::unique_ptr<ResultsWriter> resume(const std::filesystem::path& path, const Campaign& campaign);

@@ -222,7 +222,10 @@ int do_rerun(const std::string& results, std::uint64_t run, std::string output, 
   ro.full_rate = true;
   const engine::RunResult r = engine::run_one(c, sampler, run, engine::make_shared_truth(c), ro);
   {
-    auto w = engine::ResultsWriter::create(out, c, writer_info(), overwrite, engine::ResultsWriter::Series::full_rate);
+    // The series follow this run's own aiding periods (a dispersed EGI rate changes them).
+    const engine::RunSetup setup = engine::apply_sample(c, sampler.sample(run));
+    auto w = engine::ResultsWriter::create(out, c, writer_info(), overwrite, engine::ResultsWriter::Series::full_rate,
+                                           &setup);
     w->add(r);
     w->finish();
   }
