@@ -34,6 +34,8 @@ add_test(NAME cli_run_rerun_summarize_layout_plots
                  ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_run_loosely_coupled_layout
          COMMAND bash ${NAVMC_CLI_DIR}/run_loosely_coupled_layout.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+# navmc compare: side by side, and incomparable files refused (exit 2).
+add_test(NAME cli_compare_files COMMAND bash ${NAVMC_CLI_DIR}/compare_files.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
 # Grouped statistics, verdicts and display units in navmc summarize (the tuning grid, shortened).
 add_test(NAME cli_summarize_groups
          COMMAND bash ${NAVMC_CLI_DIR}/summarize_groups.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})

@@ -342,7 +342,8 @@ TEST(CampaignDispersions, TargetRegistry) {
   EXPECT_EQ(find_target("truth.scenario.epoch"), nullptr);  // not prefixable
   EXPECT_EQ(find_target("sensors.radar_imu.lever_arm"), nullptr);
   for (const TargetInfo& t : dispersion_targets()) {
-    EXPECT_EQ(t.prefixable, t.target.starts_with("sensors.")) << t.target;
+    // Every sensors.* target but the EGI output rate (the world's alone: a filter takes what comes).
+    EXPECT_EQ(t.prefixable, t.target.starts_with("sensors.") && t.target != "sensors.egi.rate_hz") << t.target;
     // Every world setting of the flight but its epoch and its aiding outages changes the trajectory.
     EXPECT_EQ(t.changes_trajectory, t.target.starts_with("scenario.") && t.target != "scenario.epoch" &&
                                         !t.target.starts_with("scenario.outages["))

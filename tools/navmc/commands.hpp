@@ -22,6 +22,7 @@ void register_gnss(CLI::App& app, std::vector<Command>& commands);
 void register_aircraft(CLI::App& app, std::vector<Command>& commands);
 void register_export(CLI::App& app, std::vector<Command>& commands);
 void register_sensitivity(CLI::App& app, std::vector<Command>& commands);
+void register_compare(CLI::App& app, std::vector<Command>& commands);
 
 /// A double as JSON: shortest round-trip form, or null for NaN/inf.
 std::string json_number(double v);

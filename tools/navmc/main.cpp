@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   navmc::cli::register_aircraft(app, commands);
   navmc::cli::register_export(app, commands);
   navmc::cli::register_sensitivity(app, commands);
+  navmc::cli::register_compare(app, commands);
 
   try {
     app.parse(argc, argv);
