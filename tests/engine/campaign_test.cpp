@@ -1365,8 +1365,12 @@ TEST(CampaignGroups, EachKindOfTargetGroupsAsItsDistributionSays) {
     const auto s = sampler.sample(r);
     EXPECT_EQ(g[0].group_of(s, r, 1), static_cast<std::size_t>(s[0].values[0]));
     const std::size_t k = g[1].group_of(s, r, 1);
-    if (k > 0) EXPECT_GE(s[1].values[0], g[1].edges[k - 1]);
-    if (k < 3) EXPECT_LT(s[1].values[0], g[1].edges[k]);
+    if (k > 0) {
+      EXPECT_GE(s[1].values[0], g[1].edges[k - 1]);
+    }
+    if (k < 3) {
+      EXPECT_LT(s[1].values[0], g[1].edges[k]);
+    }
   }
 }
 
