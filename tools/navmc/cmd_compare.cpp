@@ -15,16 +15,12 @@
 #include "engine/io/hdf5.hpp"
 #include "engine/summary.hpp"
 #include "results_input.hpp"
+#include "summary_format.hpp"
 
 namespace navmc::cli {
 namespace {
 
-std::string fmt(double v, const char* f = "%.4g") {
-  if (!std::isfinite(v)) return "-";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+std::string fmt(double v, const char* f = "%.4g") { return table_number(v, f); }
 
 /// Throws ConfigError naming `files` unless every file has the first one's filters, layouts
 /// and record epochs (/stats/<filter>/t_s, or the record rate for files without /stats).

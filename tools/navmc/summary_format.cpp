@@ -12,14 +12,17 @@
 #include "core/units.hpp"
 
 namespace navmc::cli {
-namespace {
 
-std::string fmt(double v, const char* f = "%.4g") {
+std::string table_number(double v, const char* f) {
   if (!std::isfinite(v)) return "-";
   char buf[40];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
 }
+
+namespace {
+
+std::string fmt(double v, const char* f = "%.4g") { return table_number(v, f); }
 
 /// A block's display unit: the SI unit of the file, scaled to what the plots use.
 struct Display {
