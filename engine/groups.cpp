@@ -46,26 +46,15 @@ Grouping cell_grouping(const Campaign& c) {
   Grouping g;
   g.name = "cell";
   g.method = Grouping::Method::cell;
-  // Every combination, decoded as the sampler decodes it (first dispersion fastest).
-  std::uint64_t combinations = 1;
-  for (const Dispersion& d : c.dispersions) {
-    if (const auto* ch = std::get_if<Choice>(&d.dist.kind)) combinations *= ch->options.size();
-    if (const auto* gv = std::get_if<GridValues>(&d.dist.kind)) combinations *= gv->values.size();
-  }
-  for (std::uint64_t n = 0; n < combinations; ++n) {
-    std::uint64_t rest = n;
+  // Every combination, labelled with the values the grid sampler gives its first run.
+  const DispersionSampler sampler = make_sampler(c);
+  const auto repeats = static_cast<std::uint64_t>(c.grid_repeats);
+  for (std::uint64_t n = 0; n < sampler.grid_combinations(); ++n) {
     std::string label;
-    for (const Dispersion& d : c.dispersions) {
-      std::string v;
-      if (const auto* ch = std::get_if<Choice>(&d.dist.kind)) {
-        v = ch->options[rest % ch->options.size()];
-        rest /= ch->options.size();
-      } else if (const auto* gv = std::get_if<GridValues>(&d.dist.kind)) {
-        v = value_text(gv->values[rest % gv->values.size()]);
-        rest /= gv->values.size();
-      }
-      const std::size_t dot = d.target.rfind('.');
-      label += (label.empty() ? "" : ", ") + d.target.substr(dot == std::string::npos ? 0 : dot + 1) + " = " + v;
+    for (const SampledValue& v : sampler.sample(n * repeats)) {
+      const std::size_t dot = v.target.rfind('.');
+      label += (label.empty() ? "" : ", ") + v.target.substr(dot == std::string::npos ? 0 : dot + 1) + " = " +
+               (v.label.empty() ? value_text(v.values.at(0)) : v.label);
     }
     g.labels.push_back(label.empty() ? "all runs" : label);
   }
