@@ -140,12 +140,20 @@ class Recorder {
     if (record || out_.full) row(nav, false, record, true);
   }
 
-  /// Just before an update (the covariance brought to the epoch): the a priori error and NEES,
-  /// kept until after_update() knows whether the message updated the filter.
+  /// Just before an update (the covariance brought to the epoch): the a priori error, kept
+  /// until after_update() knows whether the message updated the filter, and its NEES where a
+  /// metric takes it — at a record epoch, or at the update that closes an outage (a 21-state
+  /// factorization at every update would cost the run a seventh of its time).
   void before_update(const nav::Navigator& nav, const nav::NavigatorTruth& truth) {
     nav.error_against(truth, e_);
-    P_ = nav.covariance();
-    prior_nees_ = analysis::nees_dynamic(e_, P_);
+    const Ticks t = nav.time();
+    bool closes = false;
+    for (std::size_t k = 0; k < outages_.size(); ++k) closes = closes || (!closed_[k] && t >= outages_[k].end);
+    prior_nees_ = kNaN;
+    if (record_epoch(t) || closes) {
+      P_ = nav.covariance();
+      prior_nees_ = analysis::nees_dynamic(e_, P_);
+    }
     block_norms();
   }
 
@@ -156,7 +164,10 @@ class Recorder {
     const bool updated = !rec.empty();
     if (updated) {
       ++updates_;
-      prior_nees_sum_.add(prior_nees_);
+      if (record_epoch(t)) {
+        prior_nees_sum_.add(prior_nees_);
+        ++prior_nees_count_;
+      }
       for (std::size_t b = 0; b < norms_.size(); ++b) {
         prior_sum_[b].add(norms_[b] * norms_[b]);
         prior_max_[b] = std::max(prior_max_[b], norms_[b]);
@@ -182,7 +193,8 @@ class Recorder {
       out_.nis_mean[k] = out_.nis_count[k] > 0 ? nis_sum_[k].value() / static_cast<double>(out_.nis_count[k]) : kNaN;
     }
     const double updates = static_cast<double>(updates_);
-    out_.nees_prior_mean = updates_ > 0 ? prior_nees_sum_.value() / updates : kNaN;
+    out_.nees_prior_mean =
+        prior_nees_count_ > 0 ? prior_nees_sum_.value() / static_cast<double>(prior_nees_count_) : kNaN;
     for (std::size_t b = 0; b < prior_sum_.size(); ++b) {
       out_.rms_prior[b] = updates_ > 0 ? std::sqrt(prior_sum_[b].value() / updates) : kNaN;
       out_.max_prior[b] = updates_ > 0 ? prior_max_[b] : kNaN;
@@ -288,7 +300,8 @@ class Recorder {
   std::vector<double> norms_;                       ///< ‖e_block‖ of the last error taken
   double prior_nees_ = kNaN;                        ///< the last a priori NEES
   std::int64_t updates_ = 0;                        ///< updates so far
-  analysis::CompensatedSum prior_nees_sum_;
+  analysis::CompensatedSum prior_nees_sum_;       ///< over the updated record epochs
+  std::int64_t prior_nees_count_ = 0;
   std::vector<analysis::CompensatedSum> prior_sum_;  ///< Σ ‖e_block‖² a priori
   std::vector<double> prior_max_;
   std::span<const OutageWindow> outages_;

@@ -168,7 +168,7 @@ struct FilterRun {
   // A priori: just before each update, over every update of the run.
   std::vector<double> rms_prior;  ///< B [block unit] √(mean over updates of ‖e_block‖²)
   std::vector<double> max_prior;  ///< B [block unit] max over updates of ‖e_block‖
-  double nees_prior_mean = 0.0;   ///< [-] mean over updates of the full NEES
+  double nees_prior_mean = 0.0;   ///< [-] mean over the record epochs with an update of the full NEES just before it
   /// The drift over one aiding outage (ScenarioSpec::outages; NaN: not reached).
   struct OutageDrift {
     std::vector<double> final;  ///< B [block unit] ‖e_block‖ just before the first update at or after its end
