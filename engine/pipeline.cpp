@@ -108,7 +108,10 @@ class Recorder {
     out_.nis.reserve(n * static_cast<std::size_t>(T_));
     out_.aided.reserve(n);
     for (FilterRun::OutageDrift& d : out_.outages) std::fill(d.max.begin(), d.max.end(), 0.0);
-    if (full_rate) out_.full = std::make_unique<FilterRun::Full>();
+    if (full_rate) {
+      out_.full = std::make_unique<FilterRun::Full>();
+      out_.full->innovations.resize(static_cast<std::size_t>(T_));
+    }
   }
 
   /// Whether t is one of the campaign's record epochs not yet recorded.
@@ -127,7 +130,7 @@ class Recorder {
     nav.error_against(truth, e_);
     block_norms();
     follow_outages(nav.time(), false);
-    if (record_epoch(nav.time())) row(nav, false, true, false);
+    if (record_epoch(nav.time())) row(nav, truth, false, true, false);
   }
 
   /// At an aiding epoch whose message was not delivered (an outage); P is current.
@@ -137,7 +140,7 @@ class Recorder {
     block_norms();
     follow_outages(nav.time(), false);
     const bool record = record_epoch(nav.time());
-    if (record || out_.full) row(nav, false, record, true);
+    if (record || out_.full) row(nav, truth, false, record, true);
   }
 
   /// Just before an update (the covariance brought to the epoch): the a priori error, kept
@@ -180,11 +183,19 @@ class Recorder {
       nis_[type] = r.nis;
       nis_sum_[type].add(r.nis);
       ++out_.nis_count[type];
+      if (out_.full) keep_innovation(r);
     }
     const bool record = record_epoch(t);
     if (!record && !out_.full) return;
     nav.error_against(truth, e_);
-    row(nav, updated, record, true);
+    row(nav, truth, updated, record, true);
+  }
+
+  /// The updates of the message a filter stopped at (DivergenceError::innovations): into the
+  /// full-rate history only (the run's metrics are NaN).
+  void at_divergence(std::span<const nav::InnovationRecord> rec) {
+    if (!out_.full) return;
+    for (const nav::InnovationRecord& r : rec) keep_innovation(r);
   }
 
   /// The per-run metrics of a run that ended ok.
@@ -257,8 +268,23 @@ class Recorder {
     }
   }
 
+  /// An update's innovation and its covariance into the full-rate history (a type's dim
+  /// columns; a smaller update's are NaN-padded).
+  void keep_innovation(const nav::InnovationRecord& r) {
+    FilterRun::Full::Innovations& in = out_.full->innovations[static_cast<std::size_t>(r.type)];
+    const int dim = out_.types[static_cast<std::size_t>(r.type)].dim;
+    require(r.m <= dim, "measurement dimension", r.m, "exceeds its type's dimension");
+    in.t_s.push_back(to_seconds(r.t));
+    for (int i = 0; i < dim; ++i) in.nu.push_back(i < r.m ? r.nu(i) : kNaN);
+    for (int i = 0; i < dim; ++i) {
+      for (int j = 0; j < dim; ++j) in.S.push_back(i < r.m && j < r.m ? r.S(i, j) : kNaN);
+    }
+    in.nis.push_back(r.nis);
+    in.rejected.push_back(r.rejected ? 1 : 0);
+  }
+
   /// One row of the record (and of the full-rate history) from e_ and the navigator's P.
-  void row(const nav::Navigator& nav, bool aided, bool record, bool aiding_epoch) {
+  void row(const nav::Navigator& nav, const nav::NavigatorTruth& truth, bool aided, bool record, bool aiding_epoch) {
     const Ticks t = nav.time();
     P_ = nav.covariance();
     s_ = P_.diagonal().cwiseSqrt();
@@ -276,6 +302,8 @@ class Recorder {
       full.nees.push_back(nees);
       append(full.nis, nis_.data(), T_);
       full.aided.push_back(aided ? 1 : 0);
+      append_state_columns(full.truth, truth);
+      append_state_columns(full.estimate, nav.solution());
     }
     if (!record) return;
     if (!aiding_epoch) std::fill(nis_.begin(), nis_.end(), kNaN);
@@ -449,7 +477,13 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
       }
       const nav::NavigatorTruth x = truth();
       rec.before_update(n, x);
-      const std::span<const nav::InnovationRecord> records = n.update(message);
+      std::span<const nav::InnovationRecord> records;
+      try {
+        records = n.update(message);
+      } catch (const nav::DivergenceError& e) {
+        rec.at_divergence(e.innovations());  // a rerun keeps what the filter stopped at
+        throw;
+      }
       rec.after_update(n, x, records);
     }
   }
@@ -505,6 +539,24 @@ const FilterRun* RunResult::find_filter(std::string_view name) const {
 const FilterRun& RunResult::filter(std::string_view name) const {
   if (const FilterRun* f = find_filter(name)) return *f;
   throw std::out_of_range("run " + std::to_string(run) + " has no filter \"" + std::string(name) + "\"");
+}
+
+static_assert(
+    [] {
+      int n = 0;
+      for (const StateQuantity& q : kStateQuantities) n += q.size;
+      return n;
+    }() == kStateColumns,
+    "kStateQuantities must cover kStateColumns");
+
+void append_state_columns(std::vector<double>& to, const nav::InsState& x) {
+  const att::Euler321 e = att::euler_from_quat(x.pva.q_b_n);
+  const double v[kStateColumns] = {x.pva.pos.lat, x.pva.pos.lon, x.pva.pos.h, x.pva.v_eb_n.x(), x.pva.v_eb_n.y(),
+                                   x.pva.v_eb_n.z(), e.roll,       e.pitch,     e.yaw,           x.b_a.x(),
+                                   x.b_a.y(),       x.b_a.z(),     x.b_g.x(),   x.b_g.y(),       x.b_g.z(),
+                                   x.s_a.x(),       x.s_a.y(),     x.s_a.z(),   x.s_g.x(),       x.s_g.y(),
+                                   x.s_g.z()};
+  to.insert(to.end(), v, v + kStateColumns);
 }
 
 const char* to_string(RunStatus s) {

@@ -142,6 +142,29 @@ struct BlockConvergence {
 /// the accelerometer and gyro scale factors.
 std::vector<std::pair<std::string, double>> convergence_thresholds(const AnalysisSpec& a);
 
+/// One quantity of a navigator's state as a rerun file holds its truth and estimate.
+struct StateQuantity {
+  const char* name;
+  int size;
+  const char* unit;  ///< UDUNITS
+};
+/// The columns of FilterRun::Full::truth and ::estimate: geodetic latitude, longitude and
+/// height, the Earth-relative velocity (NED), the 3-2-1 Euler attitude (roll, pitch, yaw) of
+/// the IMU's body axes, and the IMU errors the filter estimates (bias and scale factor of
+/// the accelerometers and gyros; the truth's are the world's current values).
+inline constexpr std::array<StateQuantity, 9> kStateQuantities = {{{"latitude", 1, "rad"},
+                                                                   {"longitude", 1, "rad"},
+                                                                   {"height", 1, "m"},
+                                                                   {"velocity", 3, "m/s"},
+                                                                   {"attitude", 3, "rad"},
+                                                                   {"b_a", 3, "m/s2"},
+                                                                   {"b_g", 3, "rad/s"},
+                                                                   {"s_a", 3, "1"},
+                                                                   {"s_g", 3, "1"}}};
+inline constexpr int kStateColumns = 21;
+/// The kStateColumns values of a navigator state, appended to `to`.
+void append_state_columns(std::vector<double>& to, const nav::InsState& x);
+
 /// The recorded history and the metrics of one filter in one run, laid out as its
 /// navigator's state layout and measurement types say (n states, B blocks, T types).
 struct FilterRun {
@@ -177,10 +200,24 @@ struct FilterRun {
   };
   std::vector<OutageDrift> outages;  ///< one per outage of the campaign, in file order
 
-  /// Full-rate history (rerun only): every aiding epoch (updated or not).
+  /// Full-rate history (rerun only): every aiding epoch (updated or not), with what a
+  /// diagnosis needs besides the errors: the truth and the estimate at each of those epochs,
+  /// and every update's innovation with its covariance.
   struct Full {
     std::vector<double> t_s, error, sigma, nees, nees_block, nis;  ///< as above, one row per aiding epoch
     std::vector<std::uint8_t> aided;
+    /// (rows × kStateColumns) the navigator's truth and its solution (after that epoch's
+    /// update), in the columns of kStateQuantities.
+    std::vector<double> truth, estimate;
+    /// Every update of one measurement type, in time order (U of them).
+    struct Innovations {
+      std::vector<double> t_s;  ///< (U) [s]
+      std::vector<double> nu;   ///< (U × dim) [type unit] the innovation
+      std::vector<double> S;    ///< (U × dim × dim) [type unit²] its covariance, row-major
+      std::vector<double> nis;  ///< (U) [-] νᵀ S⁻¹ ν
+      std::vector<std::uint8_t> rejected;  ///< (U) 1: refused (outside its gate), the filter stopped there
+    };
+    std::vector<Innovations> innovations;  ///< one per measurement type
   };
   std::unique_ptr<Full> full;
 

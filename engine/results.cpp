@@ -179,6 +179,59 @@ struct GroupStats {
   std::vector<FilterStats> filters;  ///< in the order of the writer's filters
 };
 
+/// The UDUNITS spelling of a unit squared: each factor's exponent doubled ("m/s" → "m2/s2",
+/// "m/s2" → "m2/s4", "rad" → "rad2", "1" → "1").
+std::string squared_unit(std::string_view unit) {
+  if (unit == "1" || unit.empty()) return std::string(unit);
+  std::string out;
+  std::size_t start = 0;
+  while (start <= unit.size()) {
+    const std::size_t end = std::min(unit.find_first_of("/ .", start), unit.size());
+    std::string_view factor = unit.substr(start, end - start);
+    std::size_t digits = factor.size();
+    while (digits > 0 && factor[digits - 1] >= '0' && factor[digits - 1] <= '9') --digits;
+    const int power = digits < factor.size() ? std::stoi(std::string(factor.substr(digits))) : 1;
+    out += std::string(factor.substr(0, digits)) + std::to_string(2 * power);
+    if (end == unit.size()) break;
+    out += unit[end];
+    start = end + 1;
+  }
+  return out;
+}
+
+/// What a rerun file holds besides the full-rate series of a filter (results/README.md):
+/// its truth and estimate at every series epoch (rows past `have` NaN) and every update's
+/// innovation with its covariance, per measurement type.
+void write_rerun_detail(const io::File& file, const std::string& filter, std::span<const MeasurementTypeInfo> types,
+                        const FilterRun::Full& full, std::size_t T, std::size_t have) {
+  const std::string s = "timeseries/" + filter + "/";
+  for (const char* which : {"truth", "estimate"}) {
+    const std::vector<double>& src = std::string_view(which) == "truth" ? full.truth : full.estimate;
+    std::size_t column = 0;
+    for (const StateQuantity& q : kStateQuantities) {
+      const auto size = static_cast<std::size_t>(q.size);
+      std::vector<double> v(T * size, kNaN);
+      for (std::size_t k = 0; k < have; ++k) {
+        for (std::size_t j = 0; j < size; ++j) v[k * size + j] = src[k * kStateColumns + column + j];
+      }
+      const io::Dims dims = size == 1 ? io::Dims{1, T} : io::Dims{1, T, size};
+      io::write_dataset(file, s + which + "/" + q.name, std::span<const double>(v), dims, q.unit);
+      column += size;
+    }
+  }
+  for (std::size_t i = 0; i < types.size(); ++i) {
+    const MeasurementTypeInfo& ty = types[i];
+    const FilterRun::Full::Innovations& in = full.innovations.at(i);
+    const std::string p = s + "innovations/" + ty.name + "/";
+    const auto U = in.t_s.size(), dim = static_cast<std::size_t>(ty.dim);
+    io::write_dataset(file, p + "t_s", std::span<const double>(in.t_s), {U}, "s");
+    io::write_dataset(file, p + "nu", std::span<const double>(in.nu), {U, dim}, ty.unit);
+    io::write_dataset(file, p + "S", std::span<const double>(in.S), {U, dim, dim}, squared_unit(ty.unit));
+    io::write_dataset(file, p + "nis", std::span<const double>(in.nis), {U}, "1");
+    io::write_dataset(file, p + "rejected", std::span<const std::uint8_t>(in.rejected), {U}, "1");
+  }
+}
+
 /// A grouping (engine/groups.hpp), its /runs/group column and its groups.
 struct GroupingColumns {
   Grouping grouping;
@@ -927,6 +980,7 @@ void ResultsWriter::add(const RunResult& r) {
       std::vector<std::uint8_t> a(T, 0);
       std::copy_n(aided.begin(), std::min(have, aided.size()), a.begin());
       f.ts_aided->push(std::span<const std::uint8_t>(a));
+      if (full) write_rerun_detail(m.file, f.name(), f.plan.types, *fr.full, T, have);
     }
     if (ok) {
       accumulate(f.stats, fr, static_cast<std::int64_t>(r.run));

@@ -11,9 +11,12 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/random.hpp"
 #include "core/time.hpp"
@@ -31,12 +34,28 @@ class DivergenceError : public std::runtime_error {
   DivergenceError(Ticks t, const std::string& reason)
       : std::runtime_error("filter diverged at t = " + std::to_string(to_seconds(t)) + " s: " + reason),
         t_(t), reason_(reason) {}
+  /// A divergence at an innovation the update refused (outside its gate).
+  DivergenceError(Ticks t, const std::string& reason, const InnovationRecord& refused) : DivergenceError(t, reason) {
+    innovations_ = std::make_shared<std::vector<InnovationRecord>>(1, refused);
+    innovations_->back().rejected = true;
+  }
   Ticks time() const noexcept { return t_; }
   const std::string& reason() const noexcept { return reason_; }
+  /// The updates of the message the filter stopped at, in order: those applied before the
+  /// refused one (added by the navigator, add_applied) and, last, the refused one; empty if
+  /// it did not stop at a refused innovation.
+  std::span<const InnovationRecord> innovations() const noexcept {
+    return innovations_ ? std::span<const InnovationRecord>(*innovations_) : std::span<const InnovationRecord>();
+  }
+  /// Puts the message's updates applied before the refused one in front of it.
+  void add_applied(std::span<const InnovationRecord> applied) {
+    if (innovations_) innovations_->insert(innovations_->begin(), applied.begin(), applied.end());
+  }
 
  private:
   Ticks t_;
   std::string reason_;
+  std::shared_ptr<std::vector<InnovationRecord>> innovations_;  ///< shared: exceptions are copied
 };
 
 /// The estimator's algorithm.

@@ -78,8 +78,17 @@ void InsFilter::update_rows(const Nu& nu, const Jac& H, const Noise& R, int type
   }
   const double nis = nu.dot(llt.solve(nu));
   if (!(nis <= gate_[m])) {
-    throw DivergenceError(t_, std::string(type_name) + " innovation outside its gate (NIS " + std::to_string(nis) +
-                                  " > " + std::to_string(gate_[m]) + ")");
+    InnovationRecord refused;
+    refused.t = t_;
+    refused.type = type;
+    refused.m = m;
+    refused.nu = nu;
+    refused.S = S;
+    refused.nis = nis;
+    throw DivergenceError(t_,
+                          std::string(type_name) + " innovation outside its gate (NIS " + std::to_string(nis) + " > " +
+                              std::to_string(gate_[m]) + ")",
+                          refused);
   }
   const Gain K = llt.solve(PHt.transpose()).transpose();
   const StateVec dx = K * nu;
@@ -96,6 +105,7 @@ void InsFilter::update_rows(const Nu& nu, const Jac& H, const Noise& R, int type
   out.type = type;
   out.m = m;
   out.nu = nu;
+  out.S = S;
   out.nis = nis;
 }
 

@@ -123,8 +123,17 @@ void InsUkf::update(const MeasurementModel& model, const Eigen::Ref<const Eigen:
   }
   const double nis = mean.dot(llt.solve(mean));
   if (!(nis <= gate_[m])) {
-    throw DivergenceError(t_, std::string(type_name) + " innovation outside its gate (NIS " + std::to_string(nis) +
-                                  " > " + std::to_string(gate_[m]) + ")");
+    InnovationRecord refused;
+    refused.t = t_;
+    refused.type = type;
+    refused.m = m;
+    refused.nu = mean;
+    refused.S = S;
+    refused.nis = nis;
+    throw DivergenceError(t_,
+                          std::string(type_name) + " innovation outside its gate (NIS " + std::to_string(nis) + " > " +
+                              std::to_string(gate_[m]) + ")",
+                          refused);
   }
   // K = −P_eν S⁻¹ (see the file notes).
   const Eigen::Matrix<double, kNumStates, Eigen::Dynamic, Eigen::ColMajor, kNumStates, kMaxMeasurementDim> K =
@@ -139,6 +148,7 @@ void InsUkf::update(const MeasurementModel& model, const Eigen::Ref<const Eigen:
   out.type = type;
   out.m = m;
   out.nu = mean;
+  out.S = S;
   out.nis = nis;
 }
 

@@ -116,7 +116,9 @@ struct InnovationRecord {
   int type = 0;        ///< index into the navigator's measurement types
   int m = 0;           ///< measurement dimension
   MeasVec nu;          ///< innovation (m rows)
-  double nis = 0.0;    ///< νᵀ S⁻¹ ν, S = H P Hᵀ + R (the unscented filter's S from its sigma points)
+  MeasMat S;           ///< its covariance (m × m): H P Hᵀ + R (the unscented filter's from its sigma points)
+  double nis = 0.0;    ///< νᵀ S⁻¹ ν
+  bool rejected = false;  ///< refused (outside its gate): not applied, and the filter stopped (DivergenceError)
 };
 
 }  // namespace navmc::nav

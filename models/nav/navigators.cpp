@@ -46,8 +46,13 @@ InsNavigator::InsNavigator(std::string name, std::vector<MeasurementTypeInfo> ty
       estimator_(make_ins_estimator(filter, initial, t0, imu_period)), records_(types_.size()) {}
 
 void InsNavigator::update_with(int type, const MeasurementModel& model, const Mat3& R) {
-  estimator_->update(model, R, type, types_[static_cast<std::size_t>(type)].name,
-                     records_[static_cast<std::size_t>(used_)]);
+  try {
+    estimator_->update(model, R, type, types_[static_cast<std::size_t>(type)].name,
+                       records_[static_cast<std::size_t>(used_)]);
+  } catch (DivergenceError& e) {
+    e.add_applied(records());  // this message's updates before the refused one
+    throw;
+  }
   ++used_;
 }
 

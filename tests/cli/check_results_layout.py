@@ -14,6 +14,9 @@ The ground truth is engine/results.cpp (ResultsWriter). Checked:
   the a priori metrics (RMS ≤ max) and one outage/<k> group per [[scenario.outages]] of the
   campaign text and overrides (final ≤ max, NaN in the same runs);
 - /timeseries/<filter>/…: (R,), (R,T), (R,T,3) against its t_s of length T, aided in {0, 1};
+  a rerun file's truth/, estimate/ and innovations/<type>/ (shapes, units, error = estimate −
+  truth in the sensor blocks and ≈ the NED offset in position, NIS = νᵀS⁻¹ν, S symmetric
+  positive definite, every update at an aided epoch and counted in /runs nis_count);
 - /stats/<filter>/… (when present; a killed file has none): (E,), (E,3) against its t_s,
   lo <= hi where finite, inside in {0, 1} and consistent with average/lo/hi, the group
   attributes, and the status counts against /runs/status;
@@ -486,8 +489,87 @@ class Checker:
         aided = self.dataset(s + "aided", "u1", (R, T), "1", appendable=True)
         if aided is not None and np.any((aided[()] != 0) & (aided[()] != 1)):
             self.bad(f"/{s}aided: values outside {{0, 1}}")
-        self.members(s.rstrip("/"), ("t_s", "run", "error", "sigma", "nees_block", "nees", "nis", "aided"))
+        members = ("t_s", "run", "error", "sigma", "nees_block", "nees", "nis", "aided")
+        if a["series"] == "full_rate":
+            members += ("truth", "estimate", "innovations")
+            if R == 1 and T is not None and aided is not None:
+                self.rerun_detail(flt, s, T, t, aided[0])
+        self.members(s.rstrip("/"), members)
         return R, T, t
+
+    # The columns of a rerun file's truth/ and estimate/ (engine/pipeline.hpp, kStateQuantities).
+    STATE_QUANTITIES = (("latitude", 1, "rad"), ("longitude", 1, "rad"), ("height", 1, "m"), ("velocity", 3, "m/s"),
+                        ("attitude", 3, "rad"), ("b_a", 3, "m/s2"), ("b_g", 3, "rad/s"), ("s_a", 3, "1"),
+                        ("s_g", 3, "1"))
+
+    def rerun_detail(self, flt, s, T, t, aided):
+        """A rerun file's truth, estimate and innovations of one filter (K = 1 run)."""
+        q = {}
+        for which in ("truth", "estimate"):
+            for name, size, unit in self.STATE_QUANTITIES:
+                shape = (1, T) if size == 1 else (1, T, size)
+                d = self.dataset(s + f"{which}/{name}", "<f8", shape, unit)
+                if d is not None:
+                    q[which, name] = d[0]
+            self.members(s + which, [n for n, _, _ in self.STATE_QUANTITIES])
+        if len(q) == 2 * len(self.STATE_QUANTITIES):
+            for b in ("b_a", "b_g", "s_a", "s_g"):
+                e = self.f.get(s + f"error/{b}")
+                if e is not None and not np.allclose(e[0], q["estimate", b] - q["truth", b], rtol=1e-12, atol=1e-18,
+                                                     equal_nan=True):
+                    self.bad(f"/{s}error/{b}: not estimate/{b} − truth/{b}")
+            e = self.f.get(s + "error/pos")
+            if e is not None:
+                # The NED offset of the estimate from the truth, to first order (sub-mm at these errors).
+                a_e, f_e = 6378137.0, 1.0 / 298.257223563
+                e2 = f_e * (2 - f_e)
+                lat, h = q["truth", "latitude"], q["truth", "height"]
+                sl = np.sin(lat)
+                M = a_e * (1 - e2) / (1 - e2 * sl * sl) ** 1.5
+                N = a_e / np.sqrt(1 - e2 * sl * sl)
+                ned = np.stack([(q["estimate", "latitude"] - lat) * (M + h),
+                                (q["estimate", "longitude"] - q["truth", "longitude"]) * (N + h) * np.cos(lat),
+                                -(q["estimate", "height"] - h)], axis=1)
+                ok = np.isfinite(ned[:, 0])
+                if np.any(np.abs(ned[ok] - e[0][ok]) > 1e-3 + 1e-6 * np.abs(e[0][ok])):
+                    self.bad(f"/{s}error/pos: not the NED offset of estimate/ from truth/ position")
+        status = self.f["runs/status"][0] if isinstance(self.f.get("runs/status"), h5py.Dataset) else None
+        for ty, dim, unit in self.layout[flt]["types"]:
+            p = s + f"innovations/{ty}/"
+            tu = self.dataset(p + "t_s", "<f8", (None,), "s")
+            U = None if tu is None else tu.shape[0]
+            sq = "1" if unit == "1" else re.sub(r"([A-Za-z]+)(\d*)", lambda m: m[1] + str(2 * int(m[2] or 1)), unit)
+            nu = self.dataset(p + "nu", "<f8", (U, dim), unit)
+            S = self.dataset(p + "S", "<f8", (U, dim, dim), sq)
+            nis = self.dataset(p + "nis", "<f8", (U,), "1")
+            rej = self.dataset(p + "rejected", "u1", (U,), "1")
+            self.members(p.rstrip("/"), ("t_s", "nu", "S", "nis", "rejected"))
+            if any(x is None for x in (tu, nu, S, nis, rej)) or U == 0:
+                continue
+            if np.any(np.diff(tu) < 0):
+                self.bad(f"/{p}t_s: not in time order")
+            if np.any((rej != 0) & (rej != 1)) or np.sum(rej) > 1 or (np.sum(rej) == 1 and rej[-1] != 1):
+                self.bad(f"/{p}rejected: not 0 except (a diverged run) its last update")
+            if np.any(np.abs(S - np.swapaxes(S, 1, 2)) > 1e-9 * np.abs(S).max(axis=(1, 2), keepdims=True)):
+                self.bad(f"/{p}S: not symmetric")
+            try:
+                x = np.linalg.solve(S, nu[..., None])[..., 0]
+                calc = np.einsum("ui,ui->u", nu, x)
+                if np.any(np.linalg.eigvalsh(S)[:, 0] <= 0):
+                    self.bad(f"/{p}S: not positive definite")
+                if not np.allclose(calc, nis, rtol=1e-9, atol=1e-12):
+                    self.bad(f"/{p}nis: not νᵀ S⁻¹ ν of nu and S")
+            except np.linalg.LinAlgError:
+                self.bad(f"/{p}S: singular")
+            applied = tu[rej == 0]
+            idx = np.searchsorted(t, applied)
+            if np.any(idx >= len(t)) or not np.allclose(t[np.minimum(idx, len(t) - 1)], applied, rtol=0, atol=1e-9):
+                self.bad(f"/{p}t_s: an update not at a series epoch of /{s}t_s")
+            elif status == 0 and np.any(aided[idx] != 1):
+                self.bad(f"/{p}t_s: an update at an epoch /{s}aided says was not updated")
+            cnt = self.f.get(f"runs/{flt}/nis_count/{ty}")
+            if status == 0 and cnt is not None and int(cnt[0]) != U:
+                self.bad(f"/{p}: {U} updates, /runs/{flt}/nis_count/{ty} says {int(cnt[0])}")
 
     def chi2(self, path, E, dof, prob, runs_ok):
         g = self.f.get(path)

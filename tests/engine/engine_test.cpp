@@ -22,6 +22,7 @@
 #include "engine/results.hpp"
 #include "engine/runner.hpp"
 #include "engine/summary.hpp"
+#include "earth/earth.hpp"
 #include "nav/strapdown.hpp"
 
 namespace navmc::engine {
@@ -220,6 +221,78 @@ TEST(CampaignEngine, RunAloneAtFullRateReproducesItsMetrics) {
       EXPECT_EQ(b.filter("radar").full->error[(10 * k + 9) * n + i], a.filter("radar").error[k * n + i]);
     }
   }
+}
+
+TEST(CampaignEngine, ARerunHoldsTheTruthAndEveryInnovation) {
+  // GIVEN run 7 of a campaign alone at full rate (what navmc rerun does)
+  const Campaign c = parse_campaign(campaign_text(20), "engine_test.toml");
+  const DispersionSampler sampler = make_sampler(c);
+  RunOptions full;
+  full.full_rate = true;
+  const RunResult r = run_one(c, sampler, 7, make_shared_truth(c), full);
+  ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
+  const FilterRun& f = r.filter("radar");
+  ASSERT_TRUE(f.full);
+  const FilterRun::Full& h = *f.full;
+  // THEN every update of every type is there, once, with the NIS the run's metric averages
+  ASSERT_EQ(h.innovations.size(), f.types.size());
+  for (std::size_t i = 0; i < f.types.size(); ++i) {
+    const FilterRun::Full::Innovations& in = h.innovations[i];
+    const auto dim = static_cast<std::size_t>(f.types[i].dim);
+    ASSERT_EQ(in.t_s.size(), static_cast<std::size_t>(f.nis_count[i])) << f.types[i].name;
+    EXPECT_EQ(in.t_s.size(), 200u);  // 20 s at 10 Hz
+    ASSERT_EQ(in.nu.size(), in.t_s.size() * dim);
+    ASSERT_EQ(in.S.size(), in.t_s.size() * dim * dim);
+    double sum = 0.0;
+    for (std::size_t u = 0; u < in.t_s.size(); ++u) {
+      // νᵀ S⁻¹ ν of the stored ν and S is the stored NIS
+      const Eigen::Map<const Eigen::Matrix3d> S(&in.S[u * 9]);
+      const Eigen::Map<const Eigen::Vector3d> nu(&in.nu[u * 3]);
+      EXPECT_NEAR(nu.dot(S.llt().solve(nu)), in.nis[u], 1e-9 * in.nis[u]);
+      EXPECT_EQ(in.rejected[u], 0);
+      sum += in.nis[u];
+    }
+    EXPECT_NEAR(sum / static_cast<double>(in.t_s.size()), f.nis_mean[i], 1e-12 * f.nis_mean[i]);
+  }
+  // AND the truth and the estimate at every series epoch give the error: exactly the
+  // difference in the sensor blocks, the NED offset (to first order) in position
+  const auto n = static_cast<std::size_t>(f.states());
+  ASSERT_EQ(h.truth.size(), h.t_s.size() * kStateColumns);
+  ASSERT_EQ(h.estimate.size(), h.truth.size());
+  for (std::size_t k = 0; k < h.t_s.size(); ++k) {
+    const double* tr = &h.truth[k * kStateColumns];
+    const double* es = &h.estimate[k * kStateColumns];
+    for (std::size_t j = 9; j < 21; ++j) EXPECT_EQ(h.error[k * n + j], es[j] - tr[j]) << "row " << k << " col " << j;
+    const earth::Radii radii = earth::radii(tr[0]);
+    EXPECT_NEAR(h.error[k * n + 0], (es[0] - tr[0]) * (radii.meridian + tr[2]), 1e-4);
+    EXPECT_NEAR(h.error[k * n + 2], -(es[2] - tr[2]), 1e-9);
+  }
+}
+
+TEST(CampaignEngine, ARerunOfADivergedRunEndsWithTheRefusedInnovation) {
+  // GIVEN a radar filter starved of measurement noise (R × 1e-9): its innovations leave the gate
+  const Campaign c = parse_campaign(
+      "[campaign]\nname = \"starved\"\nruns = 1\nseed = 1\n[scenario]\nduration_s = 10.0\n"
+      "[sensors.egi]\nrate_hz = 10\n[filters.radar]\nr_inflation = 1e-9\n",
+      "starved.toml");
+  RunOptions full;
+  full.full_rate = true;
+  const RunResult r = run_one(c, make_sampler(c), 0, make_shared_truth(c), full);
+  ASSERT_EQ(r.status, RunStatus::diverged) << r.reason;
+  const FilterRun::Full& h = *r.filter("radar").full;
+  // THEN exactly one innovation is marked refused, it is the last of its type, at the
+  // divergence time, with a NIS beyond the gate the reason names
+  int refused = 0;
+  for (const FilterRun::Full::Innovations& in : h.innovations) {
+    for (std::size_t u = 0; u < in.rejected.size(); ++u) {
+      if (!in.rejected[u]) continue;
+      ++refused;
+      EXPECT_EQ(u + 1, in.rejected.size());
+      EXPECT_DOUBLE_EQ(in.t_s[u], r.end_time_s);
+      EXPECT_NE(r.reason.find(std::to_string(in.nis[u]).substr(0, 6)), std::string::npos) << r.reason;
+    }
+  }
+  EXPECT_EQ(refused, 1);
 }
 
 TEST(CampaignEngine, FailingRunsAreRecordedAndTheCampaignGoesOn) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <span>
 
 #include "core/attitude.hpp"
 #include "core/error.hpp"
@@ -17,6 +18,7 @@
 #include "nav/ins_ukf.hpp"
 #include "nav/measurement.hpp"
 #include "nav/nav_state.hpp"
+#include "nav/navigators.hpp"
 #include "filter_config.hpp"
 
 namespace navmc::nav {
@@ -122,6 +124,73 @@ TEST(Unscented, UpdateEqualsTheExtendedOneForANearlyLinearMeasurement) {
   EXPECT_NEAR(ru.nis, re.nis, 1e-5 * re.nis);
   EXPECT_LT(local(ukf.state(), ekf.state()).head<9>().norm(), 1e-4);
   EXPECT_LT((ukf.P() - ekf.P()).cwiseAbs().maxCoeff(), 1e-6 * ekf.P().cwiseAbs().maxCoeff());
+}
+
+TEST(InnovationRecord, HoldsTheInnovationCovarianceTheUpdateUsed) {
+  // GIVEN an extended filter with its a priori P, and a velocity fix through a lever arm
+  // (H has attitude and gyro columns besides the velocity block)
+  const InsState x = sample_state();
+  InsFilter ekf(config(EstimatorType::ekf), x.pva, 0, 10'000'000);
+  const StateMat P = ekf.P();
+  const Vec3 lever(3.0, 0.4, -0.6);
+  const VelocityAtLeverArm model(lever, x.pva.v_eb_n + Vec3(0.3, -0.2, 0.1));
+  const Mat3 R = Vec3(0.01, 0.02, 0.04).asDiagonal();
+  Vec3 nu;
+  Jacobian3 H;
+  model.linearize3(ekf.state(), nu, H);
+  InnovationRecord r;
+  ekf.update(model, R, 1, "velocity", r);
+  // THEN the record's S is H P⁻ Hᵀ + R (the a priori P, the analytic H), its ν is the model's,
+  // and its NIS is νᵀ S⁻¹ ν
+  ASSERT_EQ(r.S.rows(), 3);
+  ASSERT_EQ(r.S.cols(), 3);
+  const Mat3 S = H * P * H.transpose() + R;
+  EXPECT_LT((r.S - S).cwiseAbs().maxCoeff(), 1e-12 * S.cwiseAbs().maxCoeff());
+  EXPECT_LT((r.nu - nu).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_NEAR(r.nis, nu.dot(S.llt().solve(nu)), 1e-12 * r.nis);
+  EXPECT_FALSE(r.rejected);
+  // AND the unscented filter's S (from its sigma points) agrees where the model is nearly linear
+  InsUkf ukf(config(EstimatorType::ukf), x.pva, 0, 10'000'000);
+  InnovationRecord ru;
+  ukf.update(model, R, 1, "velocity", ru);
+  EXPECT_LT((ru.S - S).cwiseAbs().maxCoeff(), 1e-4 * S.cwiseAbs().maxCoeff());
+  EXPECT_NEAR(ru.nis, r.nis, 1e-4 * r.nis);
+}
+
+TEST(InnovationRecord, ADivergenceCarriesTheRefusedInnovationAndThoseAppliedBeforeIt) {
+  // GIVEN the radar navigator and an EGI message whose position agrees with its estimate but
+  // whose velocity is 50 m/s off (NIS ~ 1e4 against a gate of ~45)
+  const InsState x = sample_state();
+  RadarNavigatorConfig cfg;
+  cfg.filter = config(EstimatorType::ekf);
+  RadarNavigator nav(cfg, x.pva, 0, 10'000'000);
+  EgiOutput egi;
+  egi.pva = x.pva;
+  egi.pva.pos = earth::lla_plus_ned(x.pva.pos, Vec3(1.0, -0.5, 0.2));
+  egi.pva.v_eb_n += Vec3(50.0, 0.0, 0.0);
+  egi.sigma_pos_n = Vec3::Constant(1.0);
+  egi.sigma_vel_n = Vec3::Constant(0.1);
+  egi.sigma_att_n = Vec3::Constant(1e-3);
+  try {
+    nav.update(egi);
+    FAIL() << "no divergence";
+  } catch (const DivergenceError& e) {
+    // THEN the error holds the message's updates in order: the position update, applied, then
+    // the refused velocity innovation with its S and NIS (νᵀ S⁻¹ ν above the gate)
+    const std::span<const InnovationRecord> in = e.innovations();
+    ASSERT_EQ(in.size(), 2u);
+    EXPECT_EQ(in[0].type, RadarNavigator::egi_position);
+    EXPECT_FALSE(in[0].rejected);
+    EXPECT_EQ(in[1].type, RadarNavigator::egi_velocity);
+    EXPECT_TRUE(in[1].rejected);
+    ASSERT_EQ(in[1].m, 3);
+    const Mat3 S = in[1].S;
+    const Vec3 nu = in[1].nu;
+    EXPECT_NEAR(nu.x(), 50.0, 1.0);
+    EXPECT_NEAR(in[1].nis, nu.dot(S.llt().solve(nu)), 1e-9 * in[1].nis);
+    EXPECT_GT(in[1].nis, 1e3);
+    EXPECT_NE(e.reason().find("egi_velocity"), std::string::npos) << e.reason();
+  }
 }
 
 TEST(Unscented, PropagationAgreesWithTheExtendedOneForSmallErrors) {
