@@ -35,16 +35,32 @@ _ and - replaced by _), with each group's label and run counts:
 - ..._heatmap.png (the cells of a 2-D grid only): ANEES time average and the median per-run
   position, velocity and attitude RMS over the grid's two dimensions.
 
-A grouping the file does not hold exits with status 2, naming the ones it does.
+With --by a dispersed target the campaign did not declare (/runs/params/<target>, or target[i] for
+one component of a vector), the runs are grouped after the fact: one group per value for a preset
+(choice), a grid or at most 4 distinct values, else 4 equal-count bins of the values (quantile edges
+as `navmc summarize --by`, which bins only targets of more than 12 distinct values; labelled by
+their ranges, the unit in the axis label, a time target in UTC). Such a group has per-run metrics
+only (no per-epoch χ² statistics: declare analysis.group_by for those), so only these are drawn,
+titled "grouped post hoc":
+
+- ..._rms_runs.png: as above.
+- ..._nees_runs.png: the per-run mean NEES over the record epochs divided by its dof (the layout's
+  n, or the block's size), full state and per block, by group (ok runs only), against 1, the
+  value of a consistent filter; no χ² bounds (a run's epochs are correlated).
+
+A name that is neither a grouping of the file nor a dispersed target exits with status 2, naming
+both.
 
 OUTDIR defaults to <results stem>_plots/ next to the results file. Uses Debian's
 python3-h5py, python3-numpy and python3-matplotlib (run with /usr/bin/python3).
 """
 import argparse
+import datetime
 import math
 import os
 import re
 import sys
+import textwrap
 
 import h5py
 import matplotlib
@@ -53,7 +69,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
-from matplotlib.ticker import FuncFormatter  # noqa: E402
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
 import numpy as np  # noqa: E402
 
 RAD2DEG = 180.0 / math.pi
@@ -436,6 +452,15 @@ def strip_plot(a, per, colours, rng):
     a.set_xlim(-0.6, len(per) - 0.4)
 
 
+def group_colours(ng, ordered):
+    """One colour per group: a sequential map for ordered groups (values, bins) or many, else tab10."""
+    if ordered or ng > 10:
+        cmap = plt.get_cmap("viridis")
+        return [cmap(0.88 * k / max(1, ng - 1)) for k in range(ng)]
+    cmap = plt.get_cmap("tab10")
+    return [cmap(k) for k in range(ng)]
+
+
 class GroupPlotter(Plotter):
     """Figures of one declared grouping (/groups/<grouping>): one colour per group."""
 
@@ -463,13 +488,8 @@ class GroupPlotter(Plotter):
             keys = []
             self.what = grouping + (f" [{unit}]" if unit else "")
         self.grid = self.decode_grid(keys, pairs)
-        ordered = self.method in ("grid_values", "quantile_bins")
-        if ordered or self.ng > 10:
-            cmap = plt.get_cmap("viridis")
-            self.colours = [cmap(0.88 * k / max(1, self.ng - 1)) for k in range(self.ng)]
-        else:
-            cmap = plt.get_cmap("tab10")
-            self.colours = [cmap(k) for k in range(self.ng)]
+        self.colours = group_colours(self.ng, self.method in ("grid_values", "quantile_bins"))
+        self.source = f"/runs/group/{grouping}"  # where the runs' groups come from
 
     @staticmethod
     def decode_grid(keys, pairs):
@@ -683,58 +703,116 @@ class GroupPlotter(Plotter):
         fig.tight_layout()
         self.save(fig, "anees_summary")
 
-    # per-run RMS by group
+    # per-run metrics by group
 
-    def per_run(self, b):
-        """Per-run RMS of block b (in the file's SI unit) of each group's ok runs, or None."""
-        path = f"runs/{self.flt}/rms/{b}"
-        if path not in self.f or f"runs/group/{self.grouping}" not in self.f:
+    def run_groups(self):
+        """The group of each committed run (/runs/group/<grouping>), or None."""
+        path = f"runs/group/{self.grouping}"
+        return self.f[path][: self.n] if path in self.f else None
+
+    def per_run(self, b, metric="rms"):
+        """Per-run values of /runs/<filter>/<metric>/<b> (in the file's unit) of each group's ok runs, or
+        None; the per-run RMS by default, metric "nees_block_mean" for a block's mean NEES, and b None
+        for a full-state metric (/runs/<filter>/nees_mean)."""
+        path = f"runs/{self.flt}/{metric}" + (f"/{b}" if b else "")
+        grp = self.run_groups()
+        if path not in self.f or grp is None:
             return None
-        self.check_units(self.f[path], b)
-        grp = self.f[f"runs/group/{self.grouping}"][: self.n]
-        status = self.f["runs/status"][: self.n]
+        if metric == "rms":
+            self.check_units(self.f[path], b)
+        status = self.f["runs/status"][: self.n] if "runs/status" in self.f else np.zeros(self.n, np.uint8)
         v = self.f[path][: self.n]
         return [v[(grp == k) & (status == 0)] for k in range(self.ng)]
+
+    def strip_figure(self, panels, title, note, name, ref=None, log=False):
+        """Per-run values by group, one panel each (title, per-group values, y label): a 4 × 2 grid, or a
+        column of panels as wide as the groups need when there are more than MAX_OVERLAY; ref (value,
+        label) draws a reference line in every panel; log: a log y scale (else where the values are wide)."""
+        many = self.ng > MAX_OVERLAY
+        if many:
+            fig, ax = plt.subplots(len(panels), 1, sharex=True,
+                                   figsize=(max(10.0, 0.42 * self.ng + 2.5), 2.0 * len(panels) + 1.8))
+        else:
+            fig, ax = plt.subplots(4, 2, figsize=(11, 11))
+        flat = np.ravel(ax)
+        rng = np.random.default_rng(0)  # jitter of the points only
+        for i, (head, per, ylabel) in enumerate(panels):
+            a = flat[i]
+            strip_plot(a, per, self.colours, rng)
+            if ref is not None:
+                a.axhline(ref[0], color="r", lw=1, ls="--", label=ref[1])
+            if log and log_if_wide(a, per + ([np.array([ref[0]])] if ref is not None else []), ratio=1.0):
+                lo, hi = a.get_ylim()  # ticks at 1, 2, 5 × 10^k or closer as the span allows (1/2 and 2 alike)
+                span = hi / lo
+                subs = (1.0,) if span > 100 else (1.0, 2.0, 5.0) if span > 10 else (1.0, 1.5, 2.0, 3.0, 5.0, 7.0)
+                a.yaxis.set_major_locator(LogLocator(subs=subs))
+                a.yaxis.set_minor_formatter(NullFormatter())
+            elif not log:
+                log_if_wide(a, per)
+            a.set_xlim(-0.6, self.ng - 0.4)
+            last = i == len(panels) - 1 or (not many and i == len(panels) - 2)
+            a.set_xticks(range(self.ng), self.short if last else [""] * self.ng,
+                         rotation=0 if self.ng <= 5 else 90, fontsize=7)
+            a.set_title(head, fontsize=9)
+            a.set_ylabel(ylabel)
+            a.grid(True, which="both", axis="y", alpha=0.3)
+        for a in flat[len(panels):]:
+            a.set_visible(False)
+        if ref is not None:
+            flat[0].legend(fontsize=8, loc="best")
+        flat[len(panels) - 1].set_xlabel(self.what, fontsize=8)
+        if not many:
+            flat[len(panels) - 2].set_xlabel(self.what, fontsize=8)
+        counts = ", ".join(f"{self.short[k]}: {self.counts[k]}" for k in range(self.ng)).replace("\n", " ") \
+            if self.ng <= 6 else f"{int(self.ok.sum())} ok runs in {self.ng} groups"
+        counts = textwrap.fill(counts, width=int(14 * fig.get_figwidth()), break_long_words=False)
+        note = f"boxes: quartiles, whiskers 5-95 % (groups of ≥ {MIN_BOX} ok runs); dots: runs; bar: median{note}"
+        fig.text(0.5, 0.005, f"{note}\n{counts}", ha="center", va="bottom", fontsize=8)
+        self.suptitle(fig, title)
+        fig.tight_layout(rect=self.strip_rect(fig, note.count("\n") + counts.count("\n") + 2))
+        self.save(fig, name)
+
+    def strip_rect(self, fig, lines):
+        """The part of a strip figure left to the panels, above a footnote of that many lines."""
+        return (0, 0.02 * lines, 1, 1)
 
     def rms_runs_by(self):
         data = {b: self.per_run(b) for b in BLOCKS}
         data = {b: x for b, x in data.items() if x is not None}
         if not data:
-            self.note(f"/runs/{self.flt}/rms or /runs/group/{self.grouping} missing: per-run RMS figure skipped")
+            self.note(f"/runs/{self.flt}/rms or {self.source} missing: per-run RMS figure skipped")
             return
-        many = self.ng > MAX_OVERLAY
-        if many:
-            fig, ax = plt.subplots(len(data), 1, sharex=True, figsize=(max(10.0, 0.42 * self.ng + 2.5), 2.0 * len(data) + 1.8))
-        else:
-            fig, ax = plt.subplots(4, 2, figsize=(11, 11))
-        flat = np.ravel(ax)
-        rng = np.random.default_rng(0)  # jitter of the points only
-        for i, (b, per) in enumerate(data.items()):
-            a = flat[i]
-            title = DISPLAY[b][2]
+        panels = []
+        for b, per in data.items():
             scale, unit = fitted_unit(b, [x * DISPLAY[b][0] for x in per])
-            per = [x * DISPLAY[b][0] * scale for x in per]
-            strip_plot(a, per, self.colours, rng)
-            log_if_wide(a, per)
-            a.set_xlim(-0.6, self.ng - 0.4)
-            last = i == len(data) - 1 or (not many and i == len(data) - 2)
-            a.set_xticks(range(self.ng), self.short if last else [""] * self.ng,
-                         rotation=0 if self.ng <= 5 else 90, fontsize=7)
-            a.set_title(f"{b}: {title.replace(' error', '')}", fontsize=9)
-            a.set_ylabel(f"RMS [{unit}]")
-            a.grid(True, which="both", axis="y", alpha=0.3)
-        for a in flat[len(data):]:
-            a.set_visible(False)
-        flat[len(data) - 1].set_xlabel(self.what, fontsize=8)
-        if not many:
-            flat[len(data) - 2].set_xlabel(self.what, fontsize=8)
-        counts = ", ".join(f"{self.short[k]}: {self.counts[k]}" for k in range(self.ng)) if self.ng <= 6 else \
-            f"{int(self.ok.sum())} ok runs in {self.ng} groups"
-        note = f"boxes: quartiles, whiskers 5-95 % (groups of ≥ {MIN_BOX} ok runs); dots: runs; bar: median"
-        fig.text(0.5, 0.005, f"{note}\n{counts}", ha="center", va="bottom", fontsize=8)
-        self.suptitle(fig, "Per-run RMS error of each block (RMS over the record epochs of the 3-D error), ok runs")
-        fig.tight_layout(rect=(0, 0.04, 1, 1))
-        self.save(fig, "rms_runs")
+            panels.append((f"{b}: {DISPLAY[b][2].replace(' error', '')}", [x * DISPLAY[b][0] * scale for x in per],
+                           f"RMS [{unit}]"))
+        self.strip_figure(panels, "Per-run RMS error of each block (RMS over the record epochs of the 3-D error), ok runs",
+                          "", "rms_runs")
+
+    def nees_runs_by(self):
+        """Per-run mean NEES (over the record epochs) / dof, full state and per block: 1 if the filter's P
+        is consistent with its errors (a mean of χ²(dof) values has expectation dof)."""
+        layout = self.f.get(f"layout/{self.flt}")
+        dof = {}
+        if layout is not None and "block" in layout and "block_size" in layout:
+            dof = dict(zip(layout["block"].asstr()[()], (int(x) for x in layout["block_size"][()])))
+        states = int(layout.attrs.get("states", 0)) if layout is not None else 0
+        panels = []
+        for b in (None,) + BLOCKS:
+            per = self.per_run(b, "nees_mean" if b is None else "nees_block_mean")
+            n = states if b is None else dof.get(b, 0)
+            if per is None or n <= 0:
+                continue
+            head = f"full state (dof {n})" if b is None else f"{b}: {DISPLAY[b][2].replace(' error', '')} (dof {n})"
+            panels.append((head, [x / n for x in per], "mean NEES / dof [-]"))
+        if not panels:
+            self.note(f"/runs/{self.flt}/nees_mean, /layout/{self.flt} or {self.source} missing: per-run NEES figure skipped")
+            return
+        self.strip_figure(panels, "Per-run mean NEES over the record epochs, divided by its dof, ok runs",
+                          "\nmean NEES / dof: 1 consistent, > 1 optimistic, < 1 pessimistic "
+                          "(no χ² bounds are drawn: the epochs of a run are correlated)",
+                          "nees_runs", ref=(1.0, "1: consistent (mean NEES = dof)"), log=True)
 
     # heat maps over a 2-D grid
 
@@ -811,17 +889,168 @@ class GroupPlotter(Plotter):
         self.heatmap_by()
 
 
+# ---- post hoc groups (--by a dispersed target) ---------------------------------------------
+
+POST_HOC_BINS = 4  # equal-count bins of a continuous target's values (fewer if it has fewer distinct values)
+DISCRETE = ("choice", "grid_values", "fixed")  # distributions whose values are the groups themselves
+
+
+def split_component(name):
+    """'a.b[2]' -> ('a.b', 2); 'a.b' -> ('a.b', None)."""
+    m = re.fullmatch(r"(.+)\[(\d+)\]", name)
+    return (m.group(1), int(m.group(2))) if m else (name, None)
+
+
+def distinct_texts(values, formats, numbers=False):
+    """Texts of the sorted distinct values by the first format that keeps them distinct (numbers: and
+    within a tenth of the smallest gap between two of them, so that edges read as they are)."""
+    gap = float(np.min(np.diff(values))) if numbers and len(values) > 1 else math.inf
+    for fmt in formats:
+        out = [fmt(x) for x in values]
+        if len(set(out)) == len(values) and (not numbers or all(abs(float(t) - x) <= 0.1 * gap
+                                                                 for t, x in zip(out, values))):
+            break
+    return out
+
+
+def post_hoc_groups(ds, component, n):
+    """The groups of a dispersed target's samples (/runs/params/<target>, one component of a vector) over
+    the first n runs: (group of each run, labels, unit, ordered, how). Strings, and numbers of a discrete
+    distribution (choice, grid values) or of at most POST_HOC_BINS distinct values: one group per value,
+    sorted; other numbers: POST_HOC_BINS equal-count bins with edges at the quantiles of the values (a
+    value on an edge in the bin above, as navmc summarize). Raises ValueError for a vector without a
+    valid component or a component of a scalar."""
+    unit = text_attr(ds.attrs.get("units", ""))
+    dist = text_attr(ds.attrs.get("distribution", ""))
+    v = ds[:n]
+    if ds.dtype.kind in "OSU":
+        if component is not None:
+            raise ValueError(f"{ds.name} holds names, not a vector: --by {ds.name[len('/runs/params/'):]}")
+        v = [x.decode() if isinstance(x, bytes) else str(x) for x in v]
+        labels = sorted(set(v))
+        return np.array([labels.index(x) for x in v], np.int64), labels, "", False, "one group per preset"
+    target = ds.name[len("/runs/params/"):]
+    if v.ndim > 1:
+        if component is None or component >= v.shape[1]:
+            raise ValueError(f"{ds.name} is a vector of {v.shape[1]} components: group by one, "
+                             f"e.g. --by {target}[0]")
+        v = v[:, component]
+    elif component is not None:
+        raise ValueError(f"{ds.name} is not a vector: --by {target}")
+    epoch = unit == "ns" and "epoch" in ds.attrs  # a time target: ns since 1970, labelled as UTC date-times
+
+    def texts(values):
+        nonlocal unit
+        if not epoch:
+            return distinct_texts(values, [lambda x, p=p: f"{x:.{p}g}" for p in range(3, 10)], numbers=True)
+        utc = [datetime.datetime.fromtimestamp(x / 1e9, datetime.timezone.utc) for x in values]
+        day = {t.strftime("%Y-%m-%d") for t in utc}
+        unit = f"UTC, {day.pop()}" if len(day) == 1 else "UTC"  # one day: named once, the times alone
+        styles = ("%H:%M", "%H:%M:%S") if ", " in unit else ("%Y-%m-%d", "%Y-%m-%d %H:%M", "%Y-%m-%d %H:%M:%S")
+        return distinct_texts(utc, [lambda t, s=s: t.strftime(s) for s in styles])
+
+    v = v.astype(float)
+    distinct = np.unique(v)
+    if dist in DISCRETE or distinct.size <= POST_HOC_BINS:
+        labels = texts(distinct.tolist())
+        return np.searchsorted(distinct, v), labels, unit, True, "one group per value"
+    edges = np.quantile(v, np.arange(1, POST_HOC_BINS) / POST_HOC_BINS)
+    group = np.searchsorted(edges, v, side="right")
+    used = np.unique(group)  # tied values can leave a bin empty: dropped
+    bounds = np.concatenate([[v.min()], edges, [v.max()]])
+    text = dict(zip(np.unique(bounds).tolist(), texts(np.unique(bounds).tolist())))
+    sep = ",\n" if max(len(t) for t in text.values()) > 8 else ", "
+    labels = [f"[{text[bounds[k]]}{sep}{text[bounds[k + 1]]}{']' if k == POST_HOC_BINS - 1 else ')'}" for k in used]
+    how = f"{used.size} equal-count bins of the values"
+    return np.searchsorted(used, group), labels, unit, True, how
+
+
+class PostHocPlotter(GroupPlotter):
+    """Figures of a grouping after the fact by a dispersed target (/runs/params/<target>): the per-run
+    metrics only, since the per-epoch statistics of a group exist only for declared groupings."""
+
+    def __init__(self, f, flt, outdir, label, grouping, target, component):
+        Plotter.__init__(self, f, flt, outdir, label)
+        self.grouping = grouping
+        self.g = None
+        self.method = "post_hoc"
+        self.grid = None
+        self.source = f"/runs/params/{target}"
+        self.group, self.labels, self.unit, ordered, self.how = post_hoc_groups(f[self.source], component, self.n)
+        self.ng = len(self.labels)
+        status = f["runs/status"][: self.n] if "runs/status" in f else np.zeros(self.n, np.uint8)
+        self.ok, self.div, self.fail = (np.bincount(self.group[status == c], minlength=self.ng) for c in (0, 1, 2))
+        self.counts = [counts_text(int(self.ok[k]), int(self.div[k]), int(self.fail[k])) for k in range(self.ng)]
+        self.short = list(self.labels)
+        self.what = grouping + (f" [{self.unit}]" if self.unit else "")
+        self.colours = group_colours(self.ng, ordered)
+
+    def run_groups(self):
+        return self.group
+
+    def stats(self, k):
+        return None  # no per-epoch statistics for a post hoc group
+
+    def suptitle(self, fig, text):
+        fig.suptitle(f"{text}\n{self.label}, {FILTER_TITLE[self.flt]}, by {self.what}, grouped post hoc\n"
+                     "(per-run metrics only; declare analysis.group_by for per-group χ² statistics)", fontsize=10)
+
+    def strip_rect(self, fig, lines):
+        # In inches (a column of panels is tall): the footnote below, the three title lines above.
+        height = fig.get_figheight()
+        return (0, (0.1 + 0.16 * lines) / height, 1, 1 - 0.15 / height)
+
+    def draw(self):
+        self.rms_runs_by()
+        self.nees_runs_by()
+
+
+def no_grouping(f, args):
+    """Why --by names neither a declared grouping nor a dispersed target: the ones the file has."""
+    have = list(f["groups"].keys()) if "groups" in f else []
+    params = f.get("runs/params")
+    targets = list(params.keys()) if params is not None else []
+    vectors = [t for t in targets if params[t].ndim > 1]
+    if have:
+        why = f"'{args.by}' is neither a grouping nor a dispersed target; this file's groupings: {', '.join(have)}"
+    else:
+        why = (f"no grouping '{args.by}': this file has no /groups (declare [analysis] group_by in the campaign; "
+               "a killed campaign has none), and it is not a dispersed target")
+    example = f"{vectors[0]}[0]" if vectors else "target[i]"
+    why += (f"; its dispersed targets, for a post hoc grouping (a vector one by component, e.g. {example}): "
+            f"{', '.join(targets) if targets else 'none'}")
+    print(f"{args.results}: {why}", file=sys.stderr)
+    return 2
+
+
 def plot_groups(f, args, outdir, label):
-    """--by GROUPING: the grouped figures; exit status 2 for a grouping the file does not hold."""
+    """--by GROUPING: the grouped figures of a declared grouping, else post hoc of a dispersed target;
+    exit status 2 for neither."""
     have = list(f["groups"].keys()) if "groups" in f else []
     if args.by not in have:
-        if have:
-            why = f"no grouping '{args.by}' in /groups; this file's groupings: {', '.join(have)}"
-        else:
-            why = (f"no grouping '{args.by}': this file has no /groups (declare [analysis] group_by in the campaign; "
-                   "a killed campaign has none; `navmc summarize --by` groups the per-run metrics after the fact)")
-        print(f"{args.results}: {why}", file=sys.stderr)
-        return 2
+        target, component = split_component(args.by)
+        if f"runs/params/{target}" not in f:
+            return no_grouping(f, args)
+        try:
+            p = PostHocPlotter(f, args.filter, outdir, label, args.by, target, component)
+        except ValueError as e:
+            print(f"{args.results}: {e}", file=sys.stderr)
+            return 2
+        if p.ng == 0:
+            print(f"{args.results}: no committed run to group", file=sys.stderr)
+            return 2
+        print(f"{args.by}: not a declared grouping of this file: grouped post hoc from {p.source}"
+              f"{f' [{p.unit}]' if p.unit else ''} ({p.how}: "
+              f"{', '.join(s.replace(chr(10), ' ') for s in p.short)}); per-run metrics only, no per-epoch χ² "
+              "statistics (declare analysis.group_by for those)")
+        if args.run is not None:
+            print("note: --run is not used with --by (the single-run figures are not grouped)")
+        os.makedirs(outdir, exist_ok=True)
+        p.draw()
+        print(f"wrote {len(p.written)} PNG(s) to {outdir}:")
+        for path in p.written:
+            print(f"  {path}")
+        return 0
     g = f[f"groups/{args.by}"]
     if "label" not in g or not any(f"{k}/{args.filter}" in g for k in range(len(g["label"]))):
         print(f"{args.results}: /groups/{args.by} has no group statistics of the {args.filter} filter", file=sys.stderr)
@@ -844,7 +1073,8 @@ def main():
     ap.add_argument("--run", type=int, help="run index for the single-run figures (default: the first kept)")
     ap.add_argument("--filter", choices=("radar", "egi"), default="radar", help="which filter (default radar)")
     ap.add_argument("--by", metavar="GROUPING",
-                    help="draw the groups of a declared grouping (/groups/GROUPING) instead of the pooled figures")
+                    help="draw the groups of a declared grouping (/groups/GROUPING), or post hoc of a dispersed "
+                         "target (/runs/params/TARGET, TARGET[i] for a vector), instead of the pooled figures")
     args = ap.parse_args()
     if args.run is not None and args.run < 0:
         ap.error("--run must be >= 0")
