@@ -93,6 +93,10 @@ add_test(NAME cli_gnss_orbit_check_matches_the_readme
                  ${NAVMC_CLI} ${NAVMC_PYTHON} ${NAVMC_SHARED_DATA_DIR}/gnss)
 set_tests_properties(cli_gnss_orbit_check_matches_the_readme PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli_gnss_bad_input_exits_2 COMMAND bash ${NAVMC_CLI_DIR}/gnss_bad_input_exits_2.sh ${NAVMC_CLI})
+# The real day shipped in data/gnss/ (never skipped: it is in the source tree): its checksums, its
+# broadcast − precise orbit error, and gnss_day.toml flying it (shortened).
+add_test(NAME cli_shipped_sky
+         COMMAND bash ${NAVMC_CLI_DIR}/shipped_sky.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
 
 # navmc aircraft trim: the book's Table 3.6-3 case in JSON with the issue's keys, and an
 # untrimmable request exits 2 naming the saturated control.
