@@ -132,6 +132,8 @@ const std::vector<std::string>& turbulence_spec_names();
 const std::vector<std::string>& vibration_names();
 /// The estimator types as the file spells them (`filters.<name>.type`), in enum order.
 const std::vector<std::string>& estimator_type_names();
+/// The names of nav::AidingErrorModel, in enum order (`filters.<name>.aiding_errors`).
+const std::vector<std::string>& aiding_error_model_names();
 
 /// One IMU: its grade preset and whether the triad's mounting misalignment is simulated
 /// (neither filter has states for it, so the default leaves it out, as in the paper).
@@ -191,6 +193,10 @@ struct FilterSpec {
   Vec3 init_sigma_vel_mps{0.1, 0.1, 0.1};   ///< [m/s]
   Vec3 init_sigma_att_rad{1e-3, 1e-3, 2e-3};///< [rad]
   double gate_probability = 1e-9;    ///< innovation gate (0 = off), see nav::InsFilterConfig
+  /// How the filter treats its aiding source's correlated errors (nav::AidingErrorModel), with
+  /// their σ and τ from the filter side (radar: `filter.sensors.egi.*`; egi: `filter.sensors.gnss.*`).
+  nav::AidingErrorModel aiding_errors = nav::AidingErrorModel::white;
+  double aiding_white_fraction = 0.01;  ///< augmented, schmidt: the reported variance's share left white in R
 };
 
 /// Everything one run needs besides its index and the seed.

@@ -445,6 +445,20 @@ void add_filter_params(std::vector<Param>& v) {
     v.push_back(std::move(rate));
     v.push_back(number("process_noise_scale", kOne, Range::positive(), &FilterSpec::process_noise_scale, "1"));
     v.push_back(number("r_inflation", kOne, Range::positive(), &FilterSpec::r_inflation, "1"));
+    Param aid = entry(at + "aiding_errors", ParamKind::preset, kNoUnit, Range::any(),
+                      "white | inflated | augmented | schmidt (sigma, tau: filter." +
+                          std::string(name == "radar" ? "sensors.egi.*" : "sensors.gnss.*") + ")");
+    aid.side = Side::filter;
+    aid.options = aiding_error_model_names();
+    aid.get_preset = [m = member](RunSetup& s, SensorSpec&) {
+      return name_of(aiding_error_model_names(), (s.*m).aiding_errors);
+    };
+    aid.set_preset = [m = member](RunSetup& s, SensorSpec&, const std::string& value) {
+      (s.*m).aiding_errors = enum_of<nav::AidingErrorModel>(aiding_error_model_names(), value);
+    };
+    v.push_back(std::move(aid));
+    v.push_back(number("aiding_white_fraction", kOne, Range::open_closed(0.0, 1.0), &FilterSpec::aiding_white_fraction,
+                       "1, share of the reported variance left white (augmented, schmidt)"));
     if (name == "radar") {
       Param att = entry(at + "use_attitude", ParamKind::flag, kNoUnit, Range::any(), {});
       att.side = Side::filter;

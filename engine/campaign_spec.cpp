@@ -312,6 +312,13 @@ const std::vector<std::string>& estimator_type_names() {
   return kNames;
 }
 
+const std::vector<std::string>& aiding_error_model_names() {
+  static const std::vector<std::string> kNames = {
+      nav::to_string(nav::AidingErrorModel::white), nav::to_string(nav::AidingErrorModel::inflated),
+      nav::to_string(nav::AidingErrorModel::augmented), nav::to_string(nav::AidingErrorModel::schmidt)};
+  return kNames;
+}
+
 const std::vector<std::string>& vibration_names() {
   static const std::vector<std::string> kNames = {"off", "nose"};
   return kNames;

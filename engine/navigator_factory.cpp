@@ -68,6 +68,11 @@ std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t 
     ec.filter = filter_config(setup.assumed.egi_imu, setup.egi_filter, "sensors.egi_imu.grade");
     ec.antenna_lever_arm_b = setup.assumed.antenna_lever_arm_m;
     ec.r_inflation = setup.egi_filter.r_inflation;
+    ec.gnss_errors.model = setup.egi_filter.aiding_errors;
+    ec.gnss_errors.white_fraction = setup.egi_filter.aiding_white_fraction;
+    ec.gnss_errors.aiding_period_s = 1.0 / setup.truth.gnss.rate_hz;
+    ec.gnss_errors.errors[0] = {setup.assumed.gnss.sigma_pos_m, setup.assumed.gnss.tau_pos_s};
+    ec.gnss_errors.errors[1] = {setup.assumed.gnss.sigma_vel_mps, setup.assumed.gnss.tau_vel_s};
     RandomStream init({seed, run, StreamSource::filter_init, 0});
     out.push_back({std::make_unique<nav::EgiLooselyCoupled>(
                        ec, nav::perturbed_initial_estimate(egi_truth0, ec.filter, init), 0, imu_period),
@@ -78,6 +83,12 @@ std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t 
   nc.filter = filter_config(setup.assumed.radar_imu, setup.radar_filter, "sensors.radar_imu.grade");
   nc.r_inflation = setup.radar_filter.r_inflation;
   nc.use_attitude = setup.radar_filter.use_attitude;
+  nc.egi_errors.model = setup.radar_filter.aiding_errors;
+  nc.egi_errors.white_fraction = setup.radar_filter.aiding_white_fraction;
+  nc.egi_errors.aiding_period_s = 1.0 / setup.truth.egi.rate_hz;
+  const nav::StatisticalEgiConfig& egi = setup.assumed.egi;
+  nc.egi_errors.errors = {nav::CorrelatedError{egi.sigma_pos_m, egi.tau_s}, nav::CorrelatedError{egi.sigma_vel_mps, egi.tau_s},
+                          nav::CorrelatedError{egi.sigma_att_rad, egi.tau_s}};
   const nav::SensorMount assumed_mount = radar_mount(setup.assumed);
   nc.lever_arm_to_egi_s = assumed_mount.q_s_b.conjugate() * (-assumed_mount.lever_arm_b);
   nc.q_egi_s = assumed_mount.q_s_b.conjugate();

@@ -41,13 +41,15 @@ imu::ImuErrorConfig imu_errors(const ImuSpec& spec, const std::string& field) {
 
 namespace {
 
-nav::NavigatorTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m) {
+nav::NavigatorTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m,
+                                 const std::array<Vec3, 3>& aiding_error) {
   nav::NavigatorTruth t;
-  t.pva = pva;
-  t.b_a = m.accel_bias();
-  t.b_g = m.gyro_bias();
-  t.s_a = m.turn_on().scale_factor_a;
-  t.s_g = m.turn_on().scale_factor_g;
+  t.ins.pva = pva;
+  t.ins.b_a = m.accel_bias();
+  t.ins.b_g = m.gyro_bias();
+  t.ins.s_a = m.turn_on().scale_factor_a;
+  t.ins.s_g = m.turn_on().scale_factor_g;
+  t.aiding_error = aiding_error;
   return t;
 }
 
@@ -302,7 +304,7 @@ class Recorder {
       full.nees.push_back(nees);
       append(full.nis, nis_.data(), T_);
       full.aided.push_back(aided ? 1 : 0);
-      append_state_columns(full.truth, truth);
+      append_state_columns(full.truth, truth.ins);
       append_state_columns(full.estimate, nav.solution());
     }
     if (!record) return;
@@ -413,6 +415,9 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
     if (egi_side) egi_navigator = &n;
   }
 
+  // The error of each navigator's latest aiding message (held between messages): the truth of
+  // its aiding-error states.
+  std::vector<std::array<Vec3, 3>> aiding_error(slots.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   double sats_sum = 0.0, pdop_sum = 0.0;  // over the GNSS solutions
   analysis::CompensatedSum egi_pos2, egi_vel2, egi_att2;  // over the EGI outputs
   const std::size_t N = sensors->radar_imu.size();
@@ -427,7 +432,8 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
       if (i + 1 == slots.size()) sim_time = t;
       Recorder& rec = recorders[i];
       const auto truth = [&] {
-        return egi_side ? filter_truth(ts.pva, *egi_imu) : filter_truth(sensors->radar[k + 1], radar_imu);
+        return egi_side ? filter_truth(ts.pva, *egi_imu, aiding_error[i])
+                        : filter_truth(sensors->radar[k + 1], radar_imu, aiding_error[i]);
       };
       if (t % slot.aiding_period != 0) {
         if (rec.record_epoch(t) || rec.drifting(t)) rec.between_aiding(n, truth());
@@ -446,6 +452,10 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
           fix.sigma_pos_n = setup.assumed.gnss.sigma_pos_m;  // what the receiver reports
           fix.sigma_vel_n = setup.assumed.gnss.sigma_vel_mps;
         }
+        if (fix.valid) {
+          aiding_error[i][0] = nav::position_error_n(fix.pos, ant.pos);
+          aiding_error[i][1] = fix.v_n - ant.v_eb_n;
+        }
         if (delivered && fix.valid) {  // the receiver's figures over the epochs delivered
           ++r.gnss.fixes;
           sats_sum += fix.num_sats;
@@ -462,6 +472,11 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         out.sigma_vel_n = setup.assumed.egi.sigma_vel_mps;
         out.sigma_att_n = setup.assumed.egi.sigma_att_rad;
         message = out;
+      }
+      if (slot.aiding == AidingSource::egi) {
+        const EgiOutput& out = std::get<EgiOutput>(message);
+        aiding_error[i] = {nav::position_error_n(out.pva.pos, ts.pva.pos), out.pva.v_eb_n - ts.pva.v_eb_n,
+                           nav::attitude_error_n(out.pva.q_b_n, ts.pva.q_b_n)};
       }
       if (!delivered) {
         rec.without_update(n, truth());

@@ -21,6 +21,7 @@ add_library(navmc_nav
   nav/error_state.cpp
   nav/nav_state.cpp
   nav/measurement.cpp
+  nav/aiding_error.cpp
   nav/ins_estimator.cpp
   nav/ins_filter.cpp
   nav/ins_ukf.cpp

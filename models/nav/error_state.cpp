@@ -139,7 +139,7 @@ void discretize(const StateMat& F, const StateMat& Q, double dt, StateMat& Phi, 
   Qd = Q * dt + 0.5 * (FQ + FQ.transpose()) * (dt * dt) + (FQ * F.transpose()) * (dt * dt * dt / 3.0);
 }
 
-void propagate_covariance(const StateMat& F, const StateMat& Q, double T, StateMat& P) {
+void propagate_covariance(const StateMat& F, const StateMat& Q, double T, StateMat& P, StateMat* Phi) {
   constexpr int n = 9, s = 12;
   using MatN = Eigen::Matrix<double, n, n>;
   using MatNS = Eigen::Matrix<double, n, s>;
@@ -178,6 +178,12 @@ void propagate_covariance(const StateMat& F, const StateMat& Q, double T, StateM
   const MatNS Pns_new = U * D.asDiagonal() + Qd_ns;
   Eigen::Matrix<double, s, s> Pss_new = D.asDiagonal() * Pss * D.asDiagonal();
   Pss_new.diagonal() += Qd_ss;
+  if (Phi) {
+    Phi->setZero();
+    Phi->topLeftCorner<n, n>() = A;
+    Phi->topRightCorner<n, s>() = B;
+    Phi->bottomRightCorner<s, s>().diagonal() = D;
+  }
   P.topLeftCorner<n, n>() = Pnn_new;
   P.topRightCorner<n, s>() = Pns_new;
   P.bottomLeftCorner<s, n>() = Pns_new.transpose();

@@ -100,7 +100,9 @@ void discretize(const StateMat& F, const StateMat& Q, double dt, StateMat& Phi, 
 /// sensor rows of F are diagonal, and Q couples nothing across the navigation and sensor
 /// blocks (~10k multiply-adds instead of ~46k dense). Equal to the dense form to rounding
 /// (tests/nav/error_state_test.cpp).
-void propagate_covariance(const StateMat& F, const StateMat& Q, double dt, StateMat& P);
+/// With `Phi` not null, also the transition Φ it used (for the cross-covariance of states
+/// appended to these, aiding_error.hpp).
+void propagate_covariance(const StateMat& F, const StateMat& Q, double dt, StateMat& P, StateMat* Phi = nullptr);
 
 /// The error of `estimate` against `truth` in these coordinates (position, velocity and
 /// attitude blocks; the sensor blocks are the caller's).

@@ -41,6 +41,9 @@ void InsFilterConfig::validate(Ticks imu_period) const {
   require(std::isfinite(gate_probability) && gate_probability >= 0.0 && gate_probability < 0.5, "gate_probability",
           gate_probability, "must be in [0, 0.5)");
   if (type == EstimatorType::ukf) unscented.validate(kNumStates);
+  aiding_errors.validate("aiding_errors");
+  require(type == EstimatorType::ekf || aiding_errors.groups.empty(), "aiding_errors", to_string(type),
+          "are states of the extended filter only (the unscented filter treats the aiding errors as white)");
 }
 
 StateMat InsFilterConfig::initial_covariance() const {

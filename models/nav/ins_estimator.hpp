@@ -20,6 +20,7 @@
 
 #include "core/random.hpp"
 #include "core/time.hpp"
+#include "nav/aiding_error.hpp"
 #include "nav/error_state.hpp"
 #include "nav/measurement.hpp"
 #include "nav/nav_state.hpp"
@@ -77,6 +78,8 @@ struct InsFilterConfig {
   /// divergence (0 disables the gate).
   double gate_probability = 1e-9;
   UnscentedParams unscented;                     ///< the unscented filter's sigma-point spread (ukf only)
+  /// States of the aiding sources' correlated errors (aiding_error.hpp; extended filter only).
+  AidingErrorConfig aiding_errors;
 
   void validate(Ticks imu_period) const;
   /// The initial covariance: the initial σ of the navigation states, the sensor models' σ.
@@ -98,7 +101,13 @@ class InsEstimator {
 
   virtual Ticks time() const = 0;
   virtual const InsState& state() const = 0;
+  /// The covariance of the 21 inertial error states.
   virtual const StateMat& P() const = 0;
+  /// The aiding-error states (InsFilterConfig::aiding_errors): their number na, their
+  /// estimate â, and the whole covariance of [inertial errors, aiding errors] (21 + na square).
+  virtual int aiding_error_dim() const { return 0; }
+  virtual AidVec aiding_error_estimate() const { return AidVec(0); }
+  virtual void full_covariance(Eigen::Ref<Eigen::MatrixXd> P) const { P = this->P(); }
 
   const earth::Pva& pva() const { return state().pva; }
   /// The error of the estimate against `truth` in the error-state coordinates: x̂ ⊟ truth.

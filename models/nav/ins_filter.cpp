@@ -17,6 +17,30 @@ InsFilter::InsFilter(const InsFilterConfig& cfg, const earth::Pva& initial, Tick
   mech_ = make_strapdown_state(initial);
   x_.pva = mech_.pva;
   P_ = cfg_.initial_covariance();
+  const AidingErrorConfig& aid = cfg_.aiding_errors;
+  na_ = aid.dim();
+  a_.setZero(na_);
+  sigma2_.resize(na_);
+  tau_s_.resize(na_);
+  for (std::size_t g = 0; g < aid.groups.size(); ++g) {
+    const AidingErrorGroup& grp = aid.groups[g];
+    if (grp.type >= static_cast<int>(group_of_type_.size())) group_of_type_.resize(static_cast<std::size_t>(grp.type) + 1, -1);
+    group_of_type_[static_cast<std::size_t>(grp.type)] = static_cast<int>(g);
+    for (int i = 0; i < 3; ++i) {
+      sigma2_[3 * static_cast<int>(g) + i] = grp.sigma[i] * grp.sigma[i];
+      tau_s_[3 * static_cast<int>(g) + i] = grp.tau_s;
+    }
+  }
+  Pxa_.setZero(kNumStates, na_);
+  Paa_ = sigma2_.asDiagonal();
+}
+
+void InsFilter::full_covariance(Eigen::Ref<Eigen::MatrixXd> P) const {
+  P.topLeftCorner<kNumStates, kNumStates>() = P_;
+  if (na_ == 0) return;
+  P.topRightCorner(kNumStates, na_) = Pxa_;
+  P.bottomLeftCorner(na_, kNumStates) = Pxa_.transpose();
+  P.bottomRightCorner(na_, na_) = Paa_;
 }
 
 void InsFilter::propagate(const ImuIncrement& measured) {
@@ -32,7 +56,24 @@ void InsFilter::propagate(const ImuIncrement& measured) {
   if (interval_.steps() == 0) return;
   const DynamicsPoint x = interval_.point(x_);
   const double T = interval_.steps() * dt_;
-  propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_);
+  if (na_ == 0) {
+    propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_);
+  } else {
+    StateMat Phi;
+    propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_, &Phi);
+    // The aiding errors: â ← φâ, P_xa ← Φ P_xa diag(φ), P_aa ← diag(φ) P_aa diag(φ) + σ²(1 − φ²).
+    AidVec phi(na_), q(na_);
+    for (int i = 0; i < na_; ++i) {
+      phi[i] = std::exp(-T / tau_s_[i]);  // τ = +inf: 1
+      q[i] = -sigma2_[i] * std::expm1(-2.0 * T / tau_s_[i]);
+    }
+    a_ = a_.cwiseProduct(phi);
+    const CrossMat PhiPxa = Phi.lazyProduct(Pxa_);
+    Pxa_ = PhiPxa * phi.asDiagonal();
+    Paa_ = phi.asDiagonal() * Paa_ * phi.asDiagonal();
+    Paa_.diagonal() += q;
+    Paa_ = 0.5 * (Paa_ + Paa_.transpose());
+  }
   P_ = 0.5 * (P_ + P_.transpose());
   interval_.reset();
   check_state("covariance propagation");
@@ -40,6 +81,12 @@ void InsFilter::propagate(const ImuIncrement& measured) {
 
 void InsFilter::check_state(std::string_view where) const {
   check_covariance_and_state(P_, x_, t_, where);
+  for (int i = 0; i < na_; ++i) {
+    if (!(Paa_(i, i) > 0.0) || !std::isfinite(Paa_(i, i)) || !std::isfinite(a_[i])) {
+      throw DivergenceError(t_, "aiding-error state " + std::to_string(i) + " not finite or its variance not positive after " +
+                                    std::string(where));
+    }
+  }
 }
 
 void InsFilter::update(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
@@ -47,18 +94,97 @@ void InsFilter::update(const MeasurementModel& model, const Eigen::Ref<const Eig
   const int m = model.dim();
   require_measurement_dim(m, R, type_name);
   flush_covariance();
+  const int group = type >= 0 && type < static_cast<int>(group_of_type_.size())
+                        ? group_of_type_[static_cast<std::size_t>(type)]
+                        : -1;
   if (const MeasurementModel3* m3 = model.three_rows()) {
     // Every aiding measurement so far: fixed-size storage and arithmetic throughout.
     Vec3 nu;
     Jacobian3 H;
     m3->linearize3(x_, nu, H);
-    update_rows<3>(nu, H, R.topLeftCorner<3, 3>(), type, type_name, out);
+    if (na_ == 0) {
+      update_rows<3>(nu, H, R.topLeftCorner<3, 3>(), type, type_name, out);
+    } else {
+      update_rows_aided<3>(nu, H, R.topLeftCorner<3, 3>(), group, type, type_name, out);
+    }
   } else {
+    require(group < 0, std::string(type_name), m, "an aiding-error group needs a measurement of three rows");
     MeasVec nu(m);
     MeasJacobian H(m, kNumStates);
     model.linearize(x_, nu, H);
-    update_rows<Eigen::Dynamic>(nu, H, R, type, type_name, out);
+    if (na_ == 0) {
+      update_rows<Eigen::Dynamic>(nu, H, R, type, type_name, out);
+    } else {
+      update_rows_aided<Eigen::Dynamic>(nu, H, R, group, type, type_name, out);
+    }
   }
+}
+
+template <int M, class Nu, class Jac, class Noise>
+void InsFilter::update_rows_aided(const Nu& nu_in, const Jac& H, const Noise& R, int group, int type,
+                                  std::string_view type_name, InnovationRecord& out) {
+  constexpr int kMax = M == Eigen::Dynamic ? kMaxMeasurementDim : M;
+  using Mat = Eigen::Matrix<double, M, M, Eigen::ColMajor, kMax, kMax>;
+  using Vec = Eigen::Matrix<double, M, 1, Eigen::ColMajor, kMax, 1>;
+  using Gain = Eigen::Matrix<double, kNumStates, M, Eigen::ColMajor, kNumStates, kMax>;
+  using AidGain = Eigen::Matrix<double, Eigen::Dynamic, M, Eigen::ColMajor, kMaxAidingErrorStates, kMax>;
+  const auto m = static_cast<int>(nu_in.rows());
+  const int o = 3 * group;  // the group's first aiding-error state
+  // ν − â and the blocks of P Hᵀ with H = [H_x, H_a], H_a = −I at the group's columns.
+  Vec nu = nu_in;
+  Gain PHt = P_.lazyProduct(H.transpose());
+  AidGain PHt_a = Pxa_.transpose().lazyProduct(H.transpose());
+  if (group >= 0) {
+    nu -= a_.template segment<3>(o);
+    PHt -= Pxa_.template middleCols<3>(o);
+    PHt_a -= Paa_.template middleCols<3>(o);
+  }
+  Mat S = H.lazyProduct(PHt) + R;
+  if (group >= 0) S -= PHt_a.template middleRows<3>(o);
+  S = 0.5 * (S + S.transpose());
+  const Eigen::LLT<Mat> llt(S);
+  if (llt.info() != Eigen::Success || !nu.allFinite()) {
+    throw DivergenceError(t_, std::string(type_name) + " innovation covariance not positive definite");
+  }
+  const double nis = nu.dot(llt.solve(nu));
+  if (!(nis <= gate_[m])) {
+    InnovationRecord refused;
+    refused.t = t_;
+    refused.type = type;
+    refused.m = m;
+    refused.nu = nu;
+    refused.S = S;
+    refused.nis = nis;
+    throw DivergenceError(t_,
+                          std::string(type_name) + " innovation outside its gate (NIS " + std::to_string(nis) + " > " +
+                              std::to_string(gate_[m]) + ")",
+                          refused);
+  }
+  const Gain K = llt.solve(PHt.transpose()).transpose();
+  AidGain Ka = AidGain::Zero(na_, m);  // considered: no gain
+  if (cfg_.aiding_errors.use == AidingErrorUse::estimated) Ka = llt.solve(PHt_a.transpose()).transpose();
+  // Joseph form multiplied out, by blocks (HP = [PHtᵀ, PHt_aᵀ]; valid for any gain):
+  // P⁺ = P − K(HP) − (HP)ᵀKᵀ + K S Kᵀ.
+  const Gain KS = K.lazyProduct(S);
+  const AidGain KaS = Ka.lazyProduct(S);
+  const StateMat KHP = K.lazyProduct(PHt.transpose());
+  P_ += KS.lazyProduct(K.transpose()) - KHP - KHP.transpose();
+  Pxa_ += KS.lazyProduct(Ka.transpose()) - K.lazyProduct(PHt_a.transpose()) - PHt.lazyProduct(Ka.transpose());
+  const AidMat KaHPa = Ka.lazyProduct(PHt_a.transpose());
+  Paa_ += KaS.lazyProduct(Ka.transpose()) - KaHPa - KaHPa.transpose();
+  Paa_ = 0.5 * (Paa_ + Paa_.transpose());
+  a_ -= Ka * nu;
+  const StateVec dx = K * nu;
+  apply_correction(dx);
+  P_ = 0.5 * (P_ + P_.transpose());
+  check_state(type_name);
+
+  out.t = t_;
+  out.type = type;
+  out.m = m;
+  out.nu = nu;
+  out.S = S;
+  out.nis = nis;
 }
 
 template <int M, class Nu, class Jac, class Noise>
@@ -113,6 +239,12 @@ void InsFilter::apply_correction(const StateVec& dx) {
   // Feedback: remove the estimated errors (δx = estimate − truth): x ← x ⊞ (−δx̂).
   x_ = retract(x_, -dx);
   reset_attitude_covariance(dx, P_);
+  if (na_ > 0) {
+    // The attitude reset acts on the attitude rows of the cross-covariance too.
+    const Mat3 G = Mat3::Identity() - 0.5 * att::skew(dx.segment<3>(kIdxPsi));
+    const CrossMat rows = Pxa_;
+    Pxa_.middleRows<3>(kIdxPsi) = G * rows.middleRows<3>(kIdxPsi);
+  }
   mech_.pva = x_.pva;
   follow_corrected_state(mech_);
 }

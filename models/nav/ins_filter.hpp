@@ -7,6 +7,15 @@
 /// model (measurement.hpp) with innovation records, feedback of the estimated errors into
 /// the navigation solution and the IMU corrections, and the attitude reset Jacobian.
 /// State layout and dynamics: error_state.hpp; the interface: ins_estimator.hpp.
+///
+/// With aiding-error states (InsFilterConfig::aiding_errors, aiding_error.hpp) the state is
+/// [21 inertial errors, na aiding errors] and P is kept in blocks: P (21 × 21, propagated and
+/// updated exactly as without them), P_xa (21 × na) and P_aa (na × na). The inertial block's
+/// transition Φ carries P_xa, diag(φ) the aiding block; an update of a type with a group
+/// subtracts its â from ν and has H_a = −I there; the gain of considered states is zero and
+/// every block follows the multiplied-out Joseph form, which holds for any gain.
+
+#include <vector>
 
 #include "nav/ins_estimator.hpp"
 
@@ -25,12 +34,19 @@ class InsFilter final : public InsEstimator {
   Ticks time() const override { return t_; }
   const InsState& state() const override { return x_; }
   const StateMat& P() const override { return P_; }
+  int aiding_error_dim() const override { return na_; }
+  AidVec aiding_error_estimate() const override { return a_; }
+  void full_covariance(Eigen::Ref<Eigen::MatrixXd> P) const override;
 
  private:
   /// The update with ν, H and R of M rows (M = Eigen::Dynamic: any size up to kMaxMeasurementDim).
   template <int M, class Nu, class Jac, class Noise>
   void update_rows(const Nu& nu, const Jac& H, const Noise& R, int type, std::string_view type_name,
                    InnovationRecord& out);
+  /// The same with aiding-error states: `group` is the type's group (−1: none).
+  template <int M, class Nu, class Jac, class Noise>
+  void update_rows_aided(const Nu& nu, const Jac& H, const Noise& R, int group, int type, std::string_view type_name,
+                         InnovationRecord& out);
   void check_state(std::string_view where) const;
   void apply_correction(const StateVec& dx);
 
@@ -44,6 +60,13 @@ class InsFilter final : public InsEstimator {
   StateMat P_;
   CovarianceInterval interval_;
   NisGate gate_;
+  // Aiding-error states (na_ = 0: none, and none of these is touched).
+  int na_ = 0;
+  std::vector<int> group_of_type_;  ///< measurement type → its group (−1: none)
+  AidVec a_;                        ///< â
+  AidVec sigma2_, tau_s_;           ///< per state: steady-state σ², τ
+  CrossMat Pxa_;
+  AidMat Paa_;
 };
 
 }  // namespace navmc::nav

@@ -7,6 +7,7 @@
 /// its own error-state coordinates. The pipeline iterates the navigators a factory built
 /// (engine/navigator_factory.hpp); nothing downstream knows a filter's size or its types.
 
+#include <array>
 #include <span>
 #include <string>
 #include <string_view>
@@ -17,6 +18,7 @@
 
 #include "messages/messages.hpp"
 #include "core/state_layout.hpp"
+#include "nav/aiding_error.hpp"
 #include "nav/measurement.hpp"
 #include "nav/nav_state.hpp"
 
@@ -25,8 +27,15 @@ namespace navmc::nav {
 /// What a navigator may be aided by.
 using AidingMessage = std::variant<GnssFix, EgiOutput>;
 
-/// What the truth says about a navigator's states (errors are taken against it).
-using NavigatorTruth = InsState;
+/// What the truth says about a navigator's states (errors are taken against it): its IMU's
+/// true state, and the error of its aiding source's latest message — what aiding-error
+/// states (aiding_error.hpp) estimate.
+struct NavigatorTruth {
+  InsState ins;
+  /// Indexed by AidingQuantity: the message's position error (NED offset from the truth, m),
+  /// velocity error (m/s) and attitude error (NED rotation vector, rad), each z ⊟ truth.
+  std::array<Vec3, 3> aiding_error{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+};
 
 class Navigator {
  public:

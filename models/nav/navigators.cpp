@@ -23,6 +23,51 @@ const T& message_as(const AidingMessage& m, const std::string& navigator, const 
 
 }  // namespace
 
+InsFilterConfig InsNavigator::with_aiding_errors(InsFilterConfig filter, const AidingErrorAssumption& a,
+                                                 const std::vector<MeasurementTypeInfo>& types,
+                                                 const std::vector<AidingQuantity>& quantities,
+                                                 const std::string& prefix) {
+  a.validate(prefix);
+  filter.aiding_errors.groups.clear();
+  if (a.model != AidingErrorModel::augmented && a.model != AidingErrorModel::schmidt) return filter;
+  filter.aiding_errors.use =
+      a.model == AidingErrorModel::augmented ? AidingErrorUse::estimated : AidingErrorUse::considered;
+  static const char* const kSuffix[] = {"pos_err", "vel_err", "att_err"};
+  for (std::size_t i = 0; i < quantities.size(); ++i) {
+    const CorrelatedError& e = a.errors[static_cast<std::size_t>(quantities[i])];
+    require(e.tau_s > 0.0, prefix + ".tau_s", e.tau_s,
+            "must be positive for Gauss-Markov aiding-error states (0 is white: use the white model)");
+    AidingErrorGroup g;
+    const std::string& type = types[i].name;
+    g.block = type.substr(0, type.find('_')) + "_" + kSuffix[static_cast<int>(quantities[i])];
+    g.unit = types[i].unit;
+    g.type = static_cast<int>(i);
+    g.quantity = quantities[i];
+    // The correlated share of the assumed variance (the rest stays white in R).
+    g.sigma = e.sigma * std::sqrt(1.0 - a.white_fraction);
+    g.tau_s = e.tau_s;
+    filter.aiding_errors.groups.push_back(g);
+  }
+  filter.aiding_errors.validate(prefix);
+  return filter;
+}
+
+Eigen::Ref<const Eigen::MatrixXd> InsNavigator::covariance() const {
+  if (estimator_->aiding_error_dim() == 0) return estimator_->P();
+  estimator_->full_covariance(full_P_);
+  return full_P_;
+}
+
+void InsNavigator::error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const {
+  e.head<kNumStates>() = estimator_->error_against(truth.ins);
+  if (aided_quantity_.empty()) return;
+  const AidVec a = estimator_->aiding_error_estimate();
+  for (std::size_t g = 0; g < aided_quantity_.size(); ++g) {
+    const auto o = static_cast<Eigen::Index>(3 * g);
+    e.segment<3>(kNumStates + o) = a.segment<3>(o) - truth.aiding_error[static_cast<std::size_t>(aided_quantity_[g])];
+  }
+}
+
 EgiOutput Navigator::output() const {
   const InsState& x = solution();
   const Eigen::Ref<const Eigen::MatrixXd> P = covariance();
@@ -43,7 +88,14 @@ EgiOutput Navigator::output() const {
 InsNavigator::InsNavigator(std::string name, std::vector<MeasurementTypeInfo> types, const InsFilterConfig& filter,
                            const earth::Pva& initial, Ticks t0, Ticks imu_period)
     : name_(std::move(name)), types_(std::move(types)),
-      estimator_(make_ins_estimator(filter, initial, t0, imu_period)), records_(types_.size()) {}
+      estimator_(make_ins_estimator(filter, initial, t0, imu_period)), records_(types_.size()),
+      layout_(ins_error_layout()) {
+  for (const AidingErrorGroup& g : filter.aiding_errors.groups) {
+    layout_.add(g.block, 3, g.unit);
+    aided_quantity_.push_back(g.quantity);
+  }
+  if (!aided_quantity_.empty()) full_P_.setZero(layout_.dim(), layout_.dim());
+}
 
 void InsNavigator::update_with(int type, const MeasurementModel& model, const Mat3& R) {
   try {
@@ -65,18 +117,26 @@ void EgiLooselyCoupledConfig::validate(Ticks imu_period) const {
 
 EgiLooselyCoupled::EgiLooselyCoupled(const EgiLooselyCoupledConfig& cfg, const earth::Pva& initial, Ticks t0,
                                      Ticks imu_period)
-    : InsNavigator("egi", {{"gnss_position", 3, "m"}, {"gnss_velocity", 3, "m/s"}},
-                   (cfg.validate(imu_period), cfg.filter), initial, t0, imu_period),
-      cfg_(cfg) {}
+    : InsNavigator("egi", types(),
+                   (cfg.validate(imu_period),
+                    with_aiding_errors(cfg.filter, cfg.gnss_errors, types(),
+                                       {AidingQuantity::position, AidingQuantity::velocity}, "gnss_errors")),
+                   initial, t0, imu_period),
+      cfg_(cfg), r_pos_(cfg.r_inflation * cfg.gnss_errors.r_factor(AidingQuantity::position)),
+      r_vel_(cfg.r_inflation * cfg.gnss_errors.r_factor(AidingQuantity::velocity)) {}
+
+std::vector<MeasurementTypeInfo> EgiLooselyCoupled::types() {
+  return {{"gnss_position", 3, "m"}, {"gnss_velocity", 3, "m/s"}};
+}
 
 std::span<const InnovationRecord> EgiLooselyCoupled::update(const AidingMessage& message) {
   const GnssFix& fix = message_as<GnssFix>(message, name(), "GNSS fix");
   begin_message();
   if (!fix.valid) return records();
   update_with(gnss_position, PositionAtLeverArm(cfg_.antenna_lever_arm_b, fix.pos),
-              noise_covariance(fix.sigma_pos_n, cfg_.r_inflation));
+              noise_covariance(fix.sigma_pos_n, r_pos_));
   update_with(gnss_velocity, VelocityAtLeverArm(cfg_.antenna_lever_arm_b, fix.v_n),
-              noise_covariance(fix.sigma_vel_n, cfg_.r_inflation));
+              noise_covariance(fix.sigma_vel_n, r_vel_));
   return records();
 }
 
@@ -90,20 +150,34 @@ void RadarNavigatorConfig::validate(Ticks imu_period) const {
 
 RadarNavigator::RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva& initial, Ticks t0,
                                Ticks imu_period)
-    : InsNavigator("radar", {{"egi_position", 3, "m"}, {"egi_velocity", 3, "m/s"}, {"egi_attitude", 3, "rad"}},
-                   (cfg.validate(imu_period), cfg.filter), initial, t0, imu_period),
-      cfg_(cfg) {}
+    : InsNavigator("radar", types(),
+                   (cfg.validate(imu_period),
+                    with_aiding_errors(cfg.filter, cfg.egi_errors, types(), quantities(cfg.use_attitude),
+                                       "egi_errors")),
+                   initial, t0, imu_period),
+      cfg_(cfg), r_pos_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::position)),
+      r_vel_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::velocity)),
+      r_att_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::attitude)) {}
+
+std::vector<MeasurementTypeInfo> RadarNavigator::types() {
+  return {{"egi_position", 3, "m"}, {"egi_velocity", 3, "m/s"}, {"egi_attitude", 3, "rad"}};
+}
+
+std::vector<AidingQuantity> RadarNavigator::quantities(bool use_attitude) {
+  if (use_attitude) return {AidingQuantity::position, AidingQuantity::velocity, AidingQuantity::attitude};
+  return {AidingQuantity::position, AidingQuantity::velocity};
+}
 
 std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& message) {
   const EgiOutput& egi = message_as<EgiOutput>(message, name(), "EGI output");
   begin_message();
   update_with(egi_position, PositionAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.pos),
-              noise_covariance(egi.sigma_pos_n, cfg_.r_inflation));
+              noise_covariance(egi.sigma_pos_n, r_pos_));
   update_with(egi_velocity, VelocityAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.v_eb_n),
-              noise_covariance(egi.sigma_vel_n, cfg_.r_inflation));
+              noise_covariance(egi.sigma_vel_n, r_vel_));
   if (cfg_.use_attitude) {
     update_with(egi_attitude, AttitudeOfMountedUnit(cfg_.q_egi_s, egi.pva.q_b_n),
-                noise_covariance(egi.sigma_att_n, cfg_.r_inflation));
+                noise_covariance(egi.sigma_att_n, r_att_));
   }
   return records();
 }

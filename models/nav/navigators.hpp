@@ -22,25 +22,30 @@
 
 namespace navmc::nav {
 
-/// What the inertial navigators share: their estimator, the 21-state layout, their records.
+/// What the inertial navigators share: their estimator, their layout (the 21 inertial error
+/// states, then any aiding-error states), their records.
 class InsNavigator : public Navigator {
  public:
   const std::string& name() const override { return name_; }
-  const StateLayout& layout() const override { return ins_error_layout(); }
+  const StateLayout& layout() const override { return layout_; }
   std::span<const MeasurementTypeInfo> measurement_types() const override { return types_; }
   void propagate(const ImuIncrement& measured) override { estimator_->propagate(measured); }
   void flush_covariance() override { estimator_->flush_covariance(); }
   Ticks time() const override { return estimator_->time(); }
   const InsState& solution() const override { return estimator_->state(); }
-  Eigen::Ref<const Eigen::MatrixXd> covariance() const override { return estimator_->P(); }
-  void error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const override {
-    e = estimator_->error_against(truth);
-  }
+  Eigen::Ref<const Eigen::MatrixXd> covariance() const override;
+  void error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const override;
   const InsEstimator& estimator() const { return *estimator_; }
 
  protected:
   InsNavigator(std::string name, std::vector<MeasurementTypeInfo> types, const InsFilterConfig& filter,
                const earth::Pva& initial, Ticks t0, Ticks imu_period);
+  /// The filter configuration with the aiding-error groups `assumption` implies for the
+  /// measurement types `types` (one per type, in `quantities` order; none unless augmented
+  /// or schmidt). Throws ConfigError naming `<prefix>.…`.
+  static InsFilterConfig with_aiding_errors(InsFilterConfig filter, const AidingErrorAssumption& assumption,
+                                            const std::vector<MeasurementTypeInfo>& types,
+                                            const std::vector<AidingQuantity>& quantities, const std::string& prefix);
   /// Updates with measurement type `type` into the next record.
   void update_with(int type, const MeasurementModel& model, const Mat3& R);
   /// Starts a message: no records yet.
@@ -51,6 +56,9 @@ class InsNavigator : public Navigator {
   std::string name_;
   std::vector<MeasurementTypeInfo> types_;
   std::unique_ptr<InsEstimator> estimator_;
+  StateLayout layout_;
+  std::vector<AidingQuantity> aided_quantity_;  ///< per aiding-error group: what it is the error of
+  mutable Eigen::MatrixXd full_P_;              ///< the covariance with aiding-error states (sized once)
   std::vector<InnovationRecord> records_;  ///< one per type, reused every message
   int used_ = 0;
 };
@@ -59,6 +67,8 @@ struct EgiLooselyCoupledConfig {
   InsFilterConfig filter;
   Vec3 antenna_lever_arm_b = Vec3::Zero();  ///< [m] GNSS antenna from the EGI IMU, EGI body axes (assumed)
   double r_inflation = 1.0;                 ///< [-] R = inflation × the fix's reported covariance
+  /// The receiver's correlated fix errors (errors[position], errors[velocity]; attitude unused).
+  AidingErrorAssumption gnss_errors;
   void validate(Ticks imu_period) const;
 };
 
@@ -67,11 +77,13 @@ class EgiLooselyCoupled final : public InsNavigator {
   /// Measurement types, in record order.
   enum Type : int { gnss_position = 0, gnss_velocity = 1 };
   EgiLooselyCoupled(const EgiLooselyCoupledConfig& cfg, const earth::Pva& initial, Ticks t0, Ticks imu_period);
+  static std::vector<MeasurementTypeInfo> types();
   /// Position and velocity updates from one GnssFix (none when the fix is invalid: an outage).
   std::span<const InnovationRecord> update(const AidingMessage& message) override;
 
  private:
   EgiLooselyCoupledConfig cfg_;
+  double r_pos_, r_vel_;  ///< R factors (r_inflation × the aiding-error model's)
 };
 
 struct RadarNavigatorConfig {
@@ -80,6 +92,8 @@ struct RadarNavigatorConfig {
   Quat q_egi_s = Quat::Identity();         ///< [-] EGI axes → radar IMU axes (assumed mounting)
   double r_inflation = 1.0;                ///< [-] R = inflation × the EGI's reported covariance
   bool use_attitude = true;                ///< aid with the EGI attitude (eq. 27, third row)
+  /// The EGI's correlated output errors (position, velocity, attitude).
+  AidingErrorAssumption egi_errors;
   void validate(Ticks imu_period) const;
 };
 
@@ -87,11 +101,15 @@ class RadarNavigator final : public InsNavigator {
  public:
   enum Type : int { egi_position = 0, egi_velocity = 1, egi_attitude = 2 };
   RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva& initial, Ticks t0, Ticks imu_period);
+  static std::vector<MeasurementTypeInfo> types();
+  /// The quantities its aiding-error groups are the errors of, one per type it updates with.
+  static std::vector<AidingQuantity> quantities(bool use_attitude);
   /// Position, velocity and (optionally) attitude updates from one EgiOutput.
   std::span<const InnovationRecord> update(const AidingMessage& message) override;
 
  private:
   RadarNavigatorConfig cfg_;
+  double r_pos_, r_vel_, r_att_;  ///< R factors (r_inflation × the aiding-error model's)
 };
 
 }  // namespace navmc::nav

@@ -153,11 +153,11 @@ MatchedImu matched_imu(double arw_dph_rt, double vrw_mps_rth, double gyro_bias_d
 
 nav::NavigatorTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m) {
   nav::NavigatorTruth t;
-  t.pva = pva;
-  t.b_a = m.turn_on().bias_repeatability_a;
-  t.b_g = m.turn_on().bias_repeatability_g;
-  t.s_a = m.turn_on().scale_factor_a;
-  t.s_g = m.turn_on().scale_factor_g;
+  t.ins.pva = pva;
+  t.ins.b_a = m.turn_on().bias_repeatability_a;
+  t.ins.b_g = m.turn_on().bias_repeatability_g;
+  t.ins.s_a = m.turn_on().scale_factor_a;
+  t.ins.s_g = m.turn_on().scale_factor_g;
   return t;
 }
 
