@@ -12,3 +12,6 @@ target_compile_definitions(paper_case_test PRIVATE NAVMC_SOURCE_DIR="${PROJECT_S
 # Record epochs apart from the aiding, a priori metrics, aiding outages and the IMU grades'
 # drift through one (on the built-in kinematic paper case).
 navmc_add_test(outage_test SOURCES outage_test.cpp LIBS navmc_engine)
+# Correlated aiding errors: white, inflated, augmented and Schmidt radar filters, and the loosely
+# coupled EGI's fix-error states, on matched Gauss-Markov models (consistency against χ²).
+navmc_add_test(aiding_error_test SOURCES aiding_error_test.cpp LIBS navmc_engine)

@@ -193,6 +193,85 @@ TEST(InnovationRecord, ADivergenceCarriesTheRefusedInnovationAndThoseAppliedBefo
   }
 }
 
+InsFilterConfig with_position_error_states(AidingErrorUse use) {
+  InsFilterConfig c = config(EstimatorType::ekf);
+  AidingErrorGroup g;
+  g.block = "x_pos_err";
+  g.unit = "m";
+  g.type = 0;
+  g.sigma = Vec3(2.0, 3.0, 4.0);
+  g.tau_s = 30.0;
+  c.aiding_errors.groups = {g};
+  c.aiding_errors.use = use;
+  return c;
+}
+
+TEST(AidingErrorStates, PropagateAsStationaryGaussMarkovAndEnterTheUpdateWithMinusIdentity) {
+  // GIVEN an extended filter with three Gauss–Markov position-fix error states (σ 2, 3, 4 m, τ 30 s)
+  const InsState x = sample_state();
+  InsFilter f(with_position_error_states(AidingErrorUse::estimated), x.pva, 0, 10'000'000);
+  ASSERT_EQ(f.aiding_error_dim(), 3);
+  Eigen::MatrixXd P(24, 24);
+  f.full_covariance(P);
+  EXPECT_NEAR(P(21, 21), 4.0, 1e-12);
+  EXPECT_NEAR(P(23, 23), 16.0, 1e-12);
+  EXPECT_EQ(P.topRightCorner(21, 3).cwiseAbs().maxCoeff(), 0.0);
+  // WHEN a position fix 6 m north of the estimate updates it
+  const Mat3 R = Mat3::Identity() * 0.01;
+  const earth::Lla z = earth::lla_plus_ned(x.pva.pos, Vec3(6.0, 0.0, 0.0));
+  InnovationRecord r;
+  f.update(PositionAtLeverArm(Vec3::Zero(), z), R, 0, "position", r);
+  // THEN S = H P Hᵀ + R with H = [−I, 0, …, −I]: the prior position variance plus the fix
+  // error's σ² plus R (no prior cross-covariance), and the 6 m splits between the position
+  // estimate and â in the ratio of their variances
+  const double s_nn = 4.0 + 0.01 + config(EstimatorType::ekf).init_sigma_pos_m[0] * config(EstimatorType::ekf).init_sigma_pos_m[0];
+  EXPECT_NEAR(r.S(0, 0), s_nn, 1e-9);
+  const double a_north = f.aiding_error_estimate()[0];
+  EXPECT_NEAR(a_north, 6.0 * 4.0 / s_nn, 1e-6);
+  // AND the update correlated the position and the fix-error state (negative: either explains ν)
+  f.full_covariance(P);
+  EXPECT_LT(P(0, 21), 0.0);
+  // AND with no further updates over 30 s (one τ) the state decays by e⁻¹ and its variance
+  // returns toward σ² (stationary Gauss–Markov: P_aa → σ² from below)
+  ImuIncrement inc;
+  inc.dv_ib_b = Vec3(0.0, 0.0, -9.80665) * 0.01;
+  const double p_after = P(21, 21);
+  for (int k = 0; k < 3000; ++k) f.propagate(inc);
+  f.flush_covariance();
+  EXPECT_NEAR(f.aiding_error_estimate()[0], a_north * std::exp(-1.0), 1e-9);
+  f.full_covariance(P);
+  EXPECT_NEAR(P(21, 21), 4.0 - (4.0 - p_after) * std::exp(-2.0), 1e-6);
+}
+
+TEST(AidingErrorStates, ConsideredStatesAreNeverCorrectedButShapeTheGain) {
+  // GIVEN the same filter twice: estimated and considered (Schmidt) fix-error states, and a
+  // plain one whose R carries the fix error's variance as white noise
+  const InsState x = sample_state();
+  InsFilter est(with_position_error_states(AidingErrorUse::estimated), x.pva, 0, 10'000'000);
+  InsFilter con(with_position_error_states(AidingErrorUse::considered), x.pva, 0, 10'000'000);
+  InsFilter plain(config(EstimatorType::ekf), x.pva, 0, 10'000'000);
+  const Mat3 R = Mat3::Identity() * 0.01;
+  const Mat3 R_white = R + Mat3(Vec3(4.0, 9.0, 16.0).asDiagonal());
+  const earth::Lla z = earth::lla_plus_ned(x.pva.pos, Vec3(6.0, -3.0, 2.0));
+  InnovationRecord r1, r2, r3;
+  est.update(PositionAtLeverArm(Vec3::Zero(), z), R, 0, "position", r1);
+  con.update(PositionAtLeverArm(Vec3::Zero(), z), R, 0, "position", r2);
+  plain.update(PositionAtLeverArm(Vec3::Zero(), z), R_white, 0, "position", r3);
+  // THEN the considered states stay at zero with their prior variance
+  EXPECT_EQ(con.aiding_error_estimate().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_NE(est.aiding_error_estimate().cwiseAbs().maxCoeff(), 0.0);
+  Eigen::MatrixXd P(24, 24);
+  con.full_covariance(P);
+  EXPECT_NEAR(P(21, 21), 4.0, 1e-12);
+  // AND at the first update (no cross-covariance yet) the Schmidt gain of the inertial states
+  // equals the white filter's with the fix error in R: the same S, state and P
+  EXPECT_LT((r2.S - r3.S).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT(local(con.state(), plain.state()).norm(), 1e-9);
+  EXPECT_LT((con.P() - plain.P()).cwiseAbs().maxCoeff(), 1e-9 * plain.P().cwiseAbs().maxCoeff());
+  // AND the estimated filter's inertial P is the same too (its own gain only moves â)
+  EXPECT_LT((est.P() - plain.P()).cwiseAbs().maxCoeff(), 1e-9 * plain.P().cwiseAbs().maxCoeff());
+}
+
 TEST(Unscented, PropagationAgreesWithTheExtendedOneForSmallErrors) {
   // GIVEN both estimators on 10 s of a level turn at 100 Hz, from the same start
   const InsState x0 = sample_state();
