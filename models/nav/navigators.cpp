@@ -88,8 +88,8 @@ EgiOutput Navigator::output() const {
 InsNavigator::InsNavigator(std::string name, std::vector<MeasurementTypeInfo> types, const InsFilterConfig& filter,
                            const earth::Pva& initial, Ticks t0, Ticks imu_period)
     : name_(std::move(name)), types_(std::move(types)),
-      estimator_(make_ins_estimator(filter, initial, t0, imu_period)), records_(types_.size()),
-      layout_(ins_error_layout()) {
+      estimator_(make_ins_estimator(filter, initial, t0, imu_period)), layout_(ins_error_layout()),
+      records_(types_.size()) {
   for (const AidingErrorGroup& g : filter.aiding_errors.groups) {
     layout_.add(g.block, 3, g.unit);
     aided_quantity_.push_back(g.quantity);
