@@ -418,6 +418,10 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
   // The error of each navigator's latest aiding message (held between messages): the truth of
   // its aiding-error states.
   std::vector<std::array<Vec3, 3>> aiding_error(slots.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+  std::vector<std::uint8_t> scores_aiding_error(slots.size());  // only a navigator with such states needs it
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    scores_aiding_error[i] = slots[i].navigator->layout().dim() > nav::kNumStates ? 1 : 0;
+  }
   double sats_sum = 0.0, pdop_sum = 0.0;  // over the GNSS solutions
   analysis::CompensatedSum egi_pos2, egi_vel2, egi_att2;  // over the EGI outputs
   const std::size_t N = sensors->radar_imu.size();
@@ -452,7 +456,7 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
           fix.sigma_pos_n = setup.assumed.gnss.sigma_pos_m;  // what the receiver reports
           fix.sigma_vel_n = setup.assumed.gnss.sigma_vel_mps;
         }
-        if (fix.valid) {
+        if (fix.valid && scores_aiding_error[i]) {
           aiding_error[i][0] = nav::position_error_n(fix.pos, ant.pos);
           aiding_error[i][1] = fix.v_n - ant.v_eb_n;
         }
@@ -473,7 +477,7 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         out.sigma_att_n = setup.assumed.egi.sigma_att_rad;
         message = out;
       }
-      if (slot.aiding == AidingSource::egi) {
+      if (slot.aiding == AidingSource::egi && scores_aiding_error[i]) {
         const EgiOutput& out = std::get<EgiOutput>(message);
         aiding_error[i] = {nav::position_error_n(out.pva.pos, ts.pva.pos), out.pva.v_eb_n - ts.pva.v_eb_n,
                            nav::attitude_error_n(out.pva.q_b_n, ts.pva.q_b_n)};

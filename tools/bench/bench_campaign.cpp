@@ -60,10 +60,22 @@ void CampaignRunOwnTruth(benchmark::State& state) { run(state, paper_case({kCalm
 void CampaignRunEgiAt10Hz(benchmark::State& state) {
   run(state, paper_case({kCalm, "sensors.egi.rate_hz=10"}), Truth::shared_body_and_radar);
 }
+// The radar filter with the EGI's output errors as 9 Gauss-Markov states (30 states), estimated
+// and considered, against the same run with the white model (CampaignRunSharedTruth).
+void CampaignRunRadarAugmented(benchmark::State& state) {
+  run(state, paper_case({kCalm, "sensors.egi.tau_s=30", "filters.radar.aiding_errors=\"augmented\""}),
+      Truth::shared_body_and_radar);
+}
+void CampaignRunRadarSchmidt(benchmark::State& state) {
+  run(state, paper_case({kCalm, "sensors.egi.tau_s=30", "filters.radar.aiding_errors=\"schmidt\""}),
+      Truth::shared_body_and_radar);
+}
 
 BENCHMARK(CampaignRunPaperCase)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunSharedTruth)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunOwnTruth)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunEgiAt10Hz)->Unit(benchmark::kMillisecond);
+BENCHMARK(CampaignRunRadarAugmented)->Unit(benchmark::kMillisecond);
+BENCHMARK(CampaignRunRadarSchmidt)->Unit(benchmark::kMillisecond);
 
 }  // namespace
