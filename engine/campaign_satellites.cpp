@@ -59,8 +59,11 @@ void load_constellation(Section& g, Campaign& c) {
     c.satellites = load_satellite_file(g, "constellation", c.constellation, c.file, false);
   }
   c.truth_orbits = g.r.string("truth_orbits", c.truth_orbits);
-  c.true_satellites = c.truth_orbits.empty() ? c.satellites
-                                             : load_satellite_file(g, "truth_orbits", c.truth_orbits, c.file, true);
+  c.true_satellites =
+      c.truth_orbits.empty()
+          ? c.satellites
+          : std::make_shared<gnss::WithGroupDelays>(
+                load_satellite_file(g, "truth_orbits", c.truth_orbits, c.file, true), c.satellites);
 }
 
 }  // namespace navmc::engine::campaign_detail

@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,32 @@ class Sp3Source : public SatelliteSource {
  private:
   Sp3Orbit orbit_;
   std::vector<int> prns_;
+};
+
+/// A truth source with the L1 group delays of another: the states of `orbits` (precise orbits
+/// and clocks, which carry no TGD) with each satellite's TGD from `delays` (the broadcast
+/// ephemerides of the same day, the only source of it). The true L1 pseudorange contains the
+/// satellite's real group delay c·TGD, which a receiver removes with the broadcast value; a
+/// truth without it would add −c·TGD (0.4–6 m per satellite) to every simulated range.
+/// A satellite that `delays` has no state for at t keeps TGD = 0.
+class WithGroupDelays : public SatelliteSource {
+ public:
+  WithGroupDelays(std::shared_ptr<const SatelliteSource> orbits, std::shared_ptr<const SatelliteSource> delays)
+      : orbits_(std::move(orbits)), delays_(std::move(delays)) {}
+  const std::vector<int>& prns() const override { return orbits_->prns(); }
+  std::optional<SatState> state(int prn, GpsTime t) const override {
+    std::optional<SatState> s = orbits_->state(prn, t);
+    if (s) {
+      if (const std::optional<SatState> d = delays_->state(prn, t)) s->tgd_s = d->tgd_s;
+    }
+    return s;
+  }
+  std::optional<KlobucharCoefficients> klobuchar() const override { return orbits_->klobuchar(); }
+  std::string describe() const override { return orbits_->describe() + ", L1 group delays from " + delays_->describe(); }
+  std::optional<Span> coverage() const override { return orbits_->coverage(); }
+
+ private:
+  std::shared_ptr<const SatelliteSource> orbits_, delays_;
 };
 
 }  // namespace navmc::gnss

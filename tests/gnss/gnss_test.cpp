@@ -365,6 +365,30 @@ TEST(PreciseOrbits, Sp3SourceClockCarriesTheRelativisticTermLikeTheBroadcastCloc
   EXPECT_LT(worst_pos, 6.0);  // the same 1–6 m as the orbit check (the interpolant is exact at a node)
 }
 
+TEST(PreciseOrbits, AsTheTruthTheyCarryTheBroadcastGroupDelays) {
+  // GIVEN the precise orbits of 2010-07-01 as a campaign's truth, with the broadcast
+  // ephemerides of the same day as the receiver's
+  NAVMC_REQUIRE_SHARED_DATA(nav_path, "gnss/brdc1820.10n");
+  NAVMC_REQUIRE_SHARED_DATA(sp3_path, "gnss/igs15904.sp3");
+  auto brdc = std::make_shared<BroadcastEphemerides>(parse_rinex_nav(slurp(nav_path), nav_path.string()));
+  auto sp3 = std::make_shared<Sp3Source>(parse_sp3(slurp(sp3_path), sp3_path.string()));
+  const WithGroupDelays truth(sp3, brdc);
+  const GpsTime t = sp3->orbit().data().epochs[40];
+  int with_tgd = 0;
+  for (int prn : truth.prns()) {
+    const std::optional<SatState> a = truth.state(prn, t), p = sp3->state(prn, t), b = brdc->state(prn, t);
+    if (!a || !p || !b) continue;
+    // THEN each state is the precise one (position, clock) with the broadcast TGD (which the
+    // SP3 source itself does not have): the L1 range's real group delay, 0.4–6 m
+    EXPECT_EQ(a->r_es_e, p->r_es_e);
+    EXPECT_EQ(a->clock_s, p->clock_s);
+    EXPECT_EQ(p->tgd_s, 0.0);
+    EXPECT_EQ(a->tgd_s, b->tgd_s) << gps_sat_id(prn);
+    with_tgd += b->tgd_s != 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(with_tgd, 20);
+}
+
 // ---------------------------------------------------------------- built-in constellation, sky
 
 TEST(BuiltinConstellation, NearItsReferenceDayItIsWithinKilometresOfThePreciseOrbits) {
