@@ -123,7 +123,7 @@ void add_sensor_params(std::vector<Param>& v) {
       [](SensorSpec& s, const std::string& name) {
         s.radar_vibration = enum_of<SensorSpec::Vibration>(vibration_names(), name);
       },
-      "structural vibration at the station (the world only)"));
+      "structural vibration at the station (world: shakes it; filter: its modes in the radar filter's R)"));
   imu("sensors.egi_imu", &SensorSpec::egi_imu, "");
 
   Param mode = sensor_preset(

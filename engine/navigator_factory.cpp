@@ -31,6 +31,21 @@ bool egi_filter_flies(const RunSetup& setup) { return setup.truth.egi_mode == Se
 
 }  // namespace
 
+std::array<Mat3, 3> vibration_measurement_covariance(const aircraft::VibrationConfig& v, const Quat& q_b_s,
+                                                     const Vec3& lever_to_egi_s) {
+  std::array<Mat3, 3> c{Mat3::Zero(), Mat3::Zero(), Mat3::Zero()};
+  for (int i = 0; i < v.num_modes; ++i) {
+    const aircraft::StructuralMode& m = v.modes[static_cast<std::size_t>(i)];
+    const Vec3 T = q_b_s * m.translation_m, R = q_b_s * m.rotation_rad;
+    const Vec3 g = T + R.cross(lever_to_egi_s);
+    const double w = 2.0 * std::numbers::pi * m.frequency_hz;
+    c[0] += g * g.transpose();
+    c[1] += w * w * g * g.transpose();
+    c[2] += R * R.transpose();
+  }
+  return c;
+}
+
 nav::SensorMount radar_mount(const SensorSpec& s) {
   nav::SensorMount m;
   m.lever_arm_b = s.radar_lever_arm_m;
@@ -92,6 +107,10 @@ std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t 
   const nav::SensorMount assumed_mount = radar_mount(setup.assumed);
   nc.lever_arm_to_egi_s = assumed_mount.q_s_b.conjugate() * (-assumed_mount.lever_arm_b);
   nc.q_egi_s = assumed_mount.q_s_b.conjugate();
+  if (setup.assumed.radar_vibration == SensorSpec::Vibration::nose) {
+    nc.vibration_cov_s = vibration_measurement_covariance(aircraft::VibrationConfig::nose_preset(),
+                                                          assumed_mount.q_s_b.conjugate(), nc.lever_arm_to_egi_s);
+  }
   RandomStream init({seed, run, StreamSource::filter_init, 1});
   out.push_back({std::make_unique<nav::RadarNavigator>(
                      nc, nav::perturbed_initial_estimate(radar_truth0, nc.filter, init), 0, imu_period),

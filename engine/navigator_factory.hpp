@@ -13,11 +13,13 @@
 /// total variance and (gyro) the g-sensitivity; scale factors as random constants with the
 /// grade's σ; all PSDs times the filter's process_noise_scale.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "aircraft/vibration.hpp"
 #include "core/state_layout.hpp"
 #include "core/time.hpp"
 #include "engine/campaign.hpp"
@@ -62,6 +64,12 @@ std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t 
 /// a dispersed aiding rate changes a run's aiding period), in run order.
 std::vector<NavigatorPlan> navigator_plans(const Campaign& campaign);
 std::vector<NavigatorPlan> navigator_plans(const Campaign& campaign, const RunSetup& setup);
+
+/// The covariance a structural vibration adds to the radar filter's position, velocity and
+/// attitude measurements (nav::RadarNavigatorConfig::vibration_cov_s), in radar axes: its
+/// modes (body axes) rotated by q_b_s, carried over the lever arm to the EGI.
+std::array<Mat3, 3> vibration_measurement_covariance(const aircraft::VibrationConfig& v, const Quat& q_b_s,
+                                                     const Vec3& lever_to_egi_s);
 
 /// The radar IMU's mount (lever arm from the EGI reference point, mounting rotation) as a
 /// sensor spec sets it: the truth's for its trajectory, the assumed one for its filter.

@@ -146,6 +146,10 @@ void RadarNavigatorConfig::validate(Ticks imu_period) const {
           lever_arm_to_egi_s.norm(), "must be finite and shorter than 1 km");
   require(std::abs(q_egi_s.norm() - 1.0) < 1e-9, "q_egi_s", q_egi_s.norm(), "must be a unit quaternion");
   require_inflation(r_inflation);
+  for (const Mat3& c : vibration_cov_s) {
+    require(c.allFinite() && c.isApprox(c.transpose()) && c.diagonal().minCoeff() >= 0.0, "vibration_cov_s",
+            c.norm(), "must be a finite symmetric covariance");
+  }
 }
 
 RadarNavigator::RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva& initial, Ticks t0,
@@ -157,7 +161,9 @@ RadarNavigator::RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva
                    initial, t0, imu_period),
       cfg_(cfg), r_pos_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::position)),
       r_vel_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::velocity)),
-      r_att_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::attitude)) {}
+      r_att_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::attitude)),
+      vibration_(!cfg.vibration_cov_s[0].isZero(0.0) || !cfg.vibration_cov_s[1].isZero(0.0) ||
+                 !cfg.vibration_cov_s[2].isZero(0.0)) {}
 
 std::vector<MeasurementTypeInfo> RadarNavigator::types() {
   return {{"egi_position", 3, "m"}, {"egi_velocity", 3, "m/s"}, {"egi_attitude", 3, "rad"}};
@@ -171,13 +177,19 @@ std::vector<AidingQuantity> RadarNavigator::quantities(bool use_attitude) {
 std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& message) {
   const EgiOutput& egi = message_as<EgiOutput>(message, name(), "EGI output");
   begin_message();
+  // The station's vibration, white in NED at this epoch's attitude (zero when not modelled).
+  const auto vib = [&](int k) -> Mat3 {
+    if (!vibration_) return Mat3::Zero();
+    const Mat3 C = solution().pva.q_b_n.toRotationMatrix();
+    return C * cfg_.vibration_cov_s[static_cast<std::size_t>(k)] * C.transpose();
+  };
   update_with(egi_position, PositionAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.pos),
-              noise_covariance(egi.sigma_pos_n, r_pos_));
+              noise_covariance(egi.sigma_pos_n, r_pos_) + vib(0));
   update_with(egi_velocity, VelocityAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.v_eb_n),
-              noise_covariance(egi.sigma_vel_n, r_vel_));
+              noise_covariance(egi.sigma_vel_n, r_vel_) + vib(1));
   if (cfg_.use_attitude) {
     update_with(egi_attitude, AttitudeOfMountedUnit(cfg_.q_egi_s, egi.pva.q_b_n),
-                noise_covariance(egi.sigma_att_n, r_att_));
+                noise_covariance(egi.sigma_att_n, r_att_) + vib(2));
   }
   return records();
 }

@@ -94,6 +94,16 @@ struct RadarNavigatorConfig {
   bool use_attitude = true;                ///< aid with the EGI attitude (eq. 27, third row)
   /// The EGI's correlated output errors (position, velocity, attitude).
   AidingErrorAssumption egi_errors;
+  /// The structural vibration the filter assumes at its station, as the covariance its
+  /// motion against the rigid lever-arm prediction adds to the position, velocity and
+  /// attitude measurements (radar axes; all zero: none). With modal coordinates η_i of unit
+  /// RMS, mode i moves the predicted EGI point by η_i g_i, g_i = T_i + R_i × l (its translation
+  /// T_i at the station, its rotation R_i carried over the lever arm l to the EGI), at the rate
+  /// η̇_i g_i (RMS ω_i), and turns the IMU by η_i R_i: Σ_pos = Σ g gᵀ, Σ_vel = Σ ω² g gᵀ,
+  /// Σ_att = Σ R Rᵀ. Rotated into NED with the estimate's attitude at each update and added
+  /// to R as white noise: at the EGI rate the modes (7–23 Hz) decorrelate within a few
+  /// samples and average out.
+  std::array<Mat3, 3> vibration_cov_s{Mat3::Zero(), Mat3::Zero(), Mat3::Zero()};
   void validate(Ticks imu_period) const;
 };
 
@@ -110,6 +120,7 @@ class RadarNavigator final : public InsNavigator {
  private:
   RadarNavigatorConfig cfg_;
   double r_pos_, r_vel_, r_att_;  ///< R factors (r_inflation × the aiding-error model's)
+  bool vibration_;                ///< cfg_.vibration_cov_s not all zero
 };
 
 }  // namespace navmc::nav

@@ -4,7 +4,9 @@
 // the naive white filter is optimistic by an order of magnitude; the augmented and Schmidt
 // filters are consistent in every navigation and aiding-error block; the decorrelation
 // inflation is conservative. And the loosely coupled EGI with Gauss–Markov GNSS fix errors
-// (τ = 100 s), the same with the fix-error states.
+// (τ = 100 s), the same with the fix-error states. And the radar station's structural vibration
+// (the nose preset) as measurement noise of the radar filter: without it the filter diverges
+// at its gate, with it the runs are kept and the filter is not optimistic.
 
 #include <gtest/gtest.h>
 
@@ -15,6 +17,7 @@
 
 #include "engine/builtin_campaigns.hpp"
 #include "engine/campaign.hpp"
+#include "engine/navigator_factory.hpp"
 #include "engine/pipeline.hpp"
 
 namespace navmc::engine {
@@ -131,6 +134,51 @@ TEST(AidingErrors, UnscentedFilterRefusesAidingErrorStatesNamingTheKey) {
   const RunResult r = run_one(c, make_sampler(c), 0, make_shared_truth(c));
   EXPECT_EQ(r.status, RunStatus::failed);
   EXPECT_NE(r.reason.find("aiding_errors"), std::string::npos) << r.reason;
+}
+
+TEST(StationVibration, ModesBecomeMeasurementCovarianceThroughTheLeverArm) {
+  // GIVEN one mode: 2 mm vertical and 0.4 mrad pitch per unit modal RMS at 8 Hz, the EGI 5 m aft
+  aircraft::VibrationConfig v;
+  v.num_modes = 1;
+  v.modes[0].frequency_hz = 8.0;
+  v.modes[0].damping_ratio = 0.03;
+  v.modes[0].translation_m = Vec3(0.0, 0.0, 2e-3);
+  v.modes[0].rotation_rad = Vec3(0.0, 4e-4, 0.0);
+  const Vec3 lever(-5.0, 0.0, 0.0);
+  const std::array<Mat3, 3> c = vibration_measurement_covariance(v, Quat::Identity(), lever);
+  // THEN the EGI point moves by g = T + R × l = (0, 0, 2 mm + 0.4 mrad · 5 m) per unit η, at
+  // the rate ω g, and the IMU turns by R
+  const double g = 2e-3 + 4e-4 * 5.0, w = 2.0 * 3.14159265358979323846 * 8.0;
+  EXPECT_NEAR(c[0](2, 2), g * g, 1e-15);
+  EXPECT_NEAR(c[1](2, 2), w * w * g * g, 1e-12);
+  EXPECT_NEAR(c[2](1, 1), 16e-8, 1e-18);
+  EXPECT_EQ(c[1](0, 0), 0.0);
+  EXPECT_EQ(c[2](0, 0), 0.0);
+}
+
+TEST(StationVibration, ModelledAsMeasurementNoiseTheRunsAreKeptAndNotOptimistic) {
+  const std::string text(builtin_campaign("paper_case_kinematic").text);
+  const std::vector<std::string> o = {"campaign.runs=40", "record.timeseries_rate_hz=1"};
+  // GIVEN the nose vibration in the world only: the filter does not know it
+  const Campaign world = parse_campaign(text + "\n[dispersions]\n\"truth.sensors.radar_imu.vibration\" = { choice = [\"nose\"] }\n",
+                                        "vib_world.toml", o);
+  int diverged = 0;
+  for (std::uint64_t r = 0; r < world.runs; ++r) {
+    diverged += run_one(world, make_sampler(world), r, make_shared_truth(world)).status == RunStatus::diverged ? 1 : 0;
+  }
+  // THEN (almost) every run ends at the radar filter's gate
+  EXPECT_GE(diverged, 36) << diverged << " of 40 diverged";
+  // AND with the vibration on both sides (the filter adds the modes' covariance to R) none
+  // does, and the velocity and attitude blocks are not optimistic (the random modal motion is
+  // oscillatory: as white noise it is conservative)
+  std::vector<std::string> both = o;
+  both.push_back("sensors.radar_imu.vibration=\"nose\"");
+  const Consistency c = run_case("radar", both);
+  EXPECT_LT(c.of("vel"), 3.0 * (1.0 + kBand));
+  EXPECT_LT(c.of("att"), 3.0 * (1.0 + kBand));
+  EXPECT_GT(c.of("att"), 0.5);
+  std::printf("nose vibration, 40 runs: %d diverged unmodelled; modelled ANEES vel %.2f, att %.2f, pos RMS %.3f m\n",
+              diverged, c.of("vel"), c.of("att"), c.pos_rms_median);
 }
 
 }  // namespace
