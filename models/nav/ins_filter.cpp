@@ -89,34 +89,50 @@ void InsFilter::check_state(std::string_view where) const {
   }
 }
 
-void InsFilter::update(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
-                       std::string_view type_name, InnovationRecord& out) {
+// Flattened: the 3-row update's fixed-size products and its 3 × 3 Cholesky solves inline into
+// one body (left to itself, LTO outlines them once the function grows).
+[[gnu::flatten]] void InsFilter::update(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R,
+                                        int type, std::string_view type_name, InnovationRecord& out) {
   const int m = model.dim();
   require_measurement_dim(m, R, type_name);
   flush_covariance();
-  const int group = type >= 0 && type < static_cast<int>(group_of_type_.size())
-                        ? group_of_type_[static_cast<std::size_t>(type)]
-                        : -1;
+  if (na_ > 0) {
+    update_aided(model, R, type, type_name, out);
+    return;
+  }
   if (const MeasurementModel3* m3 = model.three_rows()) {
     // Every aiding measurement so far: fixed-size storage and arithmetic throughout.
     Vec3 nu;
     Jacobian3 H;
     m3->linearize3(x_, nu, H);
-    if (na_ == 0) {
-      update_rows<3>(nu, H, R.topLeftCorner<3, 3>(), type, type_name, out);
-    } else {
-      update_rows_aided<3>(nu, H, R.topLeftCorner<3, 3>(), group, type, type_name, out);
-    }
+    update_rows<3>(nu, H, R.topLeftCorner<3, 3>(), type, type_name, out);
+  } else {
+    MeasVec nu(m);
+    MeasJacobian H(m, kNumStates);
+    model.linearize(x_, nu, H);
+    update_rows<Eigen::Dynamic>(nu, H, R, type, type_name, out);
+  }
+}
+
+// Out of line: the filter without aiding-error states keeps its update as it was (inlined
+// fixed-size arithmetic), the one with them pays for the blocks here.
+[[gnu::noinline]] void InsFilter::update_aided(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R,
+                                               int type, std::string_view type_name, InnovationRecord& out) {
+  const int m = model.dim();
+  const int group = type >= 0 && type < static_cast<int>(group_of_type_.size())
+                        ? group_of_type_[static_cast<std::size_t>(type)]
+                        : -1;
+  if (const MeasurementModel3* m3 = model.three_rows()) {
+    Vec3 nu;
+    Jacobian3 H;
+    m3->linearize3(x_, nu, H);
+    update_rows_aided<3>(nu, H, R.topLeftCorner<3, 3>(), group, type, type_name, out);
   } else {
     require(group < 0, std::string(type_name), m, "an aiding-error group needs a measurement of three rows");
     MeasVec nu(m);
     MeasJacobian H(m, kNumStates);
     model.linearize(x_, nu, H);
-    if (na_ == 0) {
-      update_rows<Eigen::Dynamic>(nu, H, R, type, type_name, out);
-    } else {
-      update_rows_aided<Eigen::Dynamic>(nu, H, R, group, type, type_name, out);
-    }
+    update_rows_aided<Eigen::Dynamic>(nu, H, R, group, type, type_name, out);
   }
 }
 

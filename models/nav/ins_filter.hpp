@@ -43,6 +43,9 @@ class InsFilter final : public InsEstimator {
   template <int M, class Nu, class Jac, class Noise>
   void update_rows(const Nu& nu, const Jac& H, const Noise& R, int type, std::string_view type_name,
                    InnovationRecord& out);
+  /// update() with aiding-error states.
+  void update_aided(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
+                    std::string_view type_name, InnovationRecord& out);
   /// The same with aiding-error states: `group` is the type's group (−1: none).
   template <int M, class Nu, class Jac, class Noise>
   void update_rows_aided(const Nu& nu, const Jac& H, const Noise& R, int group, int type, std::string_view type_name,

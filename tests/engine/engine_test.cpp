@@ -435,14 +435,16 @@ TEST(CampaignEngine, NoseVibrationEntersTheRadarTruthAndClosesThroughTheInverseI
   }
   std::printf("closure with vibration: max position error %.2e m over %zu steps\n", worst, shaking->radar_imu.size());
   EXPECT_LT(worst, 1e-2);  // the bound, 1 cm over 100 s
-  // AND a run with it completes. The station's vibration velocity (~0.1 m/s RMS with this
-  // preset) is not in the radar filter's EGI-velocity R (0.03 m/s): with the default 1e-9 gate
-  // the filter rejects the first updates as a divergence, so this run inflates R instead.
-  const Campaign tuned = parse_campaign(text + "[filters.radar]\nr_inflation = 16.0\n", "vib.toml");
-  const RunResult r = run_one(tuned, make_sampler(tuned), 0, make_shared_truth(tuned));
+  // AND a run with it completes: the vibration on both sides, so the radar filter adds the
+  // modes' motion (~0.1 m/s RMS at the station, against the EGI velocity's 0.03 m/s) to its R.
+  const RunResult r = run_one(c, make_sampler(c), 0, make_shared_truth(c));
   ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
-  const RunResult gated = run_one(c, make_sampler(c), 0, make_shared_truth(c));
-  EXPECT_EQ(gated.status, RunStatus::diverged) << "the untuned filter was expected to reject the vibration";
+  // AND with the vibration in the world only, the filter, not told of it, rejects the first
+  // updates at its 1e-9 gate as a divergence.
+  const Campaign world =
+      parse_campaign(text + "[dispersions]\n\"filter.sensors.radar_imu.vibration\" = { choice = [\"off\"] }\n", "vib.toml");
+  const RunResult gated = run_one(world, make_sampler(world), 0, make_shared_truth(world));
+  EXPECT_EQ(gated.status, RunStatus::diverged) << "the filter not told of the vibration was expected to reject it";
 }
 
 
