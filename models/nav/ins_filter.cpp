@@ -116,7 +116,7 @@ void InsFilter::check_state(std::string_view where) const {
 
 // Out of line: the filter without aiding-error states keeps its update as it was (inlined
 // fixed-size arithmetic), the one with them pays for the blocks here.
-[[gnu::noinline]] void InsFilter::update_aided(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R,
+[[gnu::noinline, gnu::flatten]] void InsFilter::update_aided(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R,
                                                int type, std::string_view type_name, InnovationRecord& out) {
   const int m = model.dim();
   const int group = type >= 0 && type < static_cast<int>(group_of_type_.size())
