@@ -736,6 +736,13 @@ std::unique_ptr<ResultsWriter> ResultsWriter::create(const std::filesystem::path
   io::write_attribute(f, "created_utc", utc_now());
   io::write_attribute(f, "campaign_name", campaign.name);
   io::write_attribute(f, "campaign_file", campaign.file);
+  // The folder its relative data paths resolve from, absolute, so that a rerun from another
+  // working directory finds them (the recorded campaign_file may be relative to the cwd of the run).
+  {
+    std::error_code ec;
+    const std::filesystem::path dir = std::filesystem::absolute(std::filesystem::path(campaign.file), ec).parent_path();
+    io::write_attribute(f, "campaign_dir", ec ? std::string() : dir.lexically_normal().string());
+  }
   io::write_attribute(f, "campaign_toml", campaign.text);
   io::write_attribute(f, "campaign_overrides", join_lines(campaign.overrides));
   io::write_attribute(f, "seed", campaign.seed);

@@ -49,7 +49,7 @@ STATUSES = ("running", "interrupted", "complete", "rerun")
 STR, U64, I64, F64 = "str", "u64", "i64", "f64"
 ROOT_ATTRS = {
     "format": STR, "navmc_version": STR, "build_id": STR, "created_utc": STR, "campaign_name": STR,
-    "campaign_file": STR, "campaign_toml": STR, "campaign_overrides": STR, "seed": U64,
+    "campaign_file": STR, "campaign_dir": STR, "campaign_toml": STR, "campaign_overrides": STR, "seed": U64,
     "runs_requested": U64, "sampling": STR, "series": STR, "record_rate_hz": F64, "stream_key": STR,
     "status": STR, "runs_committed": U64, "checkpoint_slot": I64,
 }

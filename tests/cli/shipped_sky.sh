@@ -47,3 +47,9 @@ epoch = f['runs/params/scenario.epoch'][()]  # ns since 1970 (UTC)
 lo, hi = 1277946900 * 10**9, 1278023100 * 10**9  # 2010-07-01T01:15:00Z, 22:25:00Z
 assert np.all((epoch >= lo) & (epoch < hi)), epoch
 " "$d/g.h5"
+
+# (d) a rerun from another working directory finds the data: the campaign run by a relative
+# path from the source folder, rerun from the work folder, reproduces its row bit for bit.
+navmc_abs="$(cd "$(dirname "$navmc")" && pwd)/$(basename "$navmc")"
+(cd "$src" && "$navmc_abs" run campaigns/gnss_day.toml --runs 3 --set scenario.duration_s=5 -o "$d/rel.h5" -q)
+(cd "$d" && "$navmc_abs" rerun rel.h5 --run 2 -q) | grep -q 'bit-identical'

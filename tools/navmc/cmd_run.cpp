@@ -207,6 +207,13 @@ int do_rerun(const std::string& results, std::uint64_t run, std::string output, 
     text = io::read_attribute_string(f, "campaign_toml");
     file = io::read_attribute_string(f, "campaign_file");
     overrides = io::read_attribute_string(f, "campaign_overrides");
+    // The campaign's relative data paths resolve from its folder as the run saw it: the recorded
+    // absolute folder while it exists (a rerun from another working directory), else the path
+    // as recorded.
+    const std::string dir = io::has_attribute(f, "campaign_dir") ? io::read_attribute_string(f, "campaign_dir") : "";
+    if (!dir.empty() && std::filesystem::is_directory(dir)) {
+      file = (std::filesystem::path(dir) / std::filesystem::path(file).filename()).string();
+    }
   }
   const engine::Campaign c = engine::parse_campaign(text, file, split_lines(overrides));
   if (run >= c.runs) throw ConfigError("--run", std::to_string(run), "must be below the campaign's runs (" + std::to_string(c.runs) + ")");
