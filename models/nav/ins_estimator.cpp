@@ -89,6 +89,16 @@ void check_covariance_and_state(const StateMat& P, const InsState& x, Ticks t, s
   }
 }
 
+void refuse_innovation(Ticks t, int type, std::string_view type_name, const MeasVec& nu, const MeasMat& S,
+                       double nis, double gate) {
+  InnovationRecord refused;
+  record_innovation(refused, t, type, nu, S, nis);
+  throw DivergenceError(t,
+                        std::string(type_name) + " innovation outside its gate (NIS " + std::to_string(nis) + " > " +
+                            std::to_string(gate) + ")",
+                        refused);
+}
+
 void require_measurement_dim(int m, const Eigen::Ref<const Eigen::MatrixXd>& R, std::string_view type_name) {
   // The names are built only on failure: this runs at every update.
   if (m < 1 || m > kMaxMeasurementDim) {

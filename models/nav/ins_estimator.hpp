@@ -137,6 +137,21 @@ namespace navmc::nav {
 /// Throws DivergenceError (at t, "... after `where`") for a non-finite or non-positive
 /// variance or a non-finite state.
 void check_covariance_and_state(const StateMat& P, const InsState& x, Ticks t, std::string_view where);
+/// One update's record: time, type, the innovation ν (its rows are m), its covariance S and its NIS.
+template <class Nu, class Cov>
+void record_innovation(InnovationRecord& out, Ticks t, int type, const Nu& nu, const Cov& S, double nis) {
+  out.t = t;
+  out.type = type;
+  out.m = static_cast<int>(nu.rows());
+  out.nu = nu;
+  out.S = S;
+  out.nis = nis;
+  out.rejected = false;
+}
+/// Throws the DivergenceError of an innovation outside its gate (NIS above `gate`), carrying
+/// its record; every estimator's gate ends this way.
+[[noreturn]] void refuse_innovation(Ticks t, int type, std::string_view type_name, const MeasVec& nu, const MeasMat& S,
+                                    double nis, double gate);
 /// Throws ConfigError for a measurement of m rows outside [1, kMaxMeasurementDim] or an R not m × m.
 void require_measurement_dim(int m, const Eigen::Ref<const Eigen::MatrixXd>& R, std::string_view type_name);
 /// The attitude reset after feeding back δx̂: P ← G P Gᵀ on the attitude rows and columns,

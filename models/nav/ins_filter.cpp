@@ -164,17 +164,7 @@ void InsFilter::update_rows_aided(const Nu& nu_in, const Jac& H, const Noise& R,
   }
   const double nis = nu.dot(llt.solve(nu));
   if (!(nis <= gate_[m])) {
-    InnovationRecord refused;
-    refused.t = t_;
-    refused.type = type;
-    refused.m = m;
-    refused.nu = nu;
-    refused.S = S;
-    refused.nis = nis;
-    throw DivergenceError(t_,
-                          std::string(type_name) + " innovation outside its gate (NIS " + std::to_string(nis) + " > " +
-                              std::to_string(gate_[m]) + ")",
-                          refused);
+    refuse_innovation(t_, type, type_name, nu, S, nis, gate_[m]);
   }
   const Gain K = llt.solve(PHt.transpose()).transpose();
   AidGain Ka = AidGain::Zero(na_, m);  // considered: no gain
@@ -195,12 +185,7 @@ void InsFilter::update_rows_aided(const Nu& nu_in, const Jac& H, const Noise& R,
   P_ = 0.5 * (P_ + P_.transpose());
   check_state(type_name);
 
-  out.t = t_;
-  out.type = type;
-  out.m = m;
-  out.nu = nu;
-  out.S = S;
-  out.nis = nis;
+  record_innovation(out, t_, type, nu, S, nis);
 }
 
 template <int M, class Nu, class Jac, class Noise>
@@ -220,17 +205,7 @@ void InsFilter::update_rows(const Nu& nu, const Jac& H, const Noise& R, int type
   }
   const double nis = nu.dot(llt.solve(nu));
   if (!(nis <= gate_[m])) {
-    InnovationRecord refused;
-    refused.t = t_;
-    refused.type = type;
-    refused.m = m;
-    refused.nu = nu;
-    refused.S = S;
-    refused.nis = nis;
-    throw DivergenceError(t_,
-                          std::string(type_name) + " innovation outside its gate (NIS " + std::to_string(nis) + " > " +
-                              std::to_string(gate_[m]) + ")",
-                          refused);
+    refuse_innovation(t_, type, type_name, nu, S, nis, gate_[m]);
   }
   const Gain K = llt.solve(PHt.transpose()).transpose();
   const StateVec dx = K * nu;
@@ -243,12 +218,7 @@ void InsFilter::update_rows(const Nu& nu, const Jac& H, const Noise& R, int type
   P_ = 0.5 * (P_ + P_.transpose());
   check_state(type_name);
 
-  out.t = t_;
-  out.type = type;
-  out.m = m;
-  out.nu = nu;
-  out.S = S;
-  out.nis = nis;
+  record_innovation(out, t_, type, nu, S, nis);
 }
 
 void InsFilter::apply_correction(const StateVec& dx) {

@@ -123,17 +123,7 @@ void InsUkf::update(const MeasurementModel& model, const Eigen::Ref<const Eigen:
   }
   const double nis = mean.dot(llt.solve(mean));
   if (!(nis <= gate_[m])) {
-    InnovationRecord refused;
-    refused.t = t_;
-    refused.type = type;
-    refused.m = m;
-    refused.nu = mean;
-    refused.S = S;
-    refused.nis = nis;
-    throw DivergenceError(t_,
-                          std::string(type_name) + " innovation outside its gate (NIS " + std::to_string(nis) + " > " +
-                              std::to_string(gate_[m]) + ")",
-                          refused);
+    refuse_innovation(t_, type, type_name, mean, S, nis, gate_[m]);
   }
   // K = −P_eν S⁻¹ (see the file notes).
   const Eigen::Matrix<double, kNumStates, Eigen::Dynamic, Eigen::ColMajor, kNumStates, kMaxMeasurementDim> K =
@@ -144,12 +134,7 @@ void InsUkf::update(const MeasurementModel& model, const Eigen::Ref<const Eigen:
   feedback(dx);
   check_covariance_and_state(P_, x_, t_, type_name);
 
-  out.t = t_;
-  out.type = type;
-  out.m = m;
-  out.nu = mean;
-  out.S = S;
-  out.nis = nis;
+  record_innovation(out, t_, type, mean, S, nis);
 }
 
 void InsUkf::feedback(const StateVec& dx) {
