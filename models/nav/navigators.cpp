@@ -178,9 +178,9 @@ std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& me
   const EgiOutput& egi = message_as<EgiOutput>(message, name(), "EGI output");
   begin_message();
   // The station's vibration, white in NED at this epoch's attitude (zero when not modelled).
+  const Mat3 C = vibration_ ? solution().pva.q_b_n.toRotationMatrix() : Mat3::Identity();
   const auto vib = [&](int k) -> Mat3 {
     if (!vibration_) return Mat3::Zero();
-    const Mat3 C = solution().pva.q_b_n.toRotationMatrix();
     return C * cfg_.vibration_cov_s[static_cast<std::size_t>(k)] * C.transpose();
   };
   update_with(egi_position, PositionAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.pos),
