@@ -153,8 +153,13 @@ struct SensorSpec {
   enum class Vibration { off, nose };
   Vibration radar_vibration = Vibration::off;
 
-  enum class EgiMode { statistical, loosely_coupled };
+  /// The EGI: statistical (truth + errors), or its own filter on its IMU aided by GNSS
+  /// position/velocity fixes (loosely coupled) or by each satellite's pseudorange and rate
+  /// (tightly coupled, nav/egi_tightly_coupled.hpp; satellites only).
+  enum class EgiMode { statistical, loosely_coupled, tightly_coupled };
   EgiMode egi_mode = EgiMode::statistical;
+  /// Whether the EGI runs its own filter aided by GNSS (loosely or tightly coupled).
+  bool egi_filter() const { return egi_mode != EgiMode::statistical; }
   /// Statistical EGI (truth + Table 1 errors). In `assumed`, the σ are what the EGI reports.
   /// rate_hz is also the EGI output rate in loosely coupled mode.
   nav::StatisticalEgiConfig egi;
@@ -197,6 +202,10 @@ struct FilterSpec {
   /// their σ and τ from the filter side (radar: `filter.sensors.egi.*`; egi: `filter.sensors.gnss.*`).
   nav::AidingErrorModel aiding_errors = nav::AidingErrorModel::white;
   double aiding_white_fraction = 0.01;  ///< augmented, schmidt: the reported variance's share left white in R
+  /// Tightly coupled EGI only (nav::EgiTightlyCoupledConfig): its receiver channels, and the
+  /// tail probability of its per-satellite gate (an innovation outside it is skipped and recorded).
+  int channels = 12;
+  double satellite_gate_probability = 1e-5;
 };
 
 /// Everything one run needs besides its index and the seed.

@@ -167,7 +167,12 @@ void check_rates(Readers& rd, const Campaign& c) {
   const std::string truth_rate = "truth_rate_hz = " + num(n.scenario.truth_rate_hz) + " Hz";
   const Ticks egi = period_from_rate_hz(n.truth.egi.rate_hz, "rate_hz");
   const Ticks gnss = period_from_rate_hz(n.truth.gnss.rate_hz, "rate_hz");
-  const bool lc = n.truth.egi_mode == SensorSpec::EgiMode::loosely_coupled;
+  const bool lc = n.truth.egi_filter();
+  if (n.truth.egi_mode == SensorSpec::EgiMode::tightly_coupled &&
+      n.truth.gnss_source != SensorSpec::GnssSource::satellites) {
+    rd.egi.fail("mode", "\"tightly_coupled\" needs sensors.gnss.source = \"satellites\" (its filter takes each "
+                        "satellite's pseudorange and rate)");
+  }
   require_divides(rd.egi, "rate_hz", egi, truth, truth_rate);
   if (lc) require_divides(rd.gnss, "rate_hz", gnss, truth, truth_rate);
   require_divides(rd.filters_radar, "covariance_rate_hz",
@@ -234,7 +239,7 @@ void check_models(const toml::table& root, const std::string& file, const Sensor
 /// the files have data (else every epoch would be an outage).
 void check_gnss_coverage(Readers& rd, const Campaign& c, const std::vector<ParsedDispersion>& parsed) {
   const SensorSpec& t = c.nominal.truth;
-  if (t.egi_mode != SensorSpec::EgiMode::loosely_coupled || t.gnss_source != SensorSpec::GnssSource::satellites) return;
+  if (!t.egi_filter() || t.gnss_source != SensorSpec::GnssSource::satellites) return;
   std::vector<std::int64_t> starts{c.nominal.scenario.epoch_ns};
   const ParsedDispersion* dispersed = nullptr;
   for (const ParsedDispersion& p : parsed) {

@@ -474,6 +474,20 @@ void add_filter_params(std::vector<Param>& v) {
                         "1 (0 = no gate)");
     gate.dispersible = false;
     v.push_back(std::move(gate));
+    if (name == "egi") {
+      // The tightly coupled EGI's receiver (nav/egi_tightly_coupled.hpp).
+      Param channels = entry(at + "channels", ParamKind::integer, kNoUnit, Range::in_range(1, 32),
+                             "receiver channels (tightly coupled; at most 14 with range-error states)");
+      channels.side = Side::filter;
+      channels.dispersible = false;
+      channels.integer = [m = member](RunSetup& s, SensorSpec&) -> int& { return (s.*m).channels; };
+      v.push_back(std::move(channels));
+      Param sat_gate = number("satellite_gate_probability", kOne, Range::open(0.0, 0.5),
+                              &FilterSpec::satellite_gate_probability,
+                              "1, per-satellite gate, chi-square(1) tail (tightly coupled)");
+      sat_gate.dispersible = false;
+      v.push_back(std::move(sat_gate));
+    }
   }
 }
 
@@ -633,9 +647,9 @@ std::optional<std::pair<std::string, std::string>> outage_violation(const RunSet
                                                     num(end_s) + " s > scenario.duration_s = " +
                                                     num(setup.scenario.duration_s) + " s"};
   }
-  if (o.aiding == AidingOutage::Aiding::gnss && setup.truth.egi_mode != SensorSpec::EgiMode::loosely_coupled) {
-    return std::pair{std::string("aiding"), "\"gnss\" needs sensors.egi.mode = \"loosely_coupled\" (the statistical "
-                                            "EGI has no GNSS fixes to lose; use \"egi\")"};
+  if (o.aiding == AidingOutage::Aiding::gnss && !setup.truth.egi_filter()) {
+    return std::pair{std::string("aiding"), "\"gnss\" needs sensors.egi.mode = \"loosely_coupled\" or "
+                                            "\"tightly_coupled\" (the statistical EGI has no GNSS to lose; use \"egi\")"};
   }
   return std::nullopt;
 }

@@ -7,6 +7,9 @@
 #include "core/random.hpp"
 #include "core/units.hpp"
 #include "imu/grades.hpp"
+#include "core/error.hpp"
+#include "gnss/gps_time.hpp"
+#include "nav/egi_tightly_coupled.hpp"
 #include "nav/navigators.hpp"
 #include "nav/sensor_mount.hpp"
 
@@ -27,7 +30,7 @@ nav::SensorStateConfig bias_assumption(const imu::TriadErrorConfig& c, double g_
   return s;
 }
 
-bool egi_filter_flies(const RunSetup& setup) { return setup.truth.egi_mode == SensorSpec::EgiMode::loosely_coupled; }
+bool egi_filter_flies(const RunSetup& setup) { return setup.truth.egi_filter(); }
 
 }  // namespace
 
@@ -74,11 +77,35 @@ nav::InsFilterConfig filter_config(const ImuSpec& assumed_imu, const FilterSpec&
   return fc;
 }
 
-std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t seed, std::uint64_t run,
-                                           const earth::Pva& egi_truth0, const earth::Pva& radar_truth0,
-                                           Ticks imu_period) {
+std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSetup& setup, std::uint64_t seed,
+                                           std::uint64_t run, const earth::Pva& egi_truth0,
+                                           const earth::Pva& radar_truth0, Ticks imu_period) {
   std::vector<NavigatorSlot> out;
-  if (egi_filter_flies(setup)) {
+  if (setup.truth.egi_mode == SensorSpec::EgiMode::tightly_coupled) {
+    nav::EgiTightlyCoupledConfig tc;
+    tc.filter = filter_config(setup.assumed.egi_imu, setup.egi_filter, "sensors.egi_imu.grade");
+    tc.antenna_lever_arm_b = setup.assumed.antenna_lever_arm_m;
+    tc.r_inflation = setup.egi_filter.r_inflation;
+    tc.assumed = setup.assumed.receiver.errors;
+    tc.clock = setup.assumed.receiver.clock;
+    tc.correct_ionosphere = setup.assumed.correct_ionosphere;
+    tc.correct_troposphere = setup.assumed.correct_troposphere;
+    tc.range_errors = setup.egi_filter.aiding_errors;
+    tc.channels = setup.egi_filter.channels;
+    tc.satellite_gate_probability = setup.egi_filter.satellite_gate_probability;
+    tc.rate_hz = setup.truth.gnss.rate_hz;
+    tc.ephemeris = campaign.satellites;
+    tc.epoch = gnss::gps_from_utc(setup.scenario.epoch_ns);
+    RandomStream init({seed, run, StreamSource::filter_init, 0});
+    try {
+      out.push_back({std::make_unique<nav::EgiTightlyCoupled>(
+                         tc, nav::perturbed_initial_estimate(egi_truth0, tc.filter, init), 0, imu_period),
+                     ImuSource::egi_imu, AidingSource::gnss,
+                     period_from_rate_hz(setup.truth.gnss.rate_hz, "sensors.gnss.rate_hz")});
+    } catch (const ConfigError& e) {
+      throw ConfigError("filters.egi." + e.field(), e.value(), e.rule());
+    }
+  } else if (egi_filter_flies(setup)) {
     nav::EgiLooselyCoupledConfig ec;
     ec.filter = filter_config(setup.assumed.egi_imu, setup.egi_filter, "sensors.egi_imu.grade");
     ec.antenna_lever_arm_b = setup.assumed.antenna_lever_arm_m;
@@ -124,7 +151,7 @@ std::vector<NavigatorPlan> navigator_plans(const Campaign& c) { return navigator
 std::vector<NavigatorPlan> navigator_plans(const Campaign& c, const RunSetup& setup) {
   const Ticks imu_period = period_from_rate_hz(c.nominal.scenario.truth_rate_hz, "scenario.truth_rate_hz");
   std::vector<NavigatorPlan> plans;
-  for (const NavigatorSlot& s : make_navigators(setup, c.seed, 0, earth::Pva{}, earth::Pva{}, imu_period)) {
+  for (const NavigatorSlot& s : make_navigators(c, setup, c.seed, 0, earth::Pva{}, earth::Pva{}, imu_period)) {
     const nav::Navigator& n = *s.navigator;
     plans.push_back({n.name(), n.layout(), {n.measurement_types().begin(), n.measurement_types().end()},
                      s.aiding_period});

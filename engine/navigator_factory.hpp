@@ -33,7 +33,7 @@ namespace navmc::engine {
 enum class ImuSource : std::uint8_t { egi_imu, radar_imu };
 /// What aids it.
 enum class AidingSource : std::uint8_t {
-  gnss,  ///< the EGI's GNSS fixes at the antenna
+  gnss,  ///< the EGI's GNSS fixes at the antenna (loosely coupled), or its receiver's observation epochs (tightly)
   egi,   ///< the EGI's navigation output (statistical, or the EGI navigator's)
 };
 
@@ -53,10 +53,12 @@ struct NavigatorPlan {
   Ticks aiding_period = 0;  ///< [ns]
 };
 
-/// The navigators of one run of `setup`, in the order they run (a navigator is aided only by
-/// those before it). `egi_truth0` and `radar_truth0` are the true initial PVA of the EGI
-/// reference point and of the radar IMU. Throws ConfigError for invalid settings.
-std::vector<NavigatorSlot> make_navigators(const RunSetup& setup, std::uint64_t seed, std::uint64_t run,
+/// The navigators of one run of `setup` (a run of `campaign`: its receiver's satellites), in
+/// the order they run (a navigator is aided only by those before it). `egi_truth0` and
+/// `radar_truth0` are the true initial PVA of the EGI reference point and of the radar IMU.
+/// Throws ConfigError for invalid settings.
+std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSetup& setup, std::uint64_t seed,
+                                           std::uint64_t run,
                                            const earth::Pva& egi_truth0, const earth::Pva& radar_truth0,
                                            Ticks imu_period);
 

@@ -15,7 +15,10 @@
 #include "core/attitude.hpp"
 #include "core/error.hpp"
 #include "core/random.hpp"
+#include "gnss/ephemeris.hpp"
 #include "gnss/gnss_fix_source.hpp"
+#include "gnss/gps_time.hpp"
+#include "gnss/measurements.hpp"
 #include "imu/error_model.hpp"
 #include "imu/grades.hpp"
 #include "nav/inverse_ins.hpp"
@@ -166,7 +169,7 @@ class Recorder {
   void after_update(const nav::Navigator& nav, const nav::NavigatorTruth& truth,
                     std::span<const nav::InnovationRecord> rec) {
     const Ticks t = nav.time();
-    const bool updated = !rec.empty();
+    const bool updated = std::any_of(rec.begin(), rec.end(), [](const nav::InnovationRecord& r) { return !r.rejected; });
     if (updated) {
       ++updates_;
       if (record_epoch(t)) {
@@ -182,10 +185,14 @@ class Recorder {
     std::fill(nis_.begin(), nis_.end(), kNaN);
     for (const nav::InnovationRecord& r : rec) {
       const auto type = static_cast<std::size_t>(r.type);
+      if (out_.full) keep_innovation(r);
+      if (r.rejected) {  // skipped by its gate (a tightly coupled EGI's satellite): counted, not in the NIS
+        ++out_.rejected_count[type];
+        continue;
+      }
       nis_[type] = r.nis;
       nis_sum_[type].add(r.nis);
       ++out_.nis_count[type];
-      if (out_.full) keep_innovation(r);
     }
     const bool record = record_epoch(t);
     if (!record && !out_.full) return;
@@ -363,14 +370,29 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
 
   // The IMUs (instance 0 = EGI IMU, 1 = radar IMU); the EGI IMU runs only under an EGI filter.
   imu::ImuErrorModel radar_imu(imu_errors(setup.truth.radar_imu, "sensors.radar_imu.grade"), seed, run, 1, dt);
-  const bool loosely = setup.truth.egi_mode == SensorSpec::EgiMode::loosely_coupled;
+  const bool loosely = setup.truth.egi_filter();
+  const bool tightly = setup.truth.egi_mode == SensorSpec::EgiMode::tightly_coupled;
   std::optional<imu::ImuErrorModel> egi_imu;
-  // The aiding sources: GNSS fixes at the antenna (an EGI filter's), or the statistical EGI.
+  // The aiding sources: GNSS fixes at the antenna (a loosely coupled EGI filter's), the
+  // receiver's observation epochs (a tightly coupled one's), or the statistical EGI.
   std::unique_ptr<FixSource> gnss;
+  std::optional<gnss::MeasurementGenerator> receiver;
+  nav::ReceiverTruth receiver_truth;  // at the receiver's latest epoch
   const bool gnss_satellites = setup.truth.gnss_source == SensorSpec::GnssSource::satellites;
   std::optional<nav::StatisticalEgi> stat_egi;
   nav::SensorMount antenna;
-  if (loosely) {
+  Ticks gnss_period = 0;
+  const gnss::GpsTime gps0 = gnss::gps_from_utc(setup.scenario.epoch_ns);  // GPS time of t = 0
+  if (tightly) {
+    require(gnss_satellites, "sensors.egi.mode", "tightly_coupled", "needs sensors.gnss.source = \"satellites\"");
+    egi_imu.emplace(imu_errors(setup.truth.egi_imu, "sensors.egi_imu.grade"), seed, run, 0, dt);
+    gnss::GnssReceiverConfig rc = setup.truth.receiver;
+    rc.rate_hz = setup.truth.gnss.rate_hz;
+    receiver.emplace(rc, c.true_satellites, seed, run, 0);
+    gnss_period = period_from_rate_hz(rc.rate_hz, "sensors.gnss.rate_hz");
+    require(gnss_period % dt == 0, "sensors.gnss.rate_hz", setup.truth.gnss.rate_hz, "must divide the truth rate");
+    antenna.lever_arm_b = setup.truth.antenna_lever_arm_m;
+  } else if (loosely) {
     egi_imu.emplace(imu_errors(setup.truth.egi_imu, "sensors.egi_imu.grade"), seed, run, 0, dt);
     if (gnss_satellites) {
       gnss::GnssReceiverConfig rc = setup.truth.receiver;
@@ -384,7 +406,7 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
     } else {
       gnss = std::make_unique<nav::GaussMarkovFixSource>(setup.truth.gnss, seed, run, 0);
     }
-    const Ticks gnss_period = gnss->period();
+    gnss_period = gnss->period();
     require(gnss_period % dt == 0, "sensors.gnss.rate_hz", setup.truth.gnss.rate_hz, "must divide the truth rate");
     antenna.lever_arm_b = setup.truth.antenna_lever_arm_m;
   } else {
@@ -392,7 +414,7 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
   }
 
   // The navigators, in the order they run, each with its recorder.
-  std::vector<NavigatorSlot> slots = make_navigators(setup, seed, run, body->body.front().pva, sensors->radar.front(), dt);
+  std::vector<NavigatorSlot> slots = make_navigators(c, setup, seed, run, body->body.front().pva, sensors->radar.front(), dt);
   const nav::Navigator* egi_navigator = nullptr;
   r.filters.resize(slots.size());
   std::vector<Recorder> recorders;
@@ -436,8 +458,10 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
       if (i + 1 == slots.size()) sim_time = t;
       Recorder& rec = recorders[i];
       const auto truth = [&] {
-        return egi_side ? filter_truth(ts.pva, *egi_imu, aiding_error[i])
-                        : filter_truth(sensors->radar[k + 1], radar_imu, aiding_error[i]);
+        nav::NavigatorTruth x = egi_side ? filter_truth(ts.pva, *egi_imu, aiding_error[i])
+                                         : filter_truth(sensors->radar[k + 1], radar_imu, aiding_error[i]);
+        if (egi_side && tightly) x.receiver = &receiver_truth;
+        return x;
       };
       if (t % slot.aiding_period != 0) {
         if (rec.record_epoch(t) || rec.drifting(t)) rec.between_aiding(n, truth());
@@ -449,7 +473,26 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
       const bool delivered = std::none_of(outages.begin(), outages.end(),
                                           [&](const OutageWindow& w) { return w.cuts(slot.aiding, t); });
       nav::AidingMessage message;
-      if (slot.aiding == AidingSource::gnss) {
+      if (slot.aiding == AidingSource::gnss && tightly) {
+        const earth::Pva ant = nav::sensor_pva(ts.pva, ts.omega_nb_b, antenna);
+        const gnss::ObservationEpoch& ep =
+            receiver->generate(gnss::GpsTime{gps0.ns + t},
+                               earth::ecef_from_lla(ant.pos), earth::C_n_e(ant.pos.lat, ant.pos.lon) * ant.v_eb_n);
+        receiver_truth.clock_bias_m = gnss::kSpeedOfLight_mps * ep.clock.bias_s;
+        receiver_truth.clock_drift_mps = gnss::kSpeedOfLight_mps * ep.clock.drift_sps;
+        receiver_truth.rate_common_mps = receiver->rate_common_mps();
+        for (int prn = 1; prn <= gnss::kMaxGpsPrn; ++prn) {
+          receiver_truth.range_error_m[static_cast<std::size_t>(prn)] = receiver->range_markov_m(prn);
+          receiver_truth.multipath[static_cast<std::size_t>(prn)] = receiver->multipath_unit(prn);
+        }
+        if (delivered && ep.count > 0) {  // the satellites tracked over the epochs delivered
+          ++r.gnss.fixes;
+          sats_sum += ep.count;
+        } else if (delivered) {
+          ++r.gnss.outages;
+        }
+        message = ep.message(t);
+      } else if (slot.aiding == AidingSource::gnss) {
         const earth::Pva ant = nav::sensor_pva(ts.pva, ts.omega_nb_b, antenna);
         GnssFix fix = gnss->fix(t, ant.pos, ant.v_eb_n);
         if (!gnss_satellites) {  // the satellite receiver reports its own covariance
@@ -531,6 +574,7 @@ FilterRun make_filter_run(const std::string& name, const StateLayout& layout, st
   f.nees_block_mean.assign(B, 0.0);
   f.nis_mean.assign(T, 0.0);
   f.nis_count.assign(T, 0);
+  f.rejected_count.assign(T, 0);
   f.rms_prior.assign(B, 0.0);
   f.max_prior.assign(B, 0.0);
   f.outages.assign(outages, FilterRun::OutageDrift{std::vector<double>(B), std::vector<double>(B), 0.0});

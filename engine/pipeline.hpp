@@ -186,7 +186,9 @@ struct FilterRun {
   double nees_mean = 0.0;                         ///< over the record epochs
   std::vector<double> nees_block_mean;            ///< B
   std::vector<double> nis_mean;                   ///< T, over every update of that type (NaN if none)
-  std::vector<std::int64_t> nis_count;            ///< T, updates of that type
+  std::vector<std::int64_t> nis_count;            ///< T, updates of that type (applied)
+  /// T, updates of that type its gate skipped (a tightly coupled EGI's per-satellite exclusion)
+  std::vector<std::int64_t> rejected_count;
   std::vector<BlockConvergence> convergence;      ///< the layout's blocks of convergence_thresholds()
   // A priori: just before each update, over every update of the run.
   std::vector<double> rms_prior;  ///< B [block unit] √(mean over updates of ‖e_block‖²)

@@ -141,7 +141,7 @@ struct FilterColumns {
   Column<double>* nees_mean = nullptr;
   std::vector<Column<double>*> nees_block_mean, rms, final_, max;
   std::vector<Column<double>*> nis_mean;
-  std::vector<Column<std::int64_t>*> nis_count;
+  std::vector<Column<std::int64_t>*> nis_count, rejected_count;
   std::vector<Column<double>*> conv_cov_s, conv_err_s;
   std::vector<Column<std::uint8_t>*> conv_cov, conv_err;
   Column<double>* nees_prior_mean = nullptr;
@@ -367,6 +367,7 @@ void ResultsWriter::Impl::add_filter_columns(FilterColumns& f) {
   for (const MeasurementTypeInfo& t : f.plan.types) {
     f.nis_mean.push_back(&cols->add<double>(r + "nis_mean/" + t.name, {}, "1", run_cols));
     f.nis_count.push_back(&cols->add<std::int64_t>(r + "nis_count/" + t.name, {}, "1", run_cols));
+    f.rejected_count.push_back(&cols->add<std::int64_t>(r + "rejected_count/" + t.name, {}, "1", run_cols));
   }
   for (const BlockConvergence& c : f.missing.convergence) {
     const std::string p = r + "convergence/" + c.block + "/";
@@ -457,7 +458,7 @@ void ResultsWriter::Impl::build(bool reopen) {
   egi_pos_rms = &cols->add<double>("runs/egi_output/pos_rms_m", {}, "m", run_cols);
   egi_vel_rms = &cols->add<double>("runs/egi_output/vel_rms_mps", {}, "m/s", run_cols);
   egi_att_rms = &cols->add<double>("runs/egi_output/att_rms_rad", {}, "rad", run_cols);
-  if (c.nominal.truth.egi_mode == SensorSpec::EgiMode::loosely_coupled) {
+  if (c.nominal.truth.egi_filter()) {
     gnss_fixes = &cols->add<std::int64_t>("runs/gnss/fixes", {}, "1", run_cols);
     gnss_outages = &cols->add<std::int64_t>("runs/gnss/outages", {}, "1", run_cols);
     gnss_sats = &cols->add<double>("runs/gnss/mean_satellites", {}, "1", run_cols);
@@ -920,6 +921,7 @@ void ResultsWriter::add(const RunResult& r) {
     for (std::size_t i = 0; i < NT; ++i) {
       f.nis_mean[i]->push(fr.nis_mean[i]);
       f.nis_count[i]->push(fr.nis_count[i]);
+      f.rejected_count[i]->push(fr.rejected_count[i]);
     }
     for (std::size_t w = 0; w < f.conv_cov.size(); ++w) {
       const std::vector<analysis::ConvergenceResult>& axes = fr.convergence.at(w).axes;

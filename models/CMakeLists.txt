@@ -27,10 +27,11 @@ add_library(navmc_nav
   nav/ins_ukf.cpp
   nav/estimators.cpp
   nav/navigators.cpp
+  nav/egi_tightly_coupled.cpp
   nav/sensor_mount.cpp
   nav/fix_source.cpp
   nav/egi_statistical.cpp)
-target_link_libraries(navmc_nav PUBLIC navmc_earth PRIVATE Boost::headers)
+target_link_libraries(navmc_nav PUBLIC navmc_earth navmc_gnss PRIVATE Boost::headers)
 navmc_target_options(navmc_nav)
 
 add_library(navmc_imu
@@ -64,6 +65,7 @@ add_library(navmc_gnss
   gnss/builtin_constellation.cpp
   gnss/sky.cpp
   gnss/measurements.cpp
+  gnss/ranging.cpp
   gnss/pvt.cpp
   gnss/orbit_check.cpp
   gnss/gnss_fix_source.cpp)

@@ -65,7 +65,11 @@ class Sp3Source : public SatelliteSource {
 /// ephemerides of the same day, the only source of it). The true L1 pseudorange contains the
 /// satellite's real group delay c·TGD, which a receiver removes with the broadcast value; a
 /// truth without it would add −c·TGD (0.4–6 m per satellite) to every simulated range.
-/// A satellite that `delays` has no state for at t keeps TGD = 0.
+/// A satellite that `delays` has no state for at t keeps TGD = 0. The ionosphere the signals
+/// carry is the broadcast model of `delays` too (precise orbits have none): the receiver's
+/// model then removes the modelled delay, and what it cannot remove is the budget's residual,
+/// as with a single source for both (without it the receiver's Klobuchar model, corrected with
+/// the day's coefficients, and the signals' default one differ by metres per satellite).
 class WithGroupDelays : public SatelliteSource {
  public:
   WithGroupDelays(std::shared_ptr<const SatelliteSource> orbits, std::shared_ptr<const SatelliteSource> delays)
@@ -78,7 +82,10 @@ class WithGroupDelays : public SatelliteSource {
     }
     return s;
   }
-  std::optional<KlobucharCoefficients> klobuchar() const override { return orbits_->klobuchar(); }
+  std::optional<KlobucharCoefficients> klobuchar() const override {
+    const std::optional<KlobucharCoefficients> k = orbits_->klobuchar();
+    return k ? k : delays_->klobuchar();
+  }
   std::string describe() const override { return orbits_->describe() + ", L1 group delays from " + delays_->describe(); }
   std::optional<Span> coverage() const override { return orbits_->coverage(); }
 

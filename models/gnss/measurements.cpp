@@ -38,10 +38,6 @@ constexpr double kVisibilityMargin_rad = 0.01;
 /// rotation for the receiver (1 km/s / 6371 km = 1.6e-4 rad/s), rounded up.
 constexpr double kMaxElevationRate_rps = 5e-4;
 
-/// The floor on sin(el) in the elevation scaling: satellites are masked well above this, it
-/// only keeps the scaling finite for a zero mask.
-constexpr double kMinSinElevation = 0.05;  // ≈ 2.9°
-
 }  // namespace
 
 GnssErrorBudget GnssErrorBudget::preset(const std::string& name) {

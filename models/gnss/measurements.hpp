@@ -54,6 +54,10 @@
 
 namespace navmc::gnss {
 
+/// [-] The floor on sin(el) in the elevation scaling of the errors and weights (≈ 2.9°):
+/// satellites are masked well above it, it only keeps the scaling finite for a zero mask.
+inline constexpr double kMinSinElevation = 0.05;
+
 /// What the measurements get wrong, 1σ. Defaults: the "paper" preset.
 struct GnssErrorBudget {
   /// [m] per-satellite Gauss–Markov pseudorange residual. Paper §2.1.2: the ionosphere,
@@ -149,6 +153,14 @@ class MeasurementGenerator {
 
   const GnssReceiverConfig& config() const { return cfg_; }
   const SatelliteSource& truth() const { return *truth_; }
+  /// [m] the Gauss–Markov pseudorange residual ε_gm of `prn` (1 … kMaxGpsPrn) at the last
+  /// epoch, tracked or not (0 before the first): the truth of a filter's range-error state.
+  double range_markov_m(int prn) const { return cfg_.errors.pr_markov_sigma_m * gm_[static_cast<std::size_t>(prn)]; }
+  /// [-] the unit-variance Gauss–Markov multipath process of `prn` at the last epoch (its
+  /// error is multipath_sigma_m / sin(el) times this).
+  double multipath_unit(int prn) const { return mp_[static_cast<std::size_t>(prn)]; }
+  /// [m/s] the pseudorange-rate error common to every satellite (eq. 11's chain) at the last epoch.
+  double rate_common_mps() const { return cfg_.errors.prr_common_sigma_mps * common_; }
   const KlobucharCoefficients& klobuchar() const { return klob_; }
 
  private:

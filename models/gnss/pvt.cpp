@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gnss/ranging.hpp"
+
 namespace navmc::gnss {
 namespace {
 
@@ -21,14 +23,9 @@ bool well_posed(const Eigen::LDLT<Eigen::Matrix4d>& f) {
 /// [m] the Gauss–Newton update below which the position has converged.
 constexpr double kConvergence_m = 1e-4;
 
-/// One satellite as the receiver sees it: its position and velocity at transmission (ECEF
-/// of the transmission time), clock, and the corrected measurements.
-struct Used {
-  Vec3 r_sv = Vec3::Zero();  ///< [m] position at the satellite-clock time t_sv = t_rcv − P/c (whole ns)
-  double back_s = 0.0;       ///< [s] from t_sv back to transmission, before the atmosphere: rest + dt_sv − TGD
-  Vec3 r_s = Vec3::Zero(), v_s = Vec3::Zero();
-  double p_corr = 0.0;     ///< [m] P + c dt_sv − c TGD (atmosphere removed in the loop)
-  double rate_corr = 0.0;  ///< [m/s] rate + c dṫ_sv
+/// One satellite as the receiver sees it: its signal (ranging.hpp) and what the solution
+/// computes of it.
+struct Used : TransmittedSignal {
   double elevation = 0.0, azimuth = 0.0;
   double atmosphere_m = 0.0;
   double tau_s = 0.0;      ///< [s] transit time at the current estimate
@@ -75,27 +72,10 @@ PvtSolution solve_pvt(const ObservationEpoch& epoch, const SatelliteSource& ephe
   std::array<Used, kMaxGpsPrn> used;
   int n = 0;
   for (int i = 0; i < epoch.count; ++i) {
-    const Observation& o = epoch.obs[static_cast<std::size_t>(i)];
-    // Transmission time by the satellite's clock, then GPST: t_tx = t_rcv − P/c − dt_sv.
-    const double p_over_c = o.pseudorange_m / c - frac_rcv;
-    const GpsTime t_sv{t_rcv.ns - std::llround(p_over_c * 1e9)};
-    const double rest_s = p_over_c - static_cast<double>(t_rcv.ns - t_sv.ns) * 1e-9;  // sub-ns remainder
-    const std::optional<SatState> s = ephemeris.state(o.prn, t_sv);
+    const std::optional<TransmittedSignal> s =
+        transmitted_signal(epoch.obs[static_cast<std::size_t>(i)], {t_rcv, frac_rcv}, ephemeris);
     if (!s) continue;
-    Used& u = used[static_cast<std::size_t>(n++)];
-    // t_tx = t_sv − dt_sv + TGD + (I + T)/c: the atmosphere term is added once it is modelled.
-    u.r_sv = s->r_es_e;
-    u.back_s = rest_s + s->clock_s - s->tgd_s;
-    u.r_s = u.r_sv - s->v_es_e * u.back_s;
-    // The velocity carried back too (dt_sv reaches 1 ms: 0.6 mm/s of orbital acceleration),
-    // with the ECEF acceleration of a Keplerian orbit (J2 and beyond: < 1e-6 m/s here).
-    const Vec3 w_ie(0.0, 0.0, kOmegaEGps_rps);
-    const double rn = s->r_es_e.norm();
-    const Vec3 a_e = -kMuGps_m3ps2 / (rn * rn * rn) * s->r_es_e - 2.0 * w_ie.cross(s->v_es_e) -
-                     w_ie.cross(w_ie.cross(s->r_es_e));
-    u.v_s = s->v_es_e - a_e * u.back_s;
-    u.p_corr = o.pseudorange_m + c * s->clock_s - c * s->tgd_s;
-    u.rate_corr = o.range_rate_mps + c * s->clock_drift_sps;
+    static_cast<TransmittedSignal&>(used[static_cast<std::size_t>(n++)]) = *s;
   }
   sol.num_sats = n;
   if (n < 4) {

@@ -15,17 +15,29 @@ const char* to_string(AidingErrorUse u) {
 }
 
 void AidingErrorConfig::validate(const std::string& prefix) const {
-  require(dim() <= kMaxAidingErrorStates, prefix, dim(), "aiding-error states exceed kMaxAidingErrorStates = 24");
+  require(dim() <= kMaxAidingErrorStates, prefix, dim(), "aiding-error states exceed kMaxAidingErrorStates = 32");
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const AidingErrorGroup& a = groups[g];
     const std::string p = prefix + "." + a.block;
-    for (int i = 0; i < 3; ++i) {
-      require(std::isfinite(a.sigma[i]) && a.sigma[i] > 0.0, p + ".sigma[" + std::to_string(i) + "]", a.sigma[i],
-              "must be finite and positive");
+    const bool clock = a.dynamics == AidingErrorDynamics::clock;
+    require(a.size >= 1 && (!clock || a.size == 2) && (a.type < 0 || a.size == 3), p + ".size", a.size,
+            "must be 3 for a measurement type's group, 2 for a clock, >= 1 otherwise");
+    require(static_cast<int>(a.sigma.size()) == a.size, p + ".sigma", static_cast<double>(a.sigma.size()),
+            "must have one sigma per state");
+    for (int i = 0; i < a.size; ++i) {
+      const double s = a.sigma[static_cast<std::size_t>(i)];
+      require(std::isfinite(s) && s > 0.0, p + ".sigma[" + std::to_string(i) + "]", s, "must be finite and positive");
     }
-    require(a.tau_s > 0.0, p + ".tau_s", a.tau_s, "must be positive (+inf: a random constant)");
+    if (clock) {
+      require(std::isfinite(a.clock_psd_bias) && a.clock_psd_bias >= 0.0, p + ".clock_psd_bias", a.clock_psd_bias,
+              "must be finite and >= 0");
+      require(std::isfinite(a.clock_psd_drift) && a.clock_psd_drift >= 0.0, p + ".clock_psd_drift",
+              a.clock_psd_drift, "must be finite and >= 0");
+    } else {
+      require(a.tau_s > 0.0, p + ".tau_s", a.tau_s, "must be positive (+inf: a random constant)");
+    }
     for (std::size_t h = 0; h < g; ++h) {
-      require(groups[h].type != a.type, p + ".type", a.type, "has another aiding-error group already");
+      require(a.type < 0 || groups[h].type != a.type, p + ".type", a.type, "has another aiding-error group already");
     }
   }
 }

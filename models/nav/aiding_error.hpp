@@ -37,7 +37,7 @@ namespace navmc::nav {
 
 /// The most aiding-error states one filter carries (the fixed capacity of their blocks: no
 /// heap allocation in the filter's loops).
-inline constexpr int kMaxAidingErrorStates = 24;
+inline constexpr int kMaxAidingErrorStates = 32;
 using AidVec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAidingErrorStates, 1>;
 using AidMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxAidingErrorStates,
                              kMaxAidingErrorStates>;
@@ -48,27 +48,50 @@ using CrossMat = Eigen::Matrix<double, kNumStates, Eigen::Dynamic, Eigen::ColMaj
 /// (NavigatorTruth::aiding_error): the source's position, velocity or attitude.
 enum class AidingQuantity : int { position = 0, velocity = 1, attitude = 2 };
 
-/// Three Gauss–Markov states added to one measurement type's three components.
-struct AidingErrorGroup {
-  std::string block;        ///< its block in the navigator's layout ("egi_pos_err")
-  std::string unit;         ///< UDUNITS, the measurement type's
-  int type = 0;             ///< the navigator's measurement type it adds to
-  AidingQuantity quantity = AidingQuantity::position;
-  Vec3 sigma = Vec3::Zero();  ///< [unit] steady-state 1σ per NED axis (> 0)
-  double tau_s = 0.0;       ///< [s] correlation time (> 0; +inf: a random constant)
-};
-
 enum class AidingErrorUse : int {
   estimated,   ///< augmented states, estimated
   considered,  ///< Schmidt consider states: in P, never corrected
 };
 const char* to_string(AidingErrorUse u);
 
+/// How a group's states evolve between covariance epochs.
+enum class AidingErrorDynamics : int {
+  /// One first-order Gauss–Markov process per state (steady-state σ, correlation time τ).
+  gauss_markov,
+  /// A receiver clock, two states [bias b, drift d] (Brown & Hwang 4th ed. §9.3): ḃ = d + w_b,
+  /// ḋ = w_d, PSDs S_b, S_d; over T the transition [[1, T], [0, 1]] and Q = [[S_b T + S_d T³/3,
+  /// S_d T²/2], [S_d T²/2, S_d T]] (exact). σ is the initial 1σ of each.
+  clock,
+};
+
+/// A group of aiding-error states: Gauss–Markov processes added to one measurement type's
+/// three components (type ≥ 0), or states whose measurement Jacobian the navigator gives
+/// with each update (type = −1, UpdateOptions::terms: a receiver clock, per-satellite range
+/// errors).
+struct AidingErrorGroup {
+  /// Its block in the navigator's layout ("egi_pos_err"); a clock has two: block + "_bias"
+  /// and block + "_drift".
+  std::string block;
+  std::string unit;         ///< UDUNITS (a clock: the bias's; the drift's is unit/s)
+  int type = 0;             ///< the 3-row measurement type it adds to with H_a = −I; −1: none
+  AidingQuantity quantity = AidingQuantity::position;  ///< type ≥ 0: what it is the error of
+  int size = 3;             ///< states (type ≥ 0: 3; a clock: 2)
+  std::vector<double> sigma;  ///< [unit] per state: steady-state 1σ (Gauss–Markov), initial 1σ (clock)
+  double tau_s = 0.0;       ///< [s] Gauss–Markov correlation time (> 0; +inf: a random constant)
+  AidingErrorDynamics dynamics = AidingErrorDynamics::gauss_markov;
+  double clock_psd_bias = 0.0;   ///< [unit²/s] S_b (clock)
+  double clock_psd_drift = 0.0;  ///< [unit²/s³] S_d (clock)
+  AidingErrorUse use = AidingErrorUse::estimated;
+};
+
 struct AidingErrorConfig {
   std::vector<AidingErrorGroup> groups;  ///< empty: none (the errors are treated as white)
-  AidingErrorUse use = AidingErrorUse::estimated;
-  int dim() const { return 3 * static_cast<int>(groups.size()); }
-  /// Throws ConfigError naming `<prefix>.<block>.sigma[i]` / `.tau_s`, or a type used twice.
+  int dim() const {
+    int n = 0;
+    for (const AidingErrorGroup& g : groups) n += g.size;
+    return n;
+  }
+  /// Throws ConfigError naming `<prefix>.<block>.sigma[i]` / `.tau_s` / `.size`, or a type used twice.
   void validate(const std::string& prefix) const;
 };
 

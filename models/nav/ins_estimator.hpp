@@ -86,6 +86,26 @@ struct InsFilterConfig {
   StateMat initial_covariance() const;
 };
 
+/// One entry of an update's aiding-error Jacobian H_a = ∂ν/∂δa: row `row` of the measurement,
+/// aiding-error state `state` (0 … na − 1). The innovation the filter uses is ν = z ⊟ h(x̂) +
+/// H_a â (a state that adds to the measurement, z = h(x) + a + v, has value −1).
+struct AidingTerm {
+  int row = 0;
+  int state = 0;
+  double value = 0.0;
+};
+
+/// How one update treats the aiding-error states and its gate.
+struct UpdateOptions {
+  /// H_a of a measurement type without a group of its own (AidingErrorGroup::type); empty: none.
+  std::span<const AidingTerm> terms;
+  /// [-] NIS threshold of this update; 0: the filter's gate (InsFilterConfig::gate_probability).
+  double gate = 0.0;
+  /// Outside the gate: not applied and recorded as rejected (InnovationRecord::rejected), the
+  /// filter going on — a receiver's per-satellite fault exclusion; false: a divergence.
+  bool skip_outside_gate = false;
+};
+
 class InsEstimator {
  public:
   virtual ~InsEstimator() = default;
@@ -94,8 +114,13 @@ class InsEstimator {
   virtual void propagate(const ImuIncrement& measured) = 0;
   /// One update with `model` and its noise covariance R (model.dim() square). `type` and
   /// `type_name` label the record and any divergence message.
+  /// `options`: the aiding-error Jacobian of a type without a group, and the gate (UpdateOptions).
   virtual void update(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
-                      std::string_view type_name, InnovationRecord& out) = 0;
+                      std::string_view type_name, InnovationRecord& out, const UpdateOptions& options) = 0;
+  void update(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
+              std::string_view type_name, InnovationRecord& out) {
+    update(model, R, type, type_name, out, UpdateOptions{});
+  }
   /// Brings the covariance to the current time (done automatically before updates).
   virtual void flush_covariance() = 0;
 
@@ -108,6 +133,10 @@ class InsEstimator {
   virtual int aiding_error_dim() const { return 0; }
   virtual AidVec aiding_error_estimate() const { return AidVec(0); }
   virtual void full_covariance(Eigen::Ref<Eigen::MatrixXd> P) const { P = this->P(); }
+  /// Restarts aiding-error state i from its prior, uncorrelated with the rest: â_i = 0,
+  /// variance σ_i² (a channel given to a newly tracked satellite). Throws ConfigError for an
+  /// estimator without such a state.
+  virtual void reset_aiding_error(int i);
 
   const earth::Pva& pva() const { return state().pva; }
   /// The error of the estimate against `truth` in the error-state coordinates: x̂ ⊟ truth.
@@ -147,6 +176,12 @@ void record_innovation(InnovationRecord& out, Ticks t, int type, const Nu& nu, c
   out.S = S;
   out.nis = nis;
   out.rejected = false;
+}
+/// The record of an update refused by its gate and skipped (UpdateOptions::skip_outside_gate).
+template <class Nu, class Cov>
+void record_rejected(InnovationRecord& out, Ticks t, int type, const Nu& nu, const Cov& S, double nis) {
+  record_innovation(out, t, type, nu, S, nis);
+  out.rejected = true;
 }
 /// Throws the DivergenceError of an innovation outside its gate (NIS above `gate`), carrying
 /// its record; every estimator's gate ends this way.

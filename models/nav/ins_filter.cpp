@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 
 #include "core/attitude.hpp"
 #include "core/error.hpp"
@@ -22,17 +23,42 @@ InsFilter::InsFilter(const InsFilterConfig& cfg, const earth::Pva& initial, Tick
   a_.setZero(na_);
   sigma2_.resize(na_);
   tau_s_.resize(na_);
+  estimated_.resize(na_);
+  int o = 0;
   for (std::size_t g = 0; g < aid.groups.size(); ++g) {
     const AidingErrorGroup& grp = aid.groups[g];
-    if (grp.type >= static_cast<int>(group_of_type_.size())) group_of_type_.resize(static_cast<std::size_t>(grp.type) + 1, -1);
-    group_of_type_[static_cast<std::size_t>(grp.type)] = static_cast<int>(g);
-    for (int i = 0; i < 3; ++i) {
-      sigma2_[3 * static_cast<int>(g) + i] = grp.sigma[i] * grp.sigma[i];
-      tau_s_[3 * static_cast<int>(g) + i] = grp.tau_s;
+    if (grp.type >= 0) {
+      if (grp.type >= static_cast<int>(group_of_type_.size())) {
+        group_of_type_.resize(static_cast<std::size_t>(grp.type) + 1, -1);
+      }
+      group_of_type_[static_cast<std::size_t>(grp.type)] = static_cast<int>(g);
     }
+    group_offset_.push_back(o);
+    const bool clock = grp.dynamics == AidingErrorDynamics::clock;
+    if (clock) clocks_.push_back({o, grp.clock_psd_bias, grp.clock_psd_drift});
+    for (int i = 0; i < grp.size; ++i) {
+      const double s = grp.sigma[static_cast<std::size_t>(i)];
+      sigma2_[o + i] = s * s;
+      tau_s_[o + i] = clock ? std::numeric_limits<double>::infinity() : grp.tau_s;  // a clock: no decay
+      const bool est = grp.use == AidingErrorUse::estimated;
+      estimated_[o + i] = est ? 1.0 : 0.0;
+      any_estimated_ = any_estimated_ || est;
+      any_considered_ = any_considered_ || !est;
+    }
+    o += grp.size;
   }
   Pxa_.setZero(kNumStates, na_);
   Paa_ = sigma2_.asDiagonal();
+}
+
+void InsFilter::reset_aiding_error(int i) {
+  require(i >= 0 && i < na_, "aiding_errors", i, "is not an aiding-error state of this filter");
+  flush_covariance();
+  a_[i] = 0.0;
+  Pxa_.col(i).setZero();
+  Paa_.row(i).setZero();
+  Paa_.col(i).setZero();
+  Paa_(i, i) = sigma2_[i];
 }
 
 void InsFilter::full_covariance(Eigen::Ref<Eigen::MatrixXd> P) const {
@@ -72,6 +98,19 @@ void InsFilter::propagate(const ImuIncrement& measured) {
     Pxa_ = PhiPxa * phi.asDiagonal();
     Paa_ = phi.asDiagonal() * Paa_ * phi.asDiagonal();
     Paa_.diagonal() += q;
+    // A clock's bias integrates its drift (φ = 1 for both above): Φ_c = I + T e_b e_dᵀ on
+    // â, on P_xa's columns and on both sides of P_aa, then its Q.
+    for (const ClockStates& c : clocks_) {
+      const int b = c.bias, d = c.bias + 1;
+      a_[b] += T * a_[d];
+      Pxa_.col(b) += T * Pxa_.col(d);
+      Paa_.row(b) += T * Paa_.row(d);
+      Paa_.col(b) += T * Paa_.col(d);
+      Paa_(b, b) += c.psd_bias * T + c.psd_drift * T * T * T / 3.0;
+      Paa_(b, d) += 0.5 * c.psd_drift * T * T;
+      Paa_(d, b) += 0.5 * c.psd_drift * T * T;
+      Paa_(d, d) += c.psd_drift * T;
+    }
     Paa_ = 0.5 * (Paa_ + Paa_.transpose());
   }
   P_ = 0.5 * (P_ + P_.transpose());
@@ -92,83 +131,106 @@ void InsFilter::check_state(std::string_view where) const {
 // Flattened: the 3-row update's fixed-size products and its 3 × 3 Cholesky solves inline into
 // one body (left to itself, LTO outlines them once the function grows).
 [[gnu::flatten]] void InsFilter::update(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R,
-                                        int type, std::string_view type_name, InnovationRecord& out) {
+                                        int type, std::string_view type_name, InnovationRecord& out,
+                                        const UpdateOptions& options) {
   const int m = model.dim();
   require_measurement_dim(m, R, type_name);
   flush_covariance();
   if (na_ > 0) {
-    update_aided(model, R, type, type_name, out);
+    update_aided(model, R, type, type_name, out, options);
     return;
+  }
+  if (!options.terms.empty()) {
+    throw ConfigError(std::string(type_name), "aiding-error terms", "this filter has no aiding-error states");
   }
   if (const MeasurementModel3* m3 = model.three_rows()) {
     // Every aiding measurement so far: fixed-size storage and arithmetic throughout.
     Vec3 nu;
     Jacobian3 H;
     m3->linearize3(x_, nu, H);
-    update_rows<3>(nu, H, R.topLeftCorner<3, 3>(), type, type_name, out);
+    update_rows<3>(nu, H, R.topLeftCorner<3, 3>(), type, type_name, out, options);
   } else {
     MeasVec nu(m);
     MeasJacobian H(m, kNumStates);
     model.linearize(x_, nu, H);
-    update_rows<Eigen::Dynamic>(nu, H, R, type, type_name, out);
+    update_rows<Eigen::Dynamic>(nu, H, R, type, type_name, out, options);
   }
 }
 
 // Out of line: the filter without aiding-error states keeps its update as it was (inlined
 // fixed-size arithmetic), the one with them pays for the blocks here.
-[[gnu::noinline, gnu::flatten]] void InsFilter::update_aided(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R,
-                                               int type, std::string_view type_name, InnovationRecord& out) {
+[[gnu::noinline, gnu::flatten]] void InsFilter::update_aided(const MeasurementModel& model,
+                                                             const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
+                                                             std::string_view type_name, InnovationRecord& out,
+                                                             const UpdateOptions& options) {
   const int m = model.dim();
   const int group = type >= 0 && type < static_cast<int>(group_of_type_.size())
                         ? group_of_type_[static_cast<std::size_t>(type)]
                         : -1;
+  for (const AidingTerm& t : options.terms) {
+    if (t.row < 0 || t.row >= m || t.state < 0 || t.state >= na_ || !std::isfinite(t.value)) {
+      throw ConfigError(std::string(type_name) + ".terms", std::to_string(t.row) + ", " + std::to_string(t.state),
+                        "must name a row of the measurement and an aiding-error state, with a finite value");
+    }
+  }
   if (const MeasurementModel3* m3 = model.three_rows()) {
     Vec3 nu;
     Jacobian3 H;
     m3->linearize3(x_, nu, H);
-    update_rows_aided<3>(nu, H, R.topLeftCorner<3, 3>(), group, type, type_name, out);
+    update_rows_aided<3>(nu, H, R.topLeftCorner<3, 3>(), group, type, type_name, out, options);
   } else {
     require(group < 0, std::string(type_name), m, "an aiding-error group needs a measurement of three rows");
     MeasVec nu(m);
     MeasJacobian H(m, kNumStates);
     model.linearize(x_, nu, H);
-    update_rows_aided<Eigen::Dynamic>(nu, H, R, group, type, type_name, out);
+    update_rows_aided<Eigen::Dynamic>(nu, H, R, group, type, type_name, out, options);
   }
 }
 
 template <int M, class Nu, class Jac, class Noise>
 void InsFilter::update_rows_aided(const Nu& nu_in, const Jac& H, const Noise& R, int group, int type,
-                                  std::string_view type_name, InnovationRecord& out) {
+                                  std::string_view type_name, InnovationRecord& out, const UpdateOptions& options) {
   constexpr int kMax = M == Eigen::Dynamic ? kMaxMeasurementDim : M;
   using Mat = Eigen::Matrix<double, M, M, Eigen::ColMajor, kMax, kMax>;
   using Vec = Eigen::Matrix<double, M, 1, Eigen::ColMajor, kMax, 1>;
   using Gain = Eigen::Matrix<double, kNumStates, M, Eigen::ColMajor, kNumStates, kMax>;
   using AidGain = Eigen::Matrix<double, Eigen::Dynamic, M, Eigen::ColMajor, kMaxAidingErrorStates, kMax>;
+  using AidJac = Eigen::Matrix<double, M, Eigen::Dynamic, Eigen::ColMajor, kMax, kMaxAidingErrorStates>;
   const auto m = static_cast<int>(nu_in.rows());
-  const int o = 3 * group;  // the group's first aiding-error state
-  // ν − â and the blocks of P Hᵀ with H = [H_x, H_a], H_a = −I at the group's columns.
-  Vec nu = nu_in;
-  Gain PHt = P_.lazyProduct(H.transpose());
-  AidGain PHt_a = Pxa_.transpose().lazyProduct(H.transpose());
+  // H_a: −I at the type's group, plus the navigator's terms. The products with it below are
+  // exact where it is −I (sums of one value and zeros).
+  AidJac Ha = AidJac::Zero(m, na_);
   if (group >= 0) {
-    nu -= a_.template segment<3>(o);
-    PHt -= Pxa_.template middleCols<3>(o);
-    PHt_a -= Paa_.template middleCols<3>(o);
+    const int o = group_offset_[static_cast<std::size_t>(group)];
+    for (int r = 0; r < 3; ++r) Ha(r, o + r) = -1.0;
   }
+  for (const AidingTerm& t : options.terms) Ha(t.row, t.state) += t.value;
+  // ν + H_a â and the blocks of P Hᵀ with H = [H_x, H_a].
+  const Vec nu = nu_in + Ha.lazyProduct(a_);
+  Gain PHt = P_.lazyProduct(H.transpose());
+  PHt += Pxa_.lazyProduct(Ha.transpose());
+  AidGain PHt_a = Pxa_.transpose().lazyProduct(H.transpose());
+  PHt_a += Paa_.lazyProduct(Ha.transpose());
   Mat S = H.lazyProduct(PHt) + R;
-  if (group >= 0) S -= PHt_a.template middleRows<3>(o);
+  S += Ha.lazyProduct(PHt_a);
   S = 0.5 * (S + S.transpose());
   const Eigen::LLT<Mat> llt(S);
   if (llt.info() != Eigen::Success || !nu.allFinite()) {
     throw DivergenceError(t_, std::string(type_name) + " innovation covariance not positive definite");
   }
   const double nis = nu.dot(llt.solve(nu));
-  if (!(nis <= gate_[m])) {
-    refuse_innovation(t_, type, type_name, nu, S, nis, gate_[m]);
+  const double gate = options.gate > 0.0 ? options.gate : gate_[m];
+  if (!(nis <= gate)) {
+    if (!options.skip_outside_gate) refuse_innovation(t_, type, type_name, nu, S, nis, gate);
+    record_rejected(out, t_, type, nu, S, nis);
+    return;
   }
   const Gain K = llt.solve(PHt.transpose()).transpose();
   AidGain Ka = AidGain::Zero(na_, m);  // considered: no gain
-  if (cfg_.aiding_errors.use == AidingErrorUse::estimated) Ka = llt.solve(PHt_a.transpose()).transpose();
+  if (any_estimated_) {
+    Ka = llt.solve(PHt_a.transpose()).transpose();
+    if (any_considered_) Ka = estimated_.asDiagonal() * Ka;
+  }
   // Joseph form multiplied out, by blocks (HP = [PHtᵀ, PHt_aᵀ]; valid for any gain):
   // P⁺ = P − K(HP) − (HP)ᵀKᵀ + K S Kᵀ.
   const Gain KS = K.lazyProduct(S);
@@ -190,7 +252,7 @@ void InsFilter::update_rows_aided(const Nu& nu_in, const Jac& H, const Noise& R,
 
 template <int M, class Nu, class Jac, class Noise>
 void InsFilter::update_rows(const Nu& nu, const Jac& H, const Noise& R, int type, std::string_view type_name,
-                            InnovationRecord& out) {
+                            InnovationRecord& out, const UpdateOptions& options) {
   constexpr int kMax = M == Eigen::Dynamic ? kMaxMeasurementDim : M;
   using Mat = Eigen::Matrix<double, M, M, Eigen::ColMajor, kMax, kMax>;
   using Gain = Eigen::Matrix<double, kNumStates, M, Eigen::ColMajor, kNumStates, kMax>;
@@ -204,8 +266,11 @@ void InsFilter::update_rows(const Nu& nu, const Jac& H, const Noise& R, int type
     throw DivergenceError(t_, std::string(type_name) + " innovation covariance not positive definite");
   }
   const double nis = nu.dot(llt.solve(nu));
-  if (!(nis <= gate_[m])) {
-    refuse_innovation(t_, type, type_name, nu, S, nis, gate_[m]);
+  const double gate = options.gate > 0.0 ? options.gate : gate_[m];
+  if (!(nis <= gate)) {
+    if (!options.skip_outside_gate) refuse_innovation(t_, type, type_name, nu, S, nis, gate);
+    record_rejected(out, t_, type, nu, S, nis);
+    return;
   }
   const Gain K = llt.solve(PHt.transpose()).transpose();
   const StateVec dx = K * nu;

@@ -11,9 +11,11 @@
 /// With aiding-error states (InsFilterConfig::aiding_errors, aiding_error.hpp) the state is
 /// [21 inertial errors, na aiding errors] and P is kept in blocks: P (21 × 21, propagated and
 /// updated exactly as without them), P_xa (21 × na) and P_aa (na × na). The inertial block's
-/// transition Φ carries P_xa, diag(φ) the aiding block; an update of a type with a group
-/// subtracts its â from ν and has H_a = −I there; the gain of considered states is zero and
-/// every block follows the multiplied-out Joseph form, which holds for any gain.
+/// transition Φ carries P_xa, the aiding block's Φ_a (diag(φ) for Gauss–Markov states, the
+/// clock's [[1, T], [0, 1]]) the rest. An update's H_a is −I on its type's group, or the
+/// terms the navigator gives (UpdateOptions::terms); ν = z ⊟ h(x̂) + H_a â; the gain of
+/// considered states is zero and every block follows the multiplied-out Joseph form, which
+/// holds for any gain.
 
 #include <vector>
 
@@ -28,7 +30,9 @@ class InsFilter final : public InsEstimator {
   void propagate(const ImuIncrement& measured) override;
   /// ν and H from the model at the estimate; S = HPHᵀ + R, K = PHᵀS⁻¹, Joseph form.
   void update(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
-              std::string_view type_name, InnovationRecord& out) override;
+              std::string_view type_name, InnovationRecord& out, const UpdateOptions& options) override;
+  using InsEstimator::update;
+  void reset_aiding_error(int i) override;
   void flush_covariance() override;
 
   Ticks time() const override { return t_; }
@@ -42,14 +46,14 @@ class InsFilter final : public InsEstimator {
   /// The update with ν, H and R of M rows (M = Eigen::Dynamic: any size up to kMaxMeasurementDim).
   template <int M, class Nu, class Jac, class Noise>
   void update_rows(const Nu& nu, const Jac& H, const Noise& R, int type, std::string_view type_name,
-                   InnovationRecord& out);
+                   InnovationRecord& out, const UpdateOptions& options);
   /// update() with aiding-error states.
   void update_aided(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
-                    std::string_view type_name, InnovationRecord& out);
+                    std::string_view type_name, InnovationRecord& out, const UpdateOptions& options);
   /// The same with aiding-error states: `group` is the type's group (−1: none).
   template <int M, class Nu, class Jac, class Noise>
   void update_rows_aided(const Nu& nu, const Jac& H, const Noise& R, int group, int type, std::string_view type_name,
-                         InnovationRecord& out);
+                         InnovationRecord& out, const UpdateOptions& options);
   void check_state(std::string_view where) const;
   void apply_correction(const StateVec& dx);
 
@@ -65,9 +69,17 @@ class InsFilter final : public InsEstimator {
   NisGate gate_;
   // Aiding-error states (na_ = 0: none, and none of these is touched).
   int na_ = 0;
-  std::vector<int> group_of_type_;  ///< measurement type → its group (−1: none)
-  AidVec a_;                        ///< â
-  AidVec sigma2_, tau_s_;           ///< per state: steady-state σ², τ
+  std::vector<int> group_of_type_;   ///< measurement type → its group (−1: none)
+  std::vector<int> group_offset_;    ///< per group: its first state
+  AidVec a_;                         ///< â
+  AidVec sigma2_, tau_s_;            ///< per state: steady-state (clock: initial) σ², τ (clock: +inf)
+  AidVec estimated_;                 ///< per state: 1 estimated, 0 considered (the gain's row factor)
+  bool any_estimated_ = false, any_considered_ = false;
+  struct ClockStates {
+    int bias = 0;                    ///< its bias state (the drift follows)
+    double psd_bias = 0.0, psd_drift = 0.0;
+  };
+  std::vector<ClockStates> clocks_;
   CrossMat Pxa_;
   AidMat Paa_;
 };

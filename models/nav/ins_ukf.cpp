@@ -91,9 +91,13 @@ void InsUkf::flush_covariance() {
 }
 
 void InsUkf::update(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
-                    std::string_view type_name, InnovationRecord& out) {
+                    std::string_view type_name, InnovationRecord& out, const UpdateOptions& options) {
   const int m = model.dim();
   require_measurement_dim(m, R, type_name);
+  if (!options.terms.empty()) {
+    throw ConfigError(std::string(type_name), "aiding-error terms",
+                      "the unscented filter has no aiding-error states (use the extended filter)");
+  }
   flush_covariance();
   draw_sigma_points(type_name);
   // ν at the zero point (the estimate) and at every hypothesis.
@@ -122,8 +126,11 @@ void InsUkf::update(const MeasurementModel& model, const Eigen::Ref<const Eigen:
     throw DivergenceError(t_, std::string(type_name) + " innovation covariance not positive definite");
   }
   const double nis = mean.dot(llt.solve(mean));
-  if (!(nis <= gate_[m])) {
-    refuse_innovation(t_, type, type_name, mean, S, nis, gate_[m]);
+  const double gate = options.gate > 0.0 ? options.gate : gate_[m];
+  if (!(nis <= gate)) {
+    if (!options.skip_outside_gate) refuse_innovation(t_, type, type_name, mean, S, nis, gate);
+    record_rejected(out, t_, type, mean, S, nis);
+    return;
   }
   // K = −P_eν S⁻¹ (see the file notes).
   const Eigen::Matrix<double, kNumStates, Eigen::Dynamic, Eigen::ColMajor, kNumStates, kMaxMeasurementDim> K =

@@ -36,7 +36,8 @@ class InsUkf final : public InsEstimator {
 
   void propagate(const ImuIncrement& measured) override;
   void update(const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R, int type,
-              std::string_view type_name, InnovationRecord& out) override;
+              std::string_view type_name, InnovationRecord& out, const UpdateOptions& options) override;
+  using InsEstimator::update;
   void flush_covariance() override;
 
   Ticks time() const override { return t_; }

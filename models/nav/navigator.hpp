@@ -25,7 +25,19 @@
 namespace navmc::nav {
 
 /// What a navigator may be aided by.
-using AidingMessage = std::variant<GnssFix, EgiOutput>;
+using AidingMessage = std::variant<GnssFix, EgiOutput, GnssObservationEpoch>;
+
+/// What the truth says of a GNSS receiver at its latest epoch: the truth of a tightly
+/// coupled filter's clock and range-error states (gnss/measurements.hpp).
+struct ReceiverTruth {
+  double clock_bias_m = 0.0;     ///< [m] c·dT
+  double clock_drift_mps = 0.0;  ///< [m/s] c·dṪ
+  double rate_common_mps = 0.0;  ///< [m/s] the pseudorange-rate error common to every satellite
+  /// [m] the Gauss–Markov pseudorange residual of each PRN (index 1 … kMaxGnssChannels), tracked or not.
+  std::array<double, kMaxGnssChannels + 1> range_error_m{};
+  /// [-] the unit-variance multipath process of each PRN (its error is σ_mp / sin(el) times this).
+  std::array<double, kMaxGnssChannels + 1> multipath{};
+};
 
 /// What the truth says about a navigator's states (errors are taken against it): its IMU's
 /// true state, and the error of its aiding source's latest message — what aiding-error
@@ -35,6 +47,8 @@ struct NavigatorTruth {
   /// Indexed by AidingQuantity: the message's position error (NED offset from the truth, m),
   /// velocity error (m/s) and attitude error (NED rotation vector, rad), each z ⊟ truth.
   std::array<Vec3, 3> aiding_error{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  /// The receiver's truth (a tightly coupled navigator's; null for the others).
+  const ReceiverTruth* receiver = nullptr;
 };
 
 class Navigator {

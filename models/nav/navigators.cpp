@@ -30,7 +30,7 @@ InsFilterConfig InsNavigator::with_aiding_errors(InsFilterConfig filter, const A
   a.validate(prefix);
   filter.aiding_errors.groups.clear();
   if (a.model != AidingErrorModel::augmented && a.model != AidingErrorModel::schmidt) return filter;
-  filter.aiding_errors.use =
+  const AidingErrorUse use =
       a.model == AidingErrorModel::augmented ? AidingErrorUse::estimated : AidingErrorUse::considered;
   static const char* const kSuffix[] = {"pos_err", "vel_err", "att_err"};
   for (std::size_t i = 0; i < quantities.size(); ++i) {
@@ -44,8 +44,10 @@ InsFilterConfig InsNavigator::with_aiding_errors(InsFilterConfig filter, const A
     g.type = static_cast<int>(i);
     g.quantity = quantities[i];
     // The correlated share of the assumed variance (the rest stays white in R).
-    g.sigma = e.sigma * std::sqrt(1.0 - a.white_fraction);
+    const Vec3 sigma = e.sigma * std::sqrt(1.0 - a.white_fraction);
+    g.sigma = {sigma.x(), sigma.y(), sigma.z()};
     g.tau_s = e.tau_s;
+    g.use = use;
     filter.aiding_errors.groups.push_back(g);
   }
   filter.aiding_errors.validate(prefix);
@@ -60,11 +62,10 @@ Eigen::Ref<const Eigen::MatrixXd> InsNavigator::covariance() const {
 
 void InsNavigator::error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const {
   e.head<kNumStates>() = estimator_->error_against(truth.ins);
-  if (aided_quantity_.empty()) return;
+  if (aided_.empty()) return;
   const AidVec a = estimator_->aiding_error_estimate();
-  for (std::size_t g = 0; g < aided_quantity_.size(); ++g) {
-    const auto o = static_cast<Eigen::Index>(3 * g);
-    e.segment<3>(kNumStates + o) = a.segment<3>(o) - truth.aiding_error[static_cast<std::size_t>(aided_quantity_[g])];
+  for (const auto& [offset, quantity] : aided_) {
+    e.segment<3>(kNumStates + offset) = a.segment<3>(offset) - truth.aiding_error[static_cast<std::size_t>(quantity)];
   }
 }
 
@@ -90,11 +91,18 @@ InsNavigator::InsNavigator(std::string name, std::vector<MeasurementTypeInfo> ty
     : name_(std::move(name)), types_(std::move(types)),
       estimator_(make_ins_estimator(filter, initial, t0, imu_period)), layout_(ins_error_layout()),
       records_(types_.size()) {
+  int offset = 0;
   for (const AidingErrorGroup& g : filter.aiding_errors.groups) {
-    layout_.add(g.block, 3, g.unit);
-    aided_quantity_.push_back(g.quantity);
+    if (g.dynamics == AidingErrorDynamics::clock) {
+      layout_.add(g.block + "_bias", 1, g.unit);
+      layout_.add(g.block + "_drift", 1, g.unit + "/s");
+    } else {
+      layout_.add(g.block, g.size, g.unit);
+    }
+    if (g.type >= 0) aided_.emplace_back(offset, g.quantity);
+    offset += g.size;
   }
-  if (!aided_quantity_.empty()) full_P_.setZero(layout_.dim(), layout_.dim());
+  if (offset > 0) full_P_.setZero(layout_.dim(), layout_.dim());
 }
 
 void InsNavigator::update_with(int type, const MeasurementModel& model, const Mat3& R) {
@@ -103,6 +111,18 @@ void InsNavigator::update_with(int type, const MeasurementModel& model, const Ma
                        records_[static_cast<std::size_t>(used_)]);
   } catch (DivergenceError& e) {
     e.add_applied(records());  // this message's updates before the refused one
+    throw;
+  }
+  ++used_;
+}
+
+void InsNavigator::update_with(int type, const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R,
+                               const UpdateOptions& options) {
+  try {
+    estimator_->update(model, R, type, types_[static_cast<std::size_t>(type)].name,
+                       records_[static_cast<std::size_t>(used_)], options);
+  } catch (DivergenceError& e) {
+    e.add_applied(records());
     throw;
   }
   ++used_;

@@ -48,6 +48,10 @@ class InsNavigator : public Navigator {
                                             const std::vector<AidingQuantity>& quantities, const std::string& prefix);
   /// Updates with measurement type `type` into the next record.
   void update_with(int type, const MeasurementModel& model, const Mat3& R);
+  /// The same with any R (model.dim() square) and the update's options (UpdateOptions).
+  void update_with(int type, const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R,
+                   const UpdateOptions& options);
+  InsEstimator& mutable_estimator() { return *estimator_; }
   /// Starts a message: no records yet.
   void begin_message() { used_ = 0; }
   std::span<const InnovationRecord> records() const { return {records_.data(), static_cast<std::size_t>(used_)}; }
@@ -57,7 +61,8 @@ class InsNavigator : public Navigator {
   std::vector<MeasurementTypeInfo> types_;
   std::unique_ptr<InsEstimator> estimator_;
   StateLayout layout_;
-  std::vector<AidingQuantity> aided_quantity_;  ///< per aiding-error group: what it is the error of
+  /// Per aiding-error group of a measurement type: its first state and what it is the error of.
+  std::vector<std::pair<int, AidingQuantity>> aided_;
   mutable Eigen::MatrixXd full_P_;              ///< the covariance with aiding-error states (sized once)
   std::vector<InnovationRecord> records_;  ///< one per type, reused every message
   int used_ = 0;

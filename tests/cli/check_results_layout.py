@@ -404,9 +404,10 @@ class Checker:
                 col(r + f"{what}/{b}", "<f8", units=unit)
         for t, _, _ in self.layout[flt]["types"]:
             col(r + f"nis_mean/{t}", "<f8", units="1")
-            cnt = col(r + f"nis_count/{t}", "<i8", units="1")
-            if cnt is not None and np.any(cnt < 0):
-                self.bad(f"/{r}nis_count/{t}: negative counts")
+            for what in ("nis_count", "rejected_count"):
+                cnt = col(r + f"{what}/{t}", "<i8", units="1")
+                if cnt is not None and np.any(cnt < 0):
+                    self.bad(f"/{r}{what}/{t}: negative counts")
         for blk, size, _ in self.layout[flt]["blocks"]:
             if blk not in ("s_a", "s_g"):  # the blocks whose convergence a campaign measures
                 continue
@@ -451,7 +452,7 @@ class Checker:
                     self.bad(f"/{o}final/{b}: larger than max/{b} (the final error is one of the samples)")
             self.members(o.rstrip("/"), ("final", "max", "nees_end"))
         self.members(f"runs/{flt}", ("nees_mean", "nees_block_mean", "rms", "final", "max", "nis_mean",
-                                     "nis_count", "convergence", "rms_prior", "max_prior", "nees_prior_mean")
+                                     "nis_count", "rejected_count", "convergence", "rms_prior", "max_prior", "nees_prior_mean")
                      + (("outage",) if keys else ()))
         return {k: v.shape[0] for k, v in data.items()}
 
@@ -568,8 +569,11 @@ class Checker:
             elif status == 0 and np.any(aided[idx] != 1):
                 self.bad(f"/{p}t_s: an update at an epoch /{s}aided says was not updated")
             cnt = self.f.get(f"runs/{flt}/nis_count/{ty}")
-            if status == 0 and cnt is not None and int(cnt[0]) != U:
-                self.bad(f"/{p}: {U} updates, /runs/{flt}/nis_count/{ty} says {int(cnt[0])}")
+            rej_cnt = self.f.get(f"runs/{flt}/rejected_count/{ty}")
+            if status == 0 and cnt is not None and rej_cnt is not None:
+                if int(cnt[0]) != int(np.sum(rej == 0)) or int(rej_cnt[0]) != int(np.sum(rej != 0)):
+                    self.bad(f"/{p}: {int(np.sum(rej == 0))} updates applied and {int(np.sum(rej != 0))} skipped, "
+                             f"/runs/{flt} nis_count/{ty} says {int(cnt[0])}, rejected_count {int(rej_cnt[0])}")
 
     def chi2(self, path, E, dof, prob, runs_ok):
         g = self.f.get(path)
