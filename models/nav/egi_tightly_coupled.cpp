@@ -33,61 +33,6 @@ Antenna antenna_of(const InsState& x, const Vec3& lever_b) {
   return a;
 }
 
-/// One satellite's corrected pseudorange P_c − I − T at the antenna of the estimated body.
-class PseudorangeAtAntenna final : public MeasurementModel {
- public:
-  PseudorangeAtAntenna(const gnss::TransmittedSignal& s, double atmosphere_m, const Vec3& lever_b)
-      : s_(s), atmosphere_m_(atmosphere_m), lever_b_(lever_b) {}
-  int dim() const override { return 1; }
-  void innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const override {
-    const Antenna a = antenna_of(x, lever_b_);
-    nu(0) = z() - gnss::range_geometry(s_, atmosphere_m_, a.r_e, a.v_e).range_m;
-  }
-  void linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu, Eigen::Ref<Eigen::MatrixXd> H) const override {
-    const Antenna a = antenna_of(x, lever_b_);
-    const gnss::RangeGeometry g = gnss::range_geometry(s_, atmosphere_m_, a.r_e, a.v_e);
-    nu(0) = z() - g.range_m;
-    // ν = z − ρ(p_a): ∂ν/∂δx = u_nᵀ ∂p_a/∂δx, and ∂p_a/∂δx = −H of the position model.
-    Vec3 unused;
-    Jacobian3 Hp;
-    PositionAtLeverArm(lever_b_, a.lla).linearize3(x, unused, Hp);
-    H = -(a.C_e_n * g.los_e).transpose() * Hp;
-  }
-
- private:
-  double z() const { return s_.p_corr - atmosphere_m_; }
-  gnss::TransmittedSignal s_;
-  double atmosphere_m_;
-  Vec3 lever_b_;
-};
-
-/// One satellite's corrected pseudorange rate Ṗ + c dṫ_sv at the antenna of the estimated body.
-class RangeRateAtAntenna final : public MeasurementModel {
- public:
-  RangeRateAtAntenna(const gnss::TransmittedSignal& s, double atmosphere_m, const Vec3& lever_b)
-      : s_(s), atmosphere_m_(atmosphere_m), lever_b_(lever_b) {}
-  int dim() const override { return 1; }
-  void innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const override {
-    const Antenna a = antenna_of(x, lever_b_);
-    nu(0) = s_.rate_corr - gnss::range_geometry(s_, atmosphere_m_, a.r_e, a.v_e).rate_mps;
-  }
-  void linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu, Eigen::Ref<Eigen::MatrixXd> H) const override {
-    const Antenna a = antenna_of(x, lever_b_);
-    const gnss::RangeGeometry g = gnss::range_geometry(s_, atmosphere_m_, a.r_e, a.v_e);
-    nu(0) = s_.rate_corr - g.rate_mps;
-    // ν = z − u·(v_s' − v_a)/(1 − κ): ∂ν/∂δx = (1 − κ)⁻¹ u_nᵀ ∂v_a/∂δx, ∂v_a/∂δx = −H of the velocity model.
-    Vec3 unused;
-    Jacobian3 Hv;
-    VelocityAtLeverArm(lever_b_, Vec3::Zero()).linearize3(x, unused, Hv);
-    H = -g.rate_gain * (a.C_e_n * g.los_e).transpose() * Hv;
-  }
-
- private:
-  gnss::TransmittedSignal s_;
-  double atmosphere_m_;
-  Vec3 lever_b_;
-};
-
 /// The decorrelation factor (1 + φ)/(1 − φ) of a Gauss–Markov error of correlation time τ
 /// sampled every dt (aiding_error.hpp, AidingErrorModel::inflated); 1 for white.
 double decorrelation(double tau_s, double dt_s) {
@@ -99,6 +44,46 @@ double decorrelation(double tau_s, double dt_s) {
 bool with_states(AidingErrorModel m) { return m == AidingErrorModel::augmented || m == AidingErrorModel::schmidt; }
 
 }  // namespace
+
+PseudorangeAtAntenna::PseudorangeAtAntenna(const gnss::TransmittedSignal& s, double atmosphere_m, const Vec3& lever_b)
+    : s_(s), atmosphere_m_(atmosphere_m), lever_b_(lever_b) {}
+
+void PseudorangeAtAntenna::innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const {
+  const Antenna a = antenna_of(x, lever_b_);
+  nu(0) = s_.p_corr - atmosphere_m_ - gnss::range_geometry(s_, atmosphere_m_, a.r_e, a.v_e).range_m;
+}
+
+void PseudorangeAtAntenna::linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu,
+                                     Eigen::Ref<Eigen::MatrixXd> H) const {
+  const Antenna a = antenna_of(x, lever_b_);
+  const gnss::RangeGeometry g = gnss::range_geometry(s_, atmosphere_m_, a.r_e, a.v_e);
+  nu(0) = s_.p_corr - atmosphere_m_ - g.range_m;
+  // ν = z − ρ(p_a): ∂ν/∂δx = u_nᵀ ∂p_a/∂δx, and ∂p_a/∂δx = −H of the position model.
+  Vec3 unused;
+  Jacobian3 Hp;
+  PositionAtLeverArm(lever_b_, a.lla).linearize3(x, unused, Hp);
+  H = -(a.C_e_n * g.los_e).transpose() * Hp;
+}
+
+RangeRateAtAntenna::RangeRateAtAntenna(const gnss::TransmittedSignal& s, double atmosphere_m, const Vec3& lever_b)
+    : s_(s), atmosphere_m_(atmosphere_m), lever_b_(lever_b) {}
+
+void RangeRateAtAntenna::innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const {
+  const Antenna a = antenna_of(x, lever_b_);
+  nu(0) = s_.rate_corr - gnss::range_geometry(s_, atmosphere_m_, a.r_e, a.v_e).rate_mps;
+}
+
+void RangeRateAtAntenna::linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu,
+                                   Eigen::Ref<Eigen::MatrixXd> H) const {
+  const Antenna a = antenna_of(x, lever_b_);
+  const gnss::RangeGeometry g = gnss::range_geometry(s_, atmosphere_m_, a.r_e, a.v_e);
+  nu(0) = s_.rate_corr - g.rate_mps;
+  // ν = z − u·(v_s' − v_a)/(1 − κ): ∂ν/∂δx = (1 − κ)⁻¹ u_nᵀ ∂v_a/∂δx, ∂v_a/∂δx = −H of the velocity model.
+  Vec3 unused;
+  Jacobian3 Hv;
+  VelocityAtLeverArm(lever_b_, Vec3::Zero()).linearize3(x, unused, Hv);
+  H = -g.rate_gain * (a.C_e_n * g.los_e).transpose() * Hv;
+}
 
 void EgiTightlyCoupledConfig::validate(Ticks imu_period) const {
   filter.validate(imu_period);

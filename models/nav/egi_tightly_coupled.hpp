@@ -54,6 +54,38 @@
 
 namespace navmc::nav {
 
+/// One satellite's corrected pseudorange P_c − I − T (ranging.hpp) at the antenna, lever arm
+/// l_b from the estimated body: ν = P_c − I − T − ρ(p_a), H = u_nᵀ ∂p_a/∂δx (no clock or
+/// range-error terms: those are the filter's aiding-error states, UpdateOptions::terms).
+class PseudorangeAtAntenna final : public MeasurementModel {
+ public:
+  PseudorangeAtAntenna(const gnss::TransmittedSignal& s, double atmosphere_m, const Vec3& lever_b);
+  int dim() const override { return 1; }
+  void innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const override;
+  void linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu, Eigen::Ref<Eigen::MatrixXd> H) const override;
+
+ private:
+  gnss::TransmittedSignal s_;
+  double atmosphere_m_;
+  Vec3 lever_b_;
+};
+
+/// One satellite's corrected pseudorange rate Ṗ + c dṫ_sv at that antenna (its velocity
+/// with the state's corrected ω_ib_b): ν = Ṗ_c − u·(v_s' − v_a)/(1 − κ), H = (1 − κ)⁻¹ u_nᵀ
+/// ∂v_a/∂δx (the line of sight's dependence on the position neglected).
+class RangeRateAtAntenna final : public MeasurementModel {
+ public:
+  RangeRateAtAntenna(const gnss::TransmittedSignal& s, double atmosphere_m, const Vec3& lever_b);
+  int dim() const override { return 1; }
+  void innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const override;
+  void linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu, Eigen::Ref<Eigen::MatrixXd> H) const override;
+
+ private:
+  gnss::TransmittedSignal s_;
+  double atmosphere_m_;
+  Vec3 lever_b_;
+};
+
 struct EgiTightlyCoupledConfig {
   InsFilterConfig filter;
   Vec3 antenna_lever_arm_b = Vec3::Zero();  ///< [m] GNSS antenna from the EGI IMU, EGI body axes (assumed)

@@ -103,6 +103,10 @@ void InsEstimator::reset_aiding_error(int i) {
   throw ConfigError("aiding_errors", std::to_string(i), "this estimator has no aiding-error states to reset");
 }
 
+void InsEstimator::rescale_aiding_error(int i, double) {
+  throw ConfigError("aiding_errors", std::to_string(i), "this estimator has no aiding-error states to rescale");
+}
+
 void require_measurement_dim(int m, const Eigen::Ref<const Eigen::MatrixXd>& R, std::string_view type_name) {
   // The names are built only on failure: this runs at every update.
   if (m < 1 || m > kMaxMeasurementDim) {

@@ -137,6 +137,11 @@ class InsEstimator {
   /// variance σ_i² (a channel given to a newly tracked satellite). Throws ConfigError for an
   /// estimator without such a state.
   virtual void reset_aiding_error(int i);
+  /// Gives Gauss–Markov aiding-error state i the steady-state σ `sigma` (> 0) from now on, the
+  /// state scaled with it: â_i, its row and column of P times σ/σ_old. An error a = σ(t) u(t),
+  /// u a unit-variance Gauss–Markov process, whose σ follows the source's reported one (an
+  /// EGI's σ from its P, a receiver's from its geometry). No change when σ is the same.
+  virtual void rescale_aiding_error(int i, double sigma);
 
   const earth::Pva& pva() const { return state().pva; }
   /// The error of the estimate against `truth` in the error-state coordinates: x̂ ⊟ truth.

@@ -1,6 +1,7 @@
 #include "nav/ins_filter.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -49,6 +50,21 @@ InsFilter::InsFilter(const InsFilterConfig& cfg, const earth::Pva& initial, Tick
   }
   Pxa_.setZero(kNumStates, na_);
   Paa_ = sigma2_.asDiagonal();
+}
+
+void InsFilter::rescale_aiding_error(int i, double sigma) {
+  const bool clock = std::any_of(clocks_.begin(), clocks_.end(),
+                                 [i](const ClockStates& c) { return i == c.bias || i == c.bias + 1; });
+  require(i >= 0 && i < na_ && !clock, "aiding_errors", i, "is not a Gauss-Markov aiding-error state of this filter");
+  require(std::isfinite(sigma) && sigma > 0.0, "aiding_errors.sigma", sigma, "must be finite and positive");
+  if (sigma * sigma == sigma2_[i]) return;
+  flush_covariance();
+  const double f = sigma / std::sqrt(sigma2_[i]);
+  a_[i] *= f;
+  Pxa_.col(i) *= f;
+  Paa_.row(i) *= f;
+  Paa_.col(i) *= f;
+  sigma2_[i] = sigma * sigma;
 }
 
 void InsFilter::reset_aiding_error(int i) {

@@ -10,6 +10,12 @@ namespace {
 
 Mat3 noise_covariance(const Vec3& sigma, double inflation) { return inflation * Mat3(sigma.cwiseAbs2().asDiagonal()); }
 
+/// √(1 − white fraction) for Gauss–Markov aiding-error states, 0 otherwise.
+double correlated_share(const AidingErrorAssumption& a) {
+  const bool states = a.model == AidingErrorModel::augmented || a.model == AidingErrorModel::schmidt;
+  return states ? std::sqrt(1.0 - a.white_fraction) : 0.0;
+}
+
 void require_inflation(double r) {
   require(std::isfinite(r) && r > 0.0, "r_inflation", r, "must be a positive factor");
 }
@@ -99,10 +105,25 @@ InsNavigator::InsNavigator(std::string name, std::vector<MeasurementTypeInfo> ty
     } else {
       layout_.add(g.block, g.size, g.unit);
     }
-    if (g.type >= 0) aided_.emplace_back(offset, g.quantity);
+    if (g.type >= 0) {
+      aided_.emplace_back(offset, g.quantity);
+      if (g.type >= static_cast<int>(group_offset_of_type_.size())) {
+        group_offset_of_type_.resize(static_cast<std::size_t>(g.type) + 1, -1);
+      }
+      group_offset_of_type_[static_cast<std::size_t>(g.type)] = offset;
+    }
     offset += g.size;
   }
   if (offset > 0) full_P_.setZero(layout_.dim(), layout_.dim());
+}
+
+void InsNavigator::follow_reported_sigma(int type, const Vec3& sigma) {
+  if (type < 0 || type >= static_cast<int>(group_offset_of_type_.size())) return;
+  const int o = group_offset_of_type_[static_cast<std::size_t>(type)];
+  if (o < 0) return;
+  for (int i = 0; i < 3; ++i) {
+    if (sigma[i] > 0.0 && std::isfinite(sigma[i])) estimator_->rescale_aiding_error(o + i, sigma[i]);
+  }
 }
 
 void InsNavigator::update_with(int type, const MeasurementModel& model, const Mat3& R) {
@@ -143,7 +164,8 @@ EgiLooselyCoupled::EgiLooselyCoupled(const EgiLooselyCoupledConfig& cfg, const e
                                        {AidingQuantity::position, AidingQuantity::velocity}, "gnss_errors")),
                    initial, t0, imu_period),
       cfg_(cfg), r_pos_(cfg.r_inflation * cfg.gnss_errors.r_factor(AidingQuantity::position)),
-      r_vel_(cfg.r_inflation * cfg.gnss_errors.r_factor(AidingQuantity::velocity)) {}
+      r_vel_(cfg.r_inflation * cfg.gnss_errors.r_factor(AidingQuantity::velocity)),
+      share_(correlated_share(cfg.gnss_errors)) {}
 
 std::vector<MeasurementTypeInfo> EgiLooselyCoupled::types() {
   return {{"gnss_position", 3, "m"}, {"gnss_velocity", 3, "m/s"}};
@@ -153,6 +175,10 @@ std::span<const InnovationRecord> EgiLooselyCoupled::update(const AidingMessage&
   const GnssFix& fix = message_as<GnssFix>(message, name(), "GNSS fix");
   begin_message();
   if (!fix.valid) return records();
+  if (share_ > 0.0) {  // the correlated errors' σ follow the receiver's reported σ
+    follow_reported_sigma(gnss_position, share_ * fix.sigma_pos_n);
+    follow_reported_sigma(gnss_velocity, share_ * fix.sigma_vel_n);
+  }
   update_with(gnss_position, PositionAtLeverArm(cfg_.antenna_lever_arm_b, fix.pos),
               noise_covariance(fix.sigma_pos_n, r_pos_));
   update_with(gnss_velocity, VelocityAtLeverArm(cfg_.antenna_lever_arm_b, fix.v_n),
@@ -182,6 +208,7 @@ RadarNavigator::RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva
       cfg_(cfg), r_pos_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::position)),
       r_vel_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::velocity)),
       r_att_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::attitude)),
+      share_(correlated_share(cfg.egi_errors)),
       vibration_(!cfg.vibration_cov_s[0].isZero(0.0) || !cfg.vibration_cov_s[1].isZero(0.0) ||
                  !cfg.vibration_cov_s[2].isZero(0.0)) {}
 
@@ -197,6 +224,11 @@ std::vector<AidingQuantity> RadarNavigator::quantities(bool use_attitude) {
 std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& message) {
   const EgiOutput& egi = message_as<EgiOutput>(message, name(), "EGI output");
   begin_message();
+  if (share_ > 0.0) {  // the correlated errors' σ follow the EGI's reported σ
+    follow_reported_sigma(egi_position, share_ * egi.sigma_pos_n);
+    follow_reported_sigma(egi_velocity, share_ * egi.sigma_vel_n);
+    if (cfg_.use_attitude) follow_reported_sigma(egi_attitude, share_ * egi.sigma_att_n);
+  }
   // The station's vibration, white in NED at this epoch's attitude (zero when not modelled).
   const Mat3 C = vibration_ ? solution().pva.q_b_n.toRotationMatrix() : Mat3::Identity();
   const auto vib = [&](int k) -> Mat3 {

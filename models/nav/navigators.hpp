@@ -52,6 +52,10 @@ class InsNavigator : public Navigator {
   void update_with(int type, const MeasurementModel& model, const Eigen::Ref<const Eigen::MatrixXd>& R,
                    const UpdateOptions& options);
   InsEstimator& mutable_estimator() { return *estimator_; }
+  /// The aiding-error group of measurement type `type` (if it has one) takes the steady-state
+  /// σ `sigma` per axis (InsEstimator::rescale_aiding_error): its correlated error follows the
+  /// source's reported σ. Axes with σ ≤ 0 keep theirs.
+  void follow_reported_sigma(int type, const Vec3& sigma);
   /// Starts a message: no records yet.
   void begin_message() { used_ = 0; }
   std::span<const InnovationRecord> records() const { return {records_.data(), static_cast<std::size_t>(used_)}; }
@@ -63,6 +67,7 @@ class InsNavigator : public Navigator {
   StateLayout layout_;
   /// Per aiding-error group of a measurement type: its first state and what it is the error of.
   std::vector<std::pair<int, AidingQuantity>> aided_;
+  std::vector<int> group_offset_of_type_;  ///< measurement type → its group's first state (−1: none)
   mutable Eigen::MatrixXd full_P_;              ///< the covariance with aiding-error states (sized once)
   std::vector<InnovationRecord> records_;  ///< one per type, reused every message
   int used_ = 0;
@@ -89,6 +94,7 @@ class EgiLooselyCoupled final : public InsNavigator {
  private:
   EgiLooselyCoupledConfig cfg_;
   double r_pos_, r_vel_;  ///< R factors (r_inflation × the aiding-error model's)
+  double share_;          ///< √(1 − white fraction): the reported σ's correlated share (augmented, schmidt; else 0)
 };
 
 struct RadarNavigatorConfig {
@@ -125,6 +131,7 @@ class RadarNavigator final : public InsNavigator {
  private:
   RadarNavigatorConfig cfg_;
   double r_pos_, r_vel_, r_att_;  ///< R factors (r_inflation × the aiding-error model's)
+  double share_;                  ///< √(1 − white fraction) (augmented, schmidt; else 0)
   bool vibration_;                ///< cfg_.vibration_cov_s not all zero
 };
 

@@ -7,3 +7,5 @@ navmc_add_test(filter_consistency_test SOURCES filter_consistency_test.cpp
                LIBS navmc_nav navmc_imu navmc_aircraft navmc_analysis)
 # The navigator architecture: state layouts, ⊞/⊟, the unscented filter against the extended one.
 navmc_add_test(navigator_test SOURCES navigator_test.cpp LIBS navmc_nav)
+# The tightly coupled EGI's measurement models, clock states, channel restarts and gate.
+navmc_add_test(tightly_coupled_test SOURCES tightly_coupled_test.cpp LIBS navmc_nav navmc_gnss)

@@ -199,10 +199,10 @@ InsFilterConfig with_position_error_states(AidingErrorUse use) {
   g.block = "x_pos_err";
   g.unit = "m";
   g.type = 0;
-  g.sigma = Vec3(2.0, 3.0, 4.0);
+  g.sigma = {2.0, 3.0, 4.0};
   g.tau_s = 30.0;
+  g.use = use;
   c.aiding_errors.groups = {g};
-  c.aiding_errors.use = use;
   return c;
 }
 
