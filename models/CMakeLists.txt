@@ -66,6 +66,7 @@ add_library(navmc_gnss
   gnss/measurements.cpp
   gnss/pvt.cpp
   gnss/orbit_check.cpp
+  gnss/gnss_events.cpp
   gnss/gnss_fix_source.cpp)
 target_link_libraries(navmc_gnss PUBLIC navmc_earth)
 navmc_target_options(navmc_gnss)

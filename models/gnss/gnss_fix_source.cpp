@@ -7,12 +7,14 @@ namespace navmc::gnss {
 SatelliteFixSource::SatelliteFixSource(const GnssReceiverConfig& truth_cfg, const PvtConfig& pvt_cfg,
                                        std::shared_ptr<const SatelliteSource> truth,
                                        std::shared_ptr<const SatelliteSource> receiver_ephemeris, GpsTime epoch,
-                                       std::uint64_t seed, std::uint64_t run, std::uint32_t instance)
+                                       std::uint64_t seed, std::uint64_t run, std::uint32_t instance,
+                                       GnssEventSchedule events)
     : gen_(truth_cfg, std::move(truth), seed, run, instance),
       pvt_(pvt_cfg),
       receiver_(std::move(receiver_ephemeris)),
       epoch_(epoch),
-      period_(period_from_rate_hz(truth_cfg.rate_hz, "rate_hz")) {
+      period_(period_from_rate_hz(truth_cfg.rate_hz, "rate_hz")),
+      events_(std::move(events)) {
   pvt_.assumed.validate();
   if (!receiver_) throw ConfigError("constellation", "(none)", "the receiver needs an ephemeris source");
 }
@@ -20,9 +22,14 @@ SatelliteFixSource::SatelliteFixSource(const GnssReceiverConfig& truth_cfg, cons
 GnssFix SatelliteFixSource::fix(Ticks t, const earth::Lla& true_pos, const Vec3& true_v_n) {
   const Vec3 r_e = earth::ecef_from_lla(true_pos);
   const Vec3 v_e = earth::C_n_e(true_pos.lat, true_pos.lon) * true_v_n;
-  const ObservationEpoch& ep = gen_.generate(GpsTime{epoch_.ns + t}, r_e, v_e);
-  last_epoch_ = &ep;
-  last_ = solve_pvt(ep, *receiver_, pvt_, last_r_);
+  const ObservationEpoch& generated = gen_.generate(GpsTime{epoch_.ns + t}, r_e, v_e);
+  last_epoch_ = &generated;
+  if (!events_.empty()) {  // the events edit a copy: the generator's epoch stays the world's
+    edited_ = generated;
+    events_.apply(to_seconds(t), edited_);
+    last_epoch_ = &edited_;
+  }
+  last_ = solve_pvt(*last_epoch_, *receiver_, pvt_, last_r_);
   GnssFix f;
   f.t = t;
   f.num_sats = last_.num_sats;
