@@ -38,6 +38,7 @@
 #include "core/types.hpp"
 #include "engine/dispersion.hpp"
 #include "gnss/constellation.hpp"
+#include "gnss/gnss_events.hpp"
 #include "gnss/measurements.hpp"
 #include "nav/egi_statistical.hpp"
 #include "nav/fix_source.hpp"
@@ -91,6 +92,9 @@ struct AidingOutage {
 };
 /// The aiding kinds as the file spells them, in AidingOutage::Aiding order.
 const std::vector<std::string>& outage_aiding_names();
+/// The GNSS event kinds as the file spells them (`[[scenario.gnss_events]]` kind), in
+/// gnss::GnssEvent::Kind order: mask, remove, keep, step.
+const std::vector<std::string>& gnss_event_kind_names();
 
 /// The flight.
 struct ScenarioSpec {
@@ -110,6 +114,12 @@ struct ScenarioSpec {
   /// Aiding outages, in file order (their start and duration are dispersible targets
   /// `scenario.outages[i].start_s`, `scenario.outages[i].duration_s`).
   std::vector<AidingOutage> outages;
+  /// Events of the EGI's GNSS receiver (`[[scenario.gnss_events]]`, gnss/gnss_events.hpp: a
+  /// raised mask, satellites lost, jamming, a range fault), in file order; they need the
+  /// satellite receiver (sensors.gnss.source = "satellites") under an EGI filter. Their start
+  /// and duration are dispersible targets `scenario.gnss_events[i].start_s`,
+  /// `scenario.gnss_events[i].duration_s`; the kind and its values are not.
+  std::vector<gnss::GnssEvent> gnss_events;
 
   bool is_six_dof() const { return truth == TruthSource::aircraft_6dof; }
 };

@@ -198,6 +198,12 @@ void check_outages(Readers& rd, const Campaign& c) {
   }
 }
 
+void check_gnss_events(Readers& rd, const Campaign& c) {
+  for (std::size_t i = 0; i < c.nominal.scenario.gnss_events.size(); ++i) {
+    if (const auto bad = gnss_event_violation(c.nominal, i)) rd.gnss_events[i].fail(bad->first, bad->second);
+  }
+}
+
 /// The models' own validation of the nominal sensors, mapped to the file's keys.
 void check_models(const toml::table& root, const std::string& file, const SensorSpec& sn) {
   const auto mapped = [&](const ConfigError& e, const std::string& section,
@@ -281,7 +287,7 @@ void check_dispersions(Readers& rd, const toml::table& root, const std::string& 
   };
   for (const ParsedDispersion& p : parsed) {
     if (const auto [param, index] = find_target_param(p.base); param && param->element()) {
-      const std::size_t have = c.nominal.scenario.outages.size();
+      const std::size_t have = element_count(c.nominal, param->array);
       if (index >= have) {
         rd.dispersions.fail(p.d.target, "names element " + std::to_string(index) + " of " + param->array + ", which has " +
                                             std::to_string(have) + " element(s) (counted from 0)");

@@ -120,6 +120,39 @@ void describe_outages(std::ostringstream& os, RunSetup& setup) {
   }
 }
 
+/// The GNSS events: the kind and its values, and the numbers from the table.
+void describe_gnss_events(std::ostringstream& os, RunSetup& setup) {
+  using Kind = gnss::GnssEvent::Kind;
+  for (std::size_t i = 0; i < setup.scenario.gnss_events.size(); ++i) {
+    const gnss::GnssEvent& e = setup.scenario.gnss_events[i];
+    os << "\n[[scenario.gnss_events]]  # " << i << "\n";
+    line(os, "kind", quoted(name_of(gnss_event_kind_names(), e.kind)));
+    switch (e.kind) {
+      case Kind::mask: line(os, "mask_rad", num(e.mask_rad), "rad (" + deg_note(e.mask_rad) + "), satellites below not tracked"); break;
+      case Kind::remove: {
+        std::string prns;
+        for (const int p : e.prns) {
+          if (!prns.empty()) prns += ", ";
+          prns += std::to_string(p);
+        }
+        line(os, "prns", "[" + prns + "]", "not tracked");
+        break;
+      }
+      case Kind::keep: line(os, "keep", std::to_string(e.keep), "only the highest satellites tracked (0: none)"); break;
+      case Kind::step:
+        line(os, "prn", std::to_string(e.prn), e.prn == 0 ? "the highest tracked at the event's first epoch" : "");
+        line(os, "step_m", num(e.step_m), "m added to its pseudorange");
+        break;
+    }
+    for (const Param& p : params()) {
+      if (p.array != "scenario.gnss_events") continue;
+      const bool end = p.key() == "duration_s";
+      line(os, p.key(), num(p.element_number(setup, i)),
+           end ? p.comment + ", until " + note(e.start_s + e.duration_s) + " s (an epoch then is not affected)" : p.comment);
+    }
+  }
+}
+
 void describe_sensors(std::ostringstream& os, const std::string& prefix, RunSetup& setup, SensorSpec& s) {
   os << "\n[" << prefix << "sensors.radar_imu]\n";
   describe_section(os, "sensors.radar_imu", setup, s);
@@ -225,6 +258,7 @@ std::string describe(const Campaign& c) {
   if (sc.is_six_dof()) describe_six_dof_route(os, nominal);
   if (!sc.is_six_dof()) describe_kinematic(os, nominal);
   describe_outages(os, nominal);
+  describe_gnss_events(os, nominal);
 
   // Truth and assumption agree unless the campaign was built otherwise in code.
   std::ostringstream truth, assumed;

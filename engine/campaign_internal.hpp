@@ -152,7 +152,7 @@ Ticks rate_period(const Section& s, std::string_view key, double rate_hz);
 /// Everything read in phase 1 that the cross-key rules of phase 3 need to point at.
 struct Readers {
   Section root, campaign, scenario, start, wind, radar_imu, egi, gnss, record, dispersions;
-  std::vector<Section> legs, waypoints, outages;
+  std::vector<Section> legs, waypoints, outages, gnss_events;
   Section filters_radar, filters_egi;
   bool explicit_legs = false;
   bool explicit_waypoints = false;
@@ -195,6 +195,9 @@ void check_models(const toml::table& root, const std::string& file, const Sensor
 void check_rates(Readers& rd, const Campaign& c);
 /// `[[scenario.outages]]` against the flight and the EGI mode (outage_violation()).
 void check_outages(Readers& rd, const Campaign& c);
+/// `[[scenario.gnss_events]]` against the flight, the GNSS source and the EGI mode
+/// (gnss_event_violation()).
+void check_gnss_events(Readers& rd, const Campaign& c);
 /// Phase 3 for a satellite GNSS receiver on a file's satellites: the flight must lie where
 /// the files have data (else every epoch would be an outage).
 void check_gnss_coverage(Readers& rd, const Campaign& c, const std::vector<ParsedDispersion>& parsed);

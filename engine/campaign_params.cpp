@@ -382,6 +382,33 @@ void add_scenario_params(std::vector<Param>& v) {
   outage_number("start_s", Range::non_negative(), &AidingOutage::start_s, "s from the flight's start");
   outage_number("duration_s", Range::positive(), &AidingOutage::duration_s, "s");
 
+  // [[scenario.gnss_events]]: the start and length of each event of the EGI's receiver (its
+  // kind and the kind's values are read with the array). Dispersible per element, as above.
+  const auto event_number = [&](std::string key, Range range, double gnss::GnssEvent::*member, std::string comment) {
+    Param p = entry("scenario.gnss_events." + key, ParamKind::number, kSecond, std::move(range), std::move(comment));
+    p.side = Side::world;
+    p.array = "scenario.gnss_events";
+    p.element_number = [member](RunSetup& s, std::size_t i) -> double& {
+      std::vector<gnss::GnssEvent>& e = s.scenario.gnss_events;
+      require(i < e.size(), "scenario.gnss_events", i,
+              ("must name one of the campaign's " + std::to_string(e.size()) + " GNSS event(s)").c_str());
+      return e[i].*member;
+    };
+    p.validate = [](RunSetup& s, SensorSpec&) {
+      for (std::size_t i = 0; i < s.scenario.gnss_events.size(); ++i) {
+        if (const auto bad = gnss_event_violation(s, i)) {
+          const gnss::GnssEvent& e = s.scenario.gnss_events[i];
+          throw ConfigError("scenario.gnss_events[" + std::to_string(i) + "]." + bad->first,
+                            bad->first == "kind" ? name_of(gnss_event_kind_names(), e.kind) : num(e.duration_s),
+                            bad->second);
+        }
+      }
+    };
+    v.push_back(std::move(p));
+  };
+  event_number("start_s", Range::non_negative(), &gnss::GnssEvent::start_s, "s from the flight's start");
+  event_number("duration_s", Range::positive(), &gnss::GnssEvent::duration_s, "s");
+
   Param epoch = entry("scenario.epoch", ParamKind::time, kNanosecond, Range::any(), {});
   epoch.side = Side::world;
   epoch.time = [](RunSetup& s, SensorSpec&) -> std::int64_t& { return s.scenario.epoch_ns; };
@@ -638,6 +665,31 @@ std::optional<std::pair<std::string, std::string>> outage_violation(const RunSet
                                             "EGI has no GNSS fixes to lose; use \"egi\")"};
   }
   return std::nullopt;
+}
+
+std::optional<std::pair<std::string, std::string>> gnss_event_violation(const RunSetup& setup, std::size_t i) {
+  const gnss::GnssEvent& e = setup.scenario.gnss_events.at(i);
+  const double end_s = e.start_s + e.duration_s;
+  if (!(end_s <= setup.scenario.duration_s)) {
+    return std::pair{std::string("duration_s"), "the event must end within the flight: start_s + duration_s = " +
+                                                    num(end_s) + " s > scenario.duration_s = " +
+                                                    num(setup.scenario.duration_s) + " s"};
+  }
+  if (setup.truth.egi_mode == SensorSpec::EgiMode::statistical) {
+    return std::pair{std::string("kind"), "GNSS events need an EGI filter tracking the satellites: sensors.egi.mode = "
+                                          "\"statistical\" tracks none (use an EGI filter, e.g. \"loosely_coupled\")"};
+  }
+  if (setup.truth.gnss_source != SensorSpec::GnssSource::satellites) {
+    return std::pair{std::string("kind"), "GNSS events need sensors.gnss.source = \"satellites\" (the "
+                                          "\"gauss_markov\" fixes track no satellites)"};
+  }
+  return std::nullopt;
+}
+
+std::size_t element_count(const RunSetup& setup, const std::string& array) {
+  if (array == "scenario.outages") return setup.scenario.outages.size();
+  if (array == "scenario.gnss_events") return setup.scenario.gnss_events.size();
+  throw std::logic_error("element_count: no array of tables " + array);
 }
 
 void read_element_param(Section& s, const Param& p, RunSetup& setup, std::size_t index) {

@@ -12,9 +12,10 @@
 /// same table and reach the Campaign instead (campaign_level()); they are never dispersible.
 /// Keys that are not one field (the truth source and the route, which decide what the other
 /// keys mean, the legs and waypoint arrays, the satellite files, the dispersions) keep their
-/// own reading code. The numbers of the `[[scenario.outages]]` array are in the table as
-/// element keys (Param::array): one entry serves every element, and its dispersion target
-/// names the element (`scenario.outages[0].start_s`).
+/// own reading code. The start and duration of the `[[scenario.outages]]` and
+/// `[[scenario.gnss_events]]` arrays are in the table as element keys (Param::array): one
+/// entry serves every element, and its dispersion target names the element
+/// (`scenario.outages[0].start_s`).
 
 #include <cstdint>
 #include <functional>
@@ -127,6 +128,13 @@ std::pair<const Param*, std::size_t> find_target_param(std::string_view target);
 /// start + duration ≤ scenario.duration_s, and `gnss` only with the loosely coupled EGI (the
 /// ranges are the table's). Shared by phase 3 and apply_sample (a dispersed start or duration).
 std::optional<std::pair<std::string, std::string>> outage_violation(const RunSetup& setup, std::size_t i);
+/// The same for GNSS event `i`: start + duration ≤ scenario.duration_s (key duration_s), and
+/// the satellite receiver under an EGI filter (key kind). The kind's own values are checked
+/// when read.
+std::optional<std::pair<std::string, std::string>> gnss_event_violation(const RunSetup& setup, std::size_t i);
+/// The number of elements of the array of tables `array` ("scenario.outages",
+/// "scenario.gnss_events") in `setup`.
+std::size_t element_count(const RunSetup& setup, const std::string& array);
 /// Phase 1 of one element key of element `index` of its array into `setup`.
 void read_element_param(Section& s, const Param& p, RunSetup& setup, std::size_t index);
 

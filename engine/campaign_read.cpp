@@ -165,6 +165,57 @@ aircraft::Leg read_leg(Section& s) {
   return L;
 }
 
+/// One `[[scenario.gnss_events]]` table: its kind and the kind's values (the start and the
+/// duration are the parameter table's). The keys of another kind are mistakes.
+gnss::GnssEvent read_gnss_event(Section& s) {
+  using Kind = gnss::GnssEvent::Kind;
+  gnss::GnssEvent e;
+  e.kind = enum_of<Kind>(gnss_event_kind_names(), s.r.choice("kind", gnss_event_kind_names()));
+  const std::pair<const char*, Kind> owners[] = {
+      {"mask_deg", Kind::mask}, {"prns", Kind::remove}, {"keep", Kind::keep}, {"prn", Kind::step}, {"step_m", Kind::step}};
+  for (const auto& [key, owner] : owners) {
+    if (s.has(key) && e.kind != owner) {
+      s.fail(key, "is used by kind = \"" + name_of(gnss_event_kind_names(), owner) + "\" events only (this one is \"" +
+                      name_of(gnss_event_kind_names(), e.kind) + "\")");
+    }
+  }
+  constexpr double kMaxPrn = gnss::kMaxGpsPrn;
+  switch (e.kind) {
+    case Kind::mask: e.mask_rad = s.r.number("mask_deg", Range::half_open(0.0, 90.0)) * kDeg_rad; break;
+    case Kind::remove: {
+      const toml::node* n = s.node("prns");
+      s.mark("prns");
+      const auto* arr = n ? n->as_array() : nullptr;
+      if (!arr) {
+        if (!n) s.fail("prns", "is required with kind = \"remove\": the PRNs lost, e.g. prns = [5, 12]");
+        s.fail("prns", "must be an array of PRNs (got " + type_name(*n) + ")");
+      }
+      if (arr->empty()) s.fail("prns", "must name at least one PRN");
+      for (std::size_t k = 0; k < arr->size(); ++k) {
+        const toml::node& x = *arr->get(k);
+        const std::string path = s.path("prns") + "[" + std::to_string(k) + "]";
+        const auto* v = x.as_integer();
+        if (!v) s.fail_node(x, path, "must be an integer PRN (got " + type_name(x) + ")");
+        const std::int64_t prn = v->get();
+        if (prn < 1 || prn > gnss::kMaxGpsPrn) s.fail_node(x, path, "must be a GPS PRN in [1, 32] (got " + std::to_string(prn) + ")");
+        if (std::find(e.prns.begin(), e.prns.end(), prn) != e.prns.end()) {
+          s.fail_node(x, path, "lists PRN " + std::to_string(prn) + " twice");
+        }
+        e.prns.push_back(static_cast<int>(prn));
+      }
+      break;
+    }
+    case Kind::keep: e.keep = static_cast<int>(s.r.integer("keep", Range::in_range(0.0, kMaxPrn))); break;
+    case Kind::step:
+      e.prn = static_cast<int>(s.r.integer("prn", Range::in_range(0.0, kMaxPrn)));
+      e.step_m = s.r.number("step_m");
+      break;
+  }
+  // Known here, for finish()'s list.
+  for (const auto& [key, owner] : owners) s.mark(key);
+  return e;
+}
+
 /// `[scenario.wind]` and the airframe keys of the 6-DOF truth.
 void read_six_dof(Readers& rd, RunSetup& setup) {
   Section& s = rd.scenario;
@@ -270,6 +321,15 @@ void read_scenario(Readers& rd, RunSetup& setup) {
     sc.outages.push_back(out);
     for (const Param& p : params()) {
       if (p.array == "scenario.outages") read_element_param(o, p, setup, i);
+    }
+  }
+
+  // [[scenario.gnss_events]]: the kind and its values here, the start and duration through the table.
+  rd.gnss_events = s.subs("gnss_events");
+  for (std::size_t i = 0; i < rd.gnss_events.size(); ++i) {
+    sc.gnss_events.push_back(read_gnss_event(rd.gnss_events[i]));
+    for (const Param& p : params()) {
+      if (p.array == "scenario.gnss_events") read_element_param(rd.gnss_events[i], p, setup, i);
     }
   }
 
@@ -556,6 +616,7 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     check_models(root, file, c.nominal.truth);
     check_rates(rd, c);
     check_outages(rd, c);
+    check_gnss_events(rd, c);
     check_dispersions(rd, root, file, parsed, c);
     check_gnss_coverage(rd, c, parsed);
     try {

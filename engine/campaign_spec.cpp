@@ -292,6 +292,11 @@ const std::vector<std::string>& outage_aiding_names() {
   return kNames;
 }
 
+const std::vector<std::string>& gnss_event_kind_names() {
+  static const std::vector<std::string> kNames = {"mask", "remove", "keep", "step"};
+  return kNames;
+}
+
 const std::vector<std::string>& truth_source_names() {
   static const std::vector<std::string> kNames = {"kinematic", "aircraft_6dof"};
   return kNames;

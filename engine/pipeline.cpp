@@ -359,6 +359,11 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
       throw ConfigError("scenario.outages[" + std::to_string(i) + "]." + bad->first, "", bad->second);
     }
   }
+  for (std::size_t i = 0; i < setup.scenario.gnss_events.size(); ++i) {
+    if (const auto bad = campaign_detail::gnss_event_violation(setup, i)) {
+      throw ConfigError("scenario.gnss_events[" + std::to_string(i) + "]." + bad->first, "", bad->second);
+    }
+  }
   const std::vector<OutageWindow> outages = outage_windows(setup.scenario);
 
   // The IMUs (instance 0 = EGI IMU, 1 = radar IMU); the EGI IMU runs only under an EGI filter.
@@ -380,7 +385,8 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
       pc.correct_ionosphere = setup.assumed.correct_ionosphere;
       pc.correct_troposphere = setup.assumed.correct_troposphere;
       gnss = std::make_unique<gnss::SatelliteFixSource>(rc, pc, c.true_satellites, c.satellites,
-                                                        gnss::gps_from_utc(setup.scenario.epoch_ns), seed, run, 0);
+                                                        gnss::gps_from_utc(setup.scenario.epoch_ns), seed, run, 0,
+                                                        gnss::GnssEventSchedule(setup.scenario.gnss_events));
     } else {
       gnss = std::make_unique<nav::GaussMarkovFixSource>(setup.truth.gnss, seed, run, 0);
     }

@@ -15,3 +15,6 @@ navmc_add_test(outage_test SOURCES outage_test.cpp LIBS navmc_engine)
 # Correlated aiding errors: white, inflated, augmented and Schmidt radar filters, and the loosely
 # coupled EGI's fix-error states, on matched Gauss-Markov models (consistency against χ²).
 navmc_add_test(aiding_error_test SOURCES aiding_error_test.cpp LIBS navmc_engine)
+# [[scenario.gnss_events]]: refused mistakes, dispersed starts, and a loosely coupled EGI on the
+# built-in satellites losing its fix through jamming and a raised mask.
+navmc_add_test(gnss_event_campaign_test SOURCES gnss_event_campaign_test.cpp LIBS navmc_engine)
