@@ -128,7 +128,9 @@ void describe_gnss_events(std::ostringstream& os, RunSetup& setup) {
     os << "\n[[scenario.gnss_events]]  # " << i << "\n";
     line(os, "kind", quoted(name_of(gnss_event_kind_names(), e.kind)));
     switch (e.kind) {
-      case Kind::mask: line(os, "mask_rad", num(e.mask_rad), "rad (" + deg_note(e.mask_rad) + "), satellites below not tracked"); break;
+      case Kind::mask:
+        line(os, "mask_rad", num(e.mask_rad), "rad (" + deg_note(e.mask_rad) + "), satellites below not tracked");
+        break;
       case Kind::remove: {
         std::string prns;
         for (const int p : e.prns) {
@@ -148,7 +150,8 @@ void describe_gnss_events(std::ostringstream& os, RunSetup& setup) {
       if (p.array != "scenario.gnss_events") continue;
       const bool end = p.key() == "duration_s";
       line(os, p.key(), num(p.element_number(setup, i)),
-           end ? p.comment + ", until " + note(e.start_s + e.duration_s) + " s (an epoch then is not affected)" : p.comment);
+           end ? p.comment + ", until " + note(e.start_s + e.duration_s) + " s (an epoch then is not affected)"
+               : p.comment);
     }
   }
 }

@@ -171,8 +171,9 @@ gnss::GnssEvent read_gnss_event(Section& s) {
   using Kind = gnss::GnssEvent::Kind;
   gnss::GnssEvent e;
   e.kind = enum_of<Kind>(gnss_event_kind_names(), s.r.choice("kind", gnss_event_kind_names()));
-  const std::pair<const char*, Kind> owners[] = {
-      {"mask_deg", Kind::mask}, {"prns", Kind::remove}, {"keep", Kind::keep}, {"prn", Kind::step}, {"step_m", Kind::step}};
+  const std::pair<const char*, Kind> owners[] = {{"mask_deg", Kind::mask}, {"prns", Kind::remove},
+                                                 {"keep", Kind::keep},     {"prn", Kind::step},
+                                                 {"step_m", Kind::step}};
   for (const auto& [key, owner] : owners) {
     if (s.has(key) && e.kind != owner) {
       s.fail(key, "is used by kind = \"" + name_of(gnss_event_kind_names(), owner) + "\" events only (this one is \"" +
@@ -197,7 +198,9 @@ gnss::GnssEvent read_gnss_event(Section& s) {
         const auto* v = x.as_integer();
         if (!v) s.fail_node(x, path, "must be an integer PRN (got " + type_name(x) + ")");
         const std::int64_t prn = v->get();
-        if (prn < 1 || prn > gnss::kMaxGpsPrn) s.fail_node(x, path, "must be a GPS PRN in [1, 32] (got " + std::to_string(prn) + ")");
+        if (prn < 1 || prn > gnss::kMaxGpsPrn) {
+          s.fail_node(x, path, "must be a GPS PRN in [1, 32] (got " + std::to_string(prn) + ")");
+        }
         if (std::find(e.prns.begin(), e.prns.end(), prn) != e.prns.end()) {
           s.fail_node(x, path, "lists PRN " + std::to_string(prn) + " twice");
         }

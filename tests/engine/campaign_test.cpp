@@ -344,9 +344,11 @@ TEST(CampaignDispersions, TargetRegistry) {
   for (const TargetInfo& t : dispersion_targets()) {
     // Every sensors.* target but the EGI output rate (the world's alone: a filter takes what comes).
     EXPECT_EQ(t.prefixable, t.target.starts_with("sensors.") && t.target != "sensors.egi.rate_hz") << t.target;
-    // Every world setting of the flight but its epoch and its aiding outages changes the trajectory.
+    // Every world setting of the flight but its epoch, its aiding outages and its GNSS events
+    // changes the trajectory.
     EXPECT_EQ(t.changes_trajectory, t.target.starts_with("scenario.") && t.target != "scenario.epoch" &&
-                                        !t.target.starts_with("scenario.outages["))
+                                        !t.target.starts_with("scenario.outages[") &&
+                                        !t.target.starts_with("scenario.gnss_events["))
         << t.target;
     EXPECT_EQ(t.kind == TargetKind::preset, !t.options.empty()) << t.target;
     // Only the flight's own settings belong to one truth source.

@@ -123,7 +123,8 @@ TEST(GnssEventCampaign, MistakesAreRefusedAtTheirKey) {
     expect_refused_at(refusal(t), t, "mask_deg = 95", "scenario.gnss_events[0].mask_deg", "[0, 90)");
   }
   {  // the second event's PRN list: a PRN out of range, at its element
-    const std::string t = base + event_table("kind = \"keep\"\nkeep = 4") + event_table("kind = \"remove\"\nprns = [5, 33]");
+    const std::string t =
+        base + event_table("kind = \"keep\"\nkeep = 4") + event_table("kind = \"remove\"\nprns = [5, 33]");
     expect_refused_at(refusal(t), t, "prns = [5, 33]", "scenario.gnss_events[1].prns[1]", "[1, 32]");
   }
   {  // a key of another kind
@@ -140,8 +141,8 @@ TEST(GnssEventCampaign, MistakesAreRefusedAtTheirKey) {
   }
   {
     const std::string t = base + event_table("kind = \"keep\"\nkeep = 2");
-    expect_refused_at(refusal(t, {"sensors.egi.mode=statistical"}), t, "kind = \"keep\"", "scenario.gnss_events[0].kind",
-                      "statistical");
+    expect_refused_at(refusal(t, {"sensors.egi.mode=statistical"}), t, "kind = \"keep\"",
+                      "scenario.gnss_events[0].kind", "statistical");
     expect_refused_at(refusal(t, {"sensors.gnss.source=gauss_markov"}), t, "kind = \"keep\"",
                       "scenario.gnss_events[0].kind", "sensors.gnss.source = \"satellites\"");
   }

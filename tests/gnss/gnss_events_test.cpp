@@ -118,9 +118,10 @@ TEST(GnssEvents, RemoveDropsThePrnsNamed) {
   ASSERT_GE(all.count, 5);
   const int p0 = all.obs[0].prn, p2 = all.obs[2].prn;
   int unseen = 1;
-  while (std::any_of(all.obs.begin(), all.obs.begin() + all.count, [&](const Observation& o) { return o.prn == unseen; })) {
-    ++unseen;
-  }
+  const auto in_view = [&](int prn) {
+    return std::any_of(all.obs.begin(), all.obs.begin() + all.count, [&](const Observation& o) { return o.prn == prn; });
+  };
+  while (in_view(unseen)) ++unseen;
   GnssEvent e = event(GnssEvent::Kind::remove, 0.0, 10.0);
   e.prns = {p2, unseen, p0};
   GnssEventSchedule events({e});
