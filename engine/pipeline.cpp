@@ -383,6 +383,8 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
   std::unique_ptr<FixSource> gnss;
   std::optional<gnss::MeasurementGenerator> receiver;
   nav::ReceiverTruth receiver_truth;  // at the receiver's latest epoch
+  gnss::GnssEventSchedule receiver_events;  // what the tightly coupled EGI's receiver loses or gets wrong
+  gnss::ObservationEpoch tracked;           // its epoch after the events
   const bool gnss_satellites = setup.truth.gnss_source == SensorSpec::GnssSource::satellites;
   std::optional<nav::StatisticalEgi> stat_egi;
   nav::SensorMount antenna;
@@ -394,6 +396,7 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
     gnss::GnssReceiverConfig rc = setup.truth.receiver;
     rc.rate_hz = setup.truth.gnss.rate_hz;
     receiver.emplace(rc, c.true_satellites, seed, run, 0);
+    receiver_events = gnss::GnssEventSchedule(setup.scenario.gnss_events);
     gnss_period = period_from_rate_hz(rc.rate_hz, "sensors.gnss.rate_hz");
     require(gnss_period % dt == 0, "sensors.gnss.rate_hz", setup.truth.gnss.rate_hz, "must divide the truth rate");
     antenna.lever_arm_b = setup.truth.antenna_lever_arm_m;
@@ -481,9 +484,15 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
       nav::AidingMessage message;
       if (slot.aiding == AidingSource::gnss && tightly) {
         const earth::Pva ant = nav::sensor_pva(ts.pva, ts.omega_nb_b, antenna);
-        const gnss::ObservationEpoch& ep =
-            receiver->generate(gnss::GpsTime{gps0.ns + t},
-                               earth::ecef_from_lla(ant.pos), earth::C_n_e(ant.pos.lat, ant.pos.lon) * ant.v_eb_n);
+        const gnss::ObservationEpoch* generated =
+            &receiver->generate(gnss::GpsTime{gps0.ns + t}, earth::ecef_from_lla(ant.pos),
+                                earth::C_n_e(ant.pos.lat, ant.pos.lon) * ant.v_eb_n);
+        if (!receiver_events.empty()) {  // the world's epoch stays as generated; the receiver tracks this
+          tracked = *generated;
+          receiver_events.apply(to_seconds(t), tracked);
+          generated = &tracked;
+        }
+        const gnss::ObservationEpoch& ep = *generated;
         receiver_truth.clock_bias_m = gnss::kSpeedOfLight_mps * ep.clock.bias_s;
         receiver_truth.clock_drift_mps = gnss::kSpeedOfLight_mps * ep.clock.drift_sps;
         receiver_truth.rate_common_mps = receiver->rate_common_mps();

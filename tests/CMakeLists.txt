@@ -14,7 +14,8 @@ function(navmc_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} navmc_test_support GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
-    NAVMC_SHARED_DATA_DIR="${NAVMC_SHARED_DATA_DIR}")
+    NAVMC_SHARED_DATA_DIR="${NAVMC_SHARED_DATA_DIR}"
+    NAVMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   navmc_target_options(${name})
   get_filename_component(layer "${CMAKE_CURRENT_SOURCE_DIR}" NAME)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${layer})

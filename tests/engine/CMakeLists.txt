@@ -18,3 +18,5 @@ navmc_add_test(aiding_error_test SOURCES aiding_error_test.cpp LIBS navmc_engine
 # [[scenario.gnss_events]]: refused mistakes, dispersed starts, and a loosely coupled EGI on the
 # built-in satellites losing its fix through jamming and a raised mask.
 navmc_add_test(gnss_event_campaign_test SOURCES gnss_event_campaign_test.cpp LIBS navmc_engine)
+# The tightly coupled EGI on the shipped real sky: consistency, two satellites, a faulty one.
+navmc_add_test(tightly_coupled_engine_test SOURCES tightly_coupled_test.cpp LIBS navmc_engine navmc_analysis)

@@ -1,0 +1,195 @@
+// The tightly coupled EGI (nav/egi_tightly_coupled.hpp) end to end on the real sky shipped in
+// data/gnss (the broadcast ephemerides of 2010-07-01, which the satellites fly here, so the
+// filter's budget is the true one: matched models), the kinematic paper weave, the epoch
+// dispersed over the day:
+//  - with its range, multipath and common-rate states it is consistent in every block (the
+//    time-averaged ANEES within 15 % of each block's dimension and inside the 99.9 % bounds at
+//    ≥ 90 % of the record epochs); the naive (white) configuration is far outside;
+//  - two satellites for 60 s (a `keep = 2` GNSS event): the loosely coupled EGI coasts (no fix
+//    below four) while the tightly coupled one keeps its position bounded;
+//  - a 50 m step on the highest satellite's pseudorange is skipped by the per-satellite gate at
+//    the step's first epoch in ≥ 99 % of runs, and recorded.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "analysis/consistency.hpp"
+#include "engine/campaign.hpp"
+#include "engine/pipeline.hpp"
+
+namespace navmc::engine {
+namespace {
+
+/// A campaign of the shipped day (the file sits in campaigns/, so the data paths resolve).
+std::string campaign_text(int runs, const std::string& mode, const std::string& model, const std::string& events,
+                          const std::string& oscillator) {
+  return "[campaign]\nname = \"tc_test\"\nruns = " + std::to_string(runs) +
+         "\nseed = 4242\n[scenario]\nroute = \"paper_weave_north\"\nepoch = 2010-07-01T12:00:00Z\n" + events +
+         "[sensors.egi]\nmode = \"" + mode +
+         "\"\nrate_hz = 1\n[sensors.gnss]\nsource = \"satellites\"\nconstellation = "
+         "\"../data/gnss/brdc1820.10n\"\nrate_hz = 1\nmask_deg = 10.0\nerrors = \"sps_l1\"\noscillator = \"" +
+         oscillator + "\"\n[filters.egi]\naiding_errors = \"" + model +
+         // The radar filter is not under test: no gate, so an EGI's correction after an outage
+         // (a jump the white radar filter would refuse) does not end the run.
+         "\"\n[filters.radar]\ngate_probability = 0\n[record]\ntimeseries_rate_hz = 1\nfull_timeseries_runs = 0\n[dispersions]\n"
+         "\"scenario.epoch\" = { uniform_time = [\"2010-07-01T01:15:00Z\", \"2010-07-01T22:25:00Z\"] }\n";
+}
+
+Campaign campaign(int runs, const std::string& mode, const std::string& model, const std::string& events = "",
+                  const std::string& oscillator = "tcxo") {
+  return parse_campaign(campaign_text(runs, mode, model, events, oscillator),
+                        std::string(NAVMC_SOURCE_DIR) + "/campaigns/tc_test.toml");
+}
+
+/// Per block of the EGI filter: the time-averaged ANEES and the share of record epochs whose
+/// ANEES lies inside the two-sided 99.9 % bounds.
+struct BlockConsistency {
+  std::string block;
+  int dim = 0;
+  double anees = 0.0;
+  double inside = 0.0;
+};
+
+std::vector<BlockConsistency> egi_consistency(const Campaign& c) {
+  const DispersionSampler sampler = make_sampler(c);
+  const SharedTruth shared = make_shared_truth(c);
+  std::vector<double> sum;  // epochs × blocks
+  std::vector<BlockConsistency> out;
+  std::size_t K = 0, B = 0;
+  for (std::uint64_t r = 0; r < c.runs; ++r) {
+    const RunResult res = run_one(c, sampler, r, shared);
+    EXPECT_EQ(res.status, RunStatus::ok) << res.reason;
+    const FilterRun& f = res.filter("egi");
+    if (out.empty()) {
+      B = static_cast<std::size_t>(f.num_blocks());
+      K = static_cast<std::size_t>(f.recorded);
+      for (const StateBlock& b : f.layout.blocks()) out.push_back({b.name, b.size, 0.0, 0.0});
+      sum.assign(K * B, 0.0);
+    }
+    for (std::size_t k = 0; k < K * B; ++k) sum[k] += f.nees_block[k];
+  }
+  for (std::size_t b = 0; b < B; ++b) {
+    const analysis::ChiSquareBounds bounds =
+        analysis::average_chi2_bounds(out[b].dim, static_cast<std::int64_t>(c.runs), 0.999);
+    int inside = 0;
+    for (std::size_t k = 0; k < K; ++k) {
+      const double a = sum[k * B + b] / static_cast<double>(c.runs);
+      out[b].anees += a / static_cast<double>(K);
+      inside += a >= bounds.lo && a <= bounds.hi ? 1 : 0;
+    }
+    out[b].inside = static_cast<double>(inside) / static_cast<double>(K);
+  }
+  return out;
+}
+
+const BlockConsistency& block(const std::vector<BlockConsistency>& v, const std::string& name) {
+  return *std::find_if(v.begin(), v.end(), [&](const BlockConsistency& b) { return b.block == name; });
+}
+
+TEST(TightlyCoupledEgi, WithItsRangeErrorStatesItIsConsistentOnTheRealSkyWhereTheWhiteOneIsNot) {
+  // GIVEN 100 runs of the matched tightly coupled EGI with range, multipath and common-rate states
+  const std::vector<BlockConsistency> aug = egi_consistency(campaign(100, "tightly_coupled", "augmented"));
+  for (const BlockConsistency& b : aug) {
+    std::printf("  %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", b.block.c_str(), b.dim, b.anees,
+                100.0 * b.inside);
+  }
+  // THEN the blocks the GNSS measurements observe are consistent: within 15 % of their
+  // dimension and inside the bounds at >= 90 % of the epochs (the bias blocks are left out: the
+  // filter's random-walk bias model is conservative by design, navigator_factory.hpp)
+  for (const char* name : {"pos", "vel", "clock_bias", "clock_drift", "prr_common", "range_err", "range_mp"}) {
+    const BlockConsistency& b = block(aug, name);
+    EXPECT_NEAR(b.anees, b.dim, 0.15 * b.dim) << name;
+    EXPECT_GE(b.inside, 0.90) << name;
+  }
+  // AND the white one (the Gauss–Markov residuals treated as white noise) is far optimistic
+  const std::vector<BlockConsistency> white = egi_consistency(campaign(40, "tightly_coupled", "white"));
+  std::printf("  white: ANEES pos %.2f, clock_bias %.2f\n", block(white, "pos").anees, block(white, "clock_bias").anees);
+  EXPECT_GT(block(white, "pos").anees, 5.0 * 3.0);
+  EXPECT_LT(block(white, "pos").inside, 0.1);
+}
+
+/// Per run: the largest EGI position error [m] over the record epochs in [t0, t1) s.
+std::vector<double> max_position_error(const Campaign& c, double t0, double t1) {
+  const DispersionSampler sampler = make_sampler(c);
+  const SharedTruth shared = make_shared_truth(c);
+  std::vector<double> out;
+  for (std::uint64_t r = 0; r < c.runs; ++r) {
+    const RunResult res = run_one(c, sampler, r, shared);
+    EXPECT_EQ(res.status, RunStatus::ok) << res.reason;
+    const FilterRun& f = res.filter("egi");
+    const auto n = static_cast<std::size_t>(f.states());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(f.recorded); ++k) {
+      const double t = static_cast<double>(k + 1);  // the record epochs are 1, 2, … s
+      if (t < t0 || t >= t1) continue;
+      worst = std::max(worst, std::hypot(f.error[k * n], f.error[k * n + 1], f.error[k * n + 2]));
+    }
+    out.push_back(worst);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(TightlyCoupledEgi, WithTwoSatellitesItKeepsNavigatingWhereTheLooselyCoupledOneCoasts) {
+  // GIVEN 60 s with only the two highest satellites tracked, a receiver with an oven-controlled
+  // oscillator (a TCXO's clock drift, σ 1.4 m/s after 60 s unaided, uses up one of the two)
+  const std::string two = "[[scenario.gnss_events]]\nkind = \"keep\"\nkeep = 2\nstart_s = 20\nduration_s = 60\n";
+  const auto median = [](const std::vector<double>& v) { return v[v.size() / 2]; };
+  const std::vector<double> lc = max_position_error(campaign(20, "loosely_coupled", "white", two, "ocxo"), 20, 80);
+  const std::vector<double> tc = max_position_error(campaign(20, "tightly_coupled", "augmented", two, "ocxo"), 20, 80);
+  const std::vector<double> all = max_position_error(campaign(20, "tightly_coupled", "augmented", "", "ocxo"), 20, 80);
+  const std::vector<double> tcxo = max_position_error(campaign(20, "tightly_coupled", "augmented", two), 20, 80);
+  std::printf("max position error over the 60 s, median of 20 runs: loosely coupled %.2f m (no fix: the free INS), "
+              "tightly coupled %.2f m (TCXO: %.2f m; all satellites: %.2f m)\n",
+              median(lc), median(tc), median(tcxo), median(all));
+  // THEN the loosely coupled EGI coasts (several times its aided error), the tightly coupled
+  // one keeps the two satellites' lines of sight and drifts only across them
+  EXPECT_GT(median(lc), 3.0 * median(all));
+  EXPECT_LT(median(tc), 0.7 * median(lc));
+  EXPECT_LT(median(tcxo), median(lc));
+}
+
+TEST(TightlyCoupledEgi, ASatelliteWithA50MetreStepIsRejectedAtItsFirstEpochAndRecorded) {
+  // GIVEN a 50 m step on the highest satellite's pseudorange from t = 50 s, 100 runs
+  const Campaign c = campaign(100, "tightly_coupled", "augmented",
+                              "[[scenario.gnss_events]]\nkind = \"step\"\nprn = 0\nstep_m = 50\nstart_s = 50\n"
+                              "duration_s = 30\n");
+  const DispersionSampler sampler = make_sampler(c);
+  const SharedTruth shared = make_shared_truth(c);
+  RunOptions full;
+  full.full_rate = true;
+  int caught = 0, false_alarms = 0;
+  for (std::uint64_t r = 0; r < c.runs; ++r) {
+    const RunResult res = run_one(c, sampler, r, shared, full);
+    ASSERT_EQ(res.status, RunStatus::ok) << res.reason;
+    const FilterRun& f = res.filter("egi");
+    // WHEN the pseudoranges of the step's first epoch are looked at
+    bool rejected_at_step = false;
+    std::int64_t rejected = 0;
+    for (int ty = 0; ty < f.num_types(); ++ty) {
+      const FilterRun::Full::Innovations& in = f.full->innovations[static_cast<std::size_t>(ty)];
+      const bool pseudorange = f.types[static_cast<std::size_t>(ty)].name.rfind("pr_", 0) == 0;
+      for (std::size_t u = 0; u < in.t_s.size(); ++u) {
+        if (!in.rejected[u]) continue;
+        if (pseudorange && in.t_s[u] == 50.0) rejected_at_step = true;
+        if (in.t_s[u] < 50.0) ++false_alarms;
+      }
+      rejected += f.rejected_count[static_cast<std::size_t>(ty)];
+    }
+    // THEN one is skipped at t = 50 s, and the run's counts record it
+    caught += rejected_at_step ? 1 : 0;
+    EXPECT_GE(rejected, rejected_at_step ? 1 : 0);
+  }
+  std::printf("50 m step rejected at its first epoch in %d of %d runs; %d rejections before it\n", caught,
+              static_cast<int>(c.runs), false_alarms);
+  EXPECT_GE(caught, 99);
+  EXPECT_LE(false_alarms, 2);
+}
+
+}  // namespace
+}  // namespace navmc::engine
