@@ -103,8 +103,8 @@ void InsEstimator::reset_aiding_error(int i) {
   throw ConfigError("aiding_errors", std::to_string(i), "this estimator has no aiding-error states to reset");
 }
 
-void InsEstimator::rescale_aiding_error(int i, double) {
-  throw ConfigError("aiding_errors", std::to_string(i), "this estimator has no aiding-error states to rescale");
+void InsEstimator::follow_reported_sigma(int i, double) {
+  throw ConfigError("aiding_errors", std::to_string(i), "this estimator has no aiding-error states to follow a sigma");
 }
 
 void require_measurement_dim(int m, const Eigen::Ref<const Eigen::MatrixXd>& R, std::string_view type_name) {

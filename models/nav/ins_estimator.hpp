@@ -95,6 +95,9 @@ struct AidingTerm {
   double value = 0.0;
 };
 
+/// The most H_a entries one update takes (UpdateOptions::terms, with a type's group's three).
+inline constexpr int kMaxAidingTerms = 64;
+
 /// How one update treats the aiding-error states and its gate.
 struct UpdateOptions {
   /// H_a of a measurement type without a group of its own (AidingErrorGroup::type); empty: none.
@@ -137,11 +140,15 @@ class InsEstimator {
   /// variance σ_i² (a channel given to a newly tracked satellite). Throws ConfigError for an
   /// estimator without such a state.
   virtual void reset_aiding_error(int i);
-  /// Gives Gauss–Markov aiding-error state i the steady-state σ `sigma` (> 0) from now on, the
-  /// state scaled with it: â_i, its row and column of P times σ/σ_old. An error a = σ(t) u(t),
-  /// u a unit-variance Gauss–Markov process, whose σ follows the source's reported one (an
-  /// EGI's σ from its P, a receiver's from its geometry). No change when σ is the same.
-  virtual void rescale_aiding_error(int i, double sigma);
+  /// Gauss–Markov aiding-error state i takes the source's newly reported variance σ² (σ > 0,
+  /// its steady state from now on), the error of a source that is itself an estimator (an
+  /// EGI's σ from its P, a receiver's from its geometry). For a consistent source the errors
+  /// of consecutive outputs have Cov(a_new, a_old) = min(P_old, P_new): a correction
+  /// (P_new < P_old) is orthogonal to the new error, so a_new = (P_new/P_old) a_old + w with
+  /// Var w = P_new (1 − P_new/P_old) — â_i, its row and column scaled by that factor, the
+  /// variance added; a growth (P_new > P_old, drift between updates) adds P_new − P_old.
+  /// No change when σ is the same (a source reporting a constant σ).
+  virtual void follow_reported_sigma(int i, double sigma);
 
   const earth::Pva& pva() const { return state().pva; }
   /// The error of the estimate against `truth` in the error-state coordinates: x̂ ⊟ truth.

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -52,19 +53,25 @@ InsFilter::InsFilter(const InsFilterConfig& cfg, const earth::Pva& initial, Tick
   Paa_ = sigma2_.asDiagonal();
 }
 
-void InsFilter::rescale_aiding_error(int i, double sigma) {
+void InsFilter::follow_reported_sigma(int i, double sigma) {
   const bool clock = std::any_of(clocks_.begin(), clocks_.end(),
                                  [i](const ClockStates& c) { return i == c.bias || i == c.bias + 1; });
   require(i >= 0 && i < na_ && !clock, "aiding_errors", i, "is not a Gauss-Markov aiding-error state of this filter");
   require(std::isfinite(sigma) && sigma > 0.0, "aiding_errors.sigma", sigma, "must be finite and positive");
-  if (sigma * sigma == sigma2_[i]) return;
+  const double p_new = sigma * sigma, p_old = sigma2_[i];
+  if (p_new == p_old) return;
   flush_covariance();
-  const double f = sigma / std::sqrt(sigma2_[i]);
-  a_[i] *= f;
-  Pxa_.col(i) *= f;
-  Paa_.row(i) *= f;
-  Paa_.col(i) *= f;
-  sigma2_[i] = sigma * sigma;
+  if (p_new < p_old) {  // corrected: a_new = f a_old + w, f = P_new / P_old
+    const double f = p_new / p_old;
+    a_[i] *= f;
+    Pxa_.col(i) *= f;
+    Paa_.row(i) *= f;
+    Paa_.col(i) *= f;
+    Paa_(i, i) += p_new * (1.0 - f);
+  } else {  // grown: a_new = a_old + w
+    Paa_(i, i) += p_new - p_old;
+  }
+  sigma2_[i] = p_new;
 }
 
 void InsFilter::reset_aiding_error(int i) {
@@ -183,6 +190,10 @@ void InsFilter::check_state(std::string_view where) const {
   const int group = type >= 0 && type < static_cast<int>(group_of_type_.size())
                         ? group_of_type_[static_cast<std::size_t>(type)]
                         : -1;
+  if (options.terms.size() + (group >= 0 ? 3 : 0) > static_cast<std::size_t>(kMaxAidingTerms)) {
+    throw ConfigError(std::string(type_name) + ".terms", std::to_string(options.terms.size()),
+                      "more aiding-error terms than kMaxAidingTerms = " + std::to_string(kMaxAidingTerms));
+  }
   for (const AidingTerm& t : options.terms) {
     if (t.row < 0 || t.row >= m || t.state < 0 || t.state >= na_ || !std::isfinite(t.value)) {
       throw ConfigError(std::string(type_name) + ".terms", std::to_string(t.row) + ", " + std::to_string(t.state),
@@ -211,24 +222,30 @@ void InsFilter::update_rows_aided(const Nu& nu_in, const Jac& H, const Noise& R,
   using Vec = Eigen::Matrix<double, M, 1, Eigen::ColMajor, kMax, 1>;
   using Gain = Eigen::Matrix<double, kNumStates, M, Eigen::ColMajor, kNumStates, kMax>;
   using AidGain = Eigen::Matrix<double, Eigen::Dynamic, M, Eigen::ColMajor, kMaxAidingErrorStates, kMax>;
-  using AidJac = Eigen::Matrix<double, M, Eigen::Dynamic, Eigen::ColMajor, kMax, kMaxAidingErrorStates>;
   const auto m = static_cast<int>(nu_in.rows());
-  // H_a: −I at the type's group, plus the navigator's terms. The products with it below are
-  // exact where it is −I (sums of one value and zeros).
-  AidJac Ha = AidJac::Zero(m, na_);
+  // H_a, sparse: −I at the type's group, then the navigator's terms (at most a few per row).
+  std::array<AidingTerm, kMaxAidingTerms> Ha;
+  std::size_t nh = 0;
   if (group >= 0) {
     const int o = group_offset_[static_cast<std::size_t>(group)];
-    for (int r = 0; r < 3; ++r) Ha(r, o + r) = -1.0;
+    for (int r = 0; r < 3; ++r) Ha[nh++] = {r, o + r, -1.0};
   }
-  for (const AidingTerm& t : options.terms) Ha(t.row, t.state) += t.value;
-  // ν + H_a â and the blocks of P Hᵀ with H = [H_x, H_a].
-  const Vec nu = nu_in + Ha.lazyProduct(a_);
+  for (const AidingTerm& t : options.terms) Ha[nh++] = t;
+  // ν + H_a â and the blocks of P Hᵀ with H = [H_x, H_a], S = H_x (P Hᵀ)_x + R + H_a (P Hᵀ)_a.
+  Vec nu = nu_in;
   Gain PHt = P_.lazyProduct(H.transpose());
-  PHt += Pxa_.lazyProduct(Ha.transpose());
   AidGain PHt_a = Pxa_.transpose().lazyProduct(H.transpose());
-  PHt_a += Paa_.lazyProduct(Ha.transpose());
+  for (std::size_t k = 0; k < nh; ++k) {
+    const AidingTerm& t = Ha[k];
+    nu(t.row) += t.value * a_[t.state];
+    PHt.col(t.row) += t.value * Pxa_.col(t.state);
+    PHt_a.col(t.row) += t.value * Paa_.col(t.state);
+  }
   Mat S = H.lazyProduct(PHt) + R;
-  S += Ha.lazyProduct(PHt_a);
+  for (std::size_t k = 0; k < nh; ++k) {
+    const AidingTerm& t = Ha[k];
+    S.row(t.row) += t.value * PHt_a.row(t.state);
+  }
   S = 0.5 * (S + S.transpose());
   const Eigen::LLT<Mat> llt(S);
   if (llt.info() != Eigen::Success || !nu.allFinite()) {

@@ -33,7 +33,7 @@ class InsFilter final : public InsEstimator {
               std::string_view type_name, InnovationRecord& out, const UpdateOptions& options) override;
   using InsEstimator::update;
   void reset_aiding_error(int i) override;
-  void rescale_aiding_error(int i, double sigma) override;
+  void follow_reported_sigma(int i, double sigma) override;
   void flush_covariance() override;
 
   Ticks time() const override { return t_; }

@@ -122,7 +122,7 @@ void InsNavigator::follow_reported_sigma(int type, const Vec3& sigma) {
   const int o = group_offset_of_type_[static_cast<std::size_t>(type)];
   if (o < 0) return;
   for (int i = 0; i < 3; ++i) {
-    if (sigma[i] > 0.0 && std::isfinite(sigma[i])) estimator_->rescale_aiding_error(o + i, sigma[i]);
+    if (sigma[i] > 0.0 && std::isfinite(sigma[i])) estimator_->follow_reported_sigma(o + i, sigma[i]);
   }
 }
 

@@ -53,7 +53,7 @@ class InsNavigator : public Navigator {
                    const UpdateOptions& options);
   InsEstimator& mutable_estimator() { return *estimator_; }
   /// The aiding-error group of measurement type `type` (if it has one) takes the steady-state
-  /// σ `sigma` per axis (InsEstimator::rescale_aiding_error): its correlated error follows the
+  /// σ `sigma` per axis (InsEstimator::follow_reported_sigma): its correlated error follows the
   /// source's reported σ. Axes with σ ≤ 0 keep theirs.
   void follow_reported_sigma(int type, const Vec3& sigma);
   /// Starts a message: no records yet.

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The model layers depend only downward (models/CMakeLists.txt): every #include "<layer>/..."
 # of a file under models/<layer>/ must name a layer that layer may use. imu/, gnss/ and
-# aircraft/ never include nav/; messages/ is the shared vocabulary under imu/, gnss/ and nav/.
+# aircraft/ never include nav/; messages/ is the shared vocabulary under imu/, gnss/ and nav/;
+# nav/ may use gnss/ (the tightly coupled EGI reconstructs each satellite's signal).
 #
 # usage: model_layers.sh SOURCE_DIR
 set -euo pipefail
@@ -13,7 +14,7 @@ declare -A allowed=(
   [imu]="core earth messages imu"
   [gnss]="core earth messages gnss"
   [aircraft]="core earth aircraft"
-  [nav]="core earth messages nav"
+  [nav]="core earth messages gnss nav"
 )
 status=0
 for layer in "${!allowed[@]}"; do

@@ -185,7 +185,7 @@ TEST(TightlyCoupledClock, PropagatesAsTheTwoStateClockModel) {
   EXPECT_EQ(P(b, b + 2), 0.0);
 }
 
-TEST(TightlyCoupledClock, AChannelRestartsFromItsPriorAndAStateRescalesWithItsSigma) {
+TEST(TightlyCoupledClock, AChannelRestartsFromItsPriorAndAStateFollowsItsSourcesSigma) {
   // GIVEN a filter whose range state is correlated with the rest after an update through it
   const InsState x = flying_state();
   InsFilter f(with_clock(0.5, 0.02), x.pva, 0, 10'000'000);
@@ -202,22 +202,30 @@ TEST(TightlyCoupledClock, AChannelRestartsFromItsPriorAndAStateRescalesWithItsSi
   ASSERT_LT(P(r, r), 9.0);
   ASSERT_NE(P(r, kNumStates), 0.0);
   const Eigen::MatrixXd before = P;
-  // WHEN state 3 (the other range state) is rescaled from σ 4 to 8 m
-  f.rescale_aiding_error(3, 8.0);
+  // WHEN state 2 (the updated range state) follows a source reporting σ 2 m instead of 3 m:
+  // a correction, Cov(a_new, a_old) = P_new, so a_new = (4/9) a_old + w, Var w = 4 (1 − 4/9)
+  const double f49 = 4.0 / 9.0;
+  f.follow_reported_sigma(2, 2.0);
   f.full_covariance(P);
-  // THEN its variance and correlations scale by 2 and 4, the rest unchanged
-  EXPECT_NEAR(P(r + 1, r + 1), 4.0 * before(r + 1, r + 1), 1e-12);
-  EXPECT_NEAR(P(r + 1, 0), 2.0 * before(r + 1, 0), 1e-12);
-  EXPECT_EQ(P(r, r), before(r, r));
+  // THEN its correlations scale by 4/9, its variance by (4/9)² plus the new part; the rest unchanged
+  EXPECT_NEAR(P(r, 0), f49 * before(r, 0), 1e-12 * std::abs(before(r, 0)));
+  EXPECT_NEAR(P(r, r), f49 * f49 * before(r, r) + 4.0 * (1.0 - f49), 1e-12);
+  EXPECT_EQ(P(r + 1, r + 1), before(r + 1, r + 1));
+  // AND a source whose σ grows (4 → 8 m) adds the difference of the variances, correlations kept
+  const Eigen::MatrixXd mid = P;
+  f.follow_reported_sigma(3, 8.0);
+  f.full_covariance(P);
+  EXPECT_NEAR(P(r + 1, r + 1), mid(r + 1, r + 1) + 64.0 - 16.0, 1e-12);
+  EXPECT_EQ(P(r + 1, 0), mid(r + 1, 0));
   // WHEN state 2 restarts (its channel took another satellite)
   f.reset_aiding_error(2);
   f.full_covariance(P);
-  // THEN it is back at its prior, uncorrelated, and its estimate is 0
-  EXPECT_EQ(P(r, r), 9.0);
-  EXPECT_EQ(P.row(r).cwiseAbs().sum(), 9.0);
+  // THEN it is back at its prior (the σ it follows now, 2 m), uncorrelated, and its estimate is 0
+  EXPECT_EQ(P(r, r), 4.0);
+  EXPECT_EQ(P.row(r).cwiseAbs().sum(), 4.0);
   EXPECT_EQ(f.aiding_error_estimate()[2], 0.0);
-  // AND the clock cannot be rescaled (it is not a Gauss–Markov state)
-  EXPECT_THROW(f.rescale_aiding_error(0, 1.0), ConfigError);
+  // AND the clock does not follow a σ (it is not a Gauss–Markov state)
+  EXPECT_THROW(f.follow_reported_sigma(0, 1.0), ConfigError);
 }
 
 TEST(TightlyCoupledGate, AnInnovationOutsideTheGateIsSkippedAndRecorded) {

@@ -71,11 +71,29 @@ void CampaignRunRadarSchmidt(benchmark::State& state) {
       Truth::shared_body_and_radar);
 }
 
+// The EGI's own filter on the built-in constellation (1 Hz GNSS, the EGI output at 50 Hz to the
+// radar): loosely coupled (receiver PVT fixes), tightly coupled with its residuals white (23
+// states: the clock), and tightly coupled with range, multipath and common-rate states (48).
+const std::string kLoosely = "sensors.egi.mode=\"loosely_coupled\"";
+const std::string kTightly = "sensors.egi.mode=\"tightly_coupled\"";
+void CampaignRunLooselyCoupled(benchmark::State& state) {
+  run(state, paper_case({kCalm, kLoosely}), Truth::shared_body_and_radar);
+}
+void CampaignRunTightlyCoupled(benchmark::State& state) {
+  run(state, paper_case({kCalm, kTightly}), Truth::shared_body_and_radar);
+}
+void CampaignRunTightlyCoupledAugmented(benchmark::State& state) {
+  run(state, paper_case({kCalm, kTightly, "filters.egi.aiding_errors=\"augmented\""}), Truth::shared_body_and_radar);
+}
+
 BENCHMARK(CampaignRunPaperCase)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunSharedTruth)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunOwnTruth)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunEgiAt10Hz)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunRadarAugmented)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunRadarSchmidt)->Unit(benchmark::kMillisecond);
+BENCHMARK(CampaignRunLooselyCoupled)->Unit(benchmark::kMillisecond);
+BENCHMARK(CampaignRunTightlyCoupled)->Unit(benchmark::kMillisecond);
+BENCHMARK(CampaignRunTightlyCoupledAugmented)->Unit(benchmark::kMillisecond);
 
 }  // namespace
