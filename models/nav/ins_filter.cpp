@@ -54,12 +54,12 @@ InsFilter::InsFilter(const InsFilterConfig& cfg, const earth::Pva& initial, Tick
 }
 
 void InsFilter::follow_reported_sigma(int i, double sigma) {
+  if (i >= 0 && i < na_ && sigma * sigma == sigma2_[i]) return;  // the same σ (every message of a constant one)
   const bool clock = std::any_of(clocks_.begin(), clocks_.end(),
                                  [i](const ClockStates& c) { return i == c.bias || i == c.bias + 1; });
   require(i >= 0 && i < na_ && !clock, "aiding_errors", i, "is not a Gauss-Markov aiding-error state of this filter");
   require(std::isfinite(sigma) && sigma > 0.0, "aiding_errors.sigma", sigma, "must be finite and positive");
   const double p_new = sigma * sigma, p_old = sigma2_[i];
-  if (p_new == p_old) return;
   flush_covariance();
   if (p_new < p_old) {  // corrected: a_new = f a_old + w, f = P_new / P_old
     const double f = p_new / p_old;
@@ -224,26 +224,30 @@ void InsFilter::update_rows_aided(const Nu& nu_in, const Jac& H, const Noise& R,
   using AidGain = Eigen::Matrix<double, Eigen::Dynamic, M, Eigen::ColMajor, kMaxAidingErrorStates, kMax>;
   const auto m = static_cast<int>(nu_in.rows());
   // H_a, sparse: −I at the type's group, then the navigator's terms (at most a few per row).
-  std::array<AidingTerm, kMaxAidingTerms> Ha;
+  struct Entry {  // uninitialized storage: only the nh used are written
+    int row, state;
+    double value;
+  };
+  std::array<Entry, kMaxAidingTerms> Ha;
   std::size_t nh = 0;
   if (group >= 0) {
     const int o = group_offset_[static_cast<std::size_t>(group)];
     for (int r = 0; r < 3; ++r) Ha[nh++] = {r, o + r, -1.0};
   }
-  for (const AidingTerm& t : options.terms) Ha[nh++] = t;
+  for (const AidingTerm& t : options.terms) Ha[nh++] = {t.row, t.state, t.value};
   // ν + H_a â and the blocks of P Hᵀ with H = [H_x, H_a], S = H_x (P Hᵀ)_x + R + H_a (P Hᵀ)_a.
   Vec nu = nu_in;
   Gain PHt = P_.lazyProduct(H.transpose());
   AidGain PHt_a = Pxa_.transpose().lazyProduct(H.transpose());
   for (std::size_t k = 0; k < nh; ++k) {
-    const AidingTerm& t = Ha[k];
+    const Entry& t = Ha[k];
     nu(t.row) += t.value * a_[t.state];
     PHt.col(t.row) += t.value * Pxa_.col(t.state);
     PHt_a.col(t.row) += t.value * Paa_.col(t.state);
   }
   Mat S = H.lazyProduct(PHt) + R;
   for (std::size_t k = 0; k < nh; ++k) {
-    const AidingTerm& t = Ha[k];
+    const Entry& t = Ha[k];
     S.row(t.row) += t.value * PHt_a.row(t.state);
   }
   S = 0.5 * (S + S.transpose());
