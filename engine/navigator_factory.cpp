@@ -81,9 +81,14 @@ std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSe
                                            std::uint64_t run, const earth::Pva& egi_truth0,
                                            const earth::Pva& radar_truth0, Ticks imu_period) {
   std::vector<NavigatorSlot> out;
+  // An EGI filter reports its error transition when the radar filter carries its errors as states.
+  const bool radar_states = setup.radar_filter.aiding_errors == nav::AidingErrorModel::augmented ||
+                            setup.radar_filter.aiding_errors == nav::AidingErrorModel::schmidt;
+  const bool track = radar_states && setup.egi_filter.type == nav::EstimatorType::ekf;
   if (setup.truth.egi_mode == SensorSpec::EgiMode::tightly_coupled) {
     nav::EgiTightlyCoupledConfig tc;
     tc.filter = filter_config(setup.assumed.egi_imu, setup.egi_filter, "sensors.egi_imu.grade");
+    tc.filter.track_output_errors = track;
     tc.antenna_lever_arm_b = setup.assumed.antenna_lever_arm_m;
     tc.r_inflation = setup.egi_filter.r_inflation;
     tc.assumed = setup.assumed.receiver.errors;
@@ -108,6 +113,7 @@ std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSe
   } else if (egi_filter_flies(setup)) {
     nav::EgiLooselyCoupledConfig ec;
     ec.filter = filter_config(setup.assumed.egi_imu, setup.egi_filter, "sensors.egi_imu.grade");
+    ec.filter.track_output_errors = track;
     ec.antenna_lever_arm_b = setup.assumed.antenna_lever_arm_m;
     ec.r_inflation = setup.egi_filter.r_inflation;
     ec.gnss_errors.model = setup.egi_filter.aiding_errors;
@@ -126,6 +132,7 @@ std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSe
   nc.r_inflation = setup.radar_filter.r_inflation;
   nc.use_attitude = setup.radar_filter.use_attitude;
   nc.egi_errors.model = setup.radar_filter.aiding_errors;
+  if (radar_states) nc.rate_noise_var = nc.filter.noise.gyro_psd / to_seconds(imu_period);
   nc.egi_errors.white_fraction = setup.radar_filter.aiding_white_fraction;
   nc.egi_errors.aiding_period_s = 1.0 / setup.truth.egi.rate_hz;
   const nav::StatisticalEgiConfig& egi = setup.assumed.egi;

@@ -424,12 +424,12 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
 
   // The navigators, in the order they run, each with its recorder.
   std::vector<NavigatorSlot> slots = make_navigators(c, setup, seed, run, body->body.front().pva, sensors->radar.front(), dt);
-  const nav::Navigator* egi_navigator = nullptr;
+  nav::Navigator* egi_navigator = nullptr;
   r.filters.resize(slots.size());
   std::vector<Recorder> recorders;
   recorders.reserve(slots.size());
   for (std::size_t i = 0; i < slots.size(); ++i) {
-    const nav::Navigator& n = *slots[i].navigator;
+    nav::Navigator& n = *slots[i].navigator;
     const bool egi_side = slots[i].imu == ImuSource::egi_imu;
     const FilterSpec& tuning = egi_side ? setup.egi_filter : setup.radar_filter;
     const char* cov_key = egi_side ? "filters.egi.covariance_rate_hz" : "filters.radar.covariance_rate_hz";

@@ -52,6 +52,14 @@ struct EgiOutput {
   Vec3 sigma_pos_n = Vec3::Zero();  ///< [m] reported 1σ position error per NED axis
   Vec3 sigma_vel_n = Vec3::Zero();  ///< [m/s] reported 1σ velocity error per NED axis
   Vec3 sigma_att_n = Vec3::Zero();  ///< [rad] reported 1σ attitude error per NED rotation-vector axis
+  /// A filter EGI's error covariance of [position, velocity, attitude] (rows and columns 0–2,
+  /// 3–5, 6–8, the units above) and the cross-covariance Cov(e_k, e_{k−1}) of this output's
+  /// error with the previous output's — what a filter aided by it needs to carry the EGI's
+  /// errors as states without taking them for independent (Bar-Shalom & Campo 1986, the
+  /// cross-covariance of two estimators' errors). has_cross false: σ only (statistical EGI).
+  bool has_cross = false;
+  Eigen::Matrix<double, 9, 9> P = Eigen::Matrix<double, 9, 9>::Zero();
+  Eigen::Matrix<double, 9, 9> C = Eigen::Matrix<double, 9, 9>::Zero();
 };
 
 /// What a GNSS receiver measures on one tracked satellite at an epoch.

@@ -42,6 +42,8 @@ void InsFilterConfig::validate(Ticks imu_period) const {
           gate_probability, "must be in [0, 0.5)");
   if (type == EstimatorType::ukf) unscented.validate(kNumStates);
   aiding_errors.validate("aiding_errors");
+  require(type == EstimatorType::ekf || !track_output_errors, "track_output_errors", to_string(type),
+          "is the extended filter's (the unscented filter reports its output's sigma only)");
   require(type == EstimatorType::ekf || aiding_errors.groups.empty(), "aiding_errors", to_string(type),
           "are states of the extended filter only (the unscented filter treats the aiding errors as white)");
 }
@@ -101,6 +103,15 @@ void refuse_innovation(Ticks t, int type, std::string_view type_name, const Meas
 
 void InsEstimator::reset_aiding_error(int i) {
   throw ConfigError("aiding_errors", std::to_string(i), "this estimator has no aiding-error states to reset");
+}
+
+void InsEstimator::transition_aiding_errors(int offset, const Eigen::Ref<const Eigen::MatrixXd>&,
+                                            const Eigen::Ref<const Eigen::MatrixXd>&) {
+  throw ConfigError("aiding_errors", std::to_string(offset), "this estimator has no aiding-error states to move");
+}
+
+void InsEstimator::reset_aiding_errors(int offset, const Eigen::Ref<const Eigen::MatrixXd>&) {
+  throw ConfigError("aiding_errors", std::to_string(offset), "this estimator has no aiding-error states to reset");
 }
 
 void InsEstimator::follow_reported_sigma(int i, double) {

@@ -80,6 +80,10 @@ struct InsFilterConfig {
   UnscentedParams unscented;                     ///< the unscented filter's sigma-point spread (ukf only)
   /// States of the aiding sources' correlated errors (aiding_error.hpp; extended filter only).
   AidingErrorConfig aiding_errors;
+  /// Track the cross-covariance of the navigation errors between outputs
+  /// (InsEstimator::hand_over_output_errors; extended filter only): an EGI whose output aids a
+  /// filter that carries its errors as states.
+  bool track_output_errors = false;
 
   void validate(Ticks imu_period) const;
   /// The initial covariance: the initial σ of the navigation states, the sensor models' σ.
@@ -149,6 +153,24 @@ class InsEstimator {
   /// variance added; a growth (P_new > P_old, drift between updates) adds P_new − P_old.
   /// No change when σ is the same (a source reporting a constant σ).
   virtual void follow_reported_sigma(int i, double sigma);
+  /// Aiding-error states offset … offset + k − 1 (k = F.rows()) move as a = F a + w, Var w = Q
+  /// (a source's error transition between its messages, EgiOutput::C): â, their rows and
+  /// columns of P by F, Q added; their steady-state σ² become diag of the new block.
+  virtual void transition_aiding_errors(int offset, const Eigen::Ref<const Eigen::MatrixXd>& F,
+                                        const Eigen::Ref<const Eigen::MatrixXd>& Q);
+  /// Those states restart from the prior covariance P (k × k), â = 0, uncorrelated with the rest.
+  virtual void reset_aiding_errors(int offset, const Eigen::Ref<const Eigen::MatrixXd>& P);
+  /// With InsFilterConfig::track_output_errors: the covariance of the 9 navigation errors
+  /// [δp, δv, δψ] and their cross-covariance with those at the previous call (the first call:
+  /// at the start), Cov(e_now, e_then) — carried through every propagation (Φ) and update
+  /// ((I − KH), the attitude reset G) in between; the covariance is brought to now first (an
+  /// EGI tracking its output errors propagates P at its output rate too). Starts the next
+  /// interval. False otherwise.
+  virtual bool hand_over_output_errors(Eigen::Matrix<double, 9, 9>& P, Eigen::Matrix<double, 9, 9>& C) {
+    (void)P;
+    (void)C;
+    return false;
+  }
 
   const earth::Pva& pva() const { return state().pva; }
   /// The error of the estimate against `truth` in the error-state coordinates: x̂ ⊟ truth.

@@ -51,6 +51,52 @@ InsFilter::InsFilter(const InsFilterConfig& cfg, const earth::Pva& initial, Tick
   }
   Pxa_.setZero(kNumStates, na_);
   Paa_ = sigma2_.asDiagonal();
+  track_ = cfg_.track_output_errors;
+  Cx_ = P_.leftCols<9>();
+  Ca_.setZero(na_, 9);
+}
+
+bool InsFilter::hand_over_output_errors(Eigen::Matrix<double, 9, 9>& P, Eigen::Matrix<double, 9, 9>& C) {
+  if (!track_) return false;
+  flush_covariance();  // the error of this output, not of the last covariance epoch
+  P = P_.topLeftCorner<9, 9>();
+  C = Cx_.topRows<9>();
+  // The next interval starts from the errors now: Cov(e, e_now[0:9]) is P's first 9 columns.
+  Cx_ = P_.leftCols<9>();
+  if (na_ > 0) Ca_ = Pxa_.topRows<9>().transpose();
+  return true;
+}
+
+void InsFilter::transition_aiding_errors(int o, const Eigen::Ref<const Eigen::MatrixXd>& F,
+                                         const Eigen::Ref<const Eigen::MatrixXd>& Q) {
+  const auto k = static_cast<int>(F.rows());
+  require(o >= 0 && k >= 1 && o + k <= na_ && F.cols() == k && Q.rows() == k && Q.cols() == k, "aiding_errors", o,
+          "must name aiding-error states of this filter, with a square F and Q of their number");
+  flush_covariance();
+  a_.segment(o, k) = F * a_.segment(o, k);
+  Pxa_.middleCols(o, k) = Pxa_.middleCols(o, k) * F.transpose();
+  Paa_.middleRows(o, k) = F * Paa_.middleRows(o, k);
+  Paa_.middleCols(o, k) = Paa_.middleCols(o, k) * F.transpose();
+  Paa_.block(o, o, k, k) += Q;
+  Paa_ = 0.5 * (Paa_ + Paa_.transpose());
+  if (track_) Ca_.middleRows(o, k) = F * Ca_.middleRows(o, k);
+  for (int i = 0; i < k; ++i) sigma2_[o + i] = Paa_(o + i, o + i);
+  check_state("aiding-error transition");
+}
+
+void InsFilter::reset_aiding_errors(int o, const Eigen::Ref<const Eigen::MatrixXd>& P) {
+  const auto k = static_cast<int>(P.rows());
+  require(o >= 0 && k >= 1 && o + k <= na_ && P.cols() == k, "aiding_errors", o,
+          "must name aiding-error states of this filter, with a square P of their number");
+  flush_covariance();
+  a_.segment(o, k).setZero();
+  Pxa_.middleCols(o, k).setZero();
+  Paa_.middleRows(o, k).setZero();
+  Paa_.middleCols(o, k).setZero();
+  Paa_.block(o, o, k, k) = 0.5 * (P + P.transpose());
+  if (track_) Ca_.middleRows(o, k).setZero();
+  for (int i = 0; i < k; ++i) sigma2_[o + i] = Paa_(o + i, o + i);
+  check_state("aiding-error reset");
 }
 
 void InsFilter::follow_reported_sigma(int i, double sigma) {
@@ -68,6 +114,7 @@ void InsFilter::follow_reported_sigma(int i, double sigma) {
     Paa_.row(i) *= f;
     Paa_.col(i) *= f;
     Paa_(i, i) += p_new * (1.0 - f);
+    if (track_) Ca_.row(i) *= f;
   } else {  // grown: a_new = a_old + w
     Paa_(i, i) += p_new - p_old;
   }
@@ -82,6 +129,7 @@ void InsFilter::reset_aiding_error(int i) {
   Paa_.row(i).setZero();
   Paa_.col(i).setZero();
   Paa_(i, i) = sigma2_[i];
+  if (track_) Ca_.row(i).setZero();
 }
 
 void InsFilter::full_covariance(Eigen::Ref<Eigen::MatrixXd> P) const {
@@ -105,11 +153,20 @@ void InsFilter::propagate(const ImuIncrement& measured) {
   if (interval_.steps() == 0) return;
   const DynamicsPoint x = interval_.point(x_);
   const double T = interval_.steps() * dt_;
-  if (na_ == 0) {
+  if (na_ == 0 && !track_) {
     propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_);
+  } else if (na_ == 0) {
+    StateMat Phi;
+    propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_, &Phi);
+    const Eigen::Matrix<double, kNumStates, 9> PhiC = Phi.lazyProduct(Cx_);
+    Cx_ = PhiC;
   } else {
     StateMat Phi;
     propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_, &Phi);
+    if (track_) {
+      const Eigen::Matrix<double, kNumStates, 9> PhiC = Phi.lazyProduct(Cx_);
+      Cx_ = PhiC;
+    }
     // The aiding errors: â ← φâ, P_xa ← Φ P_xa diag(φ), P_aa ← diag(φ) P_aa diag(φ) + σ²(1 − φ²).
     AidVec phi(na_), q(na_);
     for (int i = 0; i < na_; ++i) {
@@ -117,6 +174,7 @@ void InsFilter::propagate(const ImuIncrement& measured) {
       q[i] = -sigma2_[i] * std::expm1(-2.0 * T / tau_s_[i]);
     }
     a_ = a_.cwiseProduct(phi);
+    if (track_) Ca_ = phi.asDiagonal() * Ca_;
     const CrossMat PhiPxa = Phi.lazyProduct(Pxa_);
     Pxa_ = PhiPxa * phi.asDiagonal();
     Paa_ = phi.asDiagonal() * Paa_ * phi.asDiagonal();
@@ -126,6 +184,7 @@ void InsFilter::propagate(const ImuIncrement& measured) {
     for (const ClockStates& c : clocks_) {
       const int b = c.bias, d = c.bias + 1;
       a_[b] += T * a_[d];
+      if (track_) Ca_.row(b) += T * Ca_.row(d);
       Pxa_.col(b) += T * Pxa_.col(d);
       Paa_.row(b) += T * Paa_.row(d);
       Paa_.col(b) += T * Paa_.col(d);
@@ -268,6 +327,12 @@ void InsFilter::update_rows_aided(const Nu& nu_in, const Jac& H, const Noise& R,
     Ka = llt.solve(PHt_a.transpose()).transpose();
     if (any_considered_) Ka = estimated_.asDiagonal() * Ka;
   }
+  if (track_) {  // e⁺ = e − K(H e − v): Cov(e⁺, e_then) = C − K (H C)
+    Eigen::Matrix<double, M, 9, Eigen::ColMajor, kMax, 9> HC = H.lazyProduct(Cx_);
+    for (std::size_t k = 0; k < nh; ++k) HC.row(Ha[k].row) += Ha[k].value * Ca_.row(Ha[k].state);
+    Cx_ -= K.lazyProduct(HC);
+    Ca_ -= Ka.lazyProduct(HC);
+  }
   // Joseph form multiplied out, by blocks (HP = [PHtᵀ, PHt_aᵀ]; valid for any gain):
   // P⁺ = P − K(HP) − (HP)ᵀKᵀ + K S Kᵀ.
   const Gain KS = K.lazyProduct(S);
@@ -311,6 +376,10 @@ void InsFilter::update_rows(const Nu& nu, const Jac& H, const Noise& R, int type
   }
   const Gain K = llt.solve(PHt.transpose()).transpose();
   const StateVec dx = K * nu;
+  if (track_) {  // Cov(e⁺, e_then) = C − K (H C)
+    const Eigen::Matrix<double, M, 9, Eigen::ColMajor, kMax, 9> HC = H.lazyProduct(Cx_);
+    Cx_ -= K.lazyProduct(HC);
+  }
   // Joseph form P = (I − KH) P (I − KH)ᵀ + K R Kᵀ, multiplied out (exactly the same terms):
   // P − K (HP) − (HP)ᵀ Kᵀ + K S Kᵀ, S = HPHᵀ + R — O(n²m) instead of O(n³).
   const Gain KS = K.lazyProduct(S);
@@ -327,11 +396,17 @@ void InsFilter::apply_correction(const StateVec& dx) {
   // Feedback: remove the estimated errors (δx = estimate − truth): x ← x ⊞ (−δx̂).
   x_ = retract(x_, -dx);
   reset_attitude_covariance(dx, P_);
-  if (na_ > 0) {
-    // The attitude reset acts on the attitude rows of the cross-covariance too.
+  if (na_ > 0 || track_) {
+    // The attitude reset acts on the attitude rows of the cross-covariances too.
     const Mat3 G = Mat3::Identity() - 0.5 * att::skew(dx.segment<3>(kIdxPsi));
-    const CrossMat rows = Pxa_;
-    Pxa_.middleRows<3>(kIdxPsi) = G * rows.middleRows<3>(kIdxPsi);
+    if (na_ > 0) {
+      const CrossMat rows = Pxa_;
+      Pxa_.middleRows<3>(kIdxPsi) = G * rows.middleRows<3>(kIdxPsi);
+    }
+    if (track_) {
+      const Eigen::Matrix<double, 3, 9> rows = Cx_.middleRows<3>(kIdxPsi);
+      Cx_.middleRows<3>(kIdxPsi) = G * rows;
+    }
   }
   mech_.pva = x_.pva;
   follow_corrected_state(mech_);

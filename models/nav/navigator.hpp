@@ -83,7 +83,17 @@ class Navigator {
 
   /// Its output as an aiding source (an EGI's navigation message): the solution with the 1σ
   /// of its position, velocity and attitude blocks.
-  EgiOutput output() const;
+  /// A filter that tracks its output errors (InsFilterConfig::track_output_errors) adds
+  /// their covariance and their cross-covariance with its previous output's (EgiOutput::P, C).
+  EgiOutput output();
+  /// P and C of the 9 navigation errors for output() (false: not tracked), the covariance
+  /// brought to now first (InsEstimator::hand_over_output_errors); starts the next output's
+  /// cross-covariance from now.
+  virtual bool hand_over_output_errors(Eigen::Matrix<double, 9, 9>& P, Eigen::Matrix<double, 9, 9>& C) {
+    (void)P;
+    (void)C;
+    return false;
+  }
 };
 
 }  // namespace navmc::nav

@@ -1,7 +1,9 @@
 #include "nav/navigators.hpp"
 
+#include <Eigen/Cholesky>
 #include <cmath>
 
+#include "core/attitude.hpp"
 #include "core/error.hpp"
 #include "nav/estimators.hpp"
 
@@ -75,7 +77,11 @@ void InsNavigator::error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::
   }
 }
 
-EgiOutput Navigator::output() const {
+EgiOutput Navigator::output() {
+  EgiOutput o;
+  // First: a navigator that tracks its output errors brings its covariance to now, so P, C and
+  // the σ below describe the error of this output.
+  o.has_cross = hand_over_output_errors(o.P, o.C);
   const InsState& x = solution();
   const Eigen::Ref<const Eigen::MatrixXd> P = covariance();
   const StateLayout& l = layout();
@@ -83,7 +89,6 @@ EgiOutput Navigator::output() const {
     const int o = l.at(block).offset;
     return Vec3(std::sqrt(P(o, o)), std::sqrt(P(o + 1, o + 1)), std::sqrt(P(o + 2, o + 2)));
   };
-  EgiOutput o;
   o.t = time();
   o.pva = x.pva;
   o.sigma_pos_n = sigma("pos");
@@ -212,6 +217,26 @@ RadarNavigator::RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva
       vibration_(!cfg.vibration_cov_s[0].isZero(0.0) || !cfg.vibration_cov_s[1].isZero(0.0) ||
                  !cfg.vibration_cov_s[2].isZero(0.0)) {}
 
+void RadarNavigator::follow_egi_errors(const EgiOutput& egi) {
+  const int k = cfg_.use_attitude ? 9 : 6;  // the groups: position, velocity (, attitude), in that order
+  const Block9 P = egi.P.topLeftCorner(k, k);
+  if (!have_prev_) {
+    mutable_estimator().reset_aiding_errors(0, P);
+  } else {
+    const Block9 C = egi.C.topLeftCorner(k, k);
+    const Eigen::LLT<Block9> llt(prev_P_);
+    if (llt.info() != Eigen::Success) {
+      throw DivergenceError(time(), "the EGI's reported covariance is not positive definite");
+    }
+    const Block9 F = llt.solve(C.transpose()).transpose();
+    Block9 Q = P - F * C.transpose();
+    Q = 0.5 * (Q + Q.transpose());
+    mutable_estimator().transition_aiding_errors(0, F, Q);
+  }
+  prev_P_ = P;
+  have_prev_ = true;
+}
+
 std::vector<MeasurementTypeInfo> RadarNavigator::types() {
   return {{"egi_position", 3, "m"}, {"egi_velocity", 3, "m/s"}, {"egi_attitude", 3, "rad"}};
 }
@@ -224,7 +249,9 @@ std::vector<AidingQuantity> RadarNavigator::quantities(bool use_attitude) {
 std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& message) {
   const EgiOutput& egi = message_as<EgiOutput>(message, name(), "EGI output");
   begin_message();
-  if (share_ > 0.0) {  // the correlated errors' σ follow the EGI's reported σ
+  if (share_ > 0.0 && egi.has_cross) {
+    follow_egi_errors(egi);
+  } else if (share_ > 0.0) {  // the correlated errors' σ follow the EGI's reported σ
     follow_reported_sigma(egi_position, share_ * egi.sigma_pos_n);
     follow_reported_sigma(egi_velocity, share_ * egi.sigma_vel_n);
     if (cfg_.use_attitude) follow_reported_sigma(egi_attitude, share_ * egi.sigma_att_n);
@@ -237,8 +264,12 @@ std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& me
   };
   update_with(egi_position, PositionAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.pos),
               noise_covariance(egi.sigma_pos_n, r_pos_) + vib(0));
-  update_with(egi_velocity, VelocityAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.v_eb_n),
-              noise_covariance(egi.sigma_vel_n, r_vel_) + vib(1));
+  Mat3 R_vel = noise_covariance(egi.sigma_vel_n, r_vel_) + vib(1);
+  if (cfg_.rate_noise_var > 0.0) {  // the gyro noise in ω × l
+    const Mat3 Cl = solution().pva.q_b_n.toRotationMatrix() * att::skew(cfg_.lever_arm_to_egi_s);
+    R_vel += cfg_.rate_noise_var * Cl * Cl.transpose();
+  }
+  update_with(egi_velocity, VelocityAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.v_eb_n), R_vel);
   if (cfg_.use_attitude) {
     update_with(egi_attitude, AttitudeOfMountedUnit(cfg_.q_egi_s, egi.pva.q_b_n),
                 noise_covariance(egi.sigma_att_n, r_att_) + vib(2));

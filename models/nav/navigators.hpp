@@ -8,7 +8,11 @@
 ///  - RadarNavigator (paper §2.4, eq. 27–29): the radar's IMU aided by the EGI's position,
 ///    velocity and attitude, through the lever arm from the radar IMU to the EGI reference
 ///    point and the mounting rotation between the two units. R is the EGI's reported
-///    covariance times an inflation factor.
+///    covariance times an inflation factor. With the EGI's errors as states (augmented,
+///    schmidt) and a filter EGI that reports its error transition (EgiOutput::has_cross),
+///    the states move with it between outputs: a_k = F a_{k−1} + w, F = C P_{k−1}⁻¹, Var w =
+///    P_k − F Cᵀ (the best linear predictor of the EGI's error from its previous one, exact for
+///    its own linearized model), starting from its P at the first.
 /// The lever arms and mountings here are the filters' own assumptions, configured apart from
 /// the truth's (a campaign disperses the truth and keeps these nominal).
 
@@ -36,6 +40,9 @@ class InsNavigator : public Navigator {
   Eigen::Ref<const Eigen::MatrixXd> covariance() const override;
   void error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const override;
   const InsEstimator& estimator() const { return *estimator_; }
+  bool hand_over_output_errors(Eigen::Matrix<double, 9, 9>& P, Eigen::Matrix<double, 9, 9>& C) override {
+    return estimator_->hand_over_output_errors(P, C);
+  }
 
  protected:
   InsNavigator(std::string name, std::vector<MeasurementTypeInfo> types, const InsFilterConfig& filter,
@@ -115,6 +122,10 @@ struct RadarNavigatorConfig {
   /// to R as white noise: at the EGI rate the modes (7–23 Hz) decorrelate within a few
   /// samples and average out.
   std::array<Mat3, 3> vibration_cov_s{Mat3::Zero(), Mat3::Zero(), Mat3::Zero()};
+  /// [rad²/s²] the variance of the white gyro noise in one IMU interval's rate (gyro PSD / dt),
+  /// which the predicted velocity of the EGI point carries over the lever arm l: the velocity
+  /// measurement's R gets C [l×] (σ² I) [l×]ᵀ Cᵀ (0: not added).
+  double rate_noise_var = 0.0;
   void validate(Ticks imu_period) const;
 };
 
@@ -129,9 +140,15 @@ class RadarNavigator final : public InsNavigator {
   std::span<const InnovationRecord> update(const AidingMessage& message) override;
 
  private:
+  /// The EGI's error states follow its reported transition (EgiOutput::has_cross).
+  void follow_egi_errors(const EgiOutput& egi);
+
   RadarNavigatorConfig cfg_;
   double r_pos_, r_vel_, r_att_;  ///< R factors (r_inflation × the aiding-error model's)
   double share_;                  ///< √(1 − white fraction) (augmented, schmidt; else 0)
+  using Block9 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 9, 9>;
+  Block9 prev_P_;                 ///< the EGI's reported P of its previous output (has_cross)
+  bool have_prev_ = false;
   bool vibration_;                ///< cfg_.vibration_cov_s not all zero
 };
 
