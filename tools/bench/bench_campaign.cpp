@@ -86,6 +86,15 @@ void CampaignRunTightlyCoupledAugmented(benchmark::State& state) {
   run(state, paper_case({kCalm, kTightly, "filters.egi.aiding_errors=\"augmented\""}), Truth::shared_body_and_radar);
 }
 
+// And with the radar filter carrying the EGI's errors as states through the EGI's reported
+// error transition (the EGI tracks its output errors' cross-covariance).
+void CampaignRunTightlyCoupledRadarAugmented(benchmark::State& state) {
+  run(state,
+      paper_case({kCalm, kTightly, "filters.egi.aiding_errors=\"augmented\"", "sensors.egi.tau_s=1000",
+                  "filters.radar.aiding_errors=\"augmented\"", "filters.radar.aiding_white_fraction=0.1"}),
+      Truth::shared_body_and_radar);
+}
+
 BENCHMARK(CampaignRunPaperCase)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunSharedTruth)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunOwnTruth)->Unit(benchmark::kMillisecond);
@@ -95,5 +104,6 @@ BENCHMARK(CampaignRunRadarSchmidt)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunLooselyCoupled)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunTightlyCoupled)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunTightlyCoupledAugmented)->Unit(benchmark::kMillisecond);
+BENCHMARK(CampaignRunTightlyCoupledRadarAugmented)->Unit(benchmark::kMillisecond);
 
 }  // namespace
