@@ -33,6 +33,9 @@ GnssFix SatelliteFixSource::fix(Ticks t, const earth::Lla& true_pos, const Vec3&
   GnssFix f;
   f.t = t;
   f.num_sats = last_.num_sats;
+  for (int i = 0; i < last_epoch_->count; ++i) {
+    f.satellites |= std::uint64_t{1} << last_epoch_->obs[static_cast<std::size_t>(i)].prn;
+  }
   f.valid = last_.valid();
   if (!f.valid) {
     last_r_.reset();

@@ -30,6 +30,7 @@ struct GnssFix {
   Vec3 sigma_pos_n = Vec3::Zero();     ///< [m] 1σ of the position error per NED axis (reported)
   Vec3 sigma_vel_n = Vec3::Zero();     ///< [m/s] 1σ of the velocity error per NED axis (reported)
   int num_sats = 0;                    ///< [-] satellites used; 0 = not modelled by the source
+  std::uint64_t satellites = 0;        ///< [-] bit p set: PRN p tracked (0 = not modelled by the source)
   double pdop = 0.0;                   ///< [-] position dilution of precision; 0 = not modelled
   bool valid = true;                   ///< [-] false when the receiver has no solution
 };

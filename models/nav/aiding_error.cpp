@@ -66,6 +66,7 @@ void AidingErrorAssumption::validate(const std::string& prefix) const {
 
 double AidingErrorAssumption::r_factor(AidingQuantity q) const {
   const CorrelatedError& e = errors[static_cast<std::size_t>(q)];
+  if (e.tau_s == 0.0) return 1.0;  // white: its reported covariance as it is, whatever the model
   switch (model) {
     case AidingErrorModel::white: return 1.0;
     case AidingErrorModel::inflated: {

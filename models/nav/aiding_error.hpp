@@ -123,7 +123,8 @@ struct AidingErrorAssumption {
   /// Throws ConfigError naming `<prefix>.<field>`.
   void validate(const std::string& prefix) const;
   /// The factor of R for `quantity` (white: 1; inflated: the decorrelation factor;
-  /// augmented, schmidt: white_fraction).
+  /// augmented, schmidt: white_fraction; a quantity whose τ is 0 is white under every model:
+  /// 1, and no states).
   double r_factor(AidingQuantity quantity) const;
 };
 

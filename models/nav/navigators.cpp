@@ -43,8 +43,8 @@ InsFilterConfig InsNavigator::with_aiding_errors(InsFilterConfig filter, const A
   static const char* const kSuffix[] = {"pos_err", "vel_err", "att_err"};
   for (std::size_t i = 0; i < quantities.size(); ++i) {
     const CorrelatedError& e = a.errors[static_cast<std::size_t>(quantities[i])];
-    require(e.tau_s > 0.0, prefix + ".tau_s", e.tau_s,
-            "must be positive for Gauss-Markov aiding-error states (0 is white: use the white model)");
+    if (e.tau_s == 0.0) continue;  // this quantity's errors are white: no states, its R unscaled
+    require(e.tau_s > 0.0, prefix + ".tau_s", e.tau_s, "must be >= 0 (0: white, no states)");
     AidingErrorGroup g;
     const std::string& type = types[i].name;
     g.block = type.substr(0, type.find('_')) + "_" + kSuffix[static_cast<int>(quantities[i])];
@@ -131,6 +131,10 @@ void InsNavigator::follow_reported_sigma(int type, const Vec3& sigma) {
   }
 }
 
+void InsNavigator::restart_aiding_errors() {
+  for (int i = 0; i < estimator_->aiding_error_dim(); ++i) estimator_->reset_aiding_error(i);
+}
+
 void InsNavigator::update_with(int type, const MeasurementModel& model, const Mat3& R) {
   try {
     estimator_->update(model, R, type, types_[static_cast<std::size_t>(type)].name,
@@ -181,9 +185,14 @@ std::span<const InnovationRecord> EgiLooselyCoupled::update(const AidingMessage&
   begin_message();
   if (!fix.valid) return records();
   if (share_ > 0.0) {  // the correlated errors' σ follow the receiver's reported σ
+    // Another set of satellites is another least-squares combination of their range errors:
+    // the fix error jumps, so its states restart from their prior (conservative: the
+    // satellites both sets share keep part of it).
+    if (satellites_ != 0 && fix.satellites != satellites_) restart_aiding_errors();
     follow_reported_sigma(gnss_position, share_ * fix.sigma_pos_n);
     follow_reported_sigma(gnss_velocity, share_ * fix.sigma_vel_n);
   }
+  satellites_ = fix.satellites;
   update_with(gnss_position, PositionAtLeverArm(cfg_.antenna_lever_arm_b, fix.pos),
               noise_covariance(fix.sigma_pos_n, r_pos_));
   update_with(gnss_velocity, VelocityAtLeverArm(cfg_.antenna_lever_arm_b, fix.v_n),

@@ -63,6 +63,8 @@ class InsNavigator : public Navigator {
   /// σ `sigma` per axis (InsEstimator::follow_reported_sigma): its correlated error follows the
   /// source's reported σ. Axes with σ ≤ 0 keep theirs.
   void follow_reported_sigma(int type, const Vec3& sigma);
+  /// Every aiding-error state restarts from its prior (InsEstimator::reset_aiding_error).
+  void restart_aiding_errors();
   /// Starts a message: no records yet.
   void begin_message() { used_ = 0; }
   std::span<const InnovationRecord> records() const { return {records_.data(), static_cast<std::size_t>(used_)}; }
@@ -100,6 +102,7 @@ class EgiLooselyCoupled final : public InsNavigator {
 
  private:
   EgiLooselyCoupledConfig cfg_;
+  std::uint64_t satellites_ = 0;  ///< the PRNs of the last fix (GnssFix::satellites)
   double r_pos_, r_vel_;  ///< R factors (r_inflation × the aiding-error model's)
   double share_;          ///< √(1 − white fraction): the reported σ's correlated share (augmented, schmidt; else 0)
 };

@@ -55,7 +55,7 @@ struct BlockConsistency {
   double inside = 0.0;
 };
 
-std::vector<BlockConsistency> egi_consistency(const Campaign& c) {
+std::vector<BlockConsistency> consistency(const Campaign& c, const std::string& filter) {
   const DispersionSampler sampler = make_sampler(c);
   const SharedTruth shared = make_shared_truth(c);
   std::vector<double> sum;  // epochs × blocks
@@ -64,7 +64,7 @@ std::vector<BlockConsistency> egi_consistency(const Campaign& c) {
   for (std::uint64_t r = 0; r < c.runs; ++r) {
     const RunResult res = run_one(c, sampler, r, shared);
     EXPECT_EQ(res.status, RunStatus::ok) << res.reason;
-    const FilterRun& f = res.filter("egi");
+    const FilterRun& f = res.filter(filter);
     if (out.empty()) {
       B = static_cast<std::size_t>(f.num_blocks());
       K = static_cast<std::size_t>(f.recorded);
@@ -86,6 +86,8 @@ std::vector<BlockConsistency> egi_consistency(const Campaign& c) {
   }
   return out;
 }
+
+std::vector<BlockConsistency> egi_consistency(const Campaign& c) { return consistency(c, "egi"); }
 
 const BlockConsistency& block(const std::vector<BlockConsistency>& v, const std::string& name) {
   return *std::find_if(v.begin(), v.end(), [&](const BlockConsistency& b) { return b.block == name; });
@@ -111,6 +113,68 @@ TEST(TightlyCoupledEgi, WithItsRangeErrorStatesItIsConsistentOnTheRealSkyWhereTh
   std::printf("  white: ANEES pos %.2f, clock_bias %.2f\n", block(white, "pos").anees, block(white, "clock_bias").anees);
   EXPECT_GT(block(white, "pos").anees, 5.0 * 3.0);
   EXPECT_LT(block(white, "pos").inside, 0.1);
+}
+
+TEST(LooselyCoupledEgi, WithFixErrorStatesItIsConsistentOnTheRealSkyWhereTheWhiteOneIsNot) {
+  // GIVEN the loosely coupled EGI on the same sky, its fix-error states following the
+  // receiver's reported σ with the budget's τ (1800 s) for the position and white velocity
+  // (the common rate error goes into the receiver's clock drift), a tenth of the reported
+  // variance white (the code noise and multipath share of an SPS fix at mid elevations)
+  const auto lc = [](const std::string& model) {
+    std::string t = campaign_text(100, "loosely_coupled", model, "", "tcxo");
+    const std::string budget = "errors = \"sps_l1\"\n";
+    t.replace(t.find(budget), budget.size(), budget + "tau_pos_s = 1800\ntau_vel_s = 0\n");
+    const std::string egi = "[filters.egi]\n";
+    t.replace(t.find(egi), egi.size(), egi + "aiding_white_fraction = 0.1\n");
+    return parse_campaign(t, std::string(NAVMC_SOURCE_DIR) + "/campaigns/tc_test.toml");
+  };
+  const std::vector<BlockConsistency> aug = egi_consistency(lc("augmented"));
+  for (const BlockConsistency& b : aug) {
+    std::printf("  %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", b.block.c_str(), b.dim, b.anees,
+                100.0 * b.inside);
+  }
+  // THEN position and its fix-error states are consistent (velocity is pessimistic: the
+  // receiver's reported velocity σ includes the common rate error its clock drift absorbs)
+  for (const char* name : {"pos", "gnss_pos_err"}) {
+    const BlockConsistency& b = block(aug, name);
+    EXPECT_NEAR(b.anees, b.dim, 0.15 * b.dim) << name;
+    EXPECT_GE(b.inside, 0.90) << name;
+  }
+  EXPECT_LT(block(aug, "vel").anees, 3.0 * 1.15);
+  const std::vector<BlockConsistency> white = egi_consistency(lc("white"));
+  std::printf("  white: ANEES pos %.2f\n", block(white, "pos").anees);
+  EXPECT_GT(block(white, "pos").anees, 10.0 * 3.0);
+}
+
+TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhereTheWhiteOneIsNot) {
+  // GIVEN the tightly coupled EGI (with its states) at 10 Hz aiding the radar filter, which
+  // carries the EGI's errors as states moved by the EGI's reported error transition
+  const auto chain = [](const std::string& radar) {
+    std::string t = campaign_text(100, "tightly_coupled", "augmented", "", "tcxo");
+    const std::string rate = "mode = \"tightly_coupled\"\nrate_hz = 1\n";
+    t.replace(t.find(rate), rate.size(), "mode = \"tightly_coupled\"\nrate_hz = 10\ntau_s = 1000\n");
+    const std::string r = "[filters.radar]\n";
+    t.replace(t.find(r), r.size(), r + "aiding_errors = \"" + radar + "\"\naiding_white_fraction = 0.1\n");
+    return parse_campaign(t, std::string(NAVMC_SOURCE_DIR) + "/campaigns/tc_test.toml");
+  };
+  const std::vector<BlockConsistency> aug = consistency(chain("augmented"), "radar");
+  for (const BlockConsistency& b : aug) {
+    std::printf("  radar %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", b.block.c_str(), b.dim, b.anees,
+                100.0 * b.inside);
+  }
+  // THEN its navigation blocks and the EGI-error blocks are consistent on time average (the
+  // velocity a little pessimistic), position inside the per-epoch bounds throughout; velocity
+  // and attitude leave them for part of the flight (measured: 84 % and 58 % of the epochs)
+  for (const char* name : {"pos", "att", "egi_pos_err", "egi_vel_err", "egi_att_err"}) {
+    EXPECT_NEAR(block(aug, name).anees, 3.0, 0.15 * 3.0) << name;
+  }
+  EXPECT_NEAR(block(aug, "vel").anees, 3.0, 0.2 * 3.0);
+  for (const char* name : {"pos", "egi_pos_err"}) EXPECT_GE(block(aug, name).inside, 0.90) << name;
+  for (const char* name : {"vel", "att", "egi_vel_err", "egi_att_err"}) EXPECT_GE(block(aug, name).inside, 0.5) << name;
+  // AND the white radar filter on the same chain is optimistic by orders of magnitude
+  const std::vector<BlockConsistency> white = consistency(chain("white"), "radar");
+  std::printf("  radar white: ANEES pos %.1f, att %.1f\n", block(white, "pos").anees, block(white, "att").anees);
+  EXPECT_GT(block(white, "pos").anees, 100.0 * 3.0);
 }
 
 /// Per run: the largest EGI position error [m] over the record epochs in [t0, t1) s.
