@@ -45,9 +45,6 @@ bool with_states(AidingErrorModel m) { return m == AidingErrorModel::augmented |
 
 }  // namespace
 
-PseudorangeAtAntenna::PseudorangeAtAntenna(const gnss::TransmittedSignal& s, double atmosphere_m, const Vec3& lever_b)
-    : s_(s), atmosphere_m_(atmosphere_m), lever_b_(lever_b) {}
-
 void PseudorangeAtAntenna::innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const {
   const Antenna a = antenna_of(x, lever_b_);
   nu(0) = s_.p_corr - atmosphere_m_ - gnss::range_geometry(s_, atmosphere_m_, a.r_e, a.v_e).range_m;
@@ -64,9 +61,6 @@ void PseudorangeAtAntenna::linearize(const InsState& x, Eigen::Ref<Eigen::Vector
   PositionAtLeverArm(lever_b_, a.lla).linearize3(x, unused, Hp);
   H = -(a.C_e_n * g.los_e).transpose() * Hp;
 }
-
-RangeRateAtAntenna::RangeRateAtAntenna(const gnss::TransmittedSignal& s, double atmosphere_m, const Vec3& lever_b)
-    : s_(s), atmosphere_m_(atmosphere_m), lever_b_(lever_b) {}
 
 void RangeRateAtAntenna::innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const {
   const Antenna a = antenna_of(x, lever_b_);

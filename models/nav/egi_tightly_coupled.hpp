@@ -54,36 +54,37 @@
 
 namespace navmc::nav {
 
-/// One satellite's corrected pseudorange P_c − I − T (ranging.hpp) at the antenna, lever arm
-/// l_b from the estimated body: ν = P_c − I − T − ρ(p_a), H = u_nᵀ ∂p_a/∂δx (no clock or
-/// range-error terms: those are the filter's aiding-error states, UpdateOptions::terms).
-class PseudorangeAtAntenna final : public MeasurementModel {
+/// A scalar measurement of one satellite's signal (ranging.hpp) at the GNSS antenna, lever arm
+/// l_b from the estimated body, with the receiver's atmosphere model I + T of it. No clock or
+/// range-error terms: those are the filter's aiding-error states (UpdateOptions::terms).
+class SignalAtAntenna : public MeasurementModel {
  public:
-  PseudorangeAtAntenna(const gnss::TransmittedSignal& s, double atmosphere_m, const Vec3& lever_b);
-  int dim() const override { return 1; }
-  void innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const override;
-  void linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu, Eigen::Ref<Eigen::MatrixXd> H) const override;
+  SignalAtAntenna(const gnss::TransmittedSignal& s, double atmosphere_m, const Vec3& lever_b)
+      : s_(s), atmosphere_m_(atmosphere_m), lever_b_(lever_b) {}
+  int dim() const final { return 1; }
 
- private:
+ protected:
   gnss::TransmittedSignal s_;
   double atmosphere_m_;
   Vec3 lever_b_;
 };
 
-/// One satellite's corrected pseudorange rate Ṗ + c dṫ_sv at that antenna (its velocity
-/// with the state's corrected ω_ib_b): ν = Ṗ_c − u·(v_s' − v_a)/(1 − κ), H = (1 − κ)⁻¹ u_nᵀ
-/// ∂v_a/∂δx (the line of sight's dependence on the position neglected).
-class RangeRateAtAntenna final : public MeasurementModel {
+/// The corrected pseudorange P_c − I − T: ν = P_c − I − T − ρ(p_a), H = u_nᵀ ∂p_a/∂δx.
+class PseudorangeAtAntenna final : public SignalAtAntenna {
  public:
-  RangeRateAtAntenna(const gnss::TransmittedSignal& s, double atmosphere_m, const Vec3& lever_b);
-  int dim() const override { return 1; }
+  using SignalAtAntenna::SignalAtAntenna;
   void innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const override;
   void linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu, Eigen::Ref<Eigen::MatrixXd> H) const override;
+};
 
- private:
-  gnss::TransmittedSignal s_;
-  double atmosphere_m_;
-  Vec3 lever_b_;
+/// The corrected pseudorange rate Ṗ + c dṫ_sv at that antenna (its velocity with the state's
+/// corrected ω_ib_b): ν = Ṗ_c − u·(v_s' − v_a)/(1 − κ), H = (1 − κ)⁻¹ u_nᵀ ∂v_a/∂δx (the line
+/// of sight's dependence on the position neglected).
+class RangeRateAtAntenna final : public SignalAtAntenna {
+ public:
+  using SignalAtAntenna::SignalAtAntenna;
+  void innovation(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu) const override;
+  void linearize(const InsState& x, Eigen::Ref<Eigen::VectorXd> nu, Eigen::Ref<Eigen::MatrixXd> H) const override;
 };
 
 struct EgiTightlyCoupledConfig {

@@ -19,24 +19,13 @@
 #include "gnss/gnss_events.hpp"
 #include "gnss/gnss_fix_source.hpp"
 #include "gnss/measurements.hpp"
+#include "gnss_flight.hpp"
 
 namespace navmc::gnss {
 namespace {
 
-std::shared_ptr<const SatelliteSource> builtin_source() {
-  static const std::shared_ptr<const SatelliteSource> s = std::make_shared<BuiltinConstellation>();
-  return s;
-}
-
-/// A receiver flying north-east at 200 m/s, 3 km up over Seoul (as in gnss_test.cpp).
-struct Flight {
-  earth::Lla start{37.5665 * units::kDeg_rad, 126.978 * units::kDeg_rad, 3000.0};
-  Vec3 v_n{150.0, 120.0, -5.0};
-  Vec3 r_e(double t_s) const {
-    return earth::ecef_from_lla(start) + earth::C_n_e(start.lat, start.lon) * (v_n * t_s);
-  }
-  Vec3 v_e() const { return earth::C_n_e(start.lat, start.lon) * v_n; }
-};
+using test::builtin_source;
+using test::Flight;  // north-east at 200 m/s, 3 km up over Seoul
 
 /// The flight's start in GPS time: 2021-02-23 03:00, with ≥ 8 satellites above 10°.
 const GpsTime kT0 = GpsTime::from_calendar(2021, 2, 23, 3, 0, 0.0);

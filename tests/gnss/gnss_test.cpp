@@ -33,6 +33,7 @@
 #include "gnss/sp3.hpp"
 #include "test_data.hpp"
 #include "core/units.hpp"
+#include "gnss_flight.hpp"
 
 namespace navmc::gnss {
 namespace {
@@ -483,20 +484,8 @@ TEST(Sky, StaticReceiverOnTheBuiltInConstellationFor24Hours) {
 
 // ---------------------------------------------------------------- measurements and PVT
 
-std::shared_ptr<const SatelliteSource> builtin_source() {
-  static const std::shared_ptr<const SatelliteSource> s = std::make_shared<BuiltinConstellation>();
-  return s;
-}
-
-/// A receiver flying north-east at 200 m/s, 3 km up over Seoul.
-struct Flight {
-  earth::Lla start{37.5665 * units::kDeg_rad, 126.978 * units::kDeg_rad, 3000.0};
-  Vec3 v_n{150.0, 120.0, -5.0};
-  Vec3 r_e(double t_s) const {
-    return earth::ecef_from_lla(start) + earth::C_n_e(start.lat, start.lon) * (v_n * t_s);
-  }
-  Vec3 v_e() const { return earth::C_n_e(start.lat, start.lon) * v_n; }
-};
+using test::builtin_source;
+using test::Flight;  // north-east at 200 m/s, 3 km up over Seoul
 
 GnssReceiverConfig error_free_receiver() {
   GnssReceiverConfig c;
