@@ -125,7 +125,7 @@ InsFilterConfig EgiTightlyCoupled::filter_with_states(const EgiTightlyCoupledCon
   // Brown & Hwang's two-state clock in seconds (receiver_clock.hpp), times c²: metres.
   clock.clock_psd_bias = kC * kC * cfg.clock.h0 / 2.0;
   clock.clock_psd_drift = kC * kC * 2.0 * std::numbers::pi * std::numbers::pi * cfg.clock.h_minus2;
-  // A clock that does not move (h = 0) still needs positive initial σ; the validation says so.
+  // An exactly known clock (initial σ 0) still needs positive variances: 1 mm, 1 µm/s.
   clock.sigma[0] = std::max(clock.sigma[0], 1e-3);
   clock.sigma[1] = std::max(clock.sigma[1], 1e-6);
   f.aiding_errors.groups.push_back(clock);

@@ -115,15 +115,6 @@ class EgiTightlyCoupled final : public InsNavigator {
   std::span<const InnovationRecord> update(const AidingMessage& message) override;
   void error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const override;
 
-  /// The PRN each channel holds (after the last epoch).
-  std::span<const int> channel_prns() const { return {prn_of_channel_.data(), prn_of_channel_.size()}; }
-  /// The aiding-error state of the clock bias (the drift follows), of the common rate error
-  /// and of channel 0's range error (−1: not carried).
-  int clock_state() const { return 0; }
-  int rate_common_state() const { return common_; }
-  int range_state(int channel) const { return range0_ < 0 ? -1 : range0_ + channel; }
-  int multipath_state(int channel) const { return mp0_ < 0 ? -1 : mp0_ + channel; }
-
  private:
   static InsFilterConfig filter_with_states(const EgiTightlyCoupledConfig& cfg);
   /// Gives each satellite of this epoch a channel (channel_of_[i]).

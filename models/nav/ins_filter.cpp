@@ -73,13 +73,23 @@ void InsFilter::transition_aiding_errors(int o, const Eigen::Ref<const Eigen::Ma
   require(o >= 0 && k >= 1 && o + k <= na_ && F.cols() == k && Q.rows() == k && Q.cols() == k, "aiding_errors", o,
           "must name aiding-error states of this filter, with a square F and Q of their number");
   flush_covariance();
-  a_.segment(o, k) = F * a_.segment(o, k);
-  Pxa_.middleCols(o, k) = Pxa_.middleCols(o, k) * F.transpose();
-  Paa_.middleRows(o, k) = F * Paa_.middleRows(o, k);
-  Paa_.middleCols(o, k) = Paa_.middleCols(o, k) * F.transpose();
+  // Fixed-capacity copies: the products below then need no heap (one per source message).
+  const AidMat Fk = F;
+  const AidVec a = Fk.lazyProduct(a_.segment(o, k));
+  a_.segment(o, k) = a;
+  const CrossMat Pxa = Pxa_.middleCols(o, k).lazyProduct(Fk.transpose());
+  Pxa_.middleCols(o, k) = Pxa;
+  const AidMat rows = Fk.lazyProduct(Paa_.middleRows(o, k));
+  Paa_.middleRows(o, k) = rows;
+  const AidMat cols = Paa_.middleCols(o, k).lazyProduct(Fk.transpose());
+  Paa_.middleCols(o, k) = cols;
   Paa_.block(o, o, k, k) += Q;
   Paa_ = 0.5 * (Paa_ + Paa_.transpose());
-  if (track_) Ca_.middleRows(o, k) = F * Ca_.middleRows(o, k);
+  if (track_) {
+    const Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::ColMajor, kMaxAidingErrorStates, 9> Ca =
+        Fk.lazyProduct(Ca_.middleRows(o, k));
+    Ca_.middleRows(o, k) = Ca;
+  }
   for (int i = 0; i < k; ++i) sigma2_[o + i] = Paa_(o + i, o + i);
   check_state("aiding-error transition");
 }
@@ -153,20 +163,15 @@ void InsFilter::propagate(const ImuIncrement& measured) {
   if (interval_.steps() == 0) return;
   const DynamicsPoint x = interval_.point(x_);
   const double T = interval_.steps() * dt_;
-  if (na_ == 0 && !track_) {
-    propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_);
-  } else if (na_ == 0) {
-    StateMat Phi;
-    propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_, &Phi);
+  // Φ itself only when something besides P moves with it (the same P either way).
+  StateMat Phi;
+  propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_,
+                       na_ > 0 || track_ ? &Phi : nullptr);
+  if (track_) {
     const Eigen::Matrix<double, kNumStates, 9> PhiC = Phi.lazyProduct(Cx_);
     Cx_ = PhiC;
-  } else {
-    StateMat Phi;
-    propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_, &Phi);
-    if (track_) {
-      const Eigen::Matrix<double, kNumStates, 9> PhiC = Phi.lazyProduct(Cx_);
-      Cx_ = PhiC;
-    }
+  }
+  if (na_ > 0) {
     // The aiding errors: â ← φâ, P_xa ← Φ P_xa diag(φ), P_aa ← diag(φ) P_aa diag(φ) + σ²(1 − φ²).
     AidVec phi(na_), q(na_);
     for (int i = 0; i < na_; ++i) {
