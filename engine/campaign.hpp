@@ -204,6 +204,13 @@ struct FilterSpec {
   double process_noise_scale = 1.0;
   double r_inflation = 1.0;          ///< [-] R = inflation × the aiding source's reported covariance
   bool use_attitude = true;          ///< radar only: aid with the EGI attitude
+  /// radar only: how it models the vibration it assumes at its station (the nose preset).
+  enum class VibrationModel : int {
+    states,  ///< the modes as states, forced in 6-DOF turbulence by the gust's (nav::StationModes);
+             ///< extended filter (the unscented: white)
+    white,   ///< the modes as white measurement noise (nav::RadarNavigatorConfig::vibration_cov_s)
+  };
+  VibrationModel vibration_model = VibrationModel::states;
   Vec3 init_sigma_pos_m{2.0, 2.0, 3.0};     ///< [m] initial 1σ NED; also the σ of the initial error drawn
   Vec3 init_sigma_vel_mps{0.1, 0.1, 0.1};   ///< [m/s]
   Vec3 init_sigma_att_rad{1e-3, 1e-3, 2e-3};///< [rad]

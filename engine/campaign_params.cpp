@@ -492,6 +492,19 @@ void add_filter_params(std::vector<Param>& v) {
       att.dispersible = false;
       att.flag = [m = member](RunSetup& s, SensorSpec&) -> bool& { return (s.*m).use_attitude; };
       v.push_back(std::move(att));
+      static const std::vector<std::string> kVibrationModels{"states", "white"};
+      Param vib = entry(at + "vibration_model", ParamKind::preset, kNoUnit, Range::any(),
+                        "states: the modes (and the gust forcing them) as states (ekf) | white: the modes as R");
+      vib.side = Side::filter;
+      vib.dispersible = false;
+      vib.options = kVibrationModels;
+      vib.get_preset = [m = member](RunSetup& s, SensorSpec&) {
+        return name_of(kVibrationModels, (s.*m).vibration_model);
+      };
+      vib.set_preset = [m = member](RunSetup& s, SensorSpec&, const std::string& value) {
+        (s.*m).vibration_model = enum_of<FilterSpec::VibrationModel>(kVibrationModels, value);
+      };
+      v.push_back(std::move(vib));
     }
     v.push_back(vec3("init_sigma_pos_m", kMetre, &FilterSpec::init_sigma_pos_m, "m, 1 sigma N, E, D"));
     v.push_back(vec3("init_sigma_vel_mps", kMetrePerSecond, &FilterSpec::init_sigma_vel_mps, "m/s"));

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "aircraft/dryden.hpp"
+#include "aircraft/vibration.hpp"
 #include "core/attitude.hpp"
 #include "core/random.hpp"
 #include "core/units.hpp"
@@ -47,6 +49,36 @@ std::array<Mat3, 3> vibration_measurement_covariance(const aircraft::VibrationCo
     c[2] += R * R.transpose();
   }
   return c;
+}
+
+nav::StationModes station_modes(const aircraft::VibrationConfig& v, const Quat& q_b_s, const Vec3& lever_to_egi_s,
+                                const aircraft::DrydenConfig& turbulence, double h_agl_m) {
+  nav::StationModes s;
+  s.count = v.num_modes;
+  for (int i = 0; i < v.num_modes; ++i) {
+    const aircraft::StructuralMode& m = v.modes[static_cast<std::size_t>(i)];
+    nav::StationMode& o = s.modes[static_cast<std::size_t>(i)];
+    o.omega_rps = 2.0 * std::numbers::pi * m.frequency_hz;
+    o.zeta = m.damping_ratio;
+    const Vec3 T = q_b_s * m.translation_m, R = q_b_s * m.rotation_rad;
+    o.displacement_s = T + R.cross(lever_to_egi_s);
+    o.rotation_s = R;
+    o.gust_gain = m.turbulence_gain;
+  }
+  if (turbulence.level != aircraft::DrydenConfig::Level::off) {
+    s.sigma_w_mps = aircraft::dryden_intensities_mps(turbulence, h_agl_m).z();
+    s.length_w_m = aircraft::dryden_filter_lengths_m(turbulence.spec, h_agl_m).z();
+  }
+  return s;
+}
+
+double vibration_rate_window_s(const aircraft::VibrationConfig& v) {
+  double f_min = 0.0;
+  for (int i = 0; i < v.num_modes; ++i) {
+    const double f = v.modes[static_cast<std::size_t>(i)].frequency_hz;
+    if (f_min == 0.0 || f < f_min) f_min = f;
+  }
+  return f_min > 0.0 ? kVibrationWindowPeriods / f_min : 0.0;
 }
 
 nav::SensorMount radar_mount(const SensorSpec& s) {
@@ -142,8 +174,24 @@ std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSe
   nc.lever_arm_to_egi_s = assumed_mount.q_s_b.conjugate() * (-assumed_mount.lever_arm_b);
   nc.q_egi_s = assumed_mount.q_s_b.conjugate();
   if (setup.assumed.radar_vibration == SensorSpec::Vibration::nose) {
-    nc.vibration_cov_s = vibration_measurement_covariance(aircraft::VibrationConfig::nose_preset(),
-                                                          assumed_mount.q_s_b.conjugate(), nc.lever_arm_to_egi_s);
+    const aircraft::VibrationConfig preset = aircraft::VibrationConfig::nose_preset();
+    const Quat q_b_s = assumed_mount.q_s_b.conjugate();
+    nc.filter.rate_window_s = vibration_rate_window_s(preset);
+    // As states (the extended filter only carries aiding-error states), else as white R.
+    if (setup.radar_filter.vibration_model == FilterSpec::VibrationModel::states &&
+        setup.radar_filter.type == nav::EstimatorType::ekf) {
+      // The gust forcing the modes, in the turbulence the scenario names (6-DOF), at its start altitude.
+      aircraft::DrydenConfig turbulence;  // off
+      double h_agl_m = 0.0;
+      if (setup.scenario.is_six_dof()) {
+        const aircraft::FlightConfig& flight = setup.scenario.six_dof.flight;
+        turbulence = flight.wind.turbulence;
+        h_agl_m = flight.start.pos.h - flight.wind.ground_height_m;
+      }
+      nc.modes = station_modes(preset, q_b_s, nc.lever_arm_to_egi_s, turbulence, h_agl_m);
+    } else {
+      nc.vibration_cov_s = vibration_measurement_covariance(preset, q_b_s, nc.lever_arm_to_egi_s);
+    }
   }
   RandomStream init({seed, run, StreamSource::filter_init, 1});
   out.push_back({std::make_unique<nav::RadarNavigator>(

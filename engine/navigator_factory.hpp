@@ -25,6 +25,7 @@
 #include "engine/campaign.hpp"
 #include "nav/ins_estimator.hpp"
 #include "nav/navigator.hpp"
+#include "nav/navigators.hpp"
 #include "nav/sensor_mount.hpp"
 
 namespace navmc::engine {
@@ -72,6 +73,21 @@ std::vector<NavigatorPlan> navigator_plans(const Campaign& campaign, const RunSe
 /// modes (body axes) rotated by q_b_s, carried over the lever arm to the EGI.
 std::array<Mat3, 3> vibration_measurement_covariance(const aircraft::VibrationConfig& v, const Quat& q_b_s,
                                                      const Vec3& lever_to_egi_s);
+/// The periods of the lowest mode in the trailing window of the rates a vibrating unit's error
+/// dynamics use (nav::InsFilterConfig::rate_window_s): a moving mean over W has zeros at k/W, so
+/// four periods of the lowest mode cancel it and leave the nose preset's 9 and 23 Hz modes
+/// below 3 % of their amplitude, while the rigid body's rates (manoeuvres over seconds) pass.
+inline constexpr double kVibrationWindowPeriods = 4.0;
+/// [s] kVibrationWindowPeriods periods of the lowest mode of `v` (0 without modes).
+double vibration_rate_window_s(const aircraft::VibrationConfig& v);
+
+/// The radar filter's mode states (nav::StationModes) of a vibration's modes: each mode's
+/// shape (body axes) rotated by q_b_s, its translation carried with its rotation over the
+/// lever arm to the EGI (g = T + R × l, as vibration_measurement_covariance()), its gust gain;
+/// with `turbulence` on, σ_w and the forming-filter length L_w of its vertical gust at h_agl_m.
+nav::StationModes station_modes(const aircraft::VibrationConfig& v, const Quat& q_b_s, const Vec3& lever_to_egi_s,
+                                const aircraft::DrydenConfig& turbulence, double h_agl_m);
+
 
 /// The radar IMU's mount (lever arm from the EGI reference point, mounting rotation) as a
 /// sensor spec sets it: the truth's for its trajectory, the assumed one for its filter.

@@ -470,6 +470,8 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         nav::NavigatorTruth x = egi_side ? filter_truth(ts.pva, *egi_imu, aiding_error[i])
                                          : filter_truth(sensors->radar[k + 1], radar_imu, aiding_error[i]);
         if (egi_side && tightly) x.receiver = &receiver_truth;
+        if (!egi_side && !body->w_gust_state.empty()) x.gust_state = body->w_gust_state[k + 1];
+        if (!egi_side && !sensors->modal.empty()) x.modal = sensors->modal[k + 1];
         return x;
       };
       if (t % slot.aiding_period != 0) {
@@ -681,10 +683,12 @@ std::shared_ptr<const BodyTruth> make_body_truth(const ScenarioSpec& scenario, s
     if (flight) {
       out->body = f.body;
       out->w_gust_mps = f.w_gust_mps;
+      out->w_gust_state = f.w_gust_state;
       *flight = std::move(f);
     } else {
       out->body = std::move(f.body);
       out->w_gust_mps = std::move(f.w_gust_mps);
+      out->w_gust_state = std::move(f.w_gust_state);
     }
   } else {
     const aircraft::KinematicTrajectory traj(scenario.trajectory);
@@ -713,12 +717,19 @@ std::shared_ptr<const SensorTruth> make_sensor_truth(const BodyTruth& body, cons
   } else {
     require(truth_sensors.radar_vibration == SensorSpec::Vibration::nose, "sensors.radar_imu.vibration",
             static_cast<int>(truth_sensors.radar_vibration), "must be \"off\" or \"nose\"");
-    aircraft::StructuralVibration vib(aircraft::VibrationConfig::nose_preset(), to_seconds(body.period), seed, run, 1);
+    const aircraft::VibrationConfig preset = aircraft::VibrationConfig::nose_preset();
+    aircraft::StructuralVibration vib(preset, to_seconds(body.period), seed, run, 1);
+    out->modal.resize(body.body.size());
     for (std::size_t k = 0; k < body.body.size(); ++k) {
       const aircraft::TruthSample& s = body.body[k];
       // The vertical gust at sample k drives the step from k (turbulence buffeting).
       const aircraft::VibrationSample v = vib.step(k < body.w_gust_mps.size() ? body.w_gust_mps[k] : 0.0);
       out->radar.push_back(nav::sensor_pva(s.pva, s.omega_nb_b, mount, v.d_m, v.theta_rad, v.v_mps));
+      for (int i = 0; i < preset.num_modes; ++i) {  // nav::StationModes's normalised (η, η̇/ω)
+        const auto j = static_cast<std::size_t>(i);
+        out->modal[k][2 * j] = v.eta[j];
+        out->modal[k][2 * j + 1] = v.eta_dot[j] / (2.0 * std::numbers::pi * preset.modes[j].frequency_hz);
+      }
     }
   }
   out->radar_imu = nav::inverse_ins({}, out->radar, to_seconds(body.period));

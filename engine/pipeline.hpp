@@ -96,11 +96,17 @@ struct BodyTruth {
   /// [m/s] vertical gust (body z) at each truth sample, N + 1 (6-DOF; empty: still air), the
   /// structural vibration's turbulence input (FlightResult::w_gust_mps).
   std::vector<double> w_gust_mps;
+  /// The vertical gust's normalised forming-filter states at each truth sample, N + 1 (6-DOF;
+  /// empty: still air): the truth of the radar filter's gust states.
+  std::vector<std::array<double, 2>> w_gust_state;
   FlightSummary flight;                         ///< the 6-DOF flight's figures (flown = false otherwise)
 };
 struct SensorTruth {
   std::vector<earth::Pva> radar;                ///< the radar IMU's true PVA, k = 0 … N
   std::vector<ImuIncrement> radar_imu;     ///< its true increments, N
+  /// The station's modal states at each sample, k = 0 … N (nav::NavigatorTruth::modal; empty
+  /// without vibration).
+  std::vector<std::array<double, 8>> modal;
 };
 
 /// The error configuration of one IMU as the world has it: its grade preset, with the

@@ -114,6 +114,7 @@
 /// draws them, and returns exact zeros). The first step() returns a draw from the stationary
 /// law; each later one advances dt. No allocation after construction.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -203,6 +204,10 @@ class DrydenTurbulence {
   /// Number of coefficient recomputations so far (for tests and profiling).
   std::uint64_t retune_count() const { return retunes_; }
   const RandomStream& stream() const { return stream_; }
+  /// The vertical gust's normalised forming-filter states (x1, x2) after the last step()
+  /// (w̃ = (√3 x1 + (1 − √3) x2)/√2, w_g = σ_w w̃ in the turbulence frame): the truth of a
+  /// filter that models the gust with the same two states (nav::RadarNavigatorConfig::bending).
+  std::array<double, 2> w_state() const { return {w_.x[0], w_.x[1]}; }
 
  private:
   /// A second-order forming filter (x1, x2) followed by its rotary post-filter z.

@@ -78,6 +78,7 @@ void fly_into(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::
 
   out.body.clear();
   out.w_gust_mps.clear();
+  out.w_gust_state.clear();
   out.log.clear();
   out.passes.clear();
   out.trim = trim_in_wind(cfg.start, cfg.wind.steady_n_mps, cfg.params);
@@ -93,6 +94,7 @@ void fly_into(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::
   const std::size_t n_truth = static_cast<std::size_t>(steps * sub) + 1;
   out.body.reserve(n_truth);
   out.w_gust_mps.assign(n_truth, 0.0);
+  out.w_gust_state.assign(n_truth, {0.0, 0.0});
   if (options.keep_log) out.log.reserve(static_cast<std::size_t>(steps));
   SixDofStep st;
   double an_g = six_dof_rates(x, out.trim.controls, AirMotion{w0, Vec3::Zero()}, cfg.params).an_g;
@@ -142,6 +144,7 @@ void fly_into(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::
       }
     }
     out.w_gust_mps[static_cast<std::size_t>(k * sub)] = v_gust_b.z();  // spread to the truth rate below
+    out.w_gust_state[static_cast<std::size_t>(k * sub)] = turb.w_state();
   }
   st.dense(1.0, xs, rs);
   out.body.push_back(truth_sample(steps * step, xs, rs));
@@ -152,8 +155,17 @@ void fly_into(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::
     const double a = out.w_gust_mps[i0];
     const double b = k + 1 < steps ? out.w_gust_mps[i0 + static_cast<std::size_t>(sub)] : a;
     for (int j = 1; j < sub; ++j) out.w_gust_mps[i0 + static_cast<std::size_t>(j)] = a + (b - a) * j / sub;
+    const std::array<double, 2> sa = out.w_gust_state[i0];
+    const std::array<double, 2> sb = k + 1 < steps ? out.w_gust_state[i0 + static_cast<std::size_t>(sub)] : sa;
+    for (int j = 1; j < sub; ++j) {
+      for (int c = 0; c < 2; ++c) {
+        out.w_gust_state[i0 + static_cast<std::size_t>(j)][static_cast<std::size_t>(c)] =
+            sa[static_cast<std::size_t>(c)] + (sb[static_cast<std::size_t>(c)] - sa[static_cast<std::size_t>(c)]) * j / sub;
+      }
+    }
   }
   out.w_gust_mps.back() = out.w_gust_mps[n_truth - 1 - static_cast<std::size_t>(sub)];
+  out.w_gust_state.back() = out.w_gust_state[n_truth - 1 - static_cast<std::size_t>(sub)];
   out.passes = ap.passes();
   out.usage = ap.usage();
   out.route_complete = ap.route_complete();

@@ -32,6 +32,7 @@
 /// second stage balances them with a little sideslip, rudder and trim change, to a cost below
 /// 1e-20, or throws f16::TrimError.
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -112,6 +113,9 @@ struct FlightResult {
   /// [m/s] vertical gust (body z) at each truth sample, the vibration input, N + 1: the
   /// gusts of the dynamics steps joined linearly.
   std::vector<double> w_gust_mps;
+  /// The vertical gust's normalised forming-filter states (DrydenTurbulence::w_state()) at
+  /// each truth sample, N + 1, joined linearly like w_gust_mps.
+  std::vector<std::array<double, 2>> w_gust_state;
   std::vector<FlightLogRow> log;         ///< one row per dynamics step
   std::vector<WaypointPass> passes;
   ControlUsage usage;

@@ -102,6 +102,8 @@ VibrationSample StructuralVibration::step(double w_gust_mps) {
     out.a_mps2 += eta_ddot * sm.translation_m;
     out.theta_rad += m.eta * sm.rotation_rad;
     out.omega_rps += m.eta_dot * sm.rotation_rad;
+    out.eta[static_cast<std::size_t>(i)] = m.eta;
+    out.eta_dot[static_cast<std::size_t>(i)] = m.eta_dot;
     const double eta = m.phi[0][0] * m.eta + m.phi[0][1] * m.eta_dot + m.gamma[0] * u;
     const double eta_dot = m.phi[1][0] * m.eta + m.phi[1][1] * m.eta_dot + m.gamma[1] * u;
     m.eta = eta;

@@ -70,6 +70,8 @@ struct VibrationSample {
   Vec3 a_mps2 = Vec3::Zero();       ///< [m/s²] its second derivative
   Vec3 theta_rad = Vec3::Zero();    ///< [rad] small rotation (rotation vector)
   Vec3 omega_rps = Vec3::Zero();    ///< [rad/s] its rate
+  std::array<double, VibrationConfig::kMaxModes> eta{};      ///< [-] each mode's coordinate η_i
+  std::array<double, VibrationConfig::kMaxModes> eta_dot{};  ///< [1/s] its rate
 };
 
 class StructuralVibration {

@@ -40,6 +40,10 @@ void InsFilterConfig::validate(Ticks imu_period) const {
   }
   require(std::isfinite(gate_probability) && gate_probability >= 0.0 && gate_probability < 0.5, "gate_probability",
           gate_probability, "must be in [0, 0.5)");
+  require(std::isfinite(rate_window_s) && rate_window_s >= 0.0 &&
+              rate_window_s <= CovarianceInterval::kMaxWindow * to_seconds(imu_period) + 1e-12,
+          "rate_window_s", rate_window_s,
+          ("must be >= 0 and at most " + std::to_string(CovarianceInterval::kMaxWindow) + " IMU steps").c_str());
   if (type == EstimatorType::ukf) unscented.validate(kNumStates);
   aiding_errors.validate("aiding_errors");
   require(type == EstimatorType::ekf || !track_output_errors, "track_output_errors", to_string(type),
@@ -136,12 +140,30 @@ void reset_attitude_covariance(const StateVec& dx, StateMat& P) {
   P.block<kNumStates, 3>(0, kIdxPsi) = P.block<kNumStates, 3>(0, kIdxPsi) * G.transpose();
 }
 
+Vec3 CovarianceInterval::window_omega(const Vec3& fallback) const {
+  if (window_ == 0 || filled_ == 0) return fallback;
+  Vec3 w = Vec3::Zero();
+  for (int i = 0; i < filled_; ++i) w += ring_w_[static_cast<std::size_t>((next_ - filled_ + i + window_) % window_)];
+  return w / filled_;
+}
+
 DynamicsPoint CovarianceInterval::point(const InsState& x) const {
   DynamicsPoint p;
   p.pva = x.pva;
   p.C_b_n = x.pva.q_b_n.toRotationMatrix();
-  p.f_ib_b = sum_f_ / steps_;
-  p.omega_ib_b = sum_w_ / steps_;
+  if (window_ > 0) {  // summed afresh in step order: the same value whatever the intervals
+    Vec3 f = Vec3::Zero(), w = Vec3::Zero();
+    for (int i = 0; i < filled_; ++i) {
+      const auto j = static_cast<std::size_t>((next_ - filled_ + i + window_) % window_);
+      f += ring_f_[j];
+      w += ring_w_[j];
+    }
+    p.f_ib_b = f / filled_;
+    p.omega_ib_b = w / filled_;
+  } else {
+    p.f_ib_b = sum_f_ / steps_;
+    p.omega_ib_b = sum_w_ / steps_;
+  }
   p.s_a = x.s_a;
   p.s_g = x.s_g;
   return p;

@@ -9,6 +9,7 @@
 /// Divergence (non-finite state or covariance, a covariance that is not positive definite,
 /// an innovation beyond its gate) throws DivergenceError with the time and the reason.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -84,6 +85,17 @@ struct InsFilterConfig {
   /// (InsEstimator::hand_over_output_errors; extended filter only): an EGI whose output aids a
   /// filter that carries its errors as states.
   bool track_output_errors = false;
+  /// [s] The rates of the error dynamics (the specific force and the angular rate in F: the
+  /// tilt coupling, the scale-factor columns) are the mean over this trailing window of IMU
+  /// steps instead of the covariance interval's; 0: the interval's. For a unit on a vibrating
+  /// station: the mechanization integrates the vibration's rates exactly, and the errors they
+  /// cause through the scale factors stay bounded (s × the vibration's amplitude, 0.15 µrad for
+  /// 500 ppm on 0.3 mrad), but an interval shorter than the modes' periods puts them into F,
+  /// where the cross-covariance of a scale factor with the attitude then follows the vibration's
+  /// angle, the same angle the EGI's measurement of the rigid body differs by: the filter reads
+  /// the vibration as a scale-factor error and grows optimistic in it. A window of a whole number
+  /// of the lowest mode's periods removes it (at most CovarianceInterval::kMaxWindow steps).
+  double rate_window_s = 0.0;
 
   void validate(Ticks imu_period) const;
   /// The initial covariance: the initial σ of the navigation states, the sensor models' σ.
@@ -135,6 +147,10 @@ class InsEstimator {
   virtual const InsState& state() const = 0;
   /// The covariance of the 21 inertial error states.
   virtual const StateMat& P() const = 0;
+  /// [rad/s] The angular rate its error dynamics use (InsFilterConfig::rate_window_s: the
+  /// window's mean; else the last IMU step's), for measurement Jacobians that should see the
+  /// same rate.
+  virtual Vec3 dynamics_omega_ib_b() const { return state().omega_ib_b; }
   /// The aiding-error states (InsFilterConfig::aiding_errors): their number na, their
   /// estimate â, and the whole covariance of [inertial errors, aiding errors] (21 + na square).
   virtual int aiding_error_dim() const { return 0; }
@@ -249,16 +265,29 @@ inline void mechanize(const StrapdownConfig& cfg, const ImuIncrement& measured, 
   set_rates(c, dt, x);
 }
 
-/// The mechanization's quantities over one covariance interval, averaged for its dynamics.
+/// The mechanization's quantities over one covariance interval, averaged for its dynamics
+/// (or over a trailing window of IMU steps: InsFilterConfig::rate_window_s).
 class CovarianceInterval {
  public:
+  static constexpr int kMaxWindow = 1024;
+  /// The rates of point() are the mean of the last `steps` IMU steps (≤ kMaxWindow; 0: the
+  /// interval's mean). Call before the first add().
+  void set_window(int steps) { window_ = steps; }
   /// After each IMU step of the estimate x.
   void add(const InsState& x) {
     sum_f_ += x.f_ib_b;
     sum_w_ += x.omega_ib_b;
     ++steps_;
+    if (window_ > 0) {
+      ring_f_[static_cast<std::size_t>(next_)] = x.f_ib_b;
+      ring_w_[static_cast<std::size_t>(next_)] = x.omega_ib_b;
+      next_ = (next_ + 1) % window_;
+      filled_ = std::min(filled_ + 1, window_);
+    }
   }
   int steps() const { return steps_; }
+  /// The window's mean angular rate (set_window()), or `fallback` without a window.
+  Vec3 window_omega(const Vec3& fallback) const;
   /// The dynamics point at the interval's end: the estimate x with the interval-mean rates.
   DynamicsPoint point(const InsState& x) const;
   void reset() {
@@ -270,6 +299,8 @@ class CovarianceInterval {
  private:
   int steps_ = 0;
   Vec3 sum_f_ = Vec3::Zero(), sum_w_ = Vec3::Zero();
+  int window_ = 0, next_ = 0, filled_ = 0;
+  std::array<Vec3, kMaxWindow> ring_f_, ring_w_;  ///< the window's last steps (window_ > 0)
 };
 
 /// After the mechanization's PVA was corrected: its epoch terms follow, and its history moves

@@ -17,6 +17,7 @@ InsFilter::InsFilter(const InsFilterConfig& cfg, const earth::Pva& initial, Tick
       gate_((require(imu_period > 0, "imu_period_ns", imu_period, "must be positive"), cfg_.validate(imu_period),
              cfg_.gate_probability)) {
   imu_per_cov_ = static_cast<int>(period_from_rate_hz(cfg_.covariance_rate_hz, "covariance_rate_hz") / imu_period);
+  interval_.set_window(static_cast<int>(std::lround(cfg_.rate_window_s / dt_)));
   mech_ = make_strapdown_state(initial);
   x_.pva = mech_.pva;
   P_ = cfg_.initial_covariance();

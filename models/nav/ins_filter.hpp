@@ -43,6 +43,7 @@ class InsFilter final : public InsEstimator {
   Ticks time() const override { return t_; }
   const InsState& state() const override { return x_; }
   const StateMat& P() const override { return P_; }
+  Vec3 dynamics_omega_ib_b() const override { return interval_.window_omega(x_.omega_ib_b); }
   int aiding_error_dim() const override { return na_; }
   AidVec aiding_error_estimate() const override { return a_; }
   void full_covariance(Eigen::Ref<Eigen::MatrixXd> P) const override;

@@ -24,6 +24,7 @@ InsUkf::InsUkf(const InsFilterConfig& cfg, const earth::Pva& initial, Ticks t0, 
              cfg_.unscented.validate(kNumStates), cfg_.validate(imu_period), cfg_.gate_probability)) {
   w_ = weights(cfg_.unscented, kNumStates);
   imu_per_cov_ = static_cast<int>(period_from_rate_hz(cfg_.covariance_rate_hz, "covariance_rate_hz") / imu_period);
+  interval_.set_window(static_cast<int>(std::lround(cfg_.rate_window_s / dt_)));
   mech_ = make_strapdown_state(initial);
   x_.pva = mech_.pva;
   P_ = cfg_.initial_covariance();

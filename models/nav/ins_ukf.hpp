@@ -43,6 +43,7 @@ class InsUkf final : public InsEstimator {
   Ticks time() const override { return t_; }
   const InsState& state() const override { return x_; }
   const StateMat& P() const override { return P_; }
+  Vec3 dynamics_omega_ib_b() const override { return interval_.window_omega(x_.omega_ib_b); }
 
   /// The weights of the scaled unscented transform for n states (unscented.hpp).
   struct Weights {

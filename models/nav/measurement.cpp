@@ -34,14 +34,15 @@ Vec3 VelocityAtLeverArm::innovation3(const InsState& x) const {
 
 void VelocityAtLeverArm::linearize3(const InsState& x, Vec3& nu, Jacobian3& H) const {
   const Mat3 C = x.pva.q_b_n.toRotationMatrix();
-  const Vec3 w_eb = x.omega_ib_b - C.transpose() * earth::omega_ie_n(x.pva.pos.lat);
+  const Vec3& w_ib = own_rate_ ? omega_lin_b_ : x.omega_ib_b;
+  const Vec3 w_eb = w_ib - C.transpose() * earth::omega_ie_n(x.pva.pos.lat);
   nu = innovation3(x);
   H.setZero();
   H.block<3, 3>(0, kIdxV) = -Mat3::Identity();
   H.block<3, 3>(0, kIdxPsi) = att::skew(C * w_eb.cross(lever_b_));
   const Mat3 ClX = C * att::skew(lever_b_);
   H.block<3, 3>(0, kIdxBg) = -ClX;
-  H.block<3, 3>(0, kIdxSg) = -ClX * x.omega_ib_b.asDiagonal();
+  H.block<3, 3>(0, kIdxSg) = -ClX * w_ib.asDiagonal();
 }
 
 Vec3 AttitudeOfMountedUnit::innovation3(const InsState& x) const {

@@ -86,12 +86,23 @@ class PositionAtLeverArm final : public MeasurementModel3 {
 class VelocityAtLeverArm final : public MeasurementModel3 {
  public:
   VelocityAtLeverArm(const Vec3& lever_b, const Vec3& z_n) : lever_b_(lever_b), z_n_(z_n) {}
+  /// The same with the Jacobian's attitude and scale-factor columns at the angular rate
+  /// omega_lin_b (InsEstimator::dynamics_omega_ib_b()) instead of the last IMU step's; the
+  /// prediction keeps the step's. On a vibrating station those columns at the instantaneous
+  /// rate carry the vibration's rate, which the measurement's vibration noise (ω_vib × l) is
+  /// made of: a regressor correlated with the noise, which biases the scale-factor estimate;
+  /// the rate's own contribution through them (s_g ω_vib × l: 40 µm/s for 500 ppm, 13 mrad/s
+  /// and 6.2 m) is far below the measurement's noise.
+  VelocityAtLeverArm(const Vec3& lever_b, const Vec3& z_n, const Vec3& omega_lin_b)
+      : lever_b_(lever_b), z_n_(z_n), omega_lin_b_(omega_lin_b), own_rate_(true) {}
   Vec3 innovation3(const InsState& x) const override;
   void linearize3(const InsState& x, Vec3& nu, Jacobian3& H) const override;
 
  private:
   Vec3 lever_b_;
   Vec3 z_n_;
+  Vec3 omega_lin_b_ = Vec3::Zero();
+  bool own_rate_ = false;
 };
 
 /// Attitude z_q_m_n of a unit whose axes map to this body's by q_m_b.

@@ -49,6 +49,12 @@ struct NavigatorTruth {
   std::array<Vec3, 3> aiding_error{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   /// The receiver's truth (a tightly coupled navigator's; null for the others).
   const ReceiverTruth* receiver = nullptr;
+  /// The vertical gust's normalised forming-filter states at this epoch (the radar filter's
+  /// gust states, StationModes; zero in still air).
+  std::array<double, 2> gust_state{0.0, 0.0};
+  /// The station's modal coordinates (η_i, η̇_i/ω_i) per mode of its vibration (the radar
+  /// filter's mode states, StationModes; zero without vibration).
+  std::array<double, 8> modal{};
 };
 
 class Navigator {

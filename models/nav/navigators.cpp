@@ -1,7 +1,10 @@
 #include "nav/navigators.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <cmath>
+#include <limits>
 
 #include "core/attitude.hpp"
 #include "core/error.hpp"
@@ -200,8 +203,42 @@ std::span<const InnovationRecord> EgiLooselyCoupled::update(const AidingMessage&
   return records();
 }
 
+bool StationModes::gust() const {
+  if (!(sigma_w_mps > 0.0)) return false;
+  for (int i = 0; i < count; ++i) {
+    if (modes[static_cast<std::size_t>(i)].gust_gain != 0.0) return true;
+  }
+  return false;
+}
+
+void StationModes::validate() const {
+  require(count >= 0 && count <= kMaxModes, "modes.count", count, "must be in [0, 4]");
+  for (int i = 0; i < count; ++i) {
+    const StationMode& m = modes[static_cast<std::size_t>(i)];
+    const std::string f = "modes[" + std::to_string(i) + "].";
+    require(std::isfinite(m.omega_rps) && m.omega_rps > 0.0, f + "omega_rps", m.omega_rps, "must be finite and > 0");
+    require(std::isfinite(m.zeta) && m.zeta > 0.0 && m.zeta < 1.0, f + "zeta", m.zeta, "must be in (0, 1)");
+    require(m.displacement_s.allFinite() && m.displacement_s.norm() < 1.0, f + "displacement_s",
+            m.displacement_s.norm(), "must be finite and below 1 m per unit of the modal coordinate");
+    require(m.rotation_s.allFinite() && m.rotation_s.norm() < 0.1, f + "rotation_s", m.rotation_s.norm(),
+            "must be finite and below 0.1 rad per unit of the modal coordinate");
+    require(std::isfinite(m.gust_gain), f + "gust_gain", m.gust_gain, "must be finite");
+  }
+  require(std::isfinite(sigma_w_mps) && sigma_w_mps >= 0.0, "modes.sigma_w_mps", sigma_w_mps,
+          "must be finite and >= 0 (0: no gust states)");
+  if (sigma_w_mps > 0.0) {
+    require(std::isfinite(length_w_m) && length_w_m > 0.0, "modes.length_w_m", length_w_m, "must be finite and > 0");
+  }
+}
+
 void RadarNavigatorConfig::validate(Ticks imu_period) const {
   filter.validate(imu_period);
+  modes.validate();
+  if (modes.count > 0) {
+    for (const Mat3& c : vibration_cov_s) {
+      require(c.isZero(0.0), "vibration_cov_s", c.norm(), "must be zero with mode states (they model the same motion)");
+    }
+  }
   require(lever_arm_to_egi_s.allFinite() && lever_arm_to_egi_s.norm() < 1000.0, "lever_arm_to_egi_s",
           lever_arm_to_egi_s.norm(), "must be finite and shorter than 1 km");
   require(std::abs(q_egi_s.norm() - 1.0) < 1e-9, "q_egi_s", q_egi_s.norm(), "must be a unit quaternion");
@@ -216,15 +253,133 @@ RadarNavigator::RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva
                                Ticks imu_period)
     : InsNavigator("radar", types(),
                    (cfg.validate(imu_period),
-                    with_aiding_errors(cfg.filter, cfg.egi_errors, types(), quantities(cfg.use_attitude),
-                                       "egi_errors")),
+                    with_station(with_aiding_errors(cfg.filter, cfg.egi_errors, types(), quantities(cfg.use_attitude),
+                                                    "egi_errors"),
+                                 cfg.modes)),
                    initial, t0, imu_period),
       cfg_(cfg), r_pos_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::position)),
       r_vel_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::velocity)),
       r_att_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::attitude)),
       share_(correlated_share(cfg.egi_errors)),
       vibration_(!cfg.vibration_cov_s[0].isZero(0.0) || !cfg.vibration_cov_s[1].isZero(0.0) ||
-                 !cfg.vibration_cov_s[2].isZero(0.0)) {}
+                 !cfg.vibration_cov_s[2].isZero(0.0)) {
+  if (cfg.modes.count == 0) return;
+  station_n_ = 2 * cfg.modes.count + (cfg.modes.gust() ? 2 : 0);
+  station0_ = estimator().aiding_error_dim() - station_n_;  // the last groups
+  gust0_ = cfg.modes.gust() ? station0_ : -1;
+  modes0_ = station0_ + (cfg.modes.gust() ? 2 : 0);
+  station_t_ = t0;
+}
+
+InsFilterConfig RadarNavigator::with_station(InsFilterConfig filter, const StationModes& modes) {
+  if (modes.count == 0) return filter;
+  const auto group = [&](const char* block, int size) {
+    AidingErrorGroup g;
+    g.block = block;
+    g.unit = "1";
+    g.type = -1;  // H_a given with each update
+    g.size = size;
+    g.sigma.assign(static_cast<std::size_t>(size), 1.0);  // replaced by the stationary law at the first message
+    // A constant between covariance epochs: advance_station() moves them.
+    g.tau_s = std::numeric_limits<double>::infinity();
+    g.use = AidingErrorUse::estimated;
+    filter.aiding_errors.groups.push_back(g);
+  };
+  if (modes.gust()) group("radar_gust", 2);
+  group("radar_modes", 2 * modes.count);
+  filter.aiding_errors.validate("modes");
+  return filter;
+}
+
+void RadarNavigator::station_model(double tau_s, Eigen::MatrixXd& A, Eigen::MatrixXd& W) const {
+  const StationModes& sm = cfg_.modes;
+  A.setZero(station_n_, station_n_);
+  W.setZero(station_n_, station_n_);
+  const int g = gust0_ - station0_, o = modes0_ - station0_;
+  if (gust0_ >= 0) {  // the forming filter (dryden.hpp, Eq. 5), normalised
+    A(g, g) = -1.0 / tau_s;
+    A(g + 1, g) = 1.0 / tau_s;
+    A(g + 1, g + 1) = -1.0 / tau_s;
+    W(g, g) = 2.0 / tau_s;
+  }
+  for (int i = 0; i < sm.count; ++i) {
+    const StationMode& m = sm.modes[static_cast<std::size_t>(i)];
+    const int e = o + 2 * i, r = e + 1;
+    const double w = m.omega_rps;
+    A(e, r) = w;
+    A(r, e) = -w;
+    A(r, r) = -2.0 * m.zeta * w;
+    W(r, r) = 4.0 * m.zeta * w;  // 4ζω³ on η̈, over ω² on ν
+    if (gust0_ >= 0 && m.gust_gain != 0.0) {  // + G w_g / ω on ν̇
+      const double k = m.gust_gain * sm.sigma_w_mps / w;
+      A(r, g) = k * std::sqrt(1.5);
+      A(r, g + 1) = k * (1.0 - std::sqrt(3.0)) / std::sqrt(2.0);
+    }
+  }
+}
+
+void RadarNavigator::tune_station(double T, double tau_s) {
+  // Van Loan: exp([[−A, W], [0, Aᵀ]] T) = [[·, Φ⁻¹ Q], [0, Φᵀ]]. Only when T or τ moved.
+  Eigen::MatrixXd A, W;
+  station_model(tau_s, A, W);
+  const int n = station_n_;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  M.topLeftCorner(n, n) = -A * T;
+  M.topRightCorner(n, n) = W * T;
+  M.bottomRightCorner(n, n) = A.transpose() * T;
+  const Eigen::MatrixXd E = M.exp();
+  station_F_ = E.bottomRightCorner(n, n).transpose();
+  const Eigen::MatrixXd Q = station_F_ * E.topRightCorner(n, n);
+  station_Q_ = 0.5 * (Q + Q.transpose());
+  tuned_T_ = T;
+  tuned_tau_ = tau_s;
+}
+
+double RadarNavigator::station_tau_s() const {
+  if (gust0_ < 0) return 1.0;  // unused
+  const double V = std::max(solution().pva.v_eb_n.norm(), 1.0);  // the Dryden model's airspeed floor
+  return cfg_.modes.length_w_m / V;
+}
+
+void RadarNavigator::advance_station() {
+  const double tau = station_tau_s();
+  if (!station_started_) {  // from the stationary law: A P + P Aᵀ + W = 0, by Kronecker products
+    Eigen::MatrixXd A, W;
+    station_model(tau, A, W);
+    const int n = station_n_;
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n * n, n * n);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        for (int k = 0; k < n; ++k) {
+          K(i + k * n, j + k * n) += A(i, j);  // (I ⊗ A) vec P
+          K(k + i * n, k + j * n) += A(i, j);  // (A ⊗ I) vec P
+        }
+      }
+    }
+    const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(W.data(), n * n);
+    const Eigen::VectorXd p = K.partialPivLu().solve(-w);
+    Eigen::MatrixXd P = Eigen::Map<const Eigen::MatrixXd>(p.data(), n, n);
+    mutable_estimator().reset_aiding_errors(station0_, 0.5 * (P + P.transpose()));
+    station_started_ = true;
+  }
+  const double T = to_seconds(time() - station_t_);
+  station_t_ = time();
+  if (T <= 0.0) return;
+  if (T != tuned_T_ || std::abs(tau - tuned_tau_) > 1e-3 * tuned_tau_) tune_station(T, tau);
+  mutable_estimator().transition_aiding_errors(station0_, station_F_, station_Q_);
+}
+
+void RadarNavigator::error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const {
+  InsNavigator::error_against(truth, e);
+  if (station0_ < 0) return;
+  const AidVec a = estimator().aiding_error_estimate();
+  if (gust0_ >= 0) {
+    for (int j = 0; j < 2; ++j) e(kNumStates + gust0_ + j) = a[gust0_ + j] - truth.gust_state[static_cast<std::size_t>(j)];
+  }
+  for (int j = 0; j < 2 * cfg_.modes.count; ++j) {
+    e(kNumStates + modes0_ + j) = a[modes0_ + j] - truth.modal[static_cast<std::size_t>(j)];
+  }
+}
 
 void RadarNavigator::follow_egi_errors(const EgiOutput& egi) {
   const int k = cfg_.use_attitude ? 9 : 6;  // the groups: position, velocity (, attitude), in that order
@@ -271,17 +426,50 @@ std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& me
     if (!vibration_) return Mat3::Zero();
     return C * cfg_.vibration_cov_s[static_cast<std::size_t>(k)] * C.transpose();
   };
-  update_with(egi_position, PositionAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.pos),
-              noise_covariance(egi.sigma_pos_n, r_pos_) + vib(0));
+  // The mode states' H_a (StationModes), with C at each update.
+  const bool station_states = station0_ >= 0;
+  if (station_states) advance_station();
+  std::array<AidingTerm, 3 * StationModes::kMaxModes> terms;
+  UpdateOptions options;
+  const auto station_terms = [&](AidingQuantity kind) -> const UpdateOptions& {
+    const Quat& q = solution().pva.q_b_n;
+    std::size_t n = 0;
+    const auto add = [&](const Vec3& h, int state) {
+      if (h.isZero(0.0)) return;
+      for (int i = 0; i < 3; ++i) terms[n++] = {i, state, h[i]};
+    };
+    for (int m = 0; m < cfg_.modes.count; ++m) {
+      const StationMode& sm = cfg_.modes.modes[static_cast<std::size_t>(m)];
+      if (kind == AidingQuantity::position) add(q * sm.displacement_s, modes0_ + 2 * m);
+      if (kind == AidingQuantity::velocity) add(sm.omega_rps * (q * sm.displacement_s), modes0_ + 2 * m + 1);
+      if (kind == AidingQuantity::attitude) add(q * sm.rotation_s, modes0_ + 2 * m);
+    }
+    options.terms = std::span<const AidingTerm>(terms.data(), n);
+    return options;
+  };
+  const auto update = [&](int type, const MeasurementModel& model, const Mat3& R, AidingQuantity kind) {
+    if (station_states) {
+      update_with(type, model, R, station_terms(kind));
+    } else {
+      update_with(type, model, R);
+    }
+  };
+  update(egi_position, PositionAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.pos),
+         noise_covariance(egi.sigma_pos_n, r_pos_) + vib(0), AidingQuantity::position);
   Mat3 R_vel = noise_covariance(egi.sigma_vel_n, r_vel_) + vib(1);
   if (cfg_.rate_noise_var > 0.0) {  // the gyro noise in ω × l
     const Mat3 Cl = solution().pva.q_b_n.toRotationMatrix() * att::skew(cfg_.lever_arm_to_egi_s);
     R_vel += cfg_.rate_noise_var * Cl * Cl.transpose();
   }
-  update_with(egi_velocity, VelocityAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.v_eb_n), R_vel);
+  if (cfg_.filter.rate_window_s > 0.0) {  // the Jacobian at the error dynamics' rate (measurement.hpp)
+    update(egi_velocity, VelocityAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.v_eb_n, estimator().dynamics_omega_ib_b()),
+           R_vel, AidingQuantity::velocity);
+  } else {
+    update(egi_velocity, VelocityAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.v_eb_n), R_vel, AidingQuantity::velocity);
+  }
   if (cfg_.use_attitude) {
-    update_with(egi_attitude, AttitudeOfMountedUnit(cfg_.q_egi_s, egi.pva.q_b_n),
-                noise_covariance(egi.sigma_att_n, r_att_) + vib(2));
+    update(egi_attitude, AttitudeOfMountedUnit(cfg_.q_egi_s, egi.pva.q_b_n),
+           noise_covariance(egi.sigma_att_n, r_att_) + vib(2), AidingQuantity::attitude);
   }
   return records();
 }

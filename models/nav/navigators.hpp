@@ -107,6 +107,59 @@ class EgiLooselyCoupled final : public InsNavigator {
   double share_;          ///< √(1 − white fraction): the reported σ's correlated share (augmented, schmidt; else 0)
 };
 
+/// The radar station's structural modes as states, forced by the vertical gust where the
+/// turbulence drives them. The white model (RadarNavigatorConfig::vibration_cov_s) overstates
+/// the modes at the filter's bandwidth — a unit-RMS mode's spectrum at low frequency is 4ζ/ω,
+/// 0.0027 s at 7 Hz, against the white model's update interval of 0.02 s — and misses the
+/// gust's share altogether: a mode with the gust forcing gain G bends by G w_g/ω² under the
+/// gust's slow content (Dryden vertical, τ = L_w/V ≈ 2.7 s above 2000 ft at 200 m/s), an
+/// attitude error correlated over seconds that does not average out between updates.
+///
+/// Model (continuous, exact discretisation). Each mode is a damped oscillator in normalised
+/// coordinates y = (η, η̇/ω), driven by white noise of the intensity 4ζω³ that gives η a unit
+/// RMS (aircraft/vibration.hpp) and by the gust:
+///     η̇ = ω ν,   ν̇ = −ω η − 2ζω ν + (u + G w_g)/ω,
+/// with the gust from its own forming filter (aircraft/dryden.hpp, Eq. 5) as two more states
+/// x = (x1, x2): x1 a unit Gauss–Markov process of time constant τ, x2 x1 through 1/(1 + τ s),
+/// w_g = σ_w (√3 x1 + (1 − √3) x2)/√2. Over an interval T the transition Φ = e^{AT} and the
+/// process noise Q = ∫₀ᵀ e^{As} W e^{Aᵀs} ds come from one matrix exponential (Van Loan,
+/// "Computing integrals involving the matrix exponential", IEEE TAC 23, 1978), recomputed
+/// only when T or τ = L_w/V (V: the estimate's speed) moves by more than 1e-3 of itself; the
+/// prior is the stationary covariance (A P + P Aᵀ + W = 0; without the gust, I).
+///
+/// Measurements. Mode i moves the predicted EGI point by C g_i η (g_i = T_i + R_i × l, its
+/// translation and its rotation carried over the lever arm l to the EGI) and turns the station
+/// by C R_i η (C: the station's axes to NED), at the rate C g_i η̇, so the position, velocity
+/// and attitude updates take H_a = +C g_i, +C g_i ω_i and +C R_i on (η_i, ν_i). (The rotation's
+/// share of the rate reaches the prediction through the gyro's mean over the last IMU
+/// interval, half an interval late: 0.22 rad of phase at 7 Hz and 10 ms. Modelling that lag
+/// from the state at the update, η(t − Δ) = [Φ(−Δ) y(t)]_η, leaves out the interval's process
+/// noise, 5 % of the mode's variance at 7 Hz, and measured worse: 100 paper-case runs went from
+/// ANEES 28.9 to 50.8 of 29. The instantaneous model leaves the first mode's rate state at 1.5
+/// of its 1 and the rest consistent.) The states'
+/// truth is the vibration's own modal coordinates and the turbulence's w-block
+/// (DrydenTurbulence::w_state(); exact above 2000 ft AGL, where the turbulence frame is the body's).
+struct StationMode {
+  double omega_rps = 0.0;              ///< [rad/s] ω
+  double zeta = 0.0;                   ///< [-] ζ in (0, 1)
+  Vec3 displacement_s = Vec3::Zero();  ///< [m] g: the predicted EGI point's offset per unit η, station axes
+  Vec3 rotation_s = Vec3::Zero();      ///< [rad] R: the station's rotation per unit η, station axes
+  double gust_gain = 0.0;              ///< [1/(m·s)] G: modal forcing per m/s of vertical gust
+};
+struct StationModes {
+  static constexpr int kMaxModes = 4;
+  /// The most states of the model: the gust's two and two per mode.
+  static constexpr int kMaxStates = 2 + 2 * kMaxModes;
+  int count = 0;  ///< 0: no mode states
+  std::array<StationMode, kMaxModes> modes{};
+  double sigma_w_mps = 0.0;  ///< [m/s] σ_w of the vertical gust (0: no gust states)
+  double length_w_m = 0.0;   ///< [m] its forming filter's length L_w (τ = L_w/V)
+  /// With gust states: σ_w > 0 and some mode forced by it.
+  bool gust() const;
+  /// Throws ConfigError naming `modes[i].<field>` or `modes.<field>`.
+  void validate() const;
+};
+
 struct RadarNavigatorConfig {
   InsFilterConfig filter;
   Vec3 lever_arm_to_egi_s = Vec3::Zero();  ///< [m] EGI reference point from the radar IMU, radar axes (assumed)
@@ -129,6 +182,10 @@ struct RadarNavigatorConfig {
   /// which the predicted velocity of the EGI point carries over the lever arm l: the velocity
   /// measurement's R gets C [l×] (σ² I) [l×]ᵀ Cᵀ (0: not added).
   double rate_noise_var = 0.0;
+  /// The structural modes as states (blocks `radar_gust`, 2 states, when the gust forces them,
+  /// then `radar_modes`, 2 per mode; none unless modes.count > 0; extended filter only):
+  /// vibration_cov_s must then be zero.
+  StationModes modes;
   void validate(Ticks imu_period) const;
 };
 
@@ -141,10 +198,23 @@ class RadarNavigator final : public InsNavigator {
   static std::vector<AidingQuantity> quantities(bool use_attitude);
   /// Position, velocity and (optionally) attitude updates from one EgiOutput.
   std::span<const InnovationRecord> update(const AidingMessage& message) override;
+  /// The inertial and EGI-error states as InsNavigator scores them; the gust and mode states
+  /// against NavigatorTruth::gust_state and NavigatorTruth::modal.
+  void error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const override;
 
  private:
   /// The EGI's error states follow its reported transition (EgiOutput::has_cross).
   void follow_egi_errors(const EgiOutput& egi);
+  /// The gust and mode states to now (StationModes): their prior at the first message.
+  void advance_station();
+  /// [s] τ = L_w/V at the estimate's speed (StationModes).
+  double station_tau_s() const;
+  /// Φ and Q of the station's states over T for τ = tau_s (StationModes).
+  void tune_station(double T, double tau_s);
+  /// The filter configuration with the gust and mode groups after the EGI-error groups.
+  static InsFilterConfig with_station(InsFilterConfig filter, const StationModes& modes);
+  /// The continuous model (A, W) of the station's states for τ = tau_s (StationModes).
+  void station_model(double tau_s, Eigen::MatrixXd& A, Eigen::MatrixXd& W) const;
 
   RadarNavigatorConfig cfg_;
   double r_pos_, r_vel_, r_att_;  ///< R factors (r_inflation × the aiding-error model's)
@@ -153,6 +223,15 @@ class RadarNavigator final : public InsNavigator {
   Block9 prev_P_;                 ///< the EGI's reported P of its previous output (has_cross)
   bool have_prev_ = false;
   bool vibration_;                ///< cfg_.vibration_cov_s not all zero
+  using StationMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, StationModes::kMaxStates,
+                                   StationModes::kMaxStates>;
+  int station0_ = -1;             ///< the first gust or mode state among the aiding-error states (−1: none)
+  int gust0_ = -1, modes0_ = -1;  ///< the first gust state, the first mode state (−1: none)
+  int station_n_ = 0;             ///< their number
+  Ticks station_t_ = 0;           ///< the time they are at
+  bool station_started_ = false;
+  double tuned_T_ = -1.0, tuned_tau_ = -1.0;  ///< what station_F_, station_Q_ are for
+  StationMat station_F_, station_Q_;
 };
 
 }  // namespace navmc::nav
