@@ -291,46 +291,67 @@ InsFilterConfig RadarNavigator::with_station(InsFilterConfig filter, const Stati
   return filter;
 }
 
-void RadarNavigator::station_model(double tau_s, Eigen::MatrixXd& A, Eigen::MatrixXd& W) const {
-  const StationModes& sm = cfg_.modes;
-  A.setZero(station_n_, station_n_);
-  W.setZero(station_n_, station_n_);
-  const int g = gust0_ - station0_, o = modes0_ - station0_;
-  if (gust0_ >= 0) {  // the forming filter (dryden.hpp, Eq. 5), normalised
-    A(g, g) = -1.0 / tau_s;
-    A(g + 1, g) = 1.0 / tau_s;
-    A(g + 1, g + 1) = -1.0 / tau_s;
-    W(g, g) = 2.0 / tau_s;
+void station_model(const StationModes& sm, double tau_s, Eigen::MatrixXd& A, Eigen::MatrixXd& W) {
+  const int gust = sm.gust() ? 2 : 0, n = gust + 2 * sm.count;
+  A.setZero(n, n);
+  W.setZero(n, n);
+  if (gust > 0) {  // the forming filter (dryden.hpp, Eq. 5), normalised
+    A(0, 0) = -1.0 / tau_s;
+    A(1, 0) = 1.0 / tau_s;
+    A(1, 1) = -1.0 / tau_s;
+    W(0, 0) = 2.0 / tau_s;
   }
   for (int i = 0; i < sm.count; ++i) {
     const StationMode& m = sm.modes[static_cast<std::size_t>(i)];
-    const int e = o + 2 * i, r = e + 1;
+    const int e = gust + 2 * i, r = e + 1;
     const double w = m.omega_rps;
     A(e, r) = w;
     A(r, e) = -w;
     A(r, r) = -2.0 * m.zeta * w;
     W(r, r) = 4.0 * m.zeta * w;  // 4ζω³ on η̈, over ω² on ν
-    if (gust0_ >= 0 && m.gust_gain != 0.0) {  // + G w_g / ω on ν̇
+    if (gust > 0 && m.gust_gain != 0.0) {  // + G w_g / ω on ν̇
       const double k = m.gust_gain * sm.sigma_w_mps / w;
-      A(r, g) = k * std::sqrt(1.5);
-      A(r, g + 1) = k * (1.0 - std::sqrt(3.0)) / std::sqrt(2.0);
+      A(r, 0) = k * std::sqrt(1.5);
+      A(r, 1) = k * (1.0 - std::sqrt(3.0)) / std::sqrt(2.0);
     }
   }
 }
 
-void RadarNavigator::tune_station(double T, double tau_s) {
-  // Van Loan: exp([[−A, W], [0, Aᵀ]] T) = [[·, Φ⁻¹ Q], [0, Φᵀ]]. Only when T or τ moved.
-  Eigen::MatrixXd A, W;
-  station_model(tau_s, A, W);
-  const int n = station_n_;
+void discretize_van_loan(const Eigen::MatrixXd& A, const Eigen::MatrixXd& W, double T, Eigen::MatrixXd& Phi,
+                         Eigen::MatrixXd& Q) {
+  const auto n = A.rows();
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   M.topLeftCorner(n, n) = -A * T;
   M.topRightCorner(n, n) = W * T;
   M.bottomRightCorner(n, n) = A.transpose() * T;
   const Eigen::MatrixXd E = M.exp();
-  station_F_ = E.bottomRightCorner(n, n).transpose();
-  const Eigen::MatrixXd Q = station_F_ * E.topRightCorner(n, n);
-  station_Q_ = 0.5 * (Q + Q.transpose());
+  Phi = E.bottomRightCorner(n, n).transpose();
+  const Eigen::MatrixXd q = Phi * E.topRightCorner(n, n);
+  Q = 0.5 * (q + q.transpose());
+}
+
+Eigen::MatrixXd stationary_covariance(const Eigen::MatrixXd& A, const Eigen::MatrixXd& W) {
+  const auto n = A.rows();
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n * n, n * n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) {
+      for (Eigen::Index k = 0; k < n; ++k) {
+        K(i + k * n, j + k * n) += A(i, j);  // (I ⊗ A) vec P
+        K(k + i * n, k + j * n) += A(i, j);  // (A ⊗ I) vec P
+      }
+    }
+  }
+  const Eigen::VectorXd p = K.partialPivLu().solve(-Eigen::Map<const Eigen::VectorXd>(W.data(), n * n));
+  const Eigen::MatrixXd P = Eigen::Map<const Eigen::MatrixXd>(p.data(), n, n);
+  return 0.5 * (P + P.transpose());
+}
+
+void RadarNavigator::tune_station(double T, double tau_s) {  // only when T or τ moved
+  Eigen::MatrixXd A, W, F, Q;
+  station_model(cfg_.modes, tau_s, A, W);
+  discretize_van_loan(A, W, T, F, Q);
+  station_F_ = F;
+  station_Q_ = Q;
   tuned_T_ = T;
   tuned_tau_ = tau_s;
 }
@@ -343,23 +364,10 @@ double RadarNavigator::station_tau_s() const {
 
 void RadarNavigator::advance_station() {
   const double tau = station_tau_s();
-  if (!station_started_) {  // from the stationary law: A P + P Aᵀ + W = 0, by Kronecker products
+  if (!station_started_) {  // from the stationary law
     Eigen::MatrixXd A, W;
-    station_model(tau, A, W);
-    const int n = station_n_;
-    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n * n, n * n);
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
-        for (int k = 0; k < n; ++k) {
-          K(i + k * n, j + k * n) += A(i, j);  // (I ⊗ A) vec P
-          K(k + i * n, k + j * n) += A(i, j);  // (A ⊗ I) vec P
-        }
-      }
-    }
-    const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(W.data(), n * n);
-    const Eigen::VectorXd p = K.partialPivLu().solve(-w);
-    Eigen::MatrixXd P = Eigen::Map<const Eigen::MatrixXd>(p.data(), n, n);
-    mutable_estimator().reset_aiding_errors(station0_, 0.5 * (P + P.transpose()));
+    station_model(cfg_.modes, tau, A, W);
+    mutable_estimator().reset_aiding_errors(station0_, stationary_covariance(A, W));
     station_started_ = true;
   }
   const double T = to_seconds(time() - station_t_);

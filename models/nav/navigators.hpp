@@ -160,6 +160,17 @@ struct StationModes {
   void validate() const;
 };
 
+/// The continuous model of the station's states (StationModes; the gust's two first when
+/// modes.gust()) for the forming filter's τ = tau_s: ẋ = A x + w, E[w(t) w(s)ᵀ] = W δ(t − s).
+void station_model(const StationModes& modes, double tau_s, Eigen::MatrixXd& A, Eigen::MatrixXd& W);
+/// Over T: Φ = e^{AT} and Q = ∫₀ᵀ e^{As} W e^{Aᵀs} ds, from exp([[−A, W], [0, Aᵀ]] T) = [[·, Φ⁻¹Q],
+/// [0, Φᵀ]] (Van Loan 1978).
+void discretize_van_loan(const Eigen::MatrixXd& A, const Eigen::MatrixXd& W, double T, Eigen::MatrixXd& Phi,
+                         Eigen::MatrixXd& Q);
+/// The stationary covariance P of ẋ = A x + w (A stable): A P + P Aᵀ + W = 0, solved as
+/// (I ⊗ A + A ⊗ I) vec P = −vec W.
+Eigen::MatrixXd stationary_covariance(const Eigen::MatrixXd& A, const Eigen::MatrixXd& W);
+
 struct RadarNavigatorConfig {
   InsFilterConfig filter;
   Vec3 lever_arm_to_egi_s = Vec3::Zero();  ///< [m] EGI reference point from the radar IMU, radar axes (assumed)
@@ -213,8 +224,6 @@ class RadarNavigator final : public InsNavigator {
   void tune_station(double T, double tau_s);
   /// The filter configuration with the gust and mode groups after the EGI-error groups.
   static InsFilterConfig with_station(InsFilterConfig filter, const StationModes& modes);
-  /// The continuous model (A, W) of the station's states for τ = tau_s (StationModes).
-  void station_model(double tau_s, Eigen::MatrixXd& A, Eigen::MatrixXd& W) const;
 
   RadarNavigatorConfig cfg_;
   double r_pos_, r_vel_, r_att_;  ///< R factors (r_inflation × the aiding-error model's)

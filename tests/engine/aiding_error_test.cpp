@@ -173,6 +173,7 @@ TEST(StationVibration, ModelledAsMeasurementNoiseTheRunsAreKeptAndNotOptimistic)
   // oscillatory: as white noise it is conservative)
   std::vector<std::string> both = o;
   both.push_back("sensors.radar_imu.vibration=\"nose\"");
+  both.push_back("filters.radar.vibration_model=\"white\"");
   const Consistency c = run_case("radar", both);
   EXPECT_LT(c.of("vel"), 3.0 * (1.0 + kBand));
   EXPECT_LT(c.of("att"), 3.0 * (1.0 + kBand));

@@ -8,6 +8,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
+#include <string>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -106,6 +109,97 @@ TEST(PaperCaseCampaign, SixDofFlightsFollowTheRouteAndTheRadarFilterBeatsTheEgi)
                 static_cast<unsigned long long>(run), r.flight.max_lateral_miss_m, r.flight.max_vertical_miss_m,
                 r.filter("radar").blocks[0].rms, r.filter("radar").nees_mean, 1e3 * r.wall_time_s);
   }
+}
+
+/// Time-averaged ANEES per block of the radar filter over the runs of `c` (as /stats has it),
+/// and the number of runs that did not end ok.
+struct RadarConsistency {
+  std::vector<std::string> blocks;
+  std::vector<double> anees;
+  int dof = 0;
+  double total = 0.0;
+  int not_ok = 0;
+  double of(const std::string& b) const {
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      if (blocks[i] == b) return anees[i];
+    }
+    ADD_FAILURE() << "no block " << b;
+    return 0.0;
+  }
+};
+
+RadarConsistency radar_consistency(const engine::Campaign& c) {
+  const engine::DispersionSampler sampler = engine::make_sampler(c);
+  const engine::SharedTruth shared = engine::make_shared_truth(c);
+  RadarConsistency out;
+  std::vector<double> sum;
+  std::size_t epochs = 0, ok = 0;
+  for (std::uint64_t r = 0; r < c.runs; ++r) {
+    const engine::RunResult res = engine::run_one(c, sampler, r, shared);
+    if (res.status != engine::RunStatus::ok) {
+      ++out.not_ok;
+      continue;
+    }
+    const engine::FilterRun& f = res.filter("radar");
+    const auto B = static_cast<std::size_t>(f.num_blocks());
+    if (out.blocks.empty()) {
+      for (int b = 0; b < f.num_blocks(); ++b) out.blocks.push_back(f.layout.block(b).name);
+      out.dof = f.states();
+      epochs = static_cast<std::size_t>(f.recorded);
+      sum.assign(B, 0.0);
+    }
+    for (std::size_t k = 0; k < epochs; ++k) {
+      for (std::size_t b = 0; b < B; ++b) sum[b] += f.nees_block[k * B + b];
+    }
+    ++ok;
+  }
+  for (double s : sum) out.anees.push_back(s / static_cast<double>(epochs * ok));
+  for (double a : out.anees) out.total += a;
+  return out;
+}
+
+TEST(PaperCaseCampaign, WithTheNoseVibrationTheModeStatesKeepTheRadarFilterConsistent) {
+  // GIVEN paper_case.toml (6-DOF in light turbulence) with the nose vibration on both sides,
+  // 60 runs
+  const std::filesystem::path file = std::filesystem::path(NAVMC_SOURCE_DIR) / "campaigns" / "paper_case.toml";
+  const std::vector<std::string> o = {"campaign.runs=60", "sensors.radar_imu.vibration=\"nose\"",
+                                      "record.full_timeseries_runs=0"};
+  // WHEN the radar filter models the modes, forced by the gust, as states
+  std::vector<std::string> states = o;
+  states.push_back("filters.radar.vibration_model=\"states\"");
+  const RadarConsistency s = radar_consistency(engine::load_campaign(file, states));
+  // AND, for reference, the same runs without the vibration
+  std::vector<std::string> still = o;
+  still[1] = "sensors.radar_imu.vibration=\"off\"";
+  const RadarConsistency off = radar_consistency(engine::load_campaign(file, still));
+  // THEN no run diverges, the layout carries the gust's 2 and the modes' 6 states, and the
+  // filter is as consistent as without the vibration: the total ANEES within 10 % of its 29
+  // states, each navigation block within 12 % of its ANEES without the vibration (which has the
+  // velocity and bias blocks a little pessimistic: the conservative bias model), the gust's
+  // within 15 % of its dimension (60 runs × 100 epochs), the modes' within 20 % (their first
+  // mode's rate state, reaching the velocity through the gyro's interval mean, is at 1.5 of 1:
+  // navigators.hpp)
+  EXPECT_EQ(s.not_ok, 0);
+  EXPECT_EQ(off.not_ok, 0);
+  ASSERT_EQ(s.dof, 29);
+  EXPECT_NEAR(s.total / s.dof, 1.0, 0.10) << s.total;
+  for (const char* b : {"pos", "vel", "att", "b_a", "b_g", "s_a", "s_g"}) {
+    EXPECT_NEAR(s.of(b) / off.of(b), 1.0, 0.12) << b << ": " << s.of(b) << " against " << off.of(b);
+  }
+  EXPECT_NEAR(s.of("radar_gust") / 2.0, 1.0, 0.15);
+  EXPECT_NEAR(s.of("radar_modes") / 6.0, 1.0, 0.20);
+  // AND the white model of the same modes (measurement noise in R) keeps the runs but is
+  // optimistic in attitude by a factor of five: the gust's quasi-static bending is slow
+  std::vector<std::string> white = o;
+  white.push_back("filters.radar.vibration_model=\"white\"");
+  const RadarConsistency w = radar_consistency(engine::load_campaign(file, white));
+  EXPECT_EQ(w.not_ok, 0);
+  ASSERT_EQ(w.dof, 21);
+  EXPECT_GT(w.of("att"), 5.0 * 3.0);
+  std::printf("nose vibration, 60 runs: states ANEES %.2f of %d (pos %.2f vel %.2f att %.2f s_g %.2f gust %.2f modes %.2f);"
+              " white %.2f of %d (att %.2f); off %.2f of %d (pos %.2f vel %.2f att %.2f s_g %.2f)\n",
+              s.total, s.dof, s.of("pos"), s.of("vel"), s.of("att"), s.of("s_g"), s.of("radar_gust"), s.of("radar_modes"),
+              w.total, w.dof, w.of("att"), off.total, off.dof, off.of("pos"), off.of("vel"), off.of("att"), off.of("s_g"));
 }
 
 }  // namespace

@@ -9,3 +9,5 @@ navmc_add_test(filter_consistency_test SOURCES filter_consistency_test.cpp
 navmc_add_test(navigator_test SOURCES navigator_test.cpp LIBS navmc_nav)
 # The tightly coupled EGI's measurement models, clock states, channel restarts and gate.
 navmc_add_test(tightly_coupled_test SOURCES tightly_coupled_test.cpp LIBS navmc_nav navmc_gnss)
+# The radar station's structural modes and the gust forcing them as filter states.
+navmc_add_test(station_modes_test SOURCES station_modes_test.cpp LIBS navmc_nav)
