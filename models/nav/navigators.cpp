@@ -269,6 +269,7 @@ RadarNavigator::RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva
   gust0_ = cfg.modes.gust() ? station0_ : -1;
   modes0_ = station0_ + (cfg.modes.gust() ? 2 : 0);
   station_t_ = t0;
+  imu_dt_s_ = to_seconds(imu_period);
 }
 
 InsFilterConfig RadarNavigator::with_station(InsFilterConfig filter, const StationModes& modes) {
@@ -356,6 +357,16 @@ void RadarNavigator::tune_station(double T, double tau_s) {  // only when T or Ï
   tuned_tau_ = tau_s;
 }
 
+void RadarNavigator::tune_mean_rate(double tau_s) {
+  Eigen::MatrixXd A, W;
+  station_model(cfg_.modes, tau_s, A, W);
+  const Eigen::MatrixXd back = (-A * imu_dt_s_).exp();
+  const Eigen::MatrixXd rows = (Eigen::MatrixXd::Identity(station_n_, station_n_) - back) / imu_dt_s_;
+  station_mean_rate_.resize(cfg_.modes.count, station_n_);
+  for (int i = 0; i < cfg_.modes.count; ++i) station_mean_rate_.row(i) = rows.row(modes0_ - station0_ + 2 * i);
+  back_tau_ = tau_s;
+}
+
 double RadarNavigator::station_tau_s() const {
   if (gust0_ < 0) return 1.0;  // unused
   const double V = std::max(solution().pva.v_eb_n.norm(), 1.0);  // the Dryden model's airspeed floor
@@ -369,11 +380,13 @@ void RadarNavigator::advance_station() {
     station_model(cfg_.modes, tau, A, W);
     mutable_estimator().reset_aiding_errors(station0_, stationary_covariance(A, W));
     station_started_ = true;
+    tune_mean_rate(tau);
   }
   const double T = to_seconds(time() - station_t_);
   station_t_ = time();
   if (T <= 0.0) return;
   if (T != tuned_T_ || std::abs(tau - tuned_tau_) > 1e-3 * tuned_tau_) tune_station(T, tau);
+  if (std::abs(tau - back_tau_) > 1e-3 * back_tau_) tune_mean_rate(tau);
   mutable_estimator().transition_aiding_errors(station0_, station_F_, station_Q_);
 }
 
@@ -437,20 +450,32 @@ std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& me
   // The mode states' H_a (StationModes), with C at each update.
   const bool station_states = station0_ >= 0;
   if (station_states) advance_station();
-  std::array<AidingTerm, 3 * StationModes::kMaxModes> terms;
+  std::array<AidingTerm, 3 * StationModes::kMaxStates> terms;
+  std::array<Vec3, StationModes::kMaxStates> h;  // H_a's column of each station state
   UpdateOptions options;
   const auto station_terms = [&](AidingQuantity kind) -> const UpdateOptions& {
     const Quat& q = solution().pva.q_b_n;
-    std::size_t n = 0;
-    const auto add = [&](const Vec3& h, int state) {
-      if (h.isZero(0.0)) return;
-      for (int i = 0; i < 3; ++i) terms[n++] = {i, state, h[i]};
-    };
+    for (int j = 0; j < station_n_; ++j) h[static_cast<std::size_t>(j)].setZero();
+    const int o = modes0_ - station0_;
     for (int m = 0; m < cfg_.modes.count; ++m) {
       const StationMode& sm = cfg_.modes.modes[static_cast<std::size_t>(m)];
-      if (kind == AidingQuantity::position) add(q * sm.displacement_s, modes0_ + 2 * m);
-      if (kind == AidingQuantity::velocity) add(sm.omega_rps * (q * sm.displacement_s), modes0_ + 2 * m + 1);
-      if (kind == AidingQuantity::attitude) add(q * sm.rotation_s, modes0_ + 2 * m);
+      const auto eta = static_cast<std::size_t>(o + 2 * m), nu = eta + 1;
+      if (kind == AidingQuantity::position) h[eta] += q * sm.displacement_s;
+      if (kind == AidingQuantity::attitude) h[eta] += q * sm.rotation_s;
+      if (kind == AidingQuantity::velocity) {  // the translation's rate now, the rotation's over the last interval
+        const Vec3 Rl_s = sm.rotation_s.cross(cfg_.lever_arm_to_egi_s);
+        const Vec3 Rl = q * Rl_s;
+        h[nu] += sm.omega_rps * (q * (sm.displacement_s - Rl_s));
+        if (!Rl_s.isZero(0.0)) {
+          for (int j = 0; j < station_n_; ++j) h[static_cast<std::size_t>(j)] += station_mean_rate_(m, j) * Rl;
+        }
+      }
+    }
+    std::size_t n = 0;
+    for (int j = 0; j < station_n_; ++j) {
+      const Vec3& v = h[static_cast<std::size_t>(j)];
+      if (v.isZero(0.0)) continue;
+      for (int i = 0; i < 3; ++i) terms[n++] = {i, station0_ + j, v[i]};
     }
     options.terms = std::span<const AidingTerm>(terms.data(), n);
     return options;

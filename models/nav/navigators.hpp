@@ -129,14 +129,16 @@ class EgiLooselyCoupled final : public InsNavigator {
 ///
 /// Measurements. Mode i moves the predicted EGI point by C g_i η (g_i = T_i + R_i × l, its
 /// translation and its rotation carried over the lever arm l to the EGI) and turns the station
-/// by C R_i η (C: the station's axes to NED), at the rate C g_i η̇, so the position, velocity
-/// and attitude updates take H_a = +C g_i, +C g_i ω_i and +C R_i on (η_i, ν_i). (The rotation's
-/// share of the rate reaches the prediction through the gyro's mean over the last IMU
-/// interval, half an interval late: 0.22 rad of phase at 7 Hz and 10 ms. Modelling that lag
-/// from the state at the update, η(t − Δ) = [Φ(−Δ) y(t)]_η, leaves out the interval's process
-/// noise, 5 % of the mode's variance at 7 Hz, and measured worse: 100 paper-case runs went from
-/// ANEES 28.9 to 50.8 of 29. The instantaneous model leaves the first mode's rate state at 1.5
-/// of its 1 and the rest consistent.) The states'
+/// by C R_i η (C: the station's axes to NED), so the position and attitude updates take
+/// H_a = +C g_i and +C R_i on η_i. The predicted velocity carries the translation's rate
+/// C T_i η̇ at the update's instant, but the rotation's through the gyros' rate, their mean over
+/// the last IMU interval Δ, η̄̇ = (η(t) − η(t − Δ))/Δ: half an interval late (0.22 rad of phase
+/// at 7 Hz for Δ = 10 ms; over the nose's lever arm the rotation's and the translation's rates
+/// nearly cancel at 9 Hz, so the lag is larger than what is left). With the whole station
+/// model's back-propagation η(t − Δ) = [e^{−AΔ} x(t)]_η (the gust's states included: a mode
+/// held deflected by the gust is not moving; the interval's process noise left out), the
+/// velocity update takes H_a = +C T_i ω_i on ν_i plus C (R_i × l) e_ηᵀ (I − e^{−AΔ})/Δ over the
+/// station's states. The states'
 /// truth is the vibration's own modal coordinates and the turbulence's w-block
 /// (DrydenTurbulence::w_state(); exact above 2000 ft AGL, where the turbulence frame is the body's).
 struct StationMode {
@@ -222,6 +224,8 @@ class RadarNavigator final : public InsNavigator {
   double station_tau_s() const;
   /// Φ and Q of the station's states over T for τ = tau_s (StationModes).
   void tune_station(double T, double tau_s);
+  /// The mean-rate rows (station_mean_rate_) for τ = tau_s.
+  void tune_mean_rate(double tau_s);
   /// The filter configuration with the gust and mode groups after the EGI-error groups.
   static InsFilterConfig with_station(InsFilterConfig filter, const StationModes& modes);
 
@@ -241,6 +245,10 @@ class RadarNavigator final : public InsNavigator {
   bool station_started_ = false;
   double tuned_T_ = -1.0, tuned_tau_ = -1.0;  ///< what station_F_, station_Q_ are for
   StationMat station_F_, station_Q_;
+  double imu_dt_s_ = 0.0;         ///< [s] Δ, the IMU interval
+  double back_tau_ = -1.0;        ///< what station_mean_rate_ is for
+  /// Per mode: e_ηᵀ (I − e^{−AΔ})/Δ over the station's states, the IMU interval's mean η̄̇.
+  StationMat station_mean_rate_;
 };
 
 }  // namespace navmc::nav

@@ -176,9 +176,7 @@ TEST(PaperCaseCampaign, WithTheNoseVibrationTheModeStatesKeepTheRadarFilterConsi
   // filter is as consistent as without the vibration: the total ANEES within 10 % of its 29
   // states, each navigation block within 12 % of its ANEES without the vibration (which has the
   // velocity and bias blocks a little pessimistic: the conservative bias model), the gust's
-  // within 15 % of its dimension (60 runs × 100 epochs), the modes' within 20 % (their first
-  // mode's rate state, reaching the velocity through the gyro's interval mean, is at 1.5 of 1:
-  // navigators.hpp)
+  // and the modes' within 15 % of its dimension (60 runs × 100 epochs)
   EXPECT_EQ(s.not_ok, 0);
   EXPECT_EQ(off.not_ok, 0);
   ASSERT_EQ(s.dof, 29);
@@ -187,7 +185,7 @@ TEST(PaperCaseCampaign, WithTheNoseVibrationTheModeStatesKeepTheRadarFilterConsi
     EXPECT_NEAR(s.of(b) / off.of(b), 1.0, 0.12) << b << ": " << s.of(b) << " against " << off.of(b);
   }
   EXPECT_NEAR(s.of("radar_gust") / 2.0, 1.0, 0.15);
-  EXPECT_NEAR(s.of("radar_modes") / 6.0, 1.0, 0.20);
+  EXPECT_NEAR(s.of("radar_modes") / 6.0, 1.0, 0.15);
   // AND the white model of the same modes (measurement noise in R) keeps the runs but is
   // optimistic in attitude by a factor of five: the gust's quasi-static bending is slow
   std::vector<std::string> white = o;

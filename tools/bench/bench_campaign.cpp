@@ -95,7 +95,20 @@ void CampaignRunTightlyCoupledRadarAugmented(benchmark::State& state) {
       Truth::shared_body_and_radar);
 }
 
+// The nose vibration at the radar IMU (its truth is the run's own: the modes are drawn per
+// run): the radar filter with the modes as 6 states (29 with the gust's 2 in turbulence), or as
+// white noise in R; and the paper case as it flies with it (turbulence: the gust's states).
+const std::string kNose = "sensors.radar_imu.vibration=\"nose\"";
+void CampaignRunVibrationStates(benchmark::State& state) { run(state, paper_case({kCalm, kNose}), Truth::shared_body); }
+void CampaignRunVibrationWhite(benchmark::State& state) {
+  run(state, paper_case({kCalm, kNose, "filters.radar.vibration_model=\"white\""}), Truth::shared_body);
+}
+void CampaignRunPaperCaseVibration(benchmark::State& state) { run(state, paper_case({kNose}), Truth::as_campaign); }
+
 BENCHMARK(CampaignRunPaperCase)->Unit(benchmark::kMillisecond);
+BENCHMARK(CampaignRunVibrationStates)->Unit(benchmark::kMillisecond);
+BENCHMARK(CampaignRunVibrationWhite)->Unit(benchmark::kMillisecond);
+BENCHMARK(CampaignRunPaperCaseVibration)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunSharedTruth)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunOwnTruth)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunEgiAt10Hz)->Unit(benchmark::kMillisecond);
