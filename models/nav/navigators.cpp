@@ -367,6 +367,13 @@ void RadarNavigator::tune_mean_rate(double tau_s) {
   back_tau_ = tau_s;
 }
 
+namespace {
+/// The relative change of τ that retunes the station's transition (a 1 % error in the gust's
+/// correlation time, 27 ms of 2.7 s; the 6-DOF's airspeed moves by a few m/s in turbulence, so
+/// a tighter tolerance would rebuild the matrices, on the heap, hundreds of times a run).
+constexpr double kStationRetune = 1e-2;
+}  // namespace
+
 double RadarNavigator::station_tau_s() const {
   if (gust0_ < 0) return 1.0;  // unused
   const double V = std::max(solution().pva.v_eb_n.norm(), 1.0);  // the Dryden model's airspeed floor
@@ -385,8 +392,8 @@ void RadarNavigator::advance_station() {
   const double T = to_seconds(time() - station_t_);
   station_t_ = time();
   if (T <= 0.0) return;
-  if (T != tuned_T_ || std::abs(tau - tuned_tau_) > 1e-3 * tuned_tau_) tune_station(T, tau);
-  if (std::abs(tau - back_tau_) > 1e-3 * back_tau_) tune_mean_rate(tau);
+  if (T != tuned_T_ || std::abs(tau - tuned_tau_) > kStationRetune * tuned_tau_) tune_station(T, tau);
+  if (std::abs(tau - back_tau_) > kStationRetune * back_tau_) tune_mean_rate(tau);
   mutable_estimator().transition_aiding_errors(station0_, station_F_, station_Q_);
 }
 

@@ -124,7 +124,7 @@ class EgiLooselyCoupled final : public InsNavigator {
 /// w_g = σ_w (√3 x1 + (1 − √3) x2)/√2. Over an interval T the transition Φ = e^{AT} and the
 /// process noise Q = ∫₀ᵀ e^{As} W e^{Aᵀs} ds come from one matrix exponential (Van Loan,
 /// "Computing integrals involving the matrix exponential", IEEE TAC 23, 1978), recomputed
-/// only when T or τ = L_w/V (V: the estimate's speed) moves by more than 1e-3 of itself; the
+/// only when T changes or τ = L_w/V (V: the estimate's speed) moves by more than 1 %; the
 /// prior is the stationary covariance (A P + P Aᵀ + W = 0; without the gust, I).
 ///
 /// Measurements. Mode i moves the predicted EGI point by C g_i η (g_i = T_i + R_i × l, its
