@@ -70,6 +70,17 @@ double nees_dynamic(const Eigen::Ref<const Eigen::VectorXd>& e, const Eigen::Ref
     const Eigen::Matrix<double, kInsErrorStates, kInsErrorStates> Pf = P;
     return nees<kInsErrorStates>(ef, Pf);
   }
+  if (e.size() <= kNeesCapacity && P.rows() == e.size() && P.cols() == e.size()) {
+    // Up to the capacity (every layout of today's filters): fixed-capacity storage, no heap.
+    using CapVec = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kNeesCapacity, 1>;
+    using CapMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kNeesCapacity, kNeesCapacity>;
+    const CapVec ev = e;
+    const CapMat Pm = P;
+    if (!Pm.allFinite() || !ev.allFinite()) throw std::domain_error("nees: non-finite entry in e or P");
+    const Eigen::LLT<CapMat> llt(Pm);
+    if (llt.info() != Eigen::Success) throw std::domain_error("nees: P is not positive definite");
+    return llt.matrixL().solve(ev).squaredNorm();
+  }
   const Eigen::VectorXd ev = e;
   const Eigen::MatrixXd Pm = P;
   return nees<Eigen::Dynamic>(ev, Pm);

@@ -102,7 +102,10 @@ double nees(const Eigen::Matrix<double, N, 1>& e, const Eigen::Matrix<double, N,
 /// nees() for any block whose P_bb is not positive definite, naming the block.
 void nees_blocks(const Eigen::Ref<const Eigen::VectorXd>& e, const Eigen::Ref<const Eigen::MatrixXd>& P,
                  const StateLayout& layout, std::span<double> out);
-/// Eq. (1) over the whole state, any size.
+/// The largest state nees_dynamic() takes without the heap (21 inertial states and the most
+/// aiding-error states a filter carries, nav::kMaxAidingErrorStates = 32, with room).
+inline constexpr int kNeesCapacity = 64;
+/// Eq. (1) over the whole state, any size (up to kNeesCapacity states without allocating).
 double nees_dynamic(const Eigen::Ref<const Eigen::VectorXd>& e, const Eigen::Ref<const Eigen::MatrixXd>& P);
 
 /// Two-sided acceptance region of an averaged χ² statistic, Eq. (2).
