@@ -38,15 +38,16 @@ bool egi_filter_flies(const RunSetup& setup) { return setup.truth.egi_filter(); 
 
 std::array<Mat3, 3> vibration_measurement_covariance(const aircraft::VibrationConfig& v, const Quat& q_b_s,
                                                      const Vec3& lever_to_egi_s) {
+  // The modes' geometry as the mode states have it (g = T + R × l, R, ω), summed.
+  const nav::StationModes s = station_modes(v, q_b_s, lever_to_egi_s, aircraft::DrydenConfig{}, 0.0);
   std::array<Mat3, 3> c{Mat3::Zero(), Mat3::Zero(), Mat3::Zero()};
-  for (int i = 0; i < v.num_modes; ++i) {
-    const aircraft::StructuralMode& m = v.modes[static_cast<std::size_t>(i)];
-    const Vec3 T = q_b_s * m.translation_m, R = q_b_s * m.rotation_rad;
-    const Vec3 g = T + R.cross(lever_to_egi_s);
-    const double w = 2.0 * std::numbers::pi * m.frequency_hz;
+  for (int i = 0; i < s.count; ++i) {
+    const nav::StationMode& m = s.modes[static_cast<std::size_t>(i)];
+    const Vec3& g = m.displacement_s;
+    const double w = m.omega_rps;
     c[0] += g * g.transpose();
     c[1] += w * w * g * g.transpose();
-    c[2] += R * R.transpose();
+    c[2] += m.rotation_s * m.rotation_s.transpose();
   }
   return c;
 }

@@ -353,18 +353,12 @@ void RadarNavigator::tune_station(double T, double tau_s) {  // only when T or Ï
   discretize_van_loan(A, W, T, F, Q);
   station_F_ = F;
   station_Q_ = Q;
-  tuned_T_ = T;
-  tuned_tau_ = tau_s;
-}
-
-void RadarNavigator::tune_mean_rate(double tau_s) {
-  Eigen::MatrixXd A, W;
-  station_model(cfg_.modes, tau_s, A, W);
-  const Eigen::MatrixXd back = (-A * imu_dt_s_).exp();
-  const Eigen::MatrixXd rows = (Eigen::MatrixXd::Identity(station_n_, station_n_) - back) / imu_dt_s_;
+  const Eigen::MatrixXd rows =
+      (Eigen::MatrixXd::Identity(station_n_, station_n_) - (-A * imu_dt_s_).exp()) / imu_dt_s_;
   station_mean_rate_.resize(cfg_.modes.count, station_n_);
   for (int i = 0; i < cfg_.modes.count; ++i) station_mean_rate_.row(i) = rows.row(modes0_ - station0_ + 2 * i);
-  back_tau_ = tau_s;
+  tuned_T_ = T;
+  tuned_tau_ = tau_s;
 }
 
 namespace {
@@ -387,14 +381,14 @@ void RadarNavigator::advance_station() {
     station_model(cfg_.modes, tau, A, W);
     mutable_estimator().reset_aiding_errors(station0_, stationary_covariance(A, W));
     station_started_ = true;
-    tune_mean_rate(tau);
   }
   const double T = to_seconds(time() - station_t_);
   station_t_ = time();
-  if (T <= 0.0) return;
-  if (T != tuned_T_ || std::abs(tau - tuned_tau_) > kStationRetune * tuned_tau_) tune_station(T, tau);
-  if (std::abs(tau - back_tau_) > kStationRetune * back_tau_) tune_mean_rate(tau);
-  mutable_estimator().transition_aiding_errors(station0_, station_F_, station_Q_);
+  // The updates need the mean-rate rows even at t0 (T = 0; then Î¦ and Q are for one IMU interval, unused).
+  if (tuned_tau_ < 0.0 || (T > 0.0 && T != tuned_T_) || std::abs(tau - tuned_tau_) > kStationRetune * tuned_tau_) {
+    tune_station(T > 0.0 ? T : imu_dt_s_, tau);
+  }
+  if (T > 0.0) mutable_estimator().transition_aiding_errors(station0_, station_F_, station_Q_);
 }
 
 void RadarNavigator::error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const {
@@ -501,12 +495,9 @@ std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& me
     const Mat3 Cl = solution().pva.q_b_n.toRotationMatrix() * att::skew(cfg_.lever_arm_to_egi_s);
     R_vel += cfg_.rate_noise_var * Cl * Cl.transpose();
   }
-  if (cfg_.filter.rate_window_s > 0.0) {  // the Jacobian at the error dynamics' rate (measurement.hpp)
-    update(egi_velocity, VelocityAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.v_eb_n, estimator().dynamics_omega_ib_b()),
-           R_vel, AidingQuantity::velocity);
-  } else {
-    update(egi_velocity, VelocityAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.v_eb_n), R_vel, AidingQuantity::velocity);
-  }
+  // The Jacobian at the error dynamics' rate (measurement.hpp; without a rate window, the last step's).
+  update(egi_velocity, VelocityAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.v_eb_n, estimator().dynamics_omega_ib_b()),
+         R_vel, AidingQuantity::velocity);
   if (cfg_.use_attitude) {
     update(egi_attitude, AttitudeOfMountedUnit(cfg_.q_egi_s, egi.pva.q_b_n),
            noise_covariance(egi.sigma_att_n, r_att_) + vib(2), AidingQuantity::attitude);

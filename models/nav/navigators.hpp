@@ -222,10 +222,8 @@ class RadarNavigator final : public InsNavigator {
   void advance_station();
   /// [s] τ = L_w/V at the estimate's speed (StationModes).
   double station_tau_s() const;
-  /// Φ and Q of the station's states over T for τ = tau_s (StationModes).
+  /// Φ and Q of the station's states over T, and the mean-rate rows, for τ = tau_s (StationModes).
   void tune_station(double T, double tau_s);
-  /// The mean-rate rows (station_mean_rate_) for τ = tau_s.
-  void tune_mean_rate(double tau_s);
   /// The filter configuration with the gust and mode groups after the EGI-error groups.
   static InsFilterConfig with_station(InsFilterConfig filter, const StationModes& modes);
 
@@ -243,10 +241,9 @@ class RadarNavigator final : public InsNavigator {
   int station_n_ = 0;             ///< their number
   Ticks station_t_ = 0;           ///< the time they are at
   bool station_started_ = false;
-  double tuned_T_ = -1.0, tuned_tau_ = -1.0;  ///< what station_F_, station_Q_ are for
+  double tuned_T_ = -1.0, tuned_tau_ = -1.0;  ///< what station_F_, station_Q_, station_mean_rate_ are for
   StationMat station_F_, station_Q_;
   double imu_dt_s_ = 0.0;         ///< [s] Δ, the IMU interval
-  double back_tau_ = -1.0;        ///< what station_mean_rate_ is for
   /// Per mode: e_ηᵀ (I − e^{−AΔ})/Δ over the station's states, the IMU interval's mean η̄̇.
   StationMat station_mean_rate_;
 };

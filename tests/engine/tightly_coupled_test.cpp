@@ -73,6 +73,21 @@ std::vector<BlockConsistency> consistency(const Campaign& c, const std::string& 
     }
     for (std::size_t k = 0; k < K * B; ++k) sum[k] += f.nees_block[k];
   }
+  // The whole state's ANEES and the share of the epochs inside its 99.9 % bounds (printed: the
+  // bias blocks' pessimism keeps it below the 90 %, the closing note says why).
+  int dim = 0;
+  for (const BlockConsistency& b : out) dim += b.dim;
+  const analysis::ChiSquareBounds total = analysis::average_chi2_bounds(dim, static_cast<std::int64_t>(c.runs), 0.999);
+  double total_anees = 0.0;
+  int total_inside = 0;
+  for (std::size_t k = 0; k < K; ++k) {
+    double a = 0.0;
+    for (std::size_t b = 0; b < B; ++b) a += sum[k * B + b] / static_cast<double>(c.runs);
+    total_anees += a / static_cast<double>(K);
+    total_inside += a >= total.lo && a <= total.hi ? 1 : 0;
+  }
+  std::printf("  %s total        dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", filter.c_str(), dim, total_anees,
+              100.0 * total_inside / static_cast<double>(K));
   for (std::size_t b = 0; b < B; ++b) {
     const analysis::ChiSquareBounds bounds =
         analysis::average_chi2_bounds(out[b].dim, static_cast<std::int64_t>(c.runs), 0.999);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include <Eigen/Core>
@@ -169,7 +170,8 @@ TEST(StationModes, TheMeasurementTermsCarryTheDeflectionWithTheRightSign) {
   egi.sigma_att_n = Vec3::Constant(3e-4);
   const std::span<const InnovationRecord> rec = nav.update(egi);
   ASSERT_EQ(rec.size(), 3u);
-  // THEN the position and attitude innovations are −C g η and −C R η (z = h(x) − C g η: the
+  // THEN the position and attitude innovations (which the terms do not change while the mode's
+  // estimate is 0) are −C g η and −C R η (z = h(x) − C g η: the
   // terms' +C g on η then cancel them at the true η), to the first-order terms and the
   // corrections the position and velocity updates made before the attitude's (1 % of it; a
   // wrong sign would leave twice the deflection)
@@ -178,6 +180,12 @@ TEST(StationModes, TheMeasurementTermsCarryTheDeflectionWithTheRightSign) {
   EXPECT_LT((nu_pos + C * s.modes[0].displacement_s * eta).norm(), 3e-6) << nu_pos.transpose();
   EXPECT_LT((nu_att + C * R * eta).norm(), 1e-2 * (R * eta).norm()) << nu_att.transpose();
   EXPECT_GT(nu_att.norm(), 3e-4);  // the deflection is there to be seen
+  // AND the updates, through the terms' H_a, move the mode's estimate from its prior 0 toward
+  // the true η = 0.8 (a term of the wrong sign would move it away, below 0)
+  const double eta_hat = nav.estimator().aiding_error_estimate()[0];
+  EXPECT_GT(eta_hat, 0.05 * eta) << eta_hat;  // most of the innovation goes to the attitude, whose prior σ is larger
+  EXPECT_LT(eta_hat, 1.2 * eta) << eta_hat;
+  std::printf("one update: eta estimate %.3f of the true %.1f\n", eta_hat, eta);
 }
 
 }  // namespace
