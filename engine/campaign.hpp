@@ -203,6 +203,12 @@ struct FilterSpec {
   /// model derived from the assumed IMU grade.
   double process_noise_scale = 1.0;
   double r_inflation = 1.0;          ///< [-] R = inflation × the aiding source's reported covariance
+  /// How the filter models each IMU triad's in-run bias (engine/navigator_factory.cpp,
+  /// bias_assumption): one state per axis, a Gauss–Markov process of the truth's stationary
+  /// variance whose change over `bias_match_s` equals the truth's, or a random walk of PSD B².
+  enum class BiasModel : int { gauss_markov, random_walk };
+  BiasModel bias_model = BiasModel::gauss_markov;
+  double bias_match_s = 3.0;         ///< [s] gauss_markov: the horizon its change is matched at
   bool use_attitude = true;          ///< radar only: aid with the EGI attitude
   /// radar only: how it models the vibration it assumes at its station (the nose preset).
   enum class VibrationModel : int {

@@ -472,6 +472,18 @@ void add_filter_params(std::vector<Param>& v) {
     v.push_back(std::move(rate));
     v.push_back(number("process_noise_scale", kOne, Range::positive(), &FilterSpec::process_noise_scale, "1"));
     v.push_back(number("r_inflation", kOne, Range::positive(), &FilterSpec::r_inflation, "1"));
+    static const std::vector<std::string> kBiasModels{"gauss_markov", "random_walk"};
+    Param bias = entry(at + "bias_model", ParamKind::preset, kNoUnit, Range::any(),
+                       "gauss_markov: the truth's stationary variance, matched over bias_match_s | random_walk: PSD B^2");
+    bias.side = Side::filter;
+    bias.options = kBiasModels;
+    bias.get_preset = [m = member](RunSetup& s, SensorSpec&) { return name_of(kBiasModels, (s.*m).bias_model); };
+    bias.set_preset = [m = member](RunSetup& s, SensorSpec&, const std::string& value) {
+      (s.*m).bias_model = enum_of<FilterSpec::BiasModel>(kBiasModels, value);
+    };
+    v.push_back(std::move(bias));
+    v.push_back(number("bias_match_s", kSecond, Range::positive(), &FilterSpec::bias_match_s,
+                       "s, horizon of the Gauss-Markov bias's matched change"));
     Param aid = entry(at + "aiding_errors", ParamKind::preset, kNoUnit, Range::any(),
                       "white | inflated | augmented | schmidt (sigma, tau: filter." +
                           std::string(name == "radar" ? "sensors.egi.*" : "sensors.gnss.*") + ")");

@@ -18,17 +18,40 @@
 namespace navmc::engine {
 namespace {
 
-/// The filter's model of a triad's bias: the turn-on part, the flicker generator's total
-/// variance (one Gauss–Markov process per decade, σ_i² = B² ln10/π) and a g-sensitive part as
-/// the initial σ; in-run change as a random walk of PSD B² (conservative: over 100 s it allows
-/// 10·B).
-nav::SensorStateConfig bias_assumption(const imu::TriadErrorConfig& c, double g_part, double psd_scale) {
+/// The filter's model of a triad's in-run bias, one state per axis. The truth's bias (imu/
+/// error_model.hpp) is a turn-on constant, a g-sensitive part and the flicker bank (one Gauss–
+/// Markov process per decade, σ_i² = B² ln10/π): stationary, of variance σ_b² = σ_rep² + σ_g² +
+/// Σσ_i², its change over T growing as the logarithm of T (D(T), flicker_change_variance).
+///  - gauss_markov: a first-order Gauss–Markov process of that σ_b, its correlation time τ such
+///    that its change over the horizon T = `bias_match_s` is the truth's: 2σ_b²(1 − e^{−T/τ}) =
+///    D(T). An axis the aiding does not observe keeps the truth's σ_b instead of growing without
+///    bound; one it observes forgets at the truth's rate at T. With a rate random walk K in the
+///    assumed grade the bias is not stationary: a random walk of PSD D(T)/T + K² from σ_b.
+///  - random_walk: the former model, σ_b and a random walk of PSD B² (over 100 s it allows
+///    100 B² of change, about 18 × the bank's).
+/// `process_noise_scale` k multiplies the driving PSD (for the Gauss–Markov process, τ/k).
+nav::SensorStateConfig bias_assumption(const imu::TriadErrorConfig& c, double g_part, const FilterSpec& f) {
   nav::SensorStateConfig s;
-  s.model = nav::SensorStateModel::random_walk;
-  const double decades = std::floor(std::log10(100.0 * c.flicker_tau_max_s / c.flicker_tau_min_s) + 1e-9) + 1.0;
-  const double flicker_var = decades * c.bias_instability * c.bias_instability * std::log(10.0) / std::numbers::pi;
-  s.sigma = std::sqrt(c.bias_repeatability * c.bias_repeatability + flicker_var + g_part * g_part);
-  s.psd = psd_scale * c.bias_instability * c.bias_instability;
+  const double k = f.process_noise_scale;
+  s.sigma = std::sqrt(c.bias_repeatability * c.bias_repeatability + imu::flicker_variance(c) + g_part * g_part);
+  if (f.bias_model == FilterSpec::BiasModel::random_walk) {
+    s.model = nav::SensorStateModel::random_walk;
+    s.psd = k * c.bias_instability * c.bias_instability;
+    return s;
+  }
+  const double T = f.bias_match_s;
+  const double d = imu::flicker_change_variance(c, T);
+  const double K2 = c.rate_random_walk * c.rate_random_walk;
+  if (K2 > 0.0) {
+    s.model = nav::SensorStateModel::random_walk;
+    s.psd = k * (d / T + K2);
+  } else if (d > 0.0) {
+    // d < 2 Σσ_i² ≤ 2σ_b², so the logarithm's argument is in (0, 1).
+    s.model = nav::SensorStateModel::gauss_markov;
+    s.tau_s = -T / std::log1p(-d / (2.0 * s.sigma * s.sigma)) / k;
+  } else {
+    s.model = nav::SensorStateModel::random_constant;  // no in-run change assumed
+  }
   return s;
 }
 
@@ -98,8 +121,8 @@ nav::InsFilterConfig filter_config(const ImuSpec& assumed_imu, const FilterSpec&
   fc.noise.gyro_psd = k * imu_cfg.gyro.noise_density * imu_cfg.gyro.noise_density;
   fc.noise.accel_psd = k * imu_cfg.accel.noise_density * imu_cfg.accel.noise_density;
   fc.noise.gyro_bias =
-      bias_assumption(imu_cfg.gyro, imu_cfg.gyro_g_sensitivity * units::kStandardGravity * std::sqrt(3.0), k);
-  fc.noise.accel_bias = bias_assumption(imu_cfg.accel, 0.0, k);
+      bias_assumption(imu_cfg.gyro, imu_cfg.gyro_g_sensitivity * units::kStandardGravity * std::sqrt(3.0), f);
+  fc.noise.accel_bias = bias_assumption(imu_cfg.accel, 0.0, f);
   fc.noise.gyro_scale.sigma = imu_cfg.gyro.scale_factor;
   fc.noise.accel_scale.sigma = imu_cfg.accel.scale_factor;
   fc.covariance_rate_hz = f.covariance_rate_hz;

@@ -1,5 +1,6 @@
 #include "imu/error_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -75,15 +76,40 @@ void ImuErrorConfig::validate(double dt) const {
   require_nonneg("gyro_g_sensitivity", gyro_g_sensitivity);
 }
 
+namespace {
+
+int component_count(double tau_min_s, double tau_max_s) {
+  const double decades = std::log10(100.0 * tau_max_s / tau_min_s);
+  return std::min(static_cast<int>(std::floor(decades + 1e-9)) + 1, FlickerGenerator::kMaxComponents);
+}
+
+double component_tau(double tau_min_s, int i) { return tau_min_s / 10.0 * std::pow(10.0, i); }
+
+}  // namespace
+
+int flicker_components(const TriadErrorConfig& c) {
+  return c.bias_instability > 0.0 ? component_count(c.flicker_tau_min_s, c.flicker_tau_max_s) : 0;
+}
+
+double flicker_correlation_time_s(const TriadErrorConfig& c, int i) { return component_tau(c.flicker_tau_min_s, i); }
+
+double flicker_variance(const TriadErrorConfig& c) {
+  return flicker_components(c) * c.bias_instability * c.bias_instability * kGmPerDecadeVariance;
+}
+
+double flicker_change_variance(const TriadErrorConfig& c, double T_s) {
+  const double var_i = c.bias_instability * c.bias_instability * kGmPerDecadeVariance;
+  double d = 0.0;
+  for (int i = 0; i < flicker_components(c); ++i) d += 2.0 * var_i * -std::expm1(-T_s / flicker_correlation_time_s(c, i));
+  return d;
+}
+
 FlickerGenerator::FlickerGenerator(double B, double tau_min_s, double tau_max_s, double dt, RandomStream& s) {
   if (!(B > 0.0)) return;  // no flicker: n_ = 0
-  const double T0 = tau_min_s / 10.0;
-  const double decades = std::log10(100.0 * tau_max_s / tau_min_s);
-  n_ = static_cast<int>(std::floor(decades + 1e-9)) + 1;
-  if (n_ > kMaxComponents) n_ = kMaxComponents;
+  n_ = component_count(tau_min_s, tau_max_s);
   const double sigma = B * std::sqrt(kGmPerDecadeVariance);
   for (int i = 0; i < n_; ++i) {
-    T_[i] = T0 * std::pow(10.0, i);
+    T_[i] = component_tau(tau_min_s, i);
     sigma_[i] = sigma;
     std::uint64_t M = 1;
     while (2.0 * static_cast<double>(M) * dt <= T_[i] / kUpdatesPerCorrelationTime && M < (std::uint64_t{1} << 40)) {

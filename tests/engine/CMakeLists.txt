@@ -20,3 +20,5 @@ navmc_add_test(aiding_error_test SOURCES aiding_error_test.cpp LIBS navmc_engine
 navmc_add_test(gnss_event_campaign_test SOURCES gnss_event_campaign_test.cpp LIBS navmc_engine)
 # The tightly coupled EGI on the shipped real sky: consistency, two satellites, a faulty one.
 navmc_add_test(tightly_coupled_engine_test SOURCES tightly_coupled_test.cpp LIBS navmc_engine navmc_analysis)
+# The filters' bias model (filters.<name>.bias_model, bias_match_s) against the truth's law.
+navmc_add_test(bias_model_test SOURCES bias_model_test.cpp LIBS navmc_engine)

@@ -212,6 +212,46 @@ TEST(FlickerGenerator, AnalyticAllanFloorIsFlatAcrossTheBand) {
   EXPECT_LT(hi, 1.025);
 }
 
+TEST(FlickerGenerator, ItsLawIsTheOneTheFiltersAreGiven) {
+  // flicker_variance and flicker_change_variance (what the filters' bias model is built from,
+  // engine/navigator_factory.cpp) against the generator itself: 4000 independent axes started
+  // stationary, the variance of b(0) and of b(T) − b(0) for T = 1, 10, 100 s. Each estimate is
+  // a mean of 4000 χ²(1) draws, relative σ √(2/4000) = 2.2 %: the tolerance is 5 σ.
+  TriadErrorConfig c;
+  c.bias_instability = 1.0;
+  c.flicker_tau_min_s = 1.0;
+  c.flicker_tau_max_s = 1e4;
+  ASSERT_EQ(flicker_components(c), 7);
+  EXPECT_NEAR(flicker_variance(c), 7.0 * std::log(10.0) / std::numbers::pi, 1e-12);
+  constexpr int kAxes = 4000;
+  const std::vector<double> lags{1.0, 10.0, 100.0};
+  std::vector<double> change(lags.size(), 0.0);
+  double var0 = 0.0;
+  for (int a = 0; a < kAxes; ++a) {
+    RandomStream s({7, static_cast<std::uint64_t>(a), StreamSource::gyro_bias_instability, 0});
+    FlickerGenerator f(c.bias_instability, c.flicker_tau_min_s, c.flicker_tau_max_s, kDt, s);
+    const double b0 = f.next(s);
+    var0 += b0 * b0 / kAxes;
+    std::size_t j = 0;
+    for (int k = 1; j < lags.size(); ++k) {
+      const double b = f.next(s);
+      if (std::abs(k * kDt - lags[j]) < 0.5 * kDt) change[j++] += (b - b0) * (b - b0) / kAxes;
+    }
+  }
+  const double tol = 5.0 * std::sqrt(2.0 / kAxes);
+  std::printf("flicker law, generated / analytic: variance %.4f", var0 / flicker_variance(c));
+  EXPECT_NEAR(var0 / flicker_variance(c), 1.0, tol);
+  for (std::size_t j = 0; j < lags.size(); ++j) {
+    const double d = flicker_change_variance(c, lags[j]);
+    std::printf(", D(%g s) %.4f", lags[j], change[j] / d);
+    EXPECT_NEAR(change[j] / d, 1.0, tol) << lags[j];
+  }
+  std::printf("\n");
+  // AND the structure function grows as the 1/f law's logarithm: about 2σ_i² a decade of T
+  const double per_decade = 2.0 * std::log(10.0) / std::numbers::pi;
+  EXPECT_NEAR((flicker_change_variance(c, 100.0) - flicker_change_variance(c, 10.0)) / per_decade, 1.0, 0.2);
+}
+
 TEST(FlickerGenerator, ComponentsAreUpdatedSparsely) {
   RandomStream s({1, 0, StreamSource::gyro_bias_instability, 0});
   const FlickerGenerator f(1.0, 1.0, 1e4, kDt, s);
