@@ -210,6 +210,9 @@ struct FilterSpec {
   BiasModel bias_model = BiasModel::gauss_markov;
   double bias_match_s = 3.0;         ///< [s] gauss_markov: the horizon its change is matched at
   bool use_attitude = true;          ///< radar only: aid with the EGI attitude
+  /// radar only, with a filter EGI and `augmented` or `schmidt`: carry the EGI's sensor errors
+  /// (its biases and scale factors) beside its output errors (nav::RadarNavigatorConfig).
+  bool egi_sensor_states = true;
   /// radar only: how it models the vibration it assumes at its station (the nose preset).
   enum class VibrationModel : int {
     states,  ///< the modes as states, forced in 6-DOF turbulence by the gust's (nav::StationModes);

@@ -504,6 +504,11 @@ void add_filter_params(std::vector<Param>& v) {
       att.dispersible = false;
       att.flag = [m = member](RunSetup& s, SensorSpec&) -> bool& { return (s.*m).use_attitude; };
       v.push_back(std::move(att));
+      Param sensors = entry(at + "egi_sensor_states", ParamKind::flag, kNoUnit, Range::any(), {});
+      sensors.side = Side::filter;
+      sensors.dispersible = false;
+      sensors.flag = [m = member](RunSetup& s, SensorSpec&) -> bool& { return (s.*m).egi_sensor_states; };
+      v.push_back(std::move(sensors));
       static const std::vector<std::string> kVibrationModels{"states", "white"};
       Param vib = entry(at + "vibration_model", ParamKind::preset, kNoUnit, Range::any(),
                         "states: the modes (and the gust forcing them) as states (ekf) | white: the modes as R");

@@ -45,7 +45,7 @@ imu::ImuErrorConfig imu_errors(const ImuSpec& spec, const std::string& field) {
 namespace {
 
 nav::NavigatorTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m,
-                                 const std::array<Vec3, 3>& aiding_error) {
+                                 const std::array<Vec3, 3>& aiding_error, const std::array<Vec3, 4>& aiding_sensor_error) {
   nav::NavigatorTruth t;
   t.ins.pva = pva;
   t.ins.b_a = m.accel_bias();
@@ -53,6 +53,7 @@ nav::NavigatorTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel
   t.ins.s_a = m.turn_on().scale_factor_a;
   t.ins.s_g = m.turn_on().scale_factor_g;
   t.aiding_error = aiding_error;
+  t.aiding_sensor_error = aiding_sensor_error;
   return t;
 }
 
@@ -449,6 +450,9 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
   // The error of each navigator's latest aiding message (held between messages): the truth of
   // its aiding-error states.
   std::vector<std::array<Vec3, 3>> aiding_error(slots.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+  // And a filter EGI's sensor errors at its latest output (the radar filter's egi_ba_err, ...).
+  std::vector<std::array<Vec3, 4>> aiding_sensor_error(slots.size(),
+                                                       {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   std::vector<std::uint8_t> scores_aiding_error(slots.size());  // only a navigator with such states needs it
   for (std::size_t i = 0; i < slots.size(); ++i) {
     scores_aiding_error[i] = slots[i].navigator->layout().dim() > nav::kNumStates ? 1 : 0;
@@ -467,8 +471,9 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
       if (i + 1 == slots.size()) sim_time = t;
       Recorder& rec = recorders[i];
       const auto truth = [&] {
-        nav::NavigatorTruth x = egi_side ? filter_truth(ts.pva, *egi_imu, aiding_error[i])
-                                         : filter_truth(sensors->radar[k + 1], radar_imu, aiding_error[i]);
+        nav::NavigatorTruth x =
+            egi_side ? filter_truth(ts.pva, *egi_imu, aiding_error[i], aiding_sensor_error[i])
+                     : filter_truth(sensors->radar[k + 1], radar_imu, aiding_error[i], aiding_sensor_error[i]);
         if (egi_side && tightly) x.receiver = &receiver_truth;
         if (!egi_side && !body->w_gust_state.empty()) x.gust_state = body->w_gust_state[k + 1];
         if (!egi_side && !sensors->modal.empty()) x.modal = sensors->modal[k + 1];
@@ -541,6 +546,11 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         const EgiOutput& out = std::get<EgiOutput>(message);
         aiding_error[i] = {nav::position_error_n(out.pva.pos, ts.pva.pos), out.pva.v_eb_n - ts.pva.v_eb_n,
                            nav::attitude_error_n(out.pva.q_b_n, ts.pva.q_b_n)};
+        if (out.has_cross) {
+          aiding_sensor_error[i] = {out.b_a - egi_imu->accel_bias(), out.b_g - egi_imu->gyro_bias(),
+                                    out.s_a - egi_imu->turn_on().scale_factor_a,
+                                    out.s_g - egi_imu->turn_on().scale_factor_g};
+        }
       }
       if (!delivered) {
         rec.without_update(n, truth());

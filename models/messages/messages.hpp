@@ -47,20 +47,37 @@ class FixSource {
 };
 
 /// One EGI navigation output.
+/// The errors a filter EGI hands over with its output: its whole inertial error state [δp, δv,
+/// δψ, δb_a, δb_g, δs_a, δs_g] (nav/error_state.hpp): the navigation errors and the sensor
+/// errors that drive them.
+inline constexpr int kEgiHandOverErrors = 21;
+
 struct EgiOutput {
   Ticks t = 0;                      ///< [ns] time of validity
   earth::Pva pva;                   ///< EGI position, velocity v_eb_n, attitude q_b_n (EGI reference point)
   Vec3 sigma_pos_n = Vec3::Zero();  ///< [m] reported 1σ position error per NED axis
   Vec3 sigma_vel_n = Vec3::Zero();  ///< [m/s] reported 1σ velocity error per NED axis
   Vec3 sigma_att_n = Vec3::Zero();  ///< [rad] reported 1σ attitude error per NED rotation-vector axis
-  /// A filter EGI's error covariance of [position, velocity, attitude] (rows and columns 0–2,
-  /// 3–5, 6–8, the units above) and the cross-covariance Cov(e_k, e_{k−1}) of this output's
-  /// error with the previous output's — what a filter aided by it needs to carry the EGI's
-  /// errors as states without taking them for independent (Bar-Shalom & Campo 1986, the
-  /// cross-covariance of two estimators' errors). has_cross false: σ only (statistical EGI).
+  /// A filter EGI's error covariance of [position, velocity, attitude, accelerometer and gyro
+  /// biases and scale factors] (rows and columns 0–2, 3–5, 6–8, the units above, then 9–11
+  /// [m/s²], 12–14 [rad/s], 15–17 and 18–20 [-])
+  /// and the cross-covariance Cov(e_k, e_{k−1}) of this output's error with the previous
+  /// output's — what a filter aided by it needs to carry the EGI's errors as states without
+  /// taking them for independent (Bar-Shalom & Campo 1986, the cross-covariance of two
+  /// estimators' errors). The biases are in it because they drive the navigation errors from
+  /// one output to the next (and so the scale factors): without them the output errors are not
+  /// a Markov sequence.
+  /// has_cross false: σ only (statistical EGI).
   bool has_cross = false;
-  Eigen::Matrix<double, 9, 9> P = Eigen::Matrix<double, 9, 9>::Zero();
-  Eigen::Matrix<double, 9, 9> C = Eigen::Matrix<double, 9, 9>::Zero();
+  using HandOverMat = Eigen::Matrix<double, kEgiHandOverErrors, kEgiHandOverErrors>;
+  HandOverMat P = HandOverMat::Zero();
+  HandOverMat C = HandOverMat::Zero();
+  /// A filter EGI's sensor-error estimates at this output (EGI body axes; zero for a statistical
+  /// EGI): what the truth of an aided filter's EGI sensor-error states is taken against.
+  Vec3 b_a = Vec3::Zero();  ///< [m/s²]
+  Vec3 b_g = Vec3::Zero();  ///< [rad/s]
+  Vec3 s_a = Vec3::Zero();  ///< [-]
+  Vec3 s_g = Vec3::Zero();  ///< [-]
 };
 
 /// What a GNSS receiver measures on one tracked satellite at an epoch.

@@ -182,7 +182,7 @@ class InsEstimator {
   /// ((I − KH), the attitude reset G) in between; the covariance is brought to now first (an
   /// EGI tracking its output errors propagates P at its output rate too). Starts the next
   /// interval. False otherwise.
-  virtual bool hand_over_output_errors(Eigen::Matrix<double, 9, 9>& P, Eigen::Matrix<double, 9, 9>& C) {
+  virtual bool hand_over_output_errors(EgiOutput::HandOverMat& P, EgiOutput::HandOverMat& C) {
     (void)P;
     (void)C;
     return false;

@@ -53,18 +53,18 @@ InsFilter::InsFilter(const InsFilterConfig& cfg, const earth::Pva& initial, Tick
   Pxa_.setZero(kNumStates, na_);
   Paa_ = sigma2_.asDiagonal();
   track_ = cfg_.track_output_errors;
-  Cx_ = P_.leftCols<9>();
-  Ca_.setZero(na_, 9);
+  Cx_ = P_.leftCols<kEgiHandOverErrors>();
+  Ca_.setZero(na_, kEgiHandOverErrors);
 }
 
-bool InsFilter::hand_over_output_errors(Eigen::Matrix<double, 9, 9>& P, Eigen::Matrix<double, 9, 9>& C) {
+bool InsFilter::hand_over_output_errors(EgiOutput::HandOverMat& P, EgiOutput::HandOverMat& C) {
   if (!track_) return false;
   flush_covariance();  // the error of this output, not of the last covariance epoch
-  P = P_.topLeftCorner<9, 9>();
-  C = Cx_.topRows<9>();
-  // The next interval starts from the errors now: Cov(e, e_now[0:9]) is P's first 9 columns.
-  Cx_ = P_.leftCols<9>();
-  if (na_ > 0) Ca_ = Pxa_.topRows<9>().transpose();
+  P = P_.topLeftCorner<kEgiHandOverErrors, kEgiHandOverErrors>();
+  C = Cx_.topRows<kEgiHandOverErrors>();
+  // The next interval starts from the errors now: Cov(e, e_now[0:15]) is P's first 15 columns.
+  Cx_ = P_.leftCols<kEgiHandOverErrors>();
+  if (na_ > 0) Ca_ = Pxa_.topRows<kEgiHandOverErrors>().transpose();
   return true;
 }
 
@@ -87,7 +87,7 @@ void InsFilter::transition_aiding_errors(int o, const Eigen::Ref<const Eigen::Ma
   Paa_.block(o, o, k, k) += Q;
   Paa_ = 0.5 * (Paa_ + Paa_.transpose());
   if (track_) {
-    const Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::ColMajor, kMaxAidingErrorStates, 9> Ca =
+    const Eigen::Matrix<double, Eigen::Dynamic, kEgiHandOverErrors, Eigen::ColMajor, kMaxAidingErrorStates, kEgiHandOverErrors> Ca =
         Fk.lazyProduct(Ca_.middleRows(o, k));
     Ca_.middleRows(o, k) = Ca;
   }
@@ -169,7 +169,7 @@ void InsFilter::propagate(const ImuIncrement& measured) {
   propagate_covariance(error_dynamics(x, cfg_.noise), process_noise_density(x, cfg_.noise), T, P_,
                        na_ > 0 || track_ ? &Phi : nullptr);
   if (track_) {
-    const Eigen::Matrix<double, kNumStates, 9> PhiC = Phi.lazyProduct(Cx_);
+    const Eigen::Matrix<double, kNumStates, kEgiHandOverErrors> PhiC = Phi.lazyProduct(Cx_);
     Cx_ = PhiC;
   }
   if (na_ > 0) {
@@ -334,7 +334,7 @@ void InsFilter::update_rows_aided(const Nu& nu_in, const Jac& H, const Noise& R,
     if (any_considered_) Ka = estimated_.asDiagonal() * Ka;
   }
   if (track_) {  // e⁺ = e − K(H e − v): Cov(e⁺, e_then) = C − K (H C)
-    Eigen::Matrix<double, M, 9, Eigen::ColMajor, kMax, 9> HC = H.lazyProduct(Cx_);
+    Eigen::Matrix<double, M, kEgiHandOverErrors, Eigen::ColMajor, kMax, kEgiHandOverErrors> HC = H.lazyProduct(Cx_);
     for (std::size_t k = 0; k < nh; ++k) HC.row(Ha[k].row) += Ha[k].value * Ca_.row(Ha[k].state);
     Cx_ -= K.lazyProduct(HC);
     Ca_ -= Ka.lazyProduct(HC);
@@ -383,7 +383,7 @@ void InsFilter::update_rows(const Nu& nu, const Jac& H, const Noise& R, int type
   const Gain K = llt.solve(PHt.transpose()).transpose();
   const StateVec dx = K * nu;
   if (track_) {  // Cov(e⁺, e_then) = C − K (H C)
-    const Eigen::Matrix<double, M, 9, Eigen::ColMajor, kMax, 9> HC = H.lazyProduct(Cx_);
+    const Eigen::Matrix<double, M, kEgiHandOverErrors, Eigen::ColMajor, kMax, kEgiHandOverErrors> HC = H.lazyProduct(Cx_);
     Cx_ -= K.lazyProduct(HC);
   }
   // Joseph form P = (I − KH) P (I − KH)ᵀ + K R Kᵀ, multiplied out (exactly the same terms):
@@ -410,7 +410,7 @@ void InsFilter::apply_correction(const StateVec& dx) {
       Pxa_.middleRows<3>(kIdxPsi) = G * rows.middleRows<3>(kIdxPsi);
     }
     if (track_) {
-      const Eigen::Matrix<double, 3, 9> rows = Cx_.middleRows<3>(kIdxPsi);
+      const Eigen::Matrix<double, 3, kEgiHandOverErrors> rows = Cx_.middleRows<3>(kIdxPsi);
       Cx_.middleRows<3>(kIdxPsi) = G * rows;
     }
   }

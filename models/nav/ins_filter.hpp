@@ -37,7 +37,7 @@ class InsFilter final : public InsEstimator {
   void transition_aiding_errors(int offset, const Eigen::Ref<const Eigen::MatrixXd>& F,
                                 const Eigen::Ref<const Eigen::MatrixXd>& Q) override;
   void reset_aiding_errors(int offset, const Eigen::Ref<const Eigen::MatrixXd>& P) override;
-  bool hand_over_output_errors(Eigen::Matrix<double, 9, 9>& P, Eigen::Matrix<double, 9, 9>& C) override;
+  bool hand_over_output_errors(EgiOutput::HandOverMat& P, EgiOutput::HandOverMat& C) override;
   void flush_covariance() override;
 
   Ticks time() const override { return t_; }
@@ -88,11 +88,11 @@ class InsFilter final : public InsEstimator {
   std::vector<ClockStates> clocks_;
   CrossMat Pxa_;
   AidMat Paa_;
-  // Output-error tracking (track_output_errors): Cov(e_now, e_then[0:9]) of the inertial and the
+  // Output-error tracking (track_output_errors): Cov(e_now, e_then[0:15]) of the inertial and the
   // aiding-error states, e_then the errors at the last hand-over.
   bool track_ = false;
-  Eigen::Matrix<double, kNumStates, 9> Cx_;
-  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::ColMajor, kMaxAidingErrorStates, 9> Ca_;
+  Eigen::Matrix<double, kNumStates, kEgiHandOverErrors> Cx_;
+  Eigen::Matrix<double, Eigen::Dynamic, kEgiHandOverErrors, Eigen::ColMajor, kMaxAidingErrorStates, kEgiHandOverErrors> Ca_;
 };
 
 }  // namespace navmc::nav

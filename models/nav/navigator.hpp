@@ -47,6 +47,10 @@ struct NavigatorTruth {
   /// Indexed by AidingQuantity: the message's position error (NED offset from the truth, m),
   /// velocity error (m/s) and attitude error (NED rotation vector, rad), each z ⊟ truth.
   std::array<Vec3, 3> aiding_error{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  /// The aiding filter EGI's sensor errors at its latest output, estimate − truth of its
+  /// accelerometer and gyro biases and scale factors (EGI body axes; m/s², rad/s, 1, 1): the
+  /// truth of a radar filter's `egi_ba_err`, `egi_bg_err`, `egi_sa_err`, `egi_sg_err`.
+  std::array<Vec3, 4> aiding_sensor_error{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   /// The receiver's truth (a tightly coupled navigator's; null for the others).
   const ReceiverTruth* receiver = nullptr;
   /// The vertical gust's normalised forming-filter states at this epoch (the radar filter's
@@ -95,7 +99,7 @@ class Navigator {
   /// P and C of the 9 navigation errors for output() (false: not tracked), the covariance
   /// brought to now first (InsEstimator::hand_over_output_errors); starts the next output's
   /// cross-covariance from now.
-  virtual bool hand_over_output_errors(Eigen::Matrix<double, 9, 9>& P, Eigen::Matrix<double, 9, 9>& C) {
+  virtual bool hand_over_output_errors(EgiOutput::HandOverMat& P, EgiOutput::HandOverMat& C) {
     (void)P;
     (void)C;
     return false;

@@ -97,6 +97,12 @@ EgiOutput Navigator::output() {
   o.sigma_pos_n = sigma("pos");
   o.sigma_vel_n = sigma("vel");
   o.sigma_att_n = sigma("att");
+  if (o.has_cross) {
+    o.b_a = x.b_a;
+    o.b_g = x.b_g;
+    o.s_a = x.s_a;
+    o.s_g = x.s_g;
+  }
   return o;
 }
 
@@ -253,8 +259,9 @@ RadarNavigator::RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva
                                Ticks imu_period)
     : InsNavigator("radar", types(),
                    (cfg.validate(imu_period),
-                    with_station(with_aiding_errors(cfg.filter, cfg.egi_errors, types(), quantities(cfg.use_attitude),
-                                                    "egi_errors"),
+                    with_station(with_egi_sensors(with_aiding_errors(cfg.filter, cfg.egi_errors, types(),
+                                                                    quantities(cfg.use_attitude), "egi_errors"),
+                                                 cfg),
                                  cfg.modes)),
                    initial, t0, imu_period),
       cfg_(cfg), r_pos_(cfg.r_inflation * cfg.egi_errors.r_factor(AidingQuantity::position)),
@@ -263,6 +270,12 @@ RadarNavigator::RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva
       share_(correlated_share(cfg.egi_errors)),
       vibration_(!cfg.vibration_cov_s[0].isZero(0.0) || !cfg.vibration_cov_s[1].isZero(0.0) ||
                  !cfg.vibration_cov_s[2].isZero(0.0)) {
+  // The hand-over errors the EGI-error states follow (EgiOutput::P's order: δp, δv, δψ, δb_a, δb_g).
+  for (int i = 0; i < (cfg.use_attitude ? 9 : 6); ++i) followed_[static_cast<std::size_t>(n_followed_++)] = i;
+  if (cfg.egi_sensor_states) {
+    sensors0_ = n_followed_;
+    for (int i = 9; i < kEgiHandOverErrors; ++i) followed_[static_cast<std::size_t>(n_followed_++)] = i;
+  }
   if (cfg.modes.count == 0) return;
   station_n_ = 2 * cfg.modes.count + (cfg.modes.gust() ? 2 : 0);
   station0_ = estimator().aiding_error_dim() - station_n_;  // the last groups
@@ -270,6 +283,35 @@ RadarNavigator::RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva
   modes0_ = station0_ + (cfg.modes.gust() ? 2 : 0);
   station_t_ = t0;
   imu_dt_s_ = to_seconds(imu_period);
+}
+
+InsFilterConfig RadarNavigator::with_egi_sensors(InsFilterConfig filter, const RadarNavigatorConfig& cfg) {
+  if (!cfg.egi_sensor_states) return filter;
+  const AidingErrorModel m = cfg.egi_errors.model;
+  require(m == AidingErrorModel::augmented || m == AidingErrorModel::schmidt, "egi_errors.model", to_string(m),
+          "must be augmented or schmidt for the EGI's sensor-error states");
+  const int followed = cfg.use_attitude ? 9 : 6;
+  require(filter.aiding_errors.dim() == followed, "egi_errors.tau_s", filter.aiding_errors.dim(),
+          "must give every EGI output error Gauss–Markov states (tau_s > 0) for the EGI's sensor-error states");
+  const AidingErrorUse use = filter.aiding_errors.groups.front().use;
+  const auto group = [&](const char* block, const char* unit) {
+    AidingErrorGroup g;
+    g.block = block;
+    g.unit = unit;
+    g.type = -1;  // measured by nothing: they move the EGI's output errors through the transition
+    g.size = 3;
+    g.sigma.assign(3, 1.0);  // replaced by the EGI's reported covariance at its first output
+    // A constant between covariance epochs: follow_egi_errors() moves them with the EGI's outputs.
+    g.tau_s = std::numeric_limits<double>::infinity();
+    g.use = use;
+    filter.aiding_errors.groups.push_back(g);
+  };
+  group("egi_ba_err", "m/s2");
+  group("egi_bg_err", "rad/s");
+  group("egi_sa_err", "1");
+  group("egi_sg_err", "1");
+  filter.aiding_errors.validate("egi_errors");
+  return filter;
 }
 
 InsFilterConfig RadarNavigator::with_station(InsFilterConfig filter, const StationModes& modes) {
@@ -393,8 +435,15 @@ void RadarNavigator::advance_station() {
 
 void RadarNavigator::error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const {
   InsNavigator::error_against(truth, e);
-  if (station0_ < 0) return;
+  if (sensors0_ < 0 && station0_ < 0) return;
   const AidVec a = estimator().aiding_error_estimate();
+  if (sensors0_ >= 0) {
+    for (int j = 0; j < 12; ++j) {
+      e(kNumStates + sensors0_ + j) =
+          a[sensors0_ + j] - truth.aiding_sensor_error[static_cast<std::size_t>(j / 3)][j % 3];
+    }
+  }
+  if (station0_ < 0) return;
   if (gust0_ >= 0) {
     for (int j = 0; j < 2; ++j) e(kNumStates + gust0_ + j) = a[gust0_ + j] - truth.gust_state[static_cast<std::size_t>(j)];
   }
@@ -404,18 +453,25 @@ void RadarNavigator::error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen
 }
 
 void RadarNavigator::follow_egi_errors(const EgiOutput& egi) {
-  const int k = cfg_.use_attitude ? 9 : 6;  // the groups: position, velocity (, attitude), in that order
-  const Block9 P = egi.P.topLeftCorner(k, k);
+  // The groups: position, velocity (, attitude) (, the EGI's sensor errors), in that order.
+  const int k = n_followed_;
+  HandOver P(k, k), C(k, k);
+  for (int j = 0; j < k; ++j) {
+    for (int i = 0; i < k; ++i) {
+      const auto r = static_cast<std::size_t>(i), c = static_cast<std::size_t>(j);
+      P(i, j) = egi.P(followed_[r], followed_[c]);
+      C(i, j) = egi.C(followed_[r], followed_[c]);
+    }
+  }
   if (!have_prev_) {
     mutable_estimator().reset_aiding_errors(0, P);
   } else {
-    const Block9 C = egi.C.topLeftCorner(k, k);
-    const Eigen::LLT<Block9> llt(prev_P_);
+    const Eigen::LLT<HandOver> llt(prev_P_);
     if (llt.info() != Eigen::Success) {
       throw DivergenceError(time(), "the EGI's reported covariance is not positive definite");
     }
-    const Block9 F = llt.solve(C.transpose()).transpose();
-    Block9 Q = P - F * C.transpose();
+    const HandOver F = llt.solve(C.transpose()).transpose();
+    HandOver Q = P - F * C.transpose();
     Q = 0.5 * (Q + Q.transpose());
     mutable_estimator().transition_aiding_errors(0, F, Q);
   }

@@ -40,7 +40,7 @@ class InsNavigator : public Navigator {
   Eigen::Ref<const Eigen::MatrixXd> covariance() const override;
   void error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const override;
   const InsEstimator& estimator() const { return *estimator_; }
-  bool hand_over_output_errors(Eigen::Matrix<double, 9, 9>& P, Eigen::Matrix<double, 9, 9>& C) override {
+  bool hand_over_output_errors(EgiOutput::HandOverMat& P, EgiOutput::HandOverMat& C) override {
     return estimator_->hand_over_output_errors(P, C);
   }
 
@@ -195,6 +195,14 @@ struct RadarNavigatorConfig {
   /// which the predicted velocity of the EGI point carries over the lever arm l: the velocity
   /// measurement's R gets C [l×] (σ² I) [l×]ᵀ Cᵀ (0: not added).
   double rate_noise_var = 0.0;
+  /// With an EGI that hands over its errors (EgiOutput::has_cross) and Gauss–Markov EGI-error
+  /// states (augmented, schmidt): also the EGI's sensor errors as states, its accelerometer and
+  /// gyro biases and scale factors (blocks `egi_ba_err`, `egi_bg_err`, `egi_sa_err`,
+  /// `egi_sg_err`, after the EGI-error blocks; measured by nothing). They move the EGI's
+  /// navigation errors between its outputs through the reported transition: without them the
+  /// output errors are taken for a Markov sequence they are not, and the filter grows
+  /// optimistic in the tilt and the horizontal accelerometer biases.
+  bool egi_sensor_states = false;
   /// The structural modes as states (blocks `radar_gust`, 2 states, when the gust forces them,
   /// then `radar_modes`, 2 per mode; none unless modes.count > 0; extended filter only):
   /// vibration_cov_s must then be zero.
@@ -226,12 +234,20 @@ class RadarNavigator final : public InsNavigator {
   void tune_station(double T, double tau_s);
   /// The filter configuration with the gust and mode groups after the EGI-error groups.
   static InsFilterConfig with_station(InsFilterConfig filter, const StationModes& modes);
+  /// ... and with the EGI's sensor-error groups right after the EGI-error groups (egi_sensor_states).
+  static InsFilterConfig with_egi_sensors(InsFilterConfig filter, const RadarNavigatorConfig& cfg);
 
   RadarNavigatorConfig cfg_;
   double r_pos_, r_vel_, r_att_;  ///< R factors (r_inflation × the aiding-error model's)
   double share_;                  ///< √(1 − white fraction) (augmented, schmidt; else 0)
-  using Block9 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 9, 9>;
-  Block9 prev_P_;                 ///< the EGI's reported P of its previous output (has_cross)
+  using HandOver = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kEgiHandOverErrors,
+                                 kEgiHandOverErrors>;
+  /// The EGI's hand-over errors its EGI-error states follow, in their order (position, velocity
+  /// (, attitude) (, its sensor errors)): indices into EgiOutput::P.
+  std::array<int, kEgiHandOverErrors> followed_{};
+  int n_followed_ = 0;
+  int sensors0_ = -1;             ///< the first EGI sensor-error state among the aiding-error states (−1: none)
+  HandOver prev_P_;               ///< the EGI's reported P of its previous output (has_cross)
   bool have_prev_ = false;
   bool vibration_;                ///< cfg_.vibration_cov_s not all zero
   using StationMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, StationModes::kMaxStates,

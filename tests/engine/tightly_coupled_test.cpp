@@ -174,13 +174,16 @@ TEST(LooselyCoupledEgi, WithFixErrorStatesItIsConsistentOnTheRealSkyWhereTheWhit
 
 TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhereTheWhiteOneIsNot) {
   // GIVEN the tightly coupled EGI (with its states) at 10 Hz aiding the radar filter, which
-  // carries the EGI's errors as states moved by the EGI's reported error transition
-  const auto chain = [](const std::string& radar) {
+  // carries the EGI's output errors and its sensor errors as states moved by the EGI's reported
+  // error transition
+  const auto chain = [](const std::string& radar, bool sensor_states = true) {
     std::string t = campaign_text(100, "tightly_coupled", "augmented", "", "tcxo");
     const std::string rate = "mode = \"tightly_coupled\"\nrate_hz = 1\n";
     t.replace(t.find(rate), rate.size(), "mode = \"tightly_coupled\"\nrate_hz = 10\ntau_s = 1000\n");
     const std::string r = "[filters.radar]\n";
-    t.replace(t.find(r), r.size(), r + "aiding_errors = \"" + radar + "\"\naiding_white_fraction = 0.1\n");
+    t.replace(t.find(r), r.size(),
+              r + "aiding_errors = \"" + radar + "\"\naiding_white_fraction = 0.1\negi_sensor_states = " +
+                  (sensor_states ? "true" : "false") + "\n");
     return parse_campaign(t, std::string(NAVMC_SOURCE_DIR) + "/campaigns/tc_test.toml");
   };
   const std::vector<BlockConsistency> aug = consistency(chain("augmented"), "radar");
@@ -189,23 +192,32 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
     std::printf("  radar %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", b.block.c_str(), b.dim, b.anees,
                 100.0 * b.inside);
   }
-  // THEN the whole filter (30 states) is consistent on time average (measured 31.50) and inside
-  // its 99.9 % bounds at 85 % of the epochs, as are position, velocity and the EGI's position and
-  // velocity errors at >= 90 %. The tilt, the EGI's attitude error and the horizontal
-  // accelerometer biases are optimistic (att 3.88, egi_att_err 3.88, b_a 4.03 of 3, inside at
-  // 41 %, 42 % and 46 %; per axis the roll and pitch, not the heading): not explained yet (not
-  // the EGI-error τ: 100, 300 and 1000 s give 3.96, 3.84 and 3.88). The random-walk bias model
-  // hid it (att 2.76, b_a 3.36, total 27.37 inside at 43 %).
-  EXPECT_NEAR(block(aug, "total").anees, 30.0, 0.15 * 30.0);
-  EXPECT_GE(block(aug, "total").inside, 0.80);
-  for (const char* name : {"pos", "vel", "egi_pos_err", "egi_vel_err"}) {
+  // THEN the whole filter (42 states) is consistent on time average (measured 38.01) and its
+  // navigation, accelerometer-bias and EGI-error blocks each within 15 % and inside the 99.9 %
+  // bounds at >= 90 % of the epochs. The gyro-bias blocks, its own and the EGI's, are
+  // pessimistic (1.81 and 2.46 of 3: one Gauss–Markov state per axis for the flicker bank), which
+  // keeps the whole state inside its per-epoch bounds at only 22 % of the epochs; the velocity,
+  // the scale factors and the EGI's scale factors within 20 %
+  EXPECT_NEAR(block(aug, "total").anees, 42.0, 0.15 * 42.0);
+  for (const char* name : {"pos", "att", "b_a", "s_a", "egi_pos_err", "egi_vel_err", "egi_att_err", "egi_ba_err"}) {
     EXPECT_NEAR(block(aug, name).anees, 3.0, 0.15 * 3.0) << name;
     EXPECT_GE(block(aug, name).inside, 0.90) << name;
   }
-  for (const char* name : {"att", "egi_att_err"}) {
-    EXPECT_NEAR(block(aug, name).anees, 3.0, 0.35 * 3.0) << name;
-    EXPECT_GE(block(aug, name).inside, 0.35) << name;
+  for (const char* name : {"vel", "s_g", "egi_sa_err", "egi_sg_err"}) {
+    EXPECT_NEAR(block(aug, name).anees, 3.0, 0.2 * 3.0) << name;
+    EXPECT_GE(block(aug, name).inside, 0.85) << name;
   }
+  for (const char* name : {"b_g", "egi_bg_err"}) {
+    EXPECT_LT(block(aug, name).anees, 3.0) << name;
+    EXPECT_GT(block(aug, name).anees, 1.5) << name;
+  }
+  // AND without the EGI's sensor errors as states its output errors are taken for a Markov
+  // sequence: the tilt and the horizontal accelerometer biases turn optimistic (3.88 and 4.03)
+  const std::vector<BlockConsistency> nine = consistency(chain("augmented", false), "radar");
+  std::printf("  radar without the EGI's sensor states: ANEES att %.3f, b_a %.3f, egi_att_err %.3f\n",
+              block(nine, "att").anees, block(nine, "b_a").anees, block(nine, "egi_att_err").anees);
+  EXPECT_GT(block(nine, "att").anees, 1.15 * 3.0);
+  EXPECT_GT(block(nine, "b_a").anees, 1.15 * 3.0);
   // AND the white radar filter on the same chain is optimistic by orders of magnitude
   const std::vector<BlockConsistency> white = consistency(chain("white"), "radar");
   std::printf("  radar white: ANEES pos %.1f, att %.1f\n", block(white, "pos").anees, block(white, "att").anees);

@@ -95,6 +95,15 @@ void CampaignRunTightlyCoupledRadarAugmented(benchmark::State& state) {
       Truth::shared_body_and_radar);
 }
 
+// The same without the EGI's sensor errors among the radar filter's states (its 9 output errors only).
+void CampaignRunTightlyCoupledRadarAugmentedOutputsOnly(benchmark::State& state) {
+  run(state,
+      paper_case({kCalm, kTightly, "filters.egi.aiding_errors=\"augmented\"", "sensors.egi.tau_s=1000",
+                  "filters.radar.aiding_errors=\"augmented\"", "filters.radar.aiding_white_fraction=0.1",
+                  "filters.radar.egi_sensor_states=false"}),
+      Truth::shared_body_and_radar);
+}
+
 // The nose vibration at the radar IMU (its truth is the run's own: the modes are drawn per
 // run): the radar filter with the modes as 6 states (29 with the gust's 2 in turbulence), or as
 // white noise in R; and the paper case as it flies with it (turbulence: the gust's states).
@@ -118,5 +127,6 @@ BENCHMARK(CampaignRunLooselyCoupled)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunTightlyCoupled)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunTightlyCoupledAugmented)->Unit(benchmark::kMillisecond);
 BENCHMARK(CampaignRunTightlyCoupledRadarAugmented)->Unit(benchmark::kMillisecond);
+BENCHMARK(CampaignRunTightlyCoupledRadarAugmentedOutputsOnly)->Unit(benchmark::kMillisecond);
 
 }  // namespace
