@@ -195,8 +195,7 @@ std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSe
   nc.egi_errors.errors = {nav::CorrelatedError{egi.sigma_pos_m, egi.tau_s}, nav::CorrelatedError{egi.sigma_vel_mps, egi.tau_s},
                           nav::CorrelatedError{egi.sigma_att_rad, egi.tau_s}};
   // A filter EGI handing over its errors: the radar filter carries its sensor errors too.
-  nc.egi_sensor_states = setup.radar_filter.egi_sensor_states && track && egi.tau_s > 0.0 &&
-                         (egi_filter_flies(setup) || setup.truth.egi_mode == SensorSpec::EgiMode::tightly_coupled);
+  nc.egi_sensor_states = setup.radar_filter.egi_sensor_states && track && egi_filter_flies(setup) && egi.tau_s > 0.0;
   const nav::SensorMount assumed_mount = radar_mount(setup.assumed);
   nc.lever_arm_to_egi_s = assumed_mount.q_s_b.conjugate() * (-assumed_mount.lever_arm_b);
   nc.q_egi_s = assumed_mount.q_s_b.conjugate();

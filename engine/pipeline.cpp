@@ -44,14 +44,21 @@ imu::ImuErrorConfig imu_errors(const ImuSpec& spec, const std::string& field) {
 
 namespace {
 
+/// The true state of an IMU's navigation filter.
+nav::InsState ins_truth(const earth::Pva& pva, const imu::ImuErrorModel& m) {
+  nav::InsState x;
+  x.pva = pva;
+  x.b_a = m.accel_bias();
+  x.b_g = m.gyro_bias();
+  x.s_a = m.turn_on().scale_factor_a;
+  x.s_g = m.turn_on().scale_factor_g;
+  return x;
+}
+
 nav::NavigatorTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m,
                                  const std::array<Vec3, 3>& aiding_error, const std::array<Vec3, 4>& aiding_sensor_error) {
   nav::NavigatorTruth t;
-  t.ins.pva = pva;
-  t.ins.b_a = m.accel_bias();
-  t.ins.b_g = m.gyro_bias();
-  t.ins.s_a = m.turn_on().scale_factor_a;
-  t.ins.s_g = m.turn_on().scale_factor_g;
+  t.ins = ins_truth(pva, m);
   t.aiding_error = aiding_error;
   t.aiding_sensor_error = aiding_sensor_error;
   return t;
@@ -546,10 +553,9 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         const EgiOutput& out = std::get<EgiOutput>(message);
         aiding_error[i] = {nav::position_error_n(out.pva.pos, ts.pva.pos), out.pva.v_eb_n - ts.pva.v_eb_n,
                            nav::attitude_error_n(out.pva.q_b_n, ts.pva.q_b_n)};
-        if (out.has_cross) {
-          aiding_sensor_error[i] = {out.b_a - egi_imu->accel_bias(), out.b_g - egi_imu->gyro_bias(),
-                                    out.s_a - egi_imu->turn_on().scale_factor_a,
-                                    out.s_g - egi_imu->turn_on().scale_factor_g};
+        if (out.has_cross) {  // the filter EGI's sensor errors, as its own error against its truth
+          const nav::StateVec e = nav::local(egi_navigator->solution(), ins_truth(ts.pva, *egi_imu));
+          for (std::size_t g = 0; g < 4; ++g) aiding_sensor_error[i][g] = e.segment<3>(nav::kIdxBa + 3 * static_cast<int>(g));
         }
       }
       if (!delivered) {

@@ -91,8 +91,6 @@ int flicker_components(const TriadErrorConfig& c) {
   return c.bias_instability > 0.0 ? component_count(c.flicker_tau_min_s, c.flicker_tau_max_s) : 0;
 }
 
-double flicker_correlation_time_s(const TriadErrorConfig& c, int i) { return component_tau(c.flicker_tau_min_s, i); }
-
 double flicker_variance(const TriadErrorConfig& c) {
   return flicker_components(c) * c.bias_instability * c.bias_instability * kGmPerDecadeVariance;
 }
@@ -100,7 +98,7 @@ double flicker_variance(const TriadErrorConfig& c) {
 double flicker_change_variance(const TriadErrorConfig& c, double T_s) {
   const double var_i = c.bias_instability * c.bias_instability * kGmPerDecadeVariance;
   double d = 0.0;
-  for (int i = 0; i < flicker_components(c); ++i) d += 2.0 * var_i * -std::expm1(-T_s / flicker_correlation_time_s(c, i));
+  for (int i = 0; i < flicker_components(c); ++i) d += 2.0 * var_i * -std::expm1(-T_s / component_tau(c.flicker_tau_min_s, i));
   return d;
 }
 

@@ -85,11 +85,10 @@ struct TurnOnErrors {
 };
 
 /// The law of the flicker components FlickerGenerator draws for a triad's axis (its band and B):
-/// the number of Gauss–Markov components, the i-th's correlation time τ_i = τ_min/10 · 10^i,
+/// the number of Gauss–Markov components (the i-th's correlation time τ_i = τ_min/10 · 10^i),
 /// their stationary variance Σσ_i², and the structure function D(T) = E[(b(t+T) − b(t))²] =
 /// Σ 2σ_i²(1 − e^{−T/τ_i}) (≈ 2σ_i² per decade of τ_i below T: the 1/f law's logarithmic growth).
 int flicker_components(const TriadErrorConfig& c);
-double flicker_correlation_time_s(const TriadErrorConfig& c, int i);
 double flicker_variance(const TriadErrorConfig& c);
 double flicker_change_variance(const TriadErrorConfig& c, double T_s);
 

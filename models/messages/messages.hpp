@@ -46,12 +46,12 @@ class FixSource {
   virtual GnssFix fix(Ticks t, const earth::Lla& true_pos, const Vec3& true_v_n) = 0;
 };
 
-/// One EGI navigation output.
 /// The errors a filter EGI hands over with its output: its whole inertial error state [δp, δv,
 /// δψ, δb_a, δb_g, δs_a, δs_g] (nav/error_state.hpp): the navigation errors and the sensor
 /// errors that drive them.
 inline constexpr int kEgiHandOverErrors = 21;
 
+/// One EGI navigation output.
 struct EgiOutput {
   Ticks t = 0;                      ///< [ns] time of validity
   earth::Pva pva;                   ///< EGI position, velocity v_eb_n, attitude q_b_n (EGI reference point)
@@ -64,20 +64,13 @@ struct EgiOutput {
   /// and the cross-covariance Cov(e_k, e_{k−1}) of this output's error with the previous
   /// output's — what a filter aided by it needs to carry the EGI's errors as states without
   /// taking them for independent (Bar-Shalom & Campo 1986, the cross-covariance of two
-  /// estimators' errors). The biases are in it because they drive the navigation errors from
-  /// one output to the next (and so the scale factors): without them the output errors are not
-  /// a Markov sequence.
+  /// estimators' errors). The sensor errors are in it because they drive the navigation errors
+  /// from one output to the next: without them the output errors are not a Markov sequence.
   /// has_cross false: σ only (statistical EGI).
   bool has_cross = false;
   using HandOverMat = Eigen::Matrix<double, kEgiHandOverErrors, kEgiHandOverErrors>;
   HandOverMat P = HandOverMat::Zero();
   HandOverMat C = HandOverMat::Zero();
-  /// A filter EGI's sensor-error estimates at this output (EGI body axes; zero for a statistical
-  /// EGI): what the truth of an aided filter's EGI sensor-error states is taken against.
-  Vec3 b_a = Vec3::Zero();  ///< [m/s²]
-  Vec3 b_g = Vec3::Zero();  ///< [rad/s]
-  Vec3 s_a = Vec3::Zero();  ///< [-]
-  Vec3 s_g = Vec3::Zero();  ///< [-]
 };
 
 /// What a GNSS receiver measures on one tracked satellite at an epoch.

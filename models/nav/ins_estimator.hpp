@@ -176,8 +176,8 @@ class InsEstimator {
                                         const Eigen::Ref<const Eigen::MatrixXd>& Q);
   /// Those states restart from the prior covariance P (k × k), â = 0, uncorrelated with the rest.
   virtual void reset_aiding_errors(int offset, const Eigen::Ref<const Eigen::MatrixXd>& P);
-  /// With InsFilterConfig::track_output_errors: the covariance of the 9 navigation errors
-  /// [δp, δv, δψ] and their cross-covariance with those at the previous call (the first call:
+  /// With InsFilterConfig::track_output_errors: the covariance of the kEgiHandOverErrors errors
+  /// (the whole inertial error state) and their cross-covariance with those at the previous call (the first call:
   /// at the start), Cov(e_now, e_then) — carried through every propagation (Φ) and update
   /// ((I − KH), the attitude reset G) in between; the covariance is brought to now first (an
   /// EGI tracking its output errors propagates P at its output rate too). Starts the next

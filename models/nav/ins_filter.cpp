@@ -62,7 +62,7 @@ bool InsFilter::hand_over_output_errors(EgiOutput::HandOverMat& P, EgiOutput::Ha
   flush_covariance();  // the error of this output, not of the last covariance epoch
   P = P_.topLeftCorner<kEgiHandOverErrors, kEgiHandOverErrors>();
   C = Cx_.topRows<kEgiHandOverErrors>();
-  // The next interval starts from the errors now: Cov(e, e_now[0:15]) is P's first 15 columns.
+  // The next interval starts from the errors now: Cov(e, e_now) is P's first kEgiHandOverErrors columns.
   Cx_ = P_.leftCols<kEgiHandOverErrors>();
   if (na_ > 0) Ca_ = Pxa_.topRows<kEgiHandOverErrors>().transpose();
   return true;

@@ -88,7 +88,7 @@ class InsFilter final : public InsEstimator {
   std::vector<ClockStates> clocks_;
   CrossMat Pxa_;
   AidMat Paa_;
-  // Output-error tracking (track_output_errors): Cov(e_now, e_then[0:15]) of the inertial and the
+  // Output-error tracking (track_output_errors): Cov(e_now, e_then[0:kEgiHandOverErrors]) of the inertial and the
   // aiding-error states, e_then the errors at the last hand-over.
   bool track_ = false;
   Eigen::Matrix<double, kNumStates, kEgiHandOverErrors> Cx_;

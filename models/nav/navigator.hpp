@@ -96,7 +96,7 @@ class Navigator {
   /// A filter that tracks its output errors (InsFilterConfig::track_output_errors) adds
   /// their covariance and their cross-covariance with its previous output's (EgiOutput::P, C).
   EgiOutput output();
-  /// P and C of the 9 navigation errors for output() (false: not tracked), the covariance
+  /// P and C of the kEgiHandOverErrors hand-over errors for output() (false: not tracked), the covariance
   /// brought to now first (InsEstimator::hand_over_output_errors); starts the next output's
   /// cross-covariance from now.
   virtual bool hand_over_output_errors(EgiOutput::HandOverMat& P, EgiOutput::HandOverMat& C) {

@@ -97,12 +97,6 @@ EgiOutput Navigator::output() {
   o.sigma_pos_n = sigma("pos");
   o.sigma_vel_n = sigma("vel");
   o.sigma_att_n = sigma("att");
-  if (o.has_cross) {
-    o.b_a = x.b_a;
-    o.b_g = x.b_g;
-    o.s_a = x.s_a;
-    o.s_g = x.s_g;
-  }
   return o;
 }
 
@@ -270,7 +264,7 @@ RadarNavigator::RadarNavigator(const RadarNavigatorConfig& cfg, const earth::Pva
       share_(correlated_share(cfg.egi_errors)),
       vibration_(!cfg.vibration_cov_s[0].isZero(0.0) || !cfg.vibration_cov_s[1].isZero(0.0) ||
                  !cfg.vibration_cov_s[2].isZero(0.0)) {
-  // The hand-over errors the EGI-error states follow (EgiOutput::P's order: δp, δv, δψ, δb_a, δb_g).
+  // The hand-over errors the EGI-error states follow (EgiOutput::P's order: δp, δv, δψ, then the sensors').
   for (int i = 0; i < (cfg.use_attitude ? 9 : 6); ++i) followed_[static_cast<std::size_t>(n_followed_++)] = i;
   if (cfg.egi_sensor_states) {
     sensors0_ = n_followed_;
@@ -438,7 +432,7 @@ void RadarNavigator::error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen
   if (sensors0_ < 0 && station0_ < 0) return;
   const AidVec a = estimator().aiding_error_estimate();
   if (sensors0_ >= 0) {
-    for (int j = 0; j < 12; ++j) {
+    for (int j = 0; j < kEgiHandOverErrors - 9; ++j) {
       e(kNumStates + sensors0_ + j) =
           a[sensors0_ + j] - truth.aiding_sensor_error[static_cast<std::size_t>(j / 3)][j % 3];
     }

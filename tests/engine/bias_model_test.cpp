@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "core/units.hpp"
@@ -47,6 +48,7 @@ TEST(BiasModel, GaussMarkovHasTheTruthsVarianceAndItsChangeAtTheHorizon) {
         // Beyond the horizon the state's change saturates at 2σ²; the bank's keeps growing
         // toward 2Σσ_i², which a turn-on part keeps below it.
         EXPECT_LT(imu::flicker_change_variance(t.truth, 1e6), gm_change(t.state, 1e6));
+        if (T == 3.0) std::printf("  %-16s %-5s sigma_b %.4g, tau %.4g s\n", g.name.c_str(), t.name, t.state.sigma, t.state.tau_s);
       }
     }
   }
@@ -90,7 +92,12 @@ TEST(BiasModel, TheKeysAreReadAndAnUnknownModelIsRefusedNamingTheKey) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("filters.egi.bias_model"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(parse_campaign(base + "bias_match_s = 0\n", "b.toml"), std::exception);
+  try {
+    parse_campaign(base + "bias_match_s = 0\n", "b.toml");
+    FAIL() << "accepted a zero match horizon";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("filters.egi.bias_match_s"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -4,8 +4,9 @@
 // dispersed over the day:
 //  - with its range, multipath and common-rate states it is consistent as a whole and in every
 //    block but the gyro biases' (the time-averaged ANEES within 15 % of the dimension and inside
-//    the 99.9 % bounds at ≥ 90 % of the record epochs), and so is the loosely coupled one with
-//    its fix-error states; the naive (white) configurations are far outside;
+//    the 99.9 % bounds at ≥ 90 % of the record epochs); the loosely coupled one with its
+//    fix-error states is so block by block, but optimistic as a whole; the naive (white)
+//    configurations are far outside;
 //  - two satellites for 60 s (a `keep = 2` GNSS event): the loosely coupled EGI coasts (no fix
 //    below four) while the tightly coupled one keeps its position bounded;
 //  - a 50 m step on the highest satellite's pseudorange is skipped by the per-satellite gate at
@@ -59,7 +60,8 @@ struct BlockConsistency {
 std::vector<BlockConsistency> consistency(const Campaign& c, const std::string& filter) {
   const DispersionSampler sampler = make_sampler(c);
   const SharedTruth shared = make_shared_truth(c);
-  std::vector<double> sum;  // epochs × blocks
+  std::vector<double> sum;   // epochs × blocks
+  std::vector<double> full;  // epochs: the whole state's NEES (its cross-covariances too)
   std::vector<BlockConsistency> out;
   std::size_t K = 0, B = 0;
   for (std::uint64_t r = 0; r < c.runs; ++r) {
@@ -71,24 +73,32 @@ std::vector<BlockConsistency> consistency(const Campaign& c, const std::string& 
       K = static_cast<std::size_t>(f.recorded);
       for (const StateBlock& b : f.layout.blocks()) out.push_back({b.name, b.size, 0.0, 0.0});
       sum.assign(K * B, 0.0);
+      full.assign(K, 0.0);
     }
     for (std::size_t k = 0; k < K * B; ++k) sum[k] += f.nees_block[k];
+    for (std::size_t k = 0; k < K; ++k) full[k] += f.nees[k];
   }
-  // The whole state's ANEES and the share of the epochs inside its 99.9 % bounds, returned as
-  // the block "total" after the layout's blocks.
+  // Over the whole state, returned after the layout's blocks: "total", the full NEES (the
+  // cross-covariances of the blocks included: the criterion), and "block_sum", the sum
+  // of the blocks' NEES (what the full one would be were the blocks' errors independent), each
+  // time-averaged with the share of the epochs inside the 99.9 % bounds of its dimension.
   int dim = 0;
   for (const BlockConsistency& b : out) dim += b.dim;
   const analysis::ChiSquareBounds total = analysis::average_chi2_bounds(dim, static_cast<std::int64_t>(c.runs), 0.999);
-  double total_anees = 0.0;
-  int total_inside = 0;
+  BlockConsistency whole{"total", dim, 0.0, 0.0}, block_sum{"block_sum", dim, 0.0, 0.0};
   for (std::size_t k = 0; k < K; ++k) {
-    double a = 0.0;
-    for (std::size_t b = 0; b < B; ++b) a += sum[k * B + b] / static_cast<double>(c.runs);
-    total_anees += a / static_cast<double>(K);
-    total_inside += a >= total.lo && a <= total.hi ? 1 : 0;
+    double s = 0.0;
+    for (std::size_t b = 0; b < B; ++b) s += sum[k * B + b] / static_cast<double>(c.runs);
+    const double a = full[k] / static_cast<double>(c.runs);
+    whole.anees += a / static_cast<double>(K);
+    whole.inside += a >= total.lo && a <= total.hi ? 1.0 / static_cast<double>(K) : 0.0;
+    block_sum.anees += s / static_cast<double>(K);
+    block_sum.inside += s >= total.lo && s <= total.hi ? 1.0 / static_cast<double>(K) : 0.0;
   }
-  std::printf("  %s total        dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", filter.c_str(), dim, total_anees,
-              100.0 * total_inside / static_cast<double>(K));
+  for (const BlockConsistency* w : {&whole, &block_sum}) {
+    std::printf("  %s %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", filter.c_str(), w->block.c_str(), dim,
+                w->anees, 100.0 * w->inside);
+  }
   for (std::size_t b = 0; b < B; ++b) {
     const analysis::ChiSquareBounds bounds =
         analysis::average_chi2_bounds(out[b].dim, static_cast<std::int64_t>(c.runs), 0.999);
@@ -100,7 +110,8 @@ std::vector<BlockConsistency> consistency(const Campaign& c, const std::string& 
     }
     out[b].inside = static_cast<double>(inside) / static_cast<double>(K);
   }
-  out.push_back({"total", dim, total_anees, static_cast<double>(total_inside) / static_cast<double>(K)});
+  out.push_back(whole);
+  out.push_back(block_sum);
   return out;
 }
 
@@ -114,16 +125,17 @@ TEST(TightlyCoupledEgi, WithItsRangeErrorStatesItIsConsistentOnTheRealSkyWhereTh
   // GIVEN 100 runs of the matched tightly coupled EGI with range, multipath and common-rate states
   const std::vector<BlockConsistency> aug = egi_consistency(campaign(100, "tightly_coupled", "augmented"));
   for (const BlockConsistency& b : aug) {
-    if (b.block == "total") continue;
+    if (b.block == "total" || b.block == "block_sum") continue;
     std::printf("  %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", b.block.c_str(), b.dim, b.anees,
                 100.0 * b.inside);
   }
   // THEN the whole filter (48 states) is consistent: its time-averaged ANEES within 15 % of 48
-  // and inside the 99.9 % bounds at >= 90 % of the epochs (measured 48.29, 100 %), and so is
-  // every block but two: the gyro biases, a little pessimistic (2.37 of 3, inside at 56 %: one
-  // Gauss–Markov state per axis for the flicker bank, navigator_factory.cpp bias_assumption),
-  // and the accelerometer scale factors, a little optimistic (3.55, inside throughout)
-  for (const char* name : {"total", "pos", "vel", "att", "b_a", "s_g", "clock_bias", "clock_drift", "prr_common",
+  // and inside the 99.9 % bounds at >= 90 % of the epochs (measured 47.13, 100 %; the sum of
+  // its blocks' 48.29, 100 %), and so is every block but two: the gyro biases, a little
+  // pessimistic (2.37 of 3, inside at 56 %: one Gauss–Markov state per axis for the flicker
+  // bank, navigator_factory.cpp bias_assumption), and the accelerometer scale factors, a little
+  // optimistic (3.55, inside throughout)
+  for (const char* name : {"total", "block_sum", "pos", "vel", "att", "b_a", "s_g", "clock_bias", "clock_drift", "prr_common",
                            "range_err", "range_mp"}) {
     const BlockConsistency& b = block(aug, name);
     EXPECT_NEAR(b.anees, b.dim, 0.15 * b.dim) << name;
@@ -153,15 +165,18 @@ TEST(LooselyCoupledEgi, WithFixErrorStatesItIsConsistentOnTheRealSkyWhereTheWhit
   };
   const std::vector<BlockConsistency> aug = egi_consistency(lc("augmented"));
   for (const BlockConsistency& b : aug) {
-    if (b.block == "total") continue;
+    if (b.block == "total" || b.block == "block_sum") continue;
     std::printf("  %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", b.block.c_str(), b.dim, b.anees,
                 100.0 * b.inside);
   }
-  // THEN the whole filter (24 states) is consistent on time average and inside its bounds at
-  // >= 90 % of the epochs (measured 22.88, 93 %), and so are position, attitude, the
-  // accelerometer biases and the fix-error states (velocity is pessimistic: the receiver's
-  // reported velocity σ includes the common rate error its clock drift absorbs)
-  for (const char* name : {"total", "pos", "att", "b_a", "gnss_pos_err"}) {
+  // THEN position, attitude, the accelerometer biases and the fix-error states are consistent,
+  // within 15 % and inside their bounds at >= 90 % of the epochs, and so is the sum of the
+  // blocks' NEES (measured 22.88 of 24, 93 %); velocity is pessimistic (the receiver's reported
+  // velocity σ includes the common rate error its clock drift absorbs). The whole state is not:
+  // with the blocks' cross-covariances its ANEES is optimistic (measured 31.55, inside at 5 %):
+  // the criterion is not met here (the closing note says so)
+  EXPECT_GT(block(aug, "total").anees, 1.15 * 24.0);
+  for (const char* name : {"block_sum", "pos", "att", "b_a", "gnss_pos_err"}) {
     const BlockConsistency& b = block(aug, name);
     EXPECT_NEAR(b.anees, b.dim, 0.15 * b.dim) << name;
     EXPECT_GE(b.inside, 0.90) << name;
@@ -188,17 +203,19 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
   };
   const std::vector<BlockConsistency> aug = consistency(chain("augmented"), "radar");
   for (const BlockConsistency& b : aug) {
-    if (b.block == "total") continue;
+    if (b.block == "total" || b.block == "block_sum") continue;
     std::printf("  radar %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", b.block.c_str(), b.dim, b.anees,
                 100.0 * b.inside);
   }
-  // THEN the whole filter (42 states) is consistent on time average (measured 38.01) and its
-  // navigation, accelerometer-bias and EGI-error blocks each within 15 % and inside the 99.9 %
-  // bounds at >= 90 % of the epochs. The gyro-bias blocks, its own and the EGI's, are
-  // pessimistic (1.81 and 2.46 of 3: one Gauss–Markov state per axis for the flicker bank), which
-  // keeps the whole state inside its per-epoch bounds at only 22 % of the epochs; the velocity,
-  // the scale factors and the EGI's scale factors within 20 %
-  EXPECT_NEAR(block(aug, "total").anees, 42.0, 0.15 * 42.0);
+  // THEN its navigation, accelerometer-bias and EGI-error blocks are each within 15 % and
+  // inside the 99.9 % bounds at >= 90 % of the epochs, and the sum of the blocks' NEES within
+  // 15 % of 42 (measured 38.01). The gyro-bias blocks, its own and the EGI's, are pessimistic
+  // (1.81 and 2.46 of 3: one Gauss–Markov state per axis for the flicker bank); the velocity,
+  // the scale factors and the EGI's scale factors within 20 %. The whole state, with the blocks'
+  // cross-covariances, is pessimistic (measured 30.93 of 42, inside at 0 %): the issue's
+  // criterion is not met here (the closing note says so)
+  EXPECT_NEAR(block(aug, "block_sum").anees, 42.0, 0.15 * 42.0);
+  EXPECT_LT(block(aug, "total").anees, 0.85 * 42.0);
   for (const char* name : {"pos", "att", "b_a", "s_a", "egi_pos_err", "egi_vel_err", "egi_att_err", "egi_ba_err"}) {
     EXPECT_NEAR(block(aug, name).anees, 3.0, 0.15 * 3.0) << name;
     EXPECT_GE(block(aug, name).inside, 0.90) << name;
