@@ -389,6 +389,7 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
   // The aiding sources: GNSS fixes at the antenna (a loosely coupled EGI filter's), the
   // receiver's observation epochs (a tightly coupled one's), or the statistical EGI.
   std::unique_ptr<FixSource> gnss;
+  gnss::SatelliteFixSource* satellite_fixes = nullptr;  // gnss, where it solves fixes from satellites
   std::optional<gnss::MeasurementGenerator> receiver;
   nav::ReceiverTruth receiver_truth;  // at the receiver's latest epoch
   gnss::GnssEventSchedule receiver_events;  // what the tightly coupled EGI's receiver loses or gets wrong
@@ -417,9 +418,11 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
       pc.assumed = setup.assumed.receiver.errors;
       pc.correct_ionosphere = setup.assumed.correct_ionosphere;
       pc.correct_troposphere = setup.assumed.correct_troposphere;
-      gnss = std::make_unique<gnss::SatelliteFixSource>(rc, pc, c.true_satellites, c.satellites,
-                                                        gnss::gps_from_utc(setup.scenario.epoch_ns), seed, run, 0,
-                                                        gnss::GnssEventSchedule(setup.scenario.gnss_events));
+      auto source = std::make_unique<gnss::SatelliteFixSource>(rc, pc, c.true_satellites, c.satellites,
+                                                               gnss::gps_from_utc(setup.scenario.epoch_ns), seed, run,
+                                                               0, gnss::GnssEventSchedule(setup.scenario.gnss_events));
+      satellite_fixes = source.get();
+      gnss = std::move(source);
     } else {
       gnss = std::make_unique<nav::GaussMarkovFixSource>(setup.truth.gnss, seed, run, 0);
     }
@@ -529,8 +532,12 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
           fix.sigma_vel_n = setup.assumed.gnss.sigma_vel_mps;
         }
         if (fix.valid && scores_aiding_error[i]) {
-          aiding_error[i][0] = nav::position_error_n(fix.pos, ant.pos);
-          aiding_error[i][1] = fix.v_n - ant.v_eb_n;
+          // The fix-error states' truth: the fix error's Gauss–Markov part, where the fix comes
+          // from satellites (its multipath and code noise are what the filter takes for white).
+          const GnssFix correlated = satellite_fixes ? satellite_fixes->correlated_fix() : fix;
+          const GnssFix& f = correlated.valid ? correlated : fix;
+          aiding_error[i][0] = nav::position_error_n(f.pos, ant.pos);
+          aiding_error[i][1] = f.v_n - ant.v_eb_n;
         }
         if (delivered && fix.valid) {  // the receiver's figures over the epochs delivered
           ++r.gnss.fixes;

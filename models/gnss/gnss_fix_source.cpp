@@ -29,6 +29,7 @@ GnssFix SatelliteFixSource::fix(Ticks t, const earth::Lla& true_pos, const Vec3&
     events_.apply(to_seconds(t), edited_);
     last_epoch_ = &edited_;
   }
+  last_t_ = t;
   last_ = solve_pvt(*last_epoch_, *receiver_, pvt_, last_r_);
   GnssFix f;
   f.t = t;
@@ -47,6 +48,30 @@ GnssFix SatelliteFixSource::fix(Ticks t, const earth::Lla& true_pos, const Vec3&
   f.sigma_pos_n = last_.P_pos_n.diagonal().cwiseSqrt();
   f.sigma_vel_n = last_.P_vel_n.diagonal().cwiseSqrt();
   f.pdop = last_.dops.pdop;
+  return f;
+}
+
+GnssFix SatelliteFixSource::correlated_fix() {
+  GnssFix f;
+  if (last_epoch_ == nullptr || !last_.valid()) return f;
+  correlated_ = *last_epoch_;
+  for (int i = 0; i < correlated_.count; ++i) {
+    Observation& o = correlated_.obs[static_cast<std::size_t>(i)];
+    const double white_range = o.error_m - gen_.range_markov_m(o.prn);  // ε_mp + ε_n
+    o.pseudorange_m -= white_range;
+    o.error_m -= white_range;
+    const double white_rate = o.rate_error_mps - gen_.rate_common_mps();  // w_s
+    o.range_rate_mps -= white_rate;
+    o.rate_error_mps -= white_rate;
+    o.doppler_hz = -o.range_rate_mps * kL1Frequency_Hz / kSpeedOfLight_mps;
+  }
+  const PvtSolution s = solve_pvt(correlated_, *receiver_, pvt_, last_.r_eb_e);
+  f.valid = s.valid();
+  if (!f.valid) return f;
+  f.t = last_t_;
+  f.num_sats = s.num_sats;
+  f.pos = earth::lla_from_ecef(s.r_eb_e);
+  f.v_n = earth::C_e_n(f.pos.lat, f.pos.lon) * s.v_eb_e;
   return f;
 }
 

@@ -46,6 +46,14 @@ class SatelliteFixSource : public FixSource {
   /// The events and their state (the PRN each step hit).
   const GnssEventSchedule& events() const { return events_; }
 
+  /// Truth, for analysis: the fix the receiver would have solved from the last epoch's
+  /// measurements without their multipath and code noise (ε_mp, ε_n) and without the rates'
+  /// per-satellite white noise, so that its error is the last fix's Gauss–Markov part: the
+  /// truth of a loosely coupled filter's fix-error states, whose model takes the rest of the
+  /// fix error for white measurement noise. Same satellites, same weights; valid = false
+  /// where the last fix was invalid. Solves a second PVT: call it only where it is scored.
+  GnssFix correlated_fix();
+
  private:
   MeasurementGenerator gen_;
   PvtConfig pvt_;
@@ -54,9 +62,11 @@ class SatelliteFixSource : public FixSource {
   Ticks period_;
   GnssEventSchedule events_;
   ObservationEpoch edited_;  ///< the generator's epoch after the events (used when there are any)
+  ObservationEpoch correlated_;  ///< the last epoch without its white errors (correlated_fix)
   const ObservationEpoch* last_epoch_ = nullptr;
   PvtSolution last_;
   std::optional<Vec3> last_r_;  ///< [m] warm start of the next solution
+  Ticks last_t_ = 0;
 };
 
 }  // namespace navmc::gnss

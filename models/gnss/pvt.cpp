@@ -212,7 +212,14 @@ PvtSolution solve_pvt(const ObservationEpoch& epoch, const SatelliteSource& ephe
   sol.clock_drift_sps = xv(3) / c;
   // A receiver assuming zero errors weights by 1: its covariance is then the geometry's.
   sol.P_pos_n = C_e_n * P.topLeftCorner<3, 3>() * C_e_n.transpose();
-  sol.P_vel_n = C_e_n * Pv.topLeftCorner<3, 3>() * C_e_n.transpose();
+  // The rates' common error (eq. 11's chain) is c dṪ's alone: the clock drift's column of the
+  // velocity rows is all ones, so (HᵀWH)⁻¹HᵀW maps a common error wholly onto the drift and the
+  // velocity's covariance is that of the per-satellite noise, σ_w² (HᵀH)⁻¹, exactly. A budget
+  // without per-satellite noise keeps the whole rate σ: a velocity covariance of zero would
+  // claim an exact fix.
+  const double sigma_sat = cfg.assumed.prr_sat_sigma_mps;
+  const double vel_scale = sigma_sat > 0.0 && sigma_rate > 0.0 ? (sigma_sat * sigma_sat) / (sigma_rate * sigma_rate) : 1.0;
+  sol.P_vel_n = vel_scale * (C_e_n * Pv.topLeftCorner<3, 3>() * C_e_n.transpose());
   sol.sigma_clock_bias_m = std::sqrt(P(3, 3));
   sol.dops.gdop = std::sqrt(Gi.trace());
   sol.dops.pdop = std::sqrt(Gi(0, 0) + Gi(1, 1) + Gi(2, 2));

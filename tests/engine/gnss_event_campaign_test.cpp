@@ -41,6 +41,11 @@ rate_hz = 10
 source = "satellites"
 rate_hz = 1
 
+# The radar filter is not under test: no gate, so the EGI's jump when a faulty satellite
+# pulls its fix (the step) does not end the run.
+[filters.radar]
+gate_probability = 0
+
 [record]
 timeseries_rate_hz = 1
 full_timeseries_runs = 0

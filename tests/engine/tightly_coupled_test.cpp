@@ -4,8 +4,9 @@
 // dispersed over the day:
 //  - with its range, multipath and common-rate states it is consistent as a whole and in every
 //    block but the gyro biases' (the time-averaged ANEES within 15 % of the dimension and inside
-//    the 99.9 % bounds at ≥ 90 % of the record epochs); the loosely coupled one with its
-//    fix-error states is so block by block, but optimistic as a whole; the naive (white)
+//    the 99.9 % bounds at ≥ 90 % of the record epochs); so is the loosely coupled one with its
+//    fix-error states where the fix error is what it models (Gauss–Markov plus white), and
+//    optimistic as a whole where the receiver's multipath is correlated; the naive (white)
 //    configurations are far outside;
 //  - two satellites for 60 s (a `keep = 2` GNSS event): the loosely coupled EGI coasts (no fix
 //    below four) while the tightly coupled one keeps its position bounded;
@@ -154,35 +155,47 @@ TEST(LooselyCoupledEgi, WithFixErrorStatesItIsConsistentOnTheRealSkyWhereTheWhit
   // GIVEN the loosely coupled EGI on the same sky, its fix-error states following the
   // receiver's reported σ with the budget's τ (1800 s) for the position and white velocity
   // (the common rate error goes into the receiver's clock drift), a tenth of the reported
-  // variance white (the code noise and multipath share of an SPS fix at mid elevations)
-  const auto lc = [](const std::string& model) {
+  // variance white (the code noise and multipath share of an SPS fix at mid elevations). Its
+  // model is one Gauss–Markov process per axis plus white noise, which the fix error is only
+  // where the receiver's multipath is white too: the matched world flies multipath_tau_s = 0.
+  // Its IMU biases are matched at 10 s (bias_match_s): with one Gauss–Markov state per axis
+  // for the flicker bank the horizon is a compromise, and a 1 Hz fix sees the bias over longer
+  // than the 3 s default (at 3 s: whole state 22.50, inside at 74 %, gyro biases 2.38 of 3)
+  const auto lc = [](const std::string& model, const std::string& multipath_tau_s) {
     std::string t = campaign_text(100, "loosely_coupled", model, "", "tcxo");
     const std::string budget = "errors = \"sps_l1\"\n";
-    t.replace(t.find(budget), budget.size(), budget + "tau_pos_s = 1800\ntau_vel_s = 0\n");
+    t.replace(t.find(budget), budget.size(),
+              budget + "tau_pos_s = 1800\ntau_vel_s = 0\nmultipath_tau_s = " + multipath_tau_s + "\n");
     const std::string egi = "[filters.egi]\n";
-    t.replace(t.find(egi), egi.size(), egi + "aiding_white_fraction = 0.1\n");
+    t.replace(t.find(egi), egi.size(), egi + "aiding_white_fraction = 0.1\nbias_match_s = 10\n");
     return parse_campaign(t, std::string(NAVMC_SOURCE_DIR) + "/campaigns/tc_test.toml");
   };
-  const std::vector<BlockConsistency> aug = egi_consistency(lc("augmented"));
+  const std::vector<BlockConsistency> aug = egi_consistency(lc("augmented", "0"));
   for (const BlockConsistency& b : aug) {
     if (b.block == "total" || b.block == "block_sum") continue;
     std::printf("  %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", b.block.c_str(), b.dim, b.anees,
                 100.0 * b.inside);
   }
-  // THEN position, attitude, the accelerometer biases and the fix-error states are consistent,
-  // within 15 % and inside their bounds at >= 90 % of the epochs, and so is the sum of the
-  // blocks' NEES (measured 22.88 of 24, 93 %); velocity is pessimistic (the receiver's reported
-  // velocity σ includes the common rate error its clock drift absorbs). The whole state is not:
-  // with the blocks' cross-covariances its ANEES is optimistic (measured 31.55, inside at 5 %):
-  // the criterion is not met here (the closing note says so)
-  EXPECT_GT(block(aug, "total").anees, 1.15 * 24.0);
-  for (const char* name : {"block_sum", "pos", "att", "b_a", "gnss_pos_err"}) {
+  // THEN the whole state (24, the blocks' cross-covariances included) is consistent, within
+  // 15 % of 24 and inside its 99.9 % bounds at >= 90 % of the epochs, and so are position,
+  // attitude, velocity, the accelerometer biases and the fix-error states
+  for (const char* name : {"total", "block_sum", "pos", "vel", "att", "b_a", "gnss_pos_err"}) {
     const BlockConsistency& b = block(aug, name);
     EXPECT_NEAR(b.anees, b.dim, 0.15 * b.dim) << name;
     EXPECT_GE(b.inside, 0.90) << name;
   }
-  EXPECT_LT(block(aug, "vel").anees, 3.0 * 1.15);
-  const std::vector<BlockConsistency> white = egi_consistency(lc("white"));
+  // AND with the budget's 30 s multipath, which the model takes for white, the filter averages
+  // the fixes as if their multipath were independent from second to second: the combination
+  // the fixes measure (the INS position error plus the fix's Gauss–Markov part) turns
+  // optimistic, and with it the whole state, though every block alone stays consistent
+  const std::vector<BlockConsistency> mp30 = egi_consistency(lc("augmented", "30"));
+  std::printf("  30 s multipath: ANEES total %.2f (inside %.0f %%), block_sum %.2f, pos %.2f, gnss_pos_err %.2f\n",
+              block(mp30, "total").anees, 100.0 * block(mp30, "total").inside, block(mp30, "block_sum").anees,
+              block(mp30, "pos").anees, block(mp30, "gnss_pos_err").anees);
+  EXPECT_GT(block(mp30, "total").anees, 1.15 * 24.0);
+  EXPECT_NEAR(block(mp30, "block_sum").anees, 24.0, 0.15 * 24.0);
+  // AND the white loosely coupled EGI is optimistic by an order of magnitude
+  const std::vector<BlockConsistency> white = egi_consistency(lc("white", "0"));
   std::printf("  white: ANEES pos %.2f\n", block(white, "pos").anees);
   EXPECT_GT(block(white, "pos").anees, 10.0 * 3.0);
 }

@@ -267,6 +267,41 @@ TEST(GnssEvents, TheGeneratorsLaterEpochsAreBitIdenticalWithAndWithoutEvents) {
   EXPECT_NE(evented.events().step_prn(1), 0);
 }
 
+TEST(SatelliteFixSource, TheCorrelatedFixIsTheFixOfTheSameSkyWithoutItsMultipathAndNoise) {
+  // GIVEN two receivers of the same key and the same assumed budget (so the same weights), one
+  // flying the SPS budget and one the same without multipath, code noise and per-satellite
+  // rate noise (the generator draws every error's normals whatever its σ: the same ε_gm and
+  // the same common rate chain)
+  GnssReceiverConfig full;
+  full.errors = GnssErrorBudget::preset("sps_l1");
+  GnssReceiverConfig markov_only = full;
+  markov_only.errors.multipath_sigma_m = markov_only.errors.pr_noise_sigma_m = 0.0;
+  markov_only.errors.prr_sat_sigma_mps = 0.0;
+  PvtConfig pvt;
+  pvt.assumed = full.errors;
+  SatelliteFixSource a(full, pvt, builtin_source(), builtin_source(), kT0, 9, 3, 0);
+  SatelliteFixSource b(markov_only, pvt, builtin_source(), builtin_source(), kT0, 9, 3, 0);
+  const Flight f;
+  double moved_m = 0.0;
+  for (int k = 0; k <= 20; ++k) {
+    const earth::Lla pos = earth::lla_from_ecef(f.r_e(k));
+    const GnssFix fa = a.fix(static_cast<Ticks>(k) * kTicksPerSecond, pos, f.v_n);
+    const GnssFix fb = b.fix(static_cast<Ticks>(k) * kTicksPerSecond, pos, f.v_n);
+    ASSERT_TRUE(fa.valid && fb.valid);
+    // WHEN the first gives its correlated fix
+    const GnssFix c = a.correlated_fix();
+    ASSERT_TRUE(c.valid);
+    // THEN it is the second's fix (to a millimetre and a micrometre per second), which the
+    // multipath and noise move by decimetres
+    SCOPED_TRACE("t = " + std::to_string(k) + " s");
+    EXPECT_LT((earth::ecef_from_lla(c.pos) - earth::ecef_from_lla(fb.pos)).norm(), 1e-3);
+    EXPECT_LT((c.v_n - fb.v_n).norm(), 1e-6);
+    EXPECT_EQ(c.num_sats, fa.num_sats);
+    moved_m = std::max(moved_m, (earth::ecef_from_lla(fa.pos) - earth::ecef_from_lla(fb.pos)).norm());
+  }
+  EXPECT_GT(moved_m, 0.1);
+}
+
 /// The field a schedule of `events` is refused for, or "(accepted)".
 std::string refused_field(const std::vector<GnssEvent>& events) {
   try {

@@ -695,6 +695,47 @@ TEST(GnssPvt, PositionErrorIsConsistentWithTheReportedCovariance) {
   }
 }
 
+TEST(GnssPvt, VelocityErrorIsConsistentWithTheReportedCovarianceTheCommonRateErrorBeingTheDrifts) {
+  // GIVEN the paper's rate budget (eq. 11: 0.2 m/s common to every satellite, 0.1 m/s each),
+  // one epoch from each of 1000 independent runs
+  const Flight f;
+  const GpsTime t0 = GpsTime::from_calendar(2021, 2, 23, 0, 0, 0.0);
+  GnssReceiverConfig cfg;  // paper preset
+  PvtConfig pc;
+  pc.assumed = cfg.errors;
+  GnssReceiverConfig no_common = cfg;  // the same streams, without the common chain
+  no_common.errors.prr_common_sigma_mps = 0.0;
+  std::vector<double> nees;
+  double worst_mps = 0.0;
+  for (int run = 0; run < 1000; ++run) {
+    MeasurementGenerator gen(cfg, builtin_source(), 13, static_cast<std::uint64_t>(run));
+    MeasurementGenerator gen0(no_common, builtin_source(), 13, static_cast<std::uint64_t>(run));
+    const ObservationEpoch& ep = gen.generate(add_seconds(t0, 86.4 * run), f.r_e(0), f.v_e());
+    const PvtSolution s = solve_pvt(ep, *builtin_source(), pc);
+    ASSERT_TRUE(s.valid());
+    const PvtSolution s0 = solve_pvt(gen0.generate(add_seconds(t0, 86.4 * run), f.r_e(0), f.v_e()), *builtin_source(), pc);
+    ASSERT_TRUE(s0.valid());
+    worst_mps = std::max(worst_mps, (s.v_eb_e - s0.v_eb_e).norm());
+    const earth::Lla p = earth::lla_from_ecef(f.r_e(0));
+    const Vec3 e_n = earth::C_e_n(p.lat, p.lon) * (s.v_eb_e - f.v_e());
+    nees.push_back(e_n.dot(s.P_vel_n.ldlt().solve(e_n)));
+  }
+  // THEN the common error leaves the velocity untouched (it is the drift's: the drift's column
+  // of the velocity rows is all ones), to rounding
+  std::printf("velocity with and without the common chain: largest difference %.3g m/s\n", worst_mps);
+  EXPECT_LT(worst_mps, 1e-9);
+  // AND the velocity's NEES against the reported covariance, which holds the per-satellite
+  // noise only, is inside its 99 % bounds (with the whole rate σ it would be 3 × 0.2 here)
+  double sum = 0.0;
+  for (double x : nees) sum += x;
+  const double n = static_cast<double>(nees.size());
+  const boost::math::chi_squared chi2(3.0 * n);
+  const double lo = boost::math::quantile(chi2, 0.005) / n, hi = boost::math::quantile(chi2, 0.995) / n;
+  std::printf("velocity NEES %.3f over %.0f runs (99%% bounds [%.3f, %.3f])\n", sum / n, n, lo, hi);
+  EXPECT_GT(sum / n, lo);
+  EXPECT_LT(sum / n, hi);
+}
+
 TEST(GnssMeasurements, PseudorangeRateErrorsHaveTheConfiguredCommonAndPerSatelliteVariances) {
   // Eq. 11: Var ε_s = σ_c² + σ_w², Cov(ε_s, ε_s') = σ_c². Over M independent runs (one epoch each),
   // for a pair of satellites in view: the sample variances against the χ² interval (99.9 %), and
