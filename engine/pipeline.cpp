@@ -68,6 +68,7 @@ nav::NavigatorTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel
 void set_all_nan(FilterRun& f) {
   for (auto& b : f.blocks) b = {kNaN, kNaN, kNaN};
   f.nees_mean = kNaN;
+  f.nees_inertial_mean = kNaN;
   std::fill(f.nees_block_mean.begin(), f.nees_block_mean.end(), kNaN);
   std::fill(f.nis_mean.begin(), f.nis_mean.end(), kNaN);
   for (BlockConvergence& c : f.convergence) std::fill(c.axes.begin(), c.axes.end(), analysis::ConvergenceResult{});
@@ -117,6 +118,7 @@ class Recorder {
     out_.error.reserve(n * static_cast<std::size_t>(n_));
     out_.sigma.reserve(n * static_cast<std::size_t>(n_));
     out_.nees.reserve(n);
+    out_.nees_inertial.reserve(n);
     out_.nees_block.reserve(n * static_cast<std::size_t>(B_));
     out_.nis.reserve(n * static_cast<std::size_t>(T_));
     out_.aided.reserve(n);
@@ -238,13 +240,15 @@ class Recorder {
     const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> err(
         out_.error.data(), out_.recorded, n_);
     out_.blocks = analysis::block_error_stats_all(err, out_.layout);
-    analysis::CompensatedSum nees;
+    analysis::CompensatedSum nees, inertial;
     std::vector<analysis::CompensatedSum> block(static_cast<std::size_t>(B_));
     for (std::size_t k = 0; k < K; ++k) {
       nees.add(out_.nees[k]);
+      inertial.add(out_.nees_inertial[k]);
       for (std::size_t b = 0; b < block.size(); ++b) block[b].add(out_.nees_block[k * block.size() + b]);
     }
     out_.nees_mean = nees.value() / static_cast<double>(K);
+    out_.nees_inertial_mean = inertial.value() / static_cast<double>(K);
     for (std::size_t b = 0; b < block.size(); ++b) out_.nees_block_mean[b] = block[b].value() / static_cast<double>(K);
     std::vector<double> e(K), s(K);
     const auto n = static_cast<std::size_t>(n_);
@@ -306,6 +310,10 @@ class Recorder {
     P_ = nav.covariance();
     s_ = P_.diagonal().cwiseSqrt();
     const double nees = analysis::nees_dynamic(e_, P_);
+    const double nees_inertial =
+        n_ > nav::kNumStates
+            ? analysis::nees_dynamic(e_.head(nav::kNumStates), P_.topLeftCorner(nav::kNumStates, nav::kNumStates))
+            : nees;
     analysis::nees_blocks(e_, P_, out_.layout, blocks_);
     const auto append = [&](std::vector<double>& to, const double* from, int count) {
       to.insert(to.end(), from, from + count);
@@ -317,6 +325,7 @@ class Recorder {
       append(full.error, e_.data(), n_);
       append(full.sigma, s_.data(), n_);
       full.nees.push_back(nees);
+      full.nees_inertial.push_back(nees_inertial);
       append(full.nis, nis_.data(), T_);
       full.aided.push_back(aided ? 1 : 0);
       append_state_columns(full.truth, truth.ins);
@@ -327,6 +336,7 @@ class Recorder {
     append(out_.error, e_.data(), n_);
     append(out_.sigma, s_.data(), n_);
     out_.nees.push_back(nees);
+    out_.nees_inertial.push_back(nees_inertial);
     append(out_.nees_block, blocks_.data(), B_);
     append(out_.nis, nis_.data(), T_);
     out_.aided.push_back(aided ? 1 : 0);

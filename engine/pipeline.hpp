@@ -183,6 +183,9 @@ struct FilterRun {
   std::vector<double> error;        ///< (recorded × n) estimate − truth, error-state coordinates
   std::vector<double> sigma;        ///< (recorded × n) 1σ from P
   std::vector<double> nees;         ///< (recorded) full-state NEES
+  /// (recorded) NEES of the 21 inertial error states alone (pos … s_g: their marginal, the
+  /// navigator's other states' share of P_ii included); = nees where the layout has no others
+  std::vector<double> nees_inertial;
   std::vector<double> nees_block;   ///< (recorded × B) NEES per block
   std::vector<double> nis;          ///< (recorded × T) NIS per measurement type at that epoch (NaN if none)
   std::vector<std::uint8_t> aided;  ///< (recorded) 1 if the filter was updated at that epoch
@@ -190,6 +193,7 @@ struct FilterRun {
   // Metrics (NaN when the run did not end ok).
   std::vector<analysis::BlockErrorStats> blocks;  ///< B
   double nees_mean = 0.0;                         ///< over the record epochs
+  double nees_inertial_mean = 0.0;                ///< over the record epochs
   std::vector<double> nees_block_mean;            ///< B
   std::vector<double> nis_mean;                   ///< T, over every update of that type (NaN if none)
   std::vector<std::int64_t> nis_count;            ///< T, updates of that type (applied)
@@ -212,7 +216,7 @@ struct FilterRun {
   /// diagnosis needs besides the errors: the truth and the estimate at each of those epochs,
   /// and every update's innovation with its covariance.
   struct Full {
-    std::vector<double> t_s, error, sigma, nees, nees_block, nis;  ///< as above, one row per aiding epoch
+    std::vector<double> t_s, error, sigma, nees, nees_inertial, nees_block, nis;  ///< as above, one row per aiding epoch
     std::vector<std::uint8_t> aided;
     /// (rows × kStateColumns) the navigator's truth and its solution (after that epoch's
     /// update), in the columns of kStateQuantities.

@@ -14,6 +14,7 @@
 #include "engine/io/hdf5.hpp"
 #include "engine/groups.hpp"
 #include "engine/navigator_factory.hpp"
+#include "nav/error_state.hpp"
 
 namespace navmc::engine {
 namespace {
@@ -125,7 +126,8 @@ class Columns {
 
 /// The campaign statistics of one set of runs (all of them, or one group) for one filter.
 struct FilterStats {
-  std::vector<analysis::EpochAccumulator> acc;  ///< [0] full NEES, [1..B] blocks, then one per type
+  /// [0] full NEES, [1..B] blocks, then one per type, then the inertial states' NEES
+  std::vector<analysis::EpochAccumulator> acc;
   std::unique_ptr<analysis::ErrorEnvelopeAccumulator> env;
 };
 
@@ -139,6 +141,7 @@ struct FilterColumns {
 
   // /runs/<f>/... (one per block, per type, per convergence block)
   Column<double>* nees_mean = nullptr;
+  Column<double>* nees_inertial_mean = nullptr;
   std::vector<Column<double>*> nees_block_mean, rms, final_, max;
   std::vector<Column<double>*> nis_mean;
   std::vector<Column<std::int64_t>*> nis_count, rejected_count;
@@ -156,6 +159,7 @@ struct FilterColumns {
   Column<std::uint64_t>* ts_run = nullptr;
   std::vector<Column<double>*> ts_error, ts_sigma, ts_nees_block;
   Column<double>* ts_nees = nullptr;
+  Column<double>* ts_nees_inertial = nullptr;
   std::vector<Column<double>*> ts_nis;
   Column<std::uint8_t>* ts_aided = nullptr;
 
@@ -164,7 +168,7 @@ struct FilterColumns {
   /// Empty statistics of this filter's layout.
   FilterStats make_stats() const {
     FilterStats st;
-    for (std::size_t i = 0; i < 1 + num_blocks() + plan.types.size(); ++i) st.acc.emplace_back(epochs);
+    for (std::size_t i = 0; i < 1 + num_blocks() + plan.types.size() + 1; ++i) st.acc.emplace_back(epochs);
     st.env = std::make_unique<analysis::ErrorEnvelopeAccumulator>(epochs, plan.layout.dim());
     return st;
   }
@@ -358,6 +362,7 @@ void chi2_group(const io::Group& parent, const std::string& name, const analysis
 void ResultsWriter::Impl::add_filter_columns(FilterColumns& f) {
   const std::string r = "runs/" + f.name() + "/";
   f.nees_mean = &cols->add<double>(r + "nees_mean", {}, "1", run_cols);
+  f.nees_inertial_mean = &cols->add<double>(r + "nees_inertial_mean", {}, "1", run_cols);
   for (const StateBlock& b : f.layout().blocks()) {
     f.nees_block_mean.push_back(&cols->add<double>(r + "nees_block_mean/" + b.name, {}, "1", run_cols));
     f.rms.push_back(&cols->add<double>(r + "rms/" + b.name, {}, b.unit, run_cols));
@@ -401,6 +406,7 @@ void ResultsWriter::Impl::add_filter_columns(FilterColumns& f) {
     f.ts_nees_block.push_back(&cols->add<double>(s + "nees_block/" + b.name, {T}, "1", series_cols));
   }
   f.ts_nees = &cols->add<double>(s + "nees", {T}, "1", series_cols);
+  f.ts_nees_inertial = &cols->add<double>(s + "nees_inertial", {T}, "1", series_cols);
   for (const MeasurementTypeInfo& t : f.plan.types) {
     f.ts_nis.push_back(&cols->add<double>(s + "nis/" + t.name, {T}, "1", series_cols));
   }
@@ -648,6 +654,7 @@ void ResultsWriter::Impl::write_filter_stats(const io::Group& parent, const Filt
   for (std::size_t i = 0; i < f.plan.types.size(); ++i) {
     chi2_group(nis, f.plan.types[i].name, st.acc[1 + f.num_blocks() + i].finalize(f.plan.types[i].dim, p));
   }
+  chi2_group(g, "anees_inertial", st.acc.back().finalize(std::min(layout.dim(), nav::kNumStates), p));
   const analysis::ErrorEnvelope env = st.env->finalize();
   io::write_dataset(g, "runs", std::span<const std::int64_t>(env.runs), {}, "1");
   const auto E = static_cast<std::size_t>(f.epochs);
@@ -838,6 +845,7 @@ void accumulate(FilterStats& st, const FilterRun& fr, std::int64_t run) {
       if (std::isfinite(x)) st.acc[1 + B + i].add(run, static_cast<std::int64_t>(k), x);
     }
   }
+  st.acc.back().add_run(run, std::span<const double>(fr.nees_inertial.data(), K));
   using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const Eigen::Map<const RowMat> e(fr.error.data(), fr.recorded, fr.states());
   const Eigen::Map<const RowMat> s(fr.sigma.data(), fr.recorded, fr.states());
@@ -912,6 +920,7 @@ void ResultsWriter::add(const RunResult& r) {
     const StateLayout& layout = f.layout();
     const auto n = static_cast<std::size_t>(layout.dim()), B = f.num_blocks(), NT = f.plan.types.size();
     f.nees_mean->push(fr.nees_mean);
+    f.nees_inertial_mean->push(fr.nees_inertial_mean);
     for (std::size_t b = 0; b < B; ++b) {
       f.nees_block_mean[b]->push(fr.nees_block_mean[b]);
       f.rms[b]->push(fr.blocks[b].rms);
@@ -956,6 +965,7 @@ void ResultsWriter::add(const RunResult& r) {
       const std::vector<double>& err = full ? fr.full->error : fr.error;
       const std::vector<double>& sig = full ? fr.full->sigma : fr.sigma;
       const std::vector<double>& nees = full ? fr.full->nees : fr.nees;
+      const std::vector<double>& nees_inertial = full ? fr.full->nees_inertial : fr.nees_inertial;
       const std::vector<double>& nb = full ? fr.full->nees_block : fr.nees_block;
       const std::vector<double>& nis = full ? fr.full->nis : fr.nis;
       const std::vector<std::uint8_t>& aided = full ? fr.full->aided : fr.aided;
@@ -981,6 +991,9 @@ void ResultsWriter::add(const RunResult& r) {
       std::vector<double> v(T, kNaN);
       for (std::size_t k = 0; k < have; ++k) v[k] = nees[k];
       f.ts_nees->push(std::span<const double>(v));
+      std::fill(v.begin(), v.end(), kNaN);
+      for (std::size_t k = 0; k < have; ++k) v[k] = nees_inertial[k];
+      f.ts_nees_inertial->push(std::span<const double>(v));
       for (std::size_t i = 0; i < NT; ++i) {
         std::fill(v.begin(), v.end(), kNaN);
         for (std::size_t k = 0; k < have; ++k) v[k] = nis[k * NT + i];

@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "engine/groups.hpp"
 #include "engine/io/hdf5.hpp"
+#include "nav/error_state.hpp"
 
 namespace navmc::engine {
 namespace {
@@ -170,6 +171,8 @@ FilterSummary filter_summary(const io::File& f, const std::string& name, std::si
   fs.has_stats = !stats.empty() && io::exists(f, stats + "/anees");
   if (fs.has_stats) {
     fs.anees = chi2(f, stats + "/anees", "anees");
+    fs.has_inertial = fs.states > nav::kNumStates && io::exists(f, stats + "/anees_inertial");
+    if (fs.has_inertial) fs.anees_inertial = chi2(f, stats + "/anees_inertial", "anees_inertial");
     for (const std::string& b : block_names) {
       fs.anees_block.push_back(chi2(f, stats + "/anees_block/" + b, b));
       if (fs.anees_block.back().verdict != "consistent" && fs.anees_block.back().verdict != "no data") {

@@ -72,6 +72,10 @@ struct FilterSummary {
   double nees_mean_median = 0;  ///< median over ok runs of the run's mean NEES
   bool has_stats = false;
   Chi2Summary anees;
+  /// The 21 inertial error states' ANEES (their marginal), where the filter has other states
+  /// too and the file has it (`/stats/<f>/anees_inertial`).
+  bool has_inertial = false;
+  Chi2Summary anees_inertial;
   std::vector<Chi2Summary> anees_block, anis;
   std::vector<ConvergenceSummary> convergence;
   /// The blocks whose ANEES is not consistent, with their verdicts ("pos optimistic").

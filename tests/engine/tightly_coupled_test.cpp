@@ -63,6 +63,7 @@ std::vector<BlockConsistency> consistency(const Campaign& c, const std::string& 
   const SharedTruth shared = make_shared_truth(c);
   std::vector<double> sum;   // epochs × blocks
   std::vector<double> full;  // epochs: the whole state's NEES (its cross-covariances too)
+  std::vector<double> inertial;  // epochs: the 21 inertial states' NEES (their marginal)
   std::vector<BlockConsistency> out;
   std::size_t K = 0, B = 0;
   for (std::uint64_t r = 0; r < c.runs; ++r) {
@@ -75,9 +76,11 @@ std::vector<BlockConsistency> consistency(const Campaign& c, const std::string& 
       for (const StateBlock& b : f.layout.blocks()) out.push_back({b.name, b.size, 0.0, 0.0});
       sum.assign(K * B, 0.0);
       full.assign(K, 0.0);
+      inertial.assign(K, 0.0);
     }
     for (std::size_t k = 0; k < K * B; ++k) sum[k] += f.nees_block[k];
     for (std::size_t k = 0; k < K; ++k) full[k] += f.nees[k];
+    for (std::size_t k = 0; k < K; ++k) inertial[k] += f.nees_inertial[k];
   }
   // Over the whole state, returned after the layout's blocks: "total", the full NEES (the
   // cross-covariances of the blocks included: the criterion), and "block_sum", the sum
@@ -87,7 +90,13 @@ std::vector<BlockConsistency> consistency(const Campaign& c, const std::string& 
   for (const BlockConsistency& b : out) dim += b.dim;
   const analysis::ChiSquareBounds total = analysis::average_chi2_bounds(dim, static_cast<std::int64_t>(c.runs), 0.999);
   BlockConsistency whole{"total", dim, 0.0, 0.0}, block_sum{"block_sum", dim, 0.0, 0.0};
+  BlockConsistency ins{"inertial", std::min(dim, 21), 0.0, 0.0};
+  const analysis::ChiSquareBounds ins_bounds =
+      analysis::average_chi2_bounds(ins.dim, static_cast<std::int64_t>(c.runs), 0.999);
   for (std::size_t k = 0; k < K; ++k) {
+    const double i = inertial[k] / static_cast<double>(c.runs);
+    ins.anees += i / static_cast<double>(K);
+    ins.inside += i >= ins_bounds.lo && i <= ins_bounds.hi ? 1.0 / static_cast<double>(K) : 0.0;
     double s = 0.0;
     for (std::size_t b = 0; b < B; ++b) s += sum[k * B + b] / static_cast<double>(c.runs);
     const double a = full[k] / static_cast<double>(c.runs);
@@ -96,9 +105,9 @@ std::vector<BlockConsistency> consistency(const Campaign& c, const std::string& 
     block_sum.anees += s / static_cast<double>(K);
     block_sum.inside += s >= total.lo && s <= total.hi ? 1.0 / static_cast<double>(K) : 0.0;
   }
-  for (const BlockConsistency* w : {&whole, &block_sum}) {
-    std::printf("  %s %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", filter.c_str(), w->block.c_str(), dim,
-                w->anees, 100.0 * w->inside);
+  for (const BlockConsistency* w : {&whole, &block_sum, &ins}) {
+    std::printf("  %s %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", filter.c_str(), w->block.c_str(),
+                w->dim, w->anees, 100.0 * w->inside);
   }
   for (std::size_t b = 0; b < B; ++b) {
     const analysis::ChiSquareBounds bounds =
@@ -113,6 +122,7 @@ std::vector<BlockConsistency> consistency(const Campaign& c, const std::string& 
   }
   out.push_back(whole);
   out.push_back(block_sum);
+  out.push_back(ins);
   return out;
 }
 
@@ -126,7 +136,7 @@ TEST(TightlyCoupledEgi, WithItsRangeErrorStatesItIsConsistentOnTheRealSkyWhereTh
   // GIVEN 100 runs of the matched tightly coupled EGI with range, multipath and common-rate states
   const std::vector<BlockConsistency> aug = egi_consistency(campaign(100, "tightly_coupled", "augmented"));
   for (const BlockConsistency& b : aug) {
-    if (b.block == "total" || b.block == "block_sum") continue;
+    if (b.block == "total" || b.block == "block_sum" || b.block == "inertial") continue;
     std::printf("  %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", b.block.c_str(), b.dim, b.anees,
                 100.0 * b.inside);
   }
@@ -143,6 +153,7 @@ TEST(TightlyCoupledEgi, WithItsRangeErrorStatesItIsConsistentOnTheRealSkyWhereTh
     EXPECT_GE(b.inside, 0.90) << name;
   }
   EXPECT_NEAR(block(aug, "b_g").anees, 3.0, 0.25 * 3.0);
+  EXPECT_NEAR(block(aug, "inertial").anees, 21.0, 0.15 * 21.0);  // measured 19.76
   EXPECT_NEAR(block(aug, "s_a").anees, 3.0, 0.2 * 3.0);
   // AND the white one (the Gauss–Markov residuals treated as white noise) is far optimistic
   const std::vector<BlockConsistency> white = egi_consistency(campaign(40, "tightly_coupled", "white"));
@@ -172,14 +183,15 @@ TEST(LooselyCoupledEgi, WithFixErrorStatesItIsConsistentOnTheRealSkyWhereTheWhit
   };
   const std::vector<BlockConsistency> aug = egi_consistency(lc("augmented", "0"));
   for (const BlockConsistency& b : aug) {
-    if (b.block == "total" || b.block == "block_sum") continue;
+    if (b.block == "total" || b.block == "block_sum" || b.block == "inertial") continue;
     std::printf("  %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", b.block.c_str(), b.dim, b.anees,
                 100.0 * b.inside);
   }
   // THEN the whole state (24, the blocks' cross-covariances included) is consistent, within
-  // 15 % of 24 and inside its 99.9 % bounds at >= 90 % of the epochs, and so are position,
+  // 15 % of 24 and inside its 99.9 % bounds at >= 90 % of the epochs, and so are the 21
+  // inertial states (their marginal), position,
   // attitude, velocity, the accelerometer biases and the fix-error states
-  for (const char* name : {"total", "block_sum", "pos", "vel", "att", "b_a", "gnss_pos_err"}) {
+  for (const char* name : {"total", "block_sum", "inertial", "pos", "vel", "att", "b_a", "gnss_pos_err"}) {
     const BlockConsistency& b = block(aug, name);
     EXPECT_NEAR(b.anees, b.dim, 0.15 * b.dim) << name;
     EXPECT_GE(b.inside, 0.90) << name;
@@ -198,6 +210,8 @@ TEST(LooselyCoupledEgi, WithFixErrorStatesItIsConsistentOnTheRealSkyWhereTheWhit
   const std::vector<BlockConsistency> white = egi_consistency(lc("white", "0"));
   std::printf("  white: ANEES pos %.2f\n", block(white, "pos").anees);
   EXPECT_GT(block(white, "pos").anees, 10.0 * 3.0);
+  // (with no states beyond the 21 inertial ones, their NEES is the whole state's, bit for bit)
+  EXPECT_EQ(block(white, "inertial").anees, block(white, "total").anees);
 }
 
 TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhereTheWhiteOneIsNot) {
@@ -216,7 +230,7 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
   };
   const std::vector<BlockConsistency> aug = consistency(chain("augmented"), "radar");
   for (const BlockConsistency& b : aug) {
-    if (b.block == "total" || b.block == "block_sum") continue;
+    if (b.block == "total" || b.block == "block_sum" || b.block == "inertial") continue;
     std::printf("  radar %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", b.block.c_str(), b.dim, b.anees,
                 100.0 * b.inside);
   }
@@ -224,9 +238,15 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
   // inside the 99.9 % bounds at >= 90 % of the epochs, and the sum of the blocks' NEES within
   // 15 % of 42 (measured 38.01). The gyro-bias blocks, its own and the EGI's, are pessimistic
   // (1.81 and 2.46 of 3: one Gauss–Markov state per axis for the flicker bank); the velocity,
-  // the scale factors and the EGI's scale factors within 20 %. The whole state, with the blocks'
-  // cross-covariances, is pessimistic (measured 30.93 of 42, inside at 0 %): the issue's
-  // criterion is not met here (the closing note says so)
+  // the scale factors and the EGI's scale factors within 20 %. The 21 inertial states' ANEES
+  // (their marginal) is pessimistic with them (measured 17.25 of 21, inside at 9 %). The whole
+  // state's is further below (30.93 of 42, inside at 0 %): the radar measures its own errors
+  // less the EGI's output errors, nine combinations, without noise in this world (the EGI's
+  // output reaches it exactly), so those directions hold a fraction R/(P⁻ + R) of their share
+  // whatever R: the criterion on the whole state is not met here (the closing note
+  // says so)
+  EXPECT_LT(block(aug, "inertial").anees, 0.9 * 21.0);
+  EXPECT_GT(block(aug, "inertial").anees, 0.75 * 21.0);
   EXPECT_NEAR(block(aug, "block_sum").anees, 42.0, 0.15 * 42.0);
   EXPECT_LT(block(aug, "total").anees, 0.85 * 42.0);
   for (const char* name : {"pos", "att", "b_a", "s_a", "egi_pos_err", "egi_vel_err", "egi_att_err", "egi_ba_err"}) {
@@ -248,6 +268,8 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
               block(nine, "att").anees, block(nine, "b_a").anees, block(nine, "egi_att_err").anees);
   EXPECT_GT(block(nine, "att").anees, 1.15 * 3.0);
   EXPECT_GT(block(nine, "b_a").anees, 1.15 * 3.0);
+  std::printf("  radar without the EGI's sensor states: ANEES inertial %.3f (inside %.0f %%)\n",
+              block(nine, "inertial").anees, 100.0 * block(nine, "inertial").inside);
   // AND the white radar filter on the same chain is optimistic by orders of magnitude
   const std::vector<BlockConsistency> white = consistency(chain("white"), "radar");
   std::printf("  radar white: ANEES pos %.1f, att %.1f\n", block(white, "pos").anees, block(white, "att").anees);

@@ -90,6 +90,7 @@ void filter_tables(std::ostringstream& o, const engine::FilterSummary& f, const 
       o << line;
     };
     row("ANEES", f.anees);
+    if (f.has_inertial) row("ANEES inertial", f.anees_inertial);
     for (const auto& c : f.anees_block) row("ANEES " + c.name, c);
     for (const auto& c : f.anis) row("ANIS " + c.name, c);
     o << indent << "verdict: " << f.anees.verdict;
@@ -222,7 +223,9 @@ std::string filter_json(const engine::FilterSummary& f) {
   }
   o << "]";
   if (f.has_stats) {
-    o << ", \"anees\": " << chi_json(f.anees) << ", \"anees_block\": {";
+    o << ", \"anees\": " << chi_json(f.anees);
+    if (f.has_inertial) o << ", \"anees_inertial\": " << chi_json(f.anees_inertial);
+    o << ", \"anees_block\": {";
     for (std::size_t i = 0; i < f.anees_block.size(); ++i) {
       o << (i ? ", " : "") << json_string(f.anees_block[i].name) << ": " << chi_json(f.anees_block[i]);
     }
