@@ -19,6 +19,7 @@
 #include "gnss/gnss_fix_source.hpp"
 #include "gnss/gps_time.hpp"
 #include "gnss/measurements.hpp"
+#include "gnss/ranging.hpp"
 #include "imu/error_model.hpp"
 #include "imu/grades.hpp"
 #include "nav/inverse_ins.hpp"
@@ -526,6 +527,17 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         for (int prn = 1; prn <= gnss::kMaxGpsPrn; ++prn) {
           receiver_truth.range_error_m[static_cast<std::size_t>(prn)] = receiver->range_markov_m(prn);
           receiver_truth.multipath[static_cast<std::size_t>(prn)] = receiver->multipath_unit(prn);
+        }
+        if (c.true_satellites != c.satellites && scores_aiding_error[i]) {
+          // Satellites flying other orbits than the receiver's ephemeris: their orbit and clock
+          // errors are in what the range-error states see, beside the Gauss–Markov residual.
+          const gnss::ReceiverTimeTag tag = gnss::receiver_time_tag(ep);
+          const Vec3 r_ant = earth::ecef_from_lla(ant.pos), v_ant = earth::C_n_e(ant.pos.lat, ant.pos.lon) * ant.v_eb_n;
+          for (int j = 0; j < ep.count; ++j) {
+            const gnss::Observation& o = ep.obs[static_cast<std::size_t>(j)];
+            receiver_truth.range_error_m[static_cast<std::size_t>(o.prn)] +=
+                gnss::ephemeris_range_error_m(o, tag, *c.satellites, *c.true_satellites, r_ant, v_ant);
+          }
         }
         if (delivered && ep.count > 0) {  // the satellites tracked over the epochs delivered
           ++r.gnss.fixes;

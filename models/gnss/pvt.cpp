@@ -66,14 +66,13 @@ PvtSolution solve_pvt(const ObservationEpoch& epoch, const SatelliteSource& ephe
   const double c = kSpeedOfLight_mps;
   PvtSolution sol;
   const KlobucharCoefficients klob = ephemeris.klobuchar() ? *ephemeris.klobuchar() : default_klobuchar();
-  const GpsTime t_rcv{epoch.t.ns + std::llround(epoch.receiver_time_offset_s * 1e9)};  // the receiver's time tag
-  const double frac_rcv = epoch.receiver_time_offset_s - static_cast<double>(t_rcv.ns - epoch.t.ns) * 1e-9;
+  const ReceiverTimeTag tag = receiver_time_tag(epoch);
 
   std::array<Used, kMaxGpsPrn> used;
   int n = 0;
   for (int i = 0; i < epoch.count; ++i) {
     const std::optional<TransmittedSignal> s =
-        transmitted_signal(epoch.obs[static_cast<std::size_t>(i)], {t_rcv, frac_rcv}, ephemeris);
+        transmitted_signal(epoch.obs[static_cast<std::size_t>(i)], tag, ephemeris);
     if (!s) continue;
     static_cast<TransmittedSignal&>(used[static_cast<std::size_t>(n++)]) = *s;
   }

@@ -7,6 +7,11 @@
 
 namespace navmc::gnss {
 
+ReceiverTimeTag receiver_time_tag(const ObservationEpoch& epoch) {
+  const GpsTime whole{epoch.t.ns + std::llround(epoch.receiver_time_offset_s * 1e9)};
+  return {whole, epoch.receiver_time_offset_s - static_cast<double>(whole.ns - epoch.t.ns) * 1e-9};
+}
+
 std::optional<TransmittedSignal> transmitted_signal(const GnssMeasurement& o, const ReceiverTimeTag& tag,
                                                     const SatelliteSource& ephemeris) {
   const double c = kSpeedOfLight_mps;
@@ -53,6 +58,16 @@ RangeGeometry range_geometry(const TransmittedSignal& s, double atmosphere_m, co
   g.rate_gain = 1.0 / (1.0 - kappa);
   g.rate_mps = g.los_e.dot(v_rot - v) * g.rate_gain;
   return g;
+}
+
+double ephemeris_range_error_m(const GnssMeasurement& m, const ReceiverTimeTag& tag, const SatelliteSource& receiver,
+                               const SatelliteSource& truth, const Vec3& r_eb_e, const Vec3& v_eb_e) {
+  const std::optional<TransmittedSignal> rx = transmitted_signal(m, tag, receiver);
+  const std::optional<TransmittedSignal> tr = transmitted_signal(m, tag, truth);
+  if (!rx || !tr) return 0.0;
+  // The atmosphere's share of the transit time moves both satellites alike (< 0.2 mm of range).
+  return (rx->p_corr - range_geometry(*rx, 0.0, r_eb_e, v_eb_e).range_m) -
+         (tr->p_corr - range_geometry(*tr, 0.0, r_eb_e, v_eb_e).range_m);
 }
 
 }  // namespace navmc::gnss

@@ -43,6 +43,10 @@ struct ReceiverTimeTag {
   double frac_s = 0.0;
 };
 
+struct ObservationEpoch;  // measurements.hpp
+/// The time tag the receiver gives a generated epoch: its true time plus its clock offset dT.
+ReceiverTimeTag receiver_time_tag(const ObservationEpoch& epoch);
+
 /// The signal of measurement `m` tagged `tag`, or nullopt when `ephemeris` has no state for it.
 std::optional<TransmittedSignal> transmitted_signal(const GnssMeasurement& m, const ReceiverTimeTag& tag,
                                                     const SatelliteSource& ephemeris);
@@ -59,5 +63,15 @@ struct RangeGeometry {
 /// The geometry of `s` from r, v with the receiver's atmosphere model `atmosphere_m` (I + T),
 /// the transit time by three fixed-point iterations from |r_s − r|/c (converged below 1e-15 s).
 RangeGeometry range_geometry(const TransmittedSignal& s, double atmosphere_m, const Vec3& r_eb_e, const Vec3& v_eb_e);
+
+/// [m] What a receiver evaluating `receiver` (its broadcast ephemeris) gets wrong of the range
+/// of measurement `m`, when the satellites fly `truth`: the pseudorange it explains by its
+/// satellite position and clock less what the truth's explain, both seen from the true r, v
+/// (ECEF) at the time tag, (P_corr − ρ)_receiver − (P_corr − ρ)_truth = c(dt_rx − dt_true) −
+/// c(TGD_rx − TGD_true) − (ρ_rx − ρ_true). It adds to the measurement's own errors in what the
+/// receiver sees (orbit and clock errors: a slowly varying error per satellite). 0 where either
+/// source has no state for the signal.
+double ephemeris_range_error_m(const GnssMeasurement& m, const ReceiverTimeTag& tag, const SatelliteSource& receiver,
+                               const SatelliteSource& truth, const Vec3& r_eb_e, const Vec3& v_eb_e);
 
 }  // namespace navmc::gnss

@@ -155,6 +155,21 @@ TEST(TightlyCoupledEgi, WithItsRangeErrorStatesItIsConsistentOnTheRealSkyWhereTh
   EXPECT_NEAR(block(aug, "b_g").anees, 3.0, 0.25 * 3.0);
   EXPECT_NEAR(block(aug, "inertial").anees, 21.0, 0.15 * 21.0);  // measured 19.76
   EXPECT_NEAR(block(aug, "s_a").anees, 3.0, 0.2 * 3.0);
+  // AND where the satellites fly the day's IGS final orbits and clocks while the receiver uses
+  // the broadcast ephemerides, the range-error states carry the real orbit and clock errors
+  // too, and are scored against them: the whole filter stays consistent
+  const std::string sp3 = "\"../data/gnss/brdc1820.10n\"\n";
+  std::string precise = campaign_text(100, "tightly_coupled", "augmented", "", "tcxo");
+  precise.replace(precise.find(sp3), sp3.size(), sp3 + "truth_orbits = \"../data/gnss/igs15904.sp3\"\n");
+  const std::vector<BlockConsistency> igs =
+      egi_consistency(parse_campaign(precise, std::string(NAVMC_SOURCE_DIR) + "/campaigns/tc_test.toml"));
+  std::printf("  IGS orbits: ANEES total %.2f (inside %.0f %%), range_err %.2f, inertial %.2f\n", block(igs, "total").anees,
+              100.0 * block(igs, "total").inside, block(igs, "range_err").anees, block(igs, "inertial").anees);
+  for (const char* name : {"total", "range_err", "inertial"}) {
+    const BlockConsistency& b = block(igs, name);
+    EXPECT_NEAR(b.anees, b.dim, 0.15 * b.dim) << name;
+  }
+  EXPECT_GE(block(igs, "total").inside, 0.90);
   // AND the white one (the Gauss–Markov residuals treated as white noise) is far optimistic
   const std::vector<BlockConsistency> white = egi_consistency(campaign(40, "tightly_coupled", "white"));
   std::printf("  white: ANEES pos %.2f, clock_bias %.2f\n", block(white, "pos").anees, block(white, "clock_bias").anees);

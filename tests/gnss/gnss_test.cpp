@@ -28,6 +28,7 @@
 #include "gnss/measurements.hpp"
 #include "gnss/orbit_check.hpp"
 #include "gnss/pvt.hpp"
+#include "gnss/ranging.hpp"
 #include "gnss/rinex_nav.hpp"
 #include "gnss/sky.hpp"
 #include "gnss/sp3.hpp"
@@ -491,6 +492,55 @@ GnssReceiverConfig error_free_receiver() {
   GnssReceiverConfig c;
   c.errors = GnssErrorBudget::preset("error_free");
   return c;
+}
+
+/// The built-in constellation with every satellite's clock `clock_s` late and its position
+/// moved by `radial_m` away from the Earth's centre: an ephemeris with known errors.
+class OffsetSource final : public SatelliteSource {
+ public:
+  OffsetSource(double clock_s, double radial_m) : clock_s_(clock_s), radial_m_(radial_m) {}
+  const std::vector<int>& prns() const override { return builtin_source()->prns(); }
+  std::optional<SatState> state(int prn, GpsTime t) const override {
+    std::optional<SatState> s = builtin_source()->state(prn, t);
+    if (s) {
+      s->clock_s += clock_s_;
+      s->r_es_e += radial_m_ * s->r_es_e.normalized();
+    }
+    return s;
+  }
+  std::string describe() const override { return "offset built-in"; }
+
+ private:
+  double clock_s_, radial_m_;
+};
+
+TEST(GnssRanging, TheEphemerisRangeErrorIsTheReceiversClockLessItsRangeAlongTheLineOfSight) {
+  // GIVEN satellites flying the built-in constellation, and receivers evaluating it exactly,
+  // with every clock 10 ns late, or with every satellite 5 m higher
+  GnssReceiverConfig cfg = error_free_receiver();
+  MeasurementGenerator gen(cfg, builtin_source(), 1, 0);
+  const Flight f;
+  const GpsTime t = GpsTime::from_calendar(2021, 2, 23, 3, 0, 0.0);
+  const ObservationEpoch& ep = gen.generate(t, f.r_e(0), f.v_e());
+  ASSERT_GE(ep.count, 5);
+  const ReceiverTimeTag tag = receiver_time_tag(ep);
+  const OffsetSource clock(10e-9, 0.0), higher(0.0, 5.0);
+  for (int i = 0; i < ep.count; ++i) {
+    const Observation& o = ep.obs[static_cast<std::size_t>(i)];
+    SCOPED_TRACE("G" + std::to_string(o.prn));
+    // THEN the exact ephemeris gets nothing wrong, a late clock gets c·10 ns too much range
+    // (the receiver adds c dt_sv), and a higher satellite the radial offset's share along the
+    // line of sight too little (5 m × the cosine of the angle at the satellite, just under 1)
+    EXPECT_NEAR(ephemeris_range_error_m(o, tag, *builtin_source(), *builtin_source(), f.r_e(0), f.v_e()), 0.0, 1e-9);
+    EXPECT_NEAR(ephemeris_range_error_m(o, tag, clock, *builtin_source(), f.r_e(0), f.v_e()),
+                kSpeedOfLight_mps * 10e-9, 1e-4);
+    const std::optional<SatState> s = builtin_source()->state(o.prn, GpsTime{t.ns - std::llround(o.transit_s * 1e9)});
+    ASSERT_TRUE(s);
+    const Vec3 los = (s->r_es_e - f.r_e(0)).normalized();
+    const double along = 5.0 * los.dot(s->r_es_e.normalized());
+    EXPECT_NEAR(ephemeris_range_error_m(o, tag, higher, *builtin_source(), f.r_e(0), f.v_e()), -along, 1e-3);
+    EXPECT_GT(along, 4.8);
+  }
 }
 
 TEST(GnssMeasurements, SagnacTermEqualsItsClosedForm) {
