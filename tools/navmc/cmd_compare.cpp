@@ -2,6 +2,7 @@
 // for the filters they share, refusing what is not comparable (other filters, state layouts or
 // record epochs) with the reason. The overlay figures are tools/plot_compare.py's.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "engine/io/hdf5.hpp"
+#include "nav/error_state.hpp"
 #include "engine/summary.hpp"
 #include "results_input.hpp"
 #include "summary_format.hpp"
@@ -89,6 +91,16 @@ std::vector<Row> rows_of(const std::vector<engine::ResultsSummary>& s, std::size
       v.text.push_back(x.filters[fi].has_stats ? x.filters[fi].anees.verdict : "-");
     }
     out.push_back(std::move(v));
+    // The 21 inertial states' ANEES, where the filter carries other states too.
+    const bool any_inertial = std::any_of(s.begin(), s.end(), [fi](const engine::ResultsSummary& x) {
+      return x.filters[fi].has_inertial;
+    });
+    if (any_inertial) {
+      add("ANEES inertial (21 states)", "1", [](const engine::FilterSummary& f) {
+        if (f.has_inertial) return f.anees_inertial.time_average;
+        return f.has_stats && f.states <= nav::kNumStates ? f.anees.time_average : NAN;
+      });
+    }
     for (std::size_t t = 0; t < f0.anis.size(); ++t) {
       add("ANIS " + f0.anis[t].name, "1", [t](const engine::FilterSummary& f) { return f.has_stats ? f.anis[t].time_average : NAN; });
     }
