@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # navmc compare: two comparable files side by side (JSON: every metric with one value per file,
-# the reference's against itself unchanged), and files whose record epochs differ refused
-# with exit 2 and the reason.
+# the reference's against itself unchanged), a filter carrying states beyond the inertial ones
+# (the nose vibration's modes) against one without them on the blocks they share and the
+# inertial ANEES, and files whose record epochs differ refused with exit 2 and the reason.
 #
 # usage: compare_files.sh NAVMC PYTHON SOURCE_DIR
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -27,6 +28,16 @@ an = next(r for r in rows if r['metric'] == 'ANEES time average')['values']
 assert an[1] < an[0], ('inflating R makes the filter pessimistic: its ANEES falls', an)
 "
 "$navmc" compare "$d/a.h5" "$d/b.h5" | grep -q "relative change against \[0\]" || { echo "FAIL: no text table"; exit 1; }
+"$navmc" run "$src/campaigns/paper_case.toml" "${short[@]}" --set sensors.radar_imu.vibration=nose -o "$d/v.h5"
+"$navmc" compare "$d/a.h5" "$d/v.h5" --json | "$python" -c "
+import json, sys, math
+rows = {r['metric']: r['values'] for r in json.load(sys.stdin)['filters']['radar']}
+assert rows['states'] == [21, 29], rows['states']
+assert 'pos RMS median' in rows and 'radar_modes RMS median' not in rows, sorted(rows)
+ins, whole = rows['ANEES inertial (21 states)'], rows['ANEES time average']
+assert ins[0] == whole[0], ('without other states the inertial ANEES is the whole', ins, whole)
+assert math.isfinite(ins[1]) and ins[1] != whole[1], ('with the modes it is their marginal', ins, whole)
+"
 set +e
 "$navmc" compare "$d/a.h5" "$d/c.h5" 2> "$d/err.txt"
 rc=$?

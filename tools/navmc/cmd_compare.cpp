@@ -1,6 +1,9 @@
 // navmc compare A.h5 B.h5 …: the same campaign metrics of several results files side by side,
-// for the filters they share, refusing what is not comparable (other filters, state layouts or
-// record epochs) with the reason. The overlay figures are tools/plot_compare.py's.
+// for the filters they share, refusing what is not comparable (other filters, measurement
+// types or record epochs, or layouts that differ in their 21 inertial states) with the reason.
+// Layouts that differ only in what they carry beyond the inertial states (aiding-error, clock,
+// vibration states: one treatment against another) compare on the blocks they share and on
+// the inertial states' ANEES. The overlay figures are tools/plot_compare.py's.
 
 #include <algorithm>
 #include <cmath>
@@ -24,8 +27,15 @@ namespace {
 
 std::string fmt(double v, const char* f = "%.4g") { return table_number(v, f); }
 
-/// Throws ConfigError naming `files` unless every file has the first one's filters, layouts
-/// and record epochs (/stats/<filter>/t_s, or the record rate for files without /stats).
+/// The first `n` entries of a layout list (all of it if shorter).
+std::vector<std::string> head(std::vector<std::string> v, std::size_t n) {
+  if (v.size() > n) v.resize(n);
+  return v;
+}
+
+/// Throws ConfigError naming `files` unless every file has the first one's filters,
+/// measurement types, inertial blocks (the layout's first seven, pos … s_g) and record epochs
+/// (/stats/<filter>/t_s, or the record rate for files without /stats).
 void check_comparable(const std::vector<std::string>& files) {
   const io::File a = open_results_file(files.front());
   const std::string filters = io::read_attribute_string(io::Group::open(a, "layout"), "filters");
@@ -40,9 +50,10 @@ void check_comparable(const std::vector<std::string>& files) {
     for (std::string f; names >> f;) {
       for (const char* d : {"block", "block_unit", "measurement_type"}) {
         const std::string p = "layout/" + f + "/" + d;
-        if (io::read_dataset<std::string>(a, p).data != io::read_dataset<std::string>(b, p).data) {
-          refuse("the " + f + " filter's " + d + " lists differ (another state layout)");
-        }
+        const std::vector<std::string> la = io::read_dataset<std::string>(a, p).data, lb = io::read_dataset<std::string>(b, p).data;
+        // The blocks beyond the inertial seven may differ: the rows take the blocks every file has.
+        const bool same = std::string(d) == "measurement_type" ? la == lb : head(la, 7) == head(lb, 7);
+        if (!same) refuse("the " + f + " filter's " + d + " lists differ (another state layout)");
       }
       const std::string t = "stats/" + f + "/t_s";
       if (io::exists(a, t) && io::exists(b, t)) {
@@ -73,9 +84,18 @@ std::vector<Row> rows_of(const std::vector<engine::ResultsSummary>& s, std::size
     out.push_back(std::move(r));
   };
   const engine::FilterSummary& f0 = s.front().filters[fi];
-  for (std::size_t b = 0; b < f0.blocks.size(); ++b) {
-    add(f0.blocks[b].block + " RMS median", f0.blocks[b].units, [b](const engine::FilterSummary& f) { return f.blocks[b].rms_median; });
-    add(f0.blocks[b].block + " RMS p95", f0.blocks[b].units, [b](const engine::FilterSummary& f) { return f.blocks[b].rms_p95; });
+  const auto block_of = [](const engine::FilterSummary& f, const std::string& name) -> const engine::BlockSummary* {
+    const auto it = std::find_if(f.blocks.begin(), f.blocks.end(), [&](const engine::BlockSummary& b) { return b.block == name; });
+    return it == f.blocks.end() ? nullptr : &*it;
+  };
+  for (const engine::BlockSummary& b0 : f0.blocks) {
+    const std::string name = b0.block;
+    const bool everywhere = std::all_of(s.begin(), s.end(), [&](const engine::ResultsSummary& x) {
+      return block_of(x.filters[fi], name) != nullptr;
+    });
+    if (!everywhere) continue;  // a state only some treatments carry
+    add(name + " RMS median", b0.units, [&, name](const engine::FilterSummary& f) { return block_of(f, name)->rms_median; });
+    add(name + " RMS p95", b0.units, [&, name](const engine::FilterSummary& f) { return block_of(f, name)->rms_p95; });
   }
   add("per-run mean NEES, median", "1", [](const engine::FilterSummary& f) { return f.nees_mean_median; });
   for (std::size_t k = 0; k < f0.outages.size(); ++k) {
@@ -83,6 +103,7 @@ std::vector<Row> rows_of(const std::vector<engine::ResultsSummary>& s, std::size
         [k](const engine::FilterSummary& f) { return k < f.outages.size() ? f.outages[k].final_pos_median : NAN; });
   }
   if (f0.has_stats) {
+    add("states", "1", [](const engine::FilterSummary& f) { return static_cast<double>(f.states); });
     add("ANEES time average", "1", [](const engine::FilterSummary& f) { return f.has_stats ? f.anees.time_average : NAN; });
     add("ANEES epochs inside", "%", [](const engine::FilterSummary& f) { return f.has_stats ? 100.0 * f.anees.fraction_inside : NAN; });
     Row v{"ANEES verdict", "", {}, {}};
@@ -91,7 +112,8 @@ std::vector<Row> rows_of(const std::vector<engine::ResultsSummary>& s, std::size
       v.text.push_back(x.filters[fi].has_stats ? x.filters[fi].anees.verdict : "-");
     }
     out.push_back(std::move(v));
-    // The 21 inertial states' ANEES, where the filter carries other states too.
+    // The 21 inertial states' ANEES, where a filter carries other states too: the one figure
+    // that compares treatments of different layouts.
     const bool any_inertial = std::any_of(s.begin(), s.end(), [fi](const engine::ResultsSummary& x) {
       return x.filters[fi].has_inertial;
     });
