@@ -7,15 +7,18 @@ colour per file:
 - compare_<filter>_mc_<block>.png: the Monte Carlo RMS error (solid) and the mean 3σ (dashed)
   of each axis over time (from /stats).
 - compare_<filter>_anees.png: ANEES of the full state with each file's two-sided χ² bounds (one
-  shaded band when the files have the same number of runs, else dashed bounds per file).
+  shaded band when the files have the same bounds, else dashed bounds per file).
+- compare_<filter>_anees_inertial.png: the same of the 21 inertial states alone, where the files'
+  state dimensions differ (one treatment's extra states against another's).
 - compare_<filter>_anees_blocks.png: the same per state block; compare_<filter>_anis.png: ANIS
   per measurement type.
 - compare_<filter>_rms_runs.png: per-run RMS of each block (/runs/<filter>/rms, ok runs only):
   points, a median, and a box of quartiles for files of 10 or more ok runs.
 
-The files must be comparable: the same filters (/layout attribute filters), the same layout of
-each filter (blocks, offsets, sizes, units, measurement types, dimensions, units, states) and the
-same record epochs (/stats/<filter>/t_s). Otherwise, or for a file that is not a finished navmc
+The files must be comparable: the same filters (/layout attribute filters), the same measurement
+types of each filter (names, dimensions, units), the same inertial blocks (the first seven: names,
+offsets, sizes, units; the states beyond them may differ) and the same record epochs
+(/stats/<filter>/t_s). Otherwise, or for a file that is not a finished navmc
 results file (no /stats), the script names the difference and exits with status 2. The titles
 name each file's campaign and the overrides that differ between the files.
 
@@ -38,6 +41,8 @@ from plot_campaign import (BLOCKS, DISPLAY, FILTER_TITLE, FILTER_TYPES, FILE_UNI
 
 LAYOUT_DATASETS = ("block", "block_offset", "block_size", "block_unit", "measurement_type", "measurement_dim",
                    "measurement_unit")
+BLOCK_DATASETS = ("block", "block_offset", "block_size", "block_unit")  # compared on the inertial seven
+INERTIAL_BLOCKS = 7
 
 
 class Incomparable(Exception):
@@ -72,7 +77,9 @@ def layout_of(f, flt):
         if name in g:
             d = g[name]
             out[name] = tuple(d.asstr()[()]) if d.dtype.kind == "O" else tuple(d[()].tolist())
-    out["states"] = int(g.attrs.get("states", -1))
+    for name in BLOCK_DATASETS:
+        if name in out:
+            out[name] = out[name][:INERTIAL_BLOCKS]
     return out
 
 
@@ -190,13 +197,23 @@ class Comparer:
         if all("anees" in self.stats(i) for i in range(len(self.files))):
             fig, a = plt.subplots(figsize=(10, 5))
             handles = chi2_overlay(a, self.chi2_entries("anees"), "file", self.widths)
-            dof = self.stats(0)["anees"].attrs.get("dof", "?")
+            dof = " / ".join(sorted({str(self.stats(i)["anees"].attrs.get("dof", "?")) for i in range(len(self.files))}))
             a.set_xlabel("time [s]")
             a.set_ylabel("ANEES [-]")
             a.legend(handles=handles, fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
             self.suptitle(fig, f"Average NEES over each file's ok runs, full state (dof {dof})")
             fig.tight_layout()
             self.save(fig, "anees")
+            dofs = [self.stats(i)["anees"].attrs.get("dof", -1) for i in range(len(self.files))]
+            if len(set(dofs)) > 1 and all("anees_inertial" in self.stats(i) for i in range(len(self.files))):
+                fig, a = plt.subplots(figsize=(10, 5))
+                handles = chi2_overlay(a, self.chi2_entries("anees_inertial"), "file", self.widths)
+                a.set_xlabel("time [s]")
+                a.set_ylabel("ANEES [-]")
+                a.legend(handles=handles, fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
+                self.suptitle(fig, "Average NEES over each file's ok runs, the 21 inertial states (dof 21)")
+                fig.tight_layout()
+                self.save(fig, "anees_inertial")
         else:
             self.note(f"/stats/{self.flt}/anees missing in a file: skipped")
         names = [b for b in BLOCKS if all(f"anees_block/{b}" in self.stats(i) for i in range(len(self.files)))]

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# tools/plot_compare.py on the paper's campaign, shortened (6 runs, 20 s), EKF against UKF: exit 0
-# and exactly the expected PNG files of a sensible pixel size; files that are not comparable exit 2
+# tools/plot_compare.py on the paper's campaign, shortened (6 runs, 20 s), EKF against UKF, and
+# without against with the nose vibration's mode states: exit 0 and exactly the expected PNG
+# files of a sensible pixel size; files that are not comparable exit 2
 # naming the difference: other record epochs (a 10 s campaign), other filters (the loosely coupled
 # EGI adds its own), and a file that is not a results file.
 #
@@ -18,6 +19,11 @@ expected=()
 for b in pos vel att b_a b_g s_a s_g; do expected+=("compare_radar_mc_$b.png"); done
 expected+=(compare_radar_anees.png compare_radar_anees_blocks.png compare_radar_anis.png compare_radar_rms_runs.png)
 "$python" "$cli_dir/png_check.py" "$d/cmp" "${expected[@]}"
+# A filter carrying more states (the nose vibration's modes, 29) against one without (21):
+# compared on the inertial blocks, with the inertial states' ANEES drawn besides the whole's.
+"$navmc" run "$c" --runs 6 --set scenario.duration_s=20 --set sensors.radar_imu.vibration=nose -o "$d/nose.h5" -q
+"$python" "$compare" "$d/ekf.h5" "$d/nose.h5" --labels rigid nose -o "$d/cmp_nose" > /dev/null
+"$python" "$cli_dir/png_check.py" "$d/cmp_nose" "${expected[@]}" compare_radar_anees_inertial.png
 
 # expect_2 PATTERN FILE...: plot_compare.py on the files exits 2 with PATTERN on stderr, drawing nothing.
 expect_2() {
