@@ -42,7 +42,7 @@ from plot_campaign import (BLOCKS, DISPLAY, FILTER_TITLE, FILTER_TYPES, FILE_UNI
 LAYOUT_DATASETS = ("block", "block_offset", "block_size", "block_unit", "measurement_type", "measurement_dim",
                    "measurement_unit")
 BLOCK_DATASETS = ("block", "block_offset", "block_size", "block_unit")  # compared on the inertial seven
-INERTIAL_BLOCKS = 7
+INERTIAL_BLOCKS = len(BLOCKS)  # pos ... s_g, the layout's first blocks
 
 
 class Incomparable(Exception):

@@ -29,7 +29,6 @@ GnssFix SatelliteFixSource::fix(Ticks t, const earth::Lla& true_pos, const Vec3&
     events_.apply(to_seconds(t), edited_);
     last_epoch_ = &edited_;
   }
-  last_t_ = t;
   last_ = solve_pvt(*last_epoch_, *receiver_, pvt_, last_r_);
   GnssFix f;
   f.t = t;
@@ -68,7 +67,7 @@ GnssFix SatelliteFixSource::correlated_fix() {
   const PvtSolution s = solve_pvt(correlated_, *receiver_, pvt_, last_.r_eb_e);
   f.valid = s.valid();
   if (!f.valid) return f;
-  f.t = last_t_;
+  f.t = last_epoch_->t.ns - epoch_.ns;  // run time of the epoch
   f.num_sats = s.num_sats;
   f.pos = earth::lla_from_ecef(s.r_eb_e);
   f.v_n = earth::C_e_n(f.pos.lat, f.pos.lon) * s.v_eb_e;

@@ -66,7 +66,6 @@ class SatelliteFixSource : public FixSource {
   const ObservationEpoch* last_epoch_ = nullptr;
   PvtSolution last_;
   std::optional<Vec3> last_r_;  ///< [m] warm start of the next solution
-  Ticks last_t_ = 0;
 };
 
 }  // namespace navmc::gnss

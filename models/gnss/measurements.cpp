@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "gnss/ranging.hpp"
 
 namespace navmc::gnss {
 namespace {
@@ -121,9 +122,9 @@ MeasurementGenerator::MeasurementGenerator(const GnssReceiverConfig& cfg, std::s
 GnssObservationEpoch ObservationEpoch::message(Ticks t_sim) const {
   GnssObservationEpoch m;
   m.t = t_sim;
-  const std::int64_t whole = std::llround(receiver_time_offset_s * 1e9);
-  m.time_tag_gps_ns = t.ns + whole;
-  m.time_tag_frac_s = receiver_time_offset_s - static_cast<double>(whole) * 1e-9;
+  const ReceiverTimeTag tag = receiver_time_tag(*this);
+  m.time_tag_gps_ns = tag.whole.ns;
+  m.time_tag_frac_s = tag.frac_s;
   m.count = count;
   for (int i = 0; i < count; ++i) {
     m.meas[static_cast<std::size_t>(i)] = static_cast<const GnssMeasurement&>(obs[static_cast<std::size_t>(i)]);

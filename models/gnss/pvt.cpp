@@ -217,7 +217,7 @@ PvtSolution solve_pvt(const ObservationEpoch& epoch, const SatelliteSource& ephe
   // without per-satellite noise keeps the whole rate σ: a velocity covariance of zero would
   // claim an exact fix.
   const double sigma_sat = cfg.assumed.prr_sat_sigma_mps;
-  const double vel_scale = sigma_sat > 0.0 && sigma_rate > 0.0 ? (sigma_sat * sigma_sat) / (sigma_rate * sigma_rate) : 1.0;
+  const double vel_scale = sigma_sat > 0.0 ? (sigma_sat * sigma_sat) / (sigma_rate * sigma_rate) : 1.0;
   sol.P_vel_n = vel_scale * (C_e_n * Pv.topLeftCorner<3, 3>() * C_e_n.transpose());
   sol.sigma_clock_bias_m = std::sqrt(P(3, 3));
   sol.dops.gdop = std::sqrt(Gi.trace());

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 
+#include "core/state_layout.hpp"
 #include "core/time.hpp"
 #include "core/types.hpp"
 #include "earth/pva.hpp"
@@ -49,7 +50,7 @@ class FixSource {
 /// The errors a filter EGI hands over with its output: its whole inertial error state [δp, δv,
 /// δψ, δb_a, δb_g, δs_a, δs_g] (nav/error_state.hpp): the navigation errors and the sensor
 /// errors that drive them.
-inline constexpr int kEgiHandOverErrors = 21;
+inline constexpr int kEgiHandOverErrors = kInsErrorStates;
 
 /// One EGI navigation output.
 struct EgiOutput {

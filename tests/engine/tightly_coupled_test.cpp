@@ -24,6 +24,7 @@
 #include "analysis/consistency.hpp"
 #include "engine/campaign.hpp"
 #include "engine/pipeline.hpp"
+#include "nav/error_state.hpp"
 
 namespace navmc::engine {
 namespace {
@@ -82,43 +83,36 @@ std::vector<BlockConsistency> consistency(const Campaign& c, const std::string& 
     for (std::size_t k = 0; k < K; ++k) full[k] += f.nees[k];
     for (std::size_t k = 0; k < K; ++k) inertial[k] += f.nees_inertial[k];
   }
+  // Each statistic from its per-epoch sums over the runs: the time average of the ANEES and the
+  // share of the epochs inside the 99.9 % bounds of its dimension.
+  const double N = static_cast<double>(c.runs);
+  const auto score = [&](BlockConsistency& w, const auto& epoch_sum) {
+    const analysis::ChiSquareBounds bounds = analysis::average_chi2_bounds(w.dim, static_cast<std::int64_t>(c.runs), 0.999);
+    for (std::size_t k = 0; k < K; ++k) {
+      const double a = epoch_sum(k) / N;
+      w.anees += a / static_cast<double>(K);
+      w.inside += a >= bounds.lo && a <= bounds.hi ? 1.0 / static_cast<double>(K) : 0.0;
+    }
+  };
+  for (std::size_t b = 0; b < B; ++b) score(out[b], [&](std::size_t k) { return sum[k * B + b]; });
   // Over the whole state, returned after the layout's blocks: "total", the full NEES (the
-  // cross-covariances of the blocks included: the criterion), and "block_sum", the sum
-  // of the blocks' NEES (what the full one would be were the blocks' errors independent), each
-  // time-averaged with the share of the epochs inside the 99.9 % bounds of its dimension.
+  // cross-covariances of the blocks included: the criterion), "block_sum", the sum of
+  // the blocks' NEES (what the full one would be were the blocks' errors independent), and
+  // "inertial", the 21 inertial states' NEES (their marginal).
   int dim = 0;
   for (const BlockConsistency& b : out) dim += b.dim;
-  const analysis::ChiSquareBounds total = analysis::average_chi2_bounds(dim, static_cast<std::int64_t>(c.runs), 0.999);
   BlockConsistency whole{"total", dim, 0.0, 0.0}, block_sum{"block_sum", dim, 0.0, 0.0};
-  BlockConsistency ins{"inertial", std::min(dim, 21), 0.0, 0.0};
-  const analysis::ChiSquareBounds ins_bounds =
-      analysis::average_chi2_bounds(ins.dim, static_cast<std::int64_t>(c.runs), 0.999);
-  for (std::size_t k = 0; k < K; ++k) {
-    const double i = inertial[k] / static_cast<double>(c.runs);
-    ins.anees += i / static_cast<double>(K);
-    ins.inside += i >= ins_bounds.lo && i <= ins_bounds.hi ? 1.0 / static_cast<double>(K) : 0.0;
+  BlockConsistency ins{"inertial", std::min(dim, nav::kNumStates), 0.0, 0.0};
+  score(whole, [&](std::size_t k) { return full[k]; });
+  score(block_sum, [&](std::size_t k) {
     double s = 0.0;
-    for (std::size_t b = 0; b < B; ++b) s += sum[k * B + b] / static_cast<double>(c.runs);
-    const double a = full[k] / static_cast<double>(c.runs);
-    whole.anees += a / static_cast<double>(K);
-    whole.inside += a >= total.lo && a <= total.hi ? 1.0 / static_cast<double>(K) : 0.0;
-    block_sum.anees += s / static_cast<double>(K);
-    block_sum.inside += s >= total.lo && s <= total.hi ? 1.0 / static_cast<double>(K) : 0.0;
-  }
+    for (std::size_t b = 0; b < B; ++b) s += sum[k * B + b];
+    return s;
+  });
+  score(ins, [&](std::size_t k) { return inertial[k]; });
   for (const BlockConsistency* w : {&whole, &block_sum, &ins}) {
     std::printf("  %s %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", filter.c_str(), w->block.c_str(),
                 w->dim, w->anees, 100.0 * w->inside);
-  }
-  for (std::size_t b = 0; b < B; ++b) {
-    const analysis::ChiSquareBounds bounds =
-        analysis::average_chi2_bounds(out[b].dim, static_cast<std::int64_t>(c.runs), 0.999);
-    int inside = 0;
-    for (std::size_t k = 0; k < K; ++k) {
-      const double a = sum[k * B + b] / static_cast<double>(c.runs);
-      out[b].anees += a / static_cast<double>(K);
-      inside += a >= bounds.lo && a <= bounds.hi ? 1 : 0;
-    }
-    out[b].inside = static_cast<double>(inside) / static_cast<double>(K);
   }
   out.push_back(whole);
   out.push_back(block_sum);

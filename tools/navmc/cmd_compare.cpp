@@ -16,6 +16,7 @@
 
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "core/state_layout.hpp"
 #include "engine/io/hdf5.hpp"
 #include "nav/error_state.hpp"
 #include "engine/summary.hpp"
@@ -34,7 +35,7 @@ std::vector<std::string> head(std::vector<std::string> v, std::size_t n) {
 }
 
 /// Throws ConfigError naming `files` unless every file has the first one's filters,
-/// measurement types, inertial blocks (the layout's first seven, pos … s_g) and record epochs
+/// measurement types, inertial blocks (the layout's first ins_error_layout() blocks, pos … s_g) and record epochs
 /// (/stats/<filter>/t_s, or the record rate for files without /stats).
 void check_comparable(const std::vector<std::string>& files) {
   const io::File a = open_results_file(files.front());
@@ -52,7 +53,8 @@ void check_comparable(const std::vector<std::string>& files) {
         const std::string p = "layout/" + f + "/" + d;
         const std::vector<std::string> la = io::read_dataset<std::string>(a, p).data, lb = io::read_dataset<std::string>(b, p).data;
         // The blocks beyond the inertial seven may differ: the rows take the blocks every file has.
-        const bool same = std::string(d) == "measurement_type" ? la == lb : head(la, 7) == head(lb, 7);
+        const auto inertial = static_cast<std::size_t>(ins_error_layout().num_blocks());
+        const bool same = std::string(d) == "measurement_type" ? la == lb : head(la, inertial) == head(lb, inertial);
         if (!same) refuse("the " + f + " filter's " + d + " lists differ (another state layout)");
       }
       const std::string t = "stats/" + f + "/t_s";
