@@ -205,10 +205,25 @@ struct FilterSpec {
   double r_inflation = 1.0;          ///< [-] R = inflation × the aiding source's reported covariance
   /// How the filter models each IMU triad's in-run bias (engine/navigator_factory.cpp,
   /// bias_assumption): one state per axis, a Gauss–Markov process of the truth's stationary
-  /// variance whose change over `bias_match_s` equals the truth's, or a random walk of PSD B².
-  enum class BiasModel : int { gauss_markov, random_walk };
+  /// variance whose change over `bias_match_s` equals the truth's; the same state for the slow
+  /// part only (the turn-on bias and the flicker components of τ ≥ `bias_white_below_s`), the
+  /// faster components taken for white rate noise (split); or a random walk of PSD B².
+  enum class BiasModel : int { gauss_markov, random_walk, split };
   BiasModel bias_model = BiasModel::gauss_markov;
-  double bias_match_s = 3.0;         ///< [s] gauss_markov: the horizon its change is matched at
+  double bias_match_s = 3.0;         ///< [s] gauss_markov, split: the horizon its change is matched at
+  double bias_white_below_s = 10.0;  ///< [s] split: flicker components of shorter τ are white noise
+  /// The gyros' own horizon and cut (0: bias_match_s, bias_white_below_s): a gyro bias is seen
+  /// through the tilt and heading it causes, over longer spans than an accelerometer's.
+  double gyro_bias_match_s = 0.0;
+  double gyro_bias_white_below_s = 0.0;
+  enum class Triad : int { accel, gyro };
+  double match_s(Triad t) const { return t == Triad::gyro && gyro_bias_match_s > 0.0 ? gyro_bias_match_s : bias_match_s; }
+  /// [s] The τ below which this filter takes the truth's flicker components of a triad for
+  /// noise: what its bias states estimate is the truth's bias less those (0: the whole bias).
+  double bias_truth_cut_s(Triad t) const {
+    if (bias_model != BiasModel::split) return 0.0;
+    return t == Triad::gyro && gyro_bias_white_below_s > 0.0 ? gyro_bias_white_below_s : bias_white_below_s;
+  }
   bool use_attitude = true;          ///< radar only: aid with the EGI attitude
   /// radar only, with a filter EGI and `augmented` or `schmidt`: carry the EGI's sensor errors
   /// (its biases and scale factors) beside its output errors (nav::RadarNavigatorConfig).

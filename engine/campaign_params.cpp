@@ -472,9 +472,10 @@ void add_filter_params(std::vector<Param>& v) {
     v.push_back(std::move(rate));
     v.push_back(number("process_noise_scale", kOne, Range::positive(), &FilterSpec::process_noise_scale, "1"));
     v.push_back(number("r_inflation", kOne, Range::positive(), &FilterSpec::r_inflation, "1"));
-    static const std::vector<std::string> kBiasModels{"gauss_markov", "random_walk"};
+    static const std::vector<std::string> kBiasModels{"gauss_markov", "random_walk", "split"};
     Param bias = entry(at + "bias_model", ParamKind::preset, kNoUnit, Range::any(),
-                       "gauss_markov: the truth's stationary variance, matched over bias_match_s | random_walk: PSD B^2");
+                       "gauss_markov: the truth's stationary variance, matched over bias_match_s | random_walk: PSD B^2 "
+                       "| split: flicker below bias_white_below_s as white noise, the rest gauss_markov");
     bias.side = Side::filter;
     bias.options = kBiasModels;
     bias.get_preset = [m = member](RunSetup& s, SensorSpec&) { return name_of(kBiasModels, (s.*m).bias_model); };
@@ -484,6 +485,12 @@ void add_filter_params(std::vector<Param>& v) {
     v.push_back(std::move(bias));
     v.push_back(number("bias_match_s", kSecond, Range::positive(), &FilterSpec::bias_match_s,
                        "s, horizon of the Gauss-Markov bias's matched change"));
+    v.push_back(number("bias_white_below_s", kSecond, Range::positive(), &FilterSpec::bias_white_below_s,
+                       "s, split: flicker components of shorter correlation time taken for white rate noise"));
+    v.push_back(number("gyro_bias_match_s", kSecond, Range::non_negative(), &FilterSpec::gyro_bias_match_s,
+                       "s, the gyros' bias_match_s (0: bias_match_s)"));
+    v.push_back(number("gyro_bias_white_below_s", kSecond, Range::non_negative(), &FilterSpec::gyro_bias_white_below_s,
+                       "s, split: the gyros' bias_white_below_s (0: bias_white_below_s)"));
     Param aid = entry(at + "aiding_errors", ParamKind::preset, kNoUnit, Range::any(),
                       "white | inflated | augmented | schmidt (sigma, tau: filter." +
                           std::string(name == "radar" ? "sensors.egi.*" : "sensors.gnss.*") + ")");

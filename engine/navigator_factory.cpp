@@ -27,20 +27,29 @@ namespace {
 ///    D(T). An axis the aiding does not observe keeps the truth's σ_b instead of growing without
 ///    bound; one it observes forgets at the truth's rate at T. With a rate random walk K in the
 ///    assumed grade the bias is not stationary: a random walk of PSD D(T)/T + K² from σ_b.
+///  - split: the bank's components of τ_i below `bias_white_below_s` c taken for white rate
+///    noise of PSD Σ 2σ_i²τ_i (their PSD below the corner: over spans much longer than τ_i they
+///    are indistinguishable from it; added to the ARW², flicker_white_psd), the state the rest:
+///    σ_b² = σ_rep² + σ_g² + Σ_{τ_i ≥ c} σ_i², matched at T to those components' D(T). A single
+///    state for the whole bank must forget at the fast components' rate, and so forgets the
+///    slow ones' (the turn-on bias and decades of τ ≫ the run) at it too; split keeps them.
+///    The truth of such a state is the bias less the fast components (bias_truth_cut_s).
 ///  - random_walk: the former model, σ_b and a random walk of PSD B² (over 100 s it allows
 ///    100 B² of change, about 18 × the bank's).
 /// `process_noise_scale` k multiplies the driving PSD (for the Gauss–Markov process, τ/k).
-nav::SensorStateConfig bias_assumption(const imu::TriadErrorConfig& c, double g_part, const FilterSpec& f) {
+nav::SensorStateConfig bias_assumption(const imu::TriadErrorConfig& c, double g_part, const FilterSpec& f,
+                                        FilterSpec::Triad triad) {
   nav::SensorStateConfig s;
   const double k = f.process_noise_scale;
-  s.sigma = std::sqrt(c.bias_repeatability * c.bias_repeatability + imu::flicker_variance(c) + g_part * g_part);
+  const double cut = f.bias_truth_cut_s(triad);  // 0: the whole bank
+  s.sigma = std::sqrt(c.bias_repeatability * c.bias_repeatability + imu::flicker_variance(c, cut) + g_part * g_part);
   if (f.bias_model == FilterSpec::BiasModel::random_walk) {
     s.model = nav::SensorStateModel::random_walk;
     s.psd = k * c.bias_instability * c.bias_instability;
     return s;
   }
-  const double T = f.bias_match_s;
-  const double d = imu::flicker_change_variance(c, T);
+  const double T = f.match_s(triad);
+  const double d = imu::flicker_change_variance(c, T, cut);
   const double K2 = c.rate_random_walk * c.rate_random_walk;
   if (K2 > 0.0) {
     s.model = nav::SensorStateModel::random_walk;
@@ -56,6 +65,10 @@ nav::SensorStateConfig bias_assumption(const imu::TriadErrorConfig& c, double g_
 }
 
 bool egi_filter_flies(const RunSetup& setup) { return setup.truth.egi_filter(); }
+
+BiasCuts bias_cuts(const FilterSpec& f) {
+  return {f.bias_truth_cut_s(FilterSpec::Triad::accel), f.bias_truth_cut_s(FilterSpec::Triad::gyro)};
+}
 
 }  // namespace
 
@@ -118,11 +131,14 @@ nav::InsFilterConfig filter_config(const ImuSpec& assumed_imu, const FilterSpec&
   fc.type = f.type;
   fc.unscented = f.unscented;
   const double k = f.process_noise_scale;
-  fc.noise.gyro_psd = k * imu_cfg.gyro.noise_density * imu_cfg.gyro.noise_density;
-  fc.noise.accel_psd = k * imu_cfg.accel.noise_density * imu_cfg.accel.noise_density;
-  fc.noise.gyro_bias =
-      bias_assumption(imu_cfg.gyro, imu_cfg.gyro_g_sensitivity * units::kStandardGravity * std::sqrt(3.0), f);
-  fc.noise.accel_bias = bias_assumption(imu_cfg.accel, 0.0, f);
+  using Triad = FilterSpec::Triad;  // split: the fast flicker components as white noise
+  fc.noise.gyro_psd = k * imu_cfg.gyro.noise_density * imu_cfg.gyro.noise_density +
+                      k * imu::flicker_white_psd(imu_cfg.gyro, f.bias_truth_cut_s(Triad::gyro));
+  fc.noise.accel_psd = k * imu_cfg.accel.noise_density * imu_cfg.accel.noise_density +
+                       k * imu::flicker_white_psd(imu_cfg.accel, f.bias_truth_cut_s(Triad::accel));
+  fc.noise.gyro_bias = bias_assumption(imu_cfg.gyro, imu_cfg.gyro_g_sensitivity * units::kStandardGravity * std::sqrt(3.0),
+                                       f, Triad::gyro);
+  fc.noise.accel_bias = bias_assumption(imu_cfg.accel, 0.0, f, Triad::accel);
   fc.noise.gyro_scale.sigma = imu_cfg.gyro.scale_factor;
   fc.noise.accel_scale.sigma = imu_cfg.accel.scale_factor;
   fc.covariance_rate_hz = f.covariance_rate_hz;
@@ -162,7 +178,7 @@ std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSe
       out.push_back({std::make_unique<nav::EgiTightlyCoupled>(
                          tc, nav::perturbed_initial_estimate(egi_truth0, tc.filter, init), 0, imu_period),
                      ImuSource::egi_imu, AidingSource::gnss,
-                     period_from_rate_hz(setup.truth.gnss.rate_hz, "sensors.gnss.rate_hz")});
+                     period_from_rate_hz(setup.truth.gnss.rate_hz, "sensors.gnss.rate_hz"), bias_cuts(setup.egi_filter)});
     } catch (const ConfigError& e) {
       throw ConfigError("filters.egi." + e.field(), e.value(), e.rule());
     }
@@ -181,14 +197,17 @@ std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSe
     out.push_back({std::make_unique<nav::EgiLooselyCoupled>(
                        ec, nav::perturbed_initial_estimate(egi_truth0, ec.filter, init), 0, imu_period),
                    ImuSource::egi_imu, AidingSource::gnss,
-                   period_from_rate_hz(setup.truth.gnss.rate_hz, "sensors.gnss.rate_hz")});
+                   period_from_rate_hz(setup.truth.gnss.rate_hz, "sensors.gnss.rate_hz"), bias_cuts(setup.egi_filter)});
   }
   nav::RadarNavigatorConfig nc;
   nc.filter = filter_config(setup.assumed.radar_imu, setup.radar_filter, "sensors.radar_imu.grade");
   nc.r_inflation = setup.radar_filter.r_inflation;
   nc.use_attitude = setup.radar_filter.use_attitude;
   nc.egi_errors.model = setup.radar_filter.aiding_errors;
-  if (radar_states) nc.rate_noise_var = nc.filter.noise.gyro_psd / to_seconds(imu_period);
+  if (radar_states) {  // the gyro's white noise per sample (a split model's fast flicker is not white at it)
+    const double N = imu::grade_preset(setup.assumed.radar_imu.grade, "sensors.radar_imu.grade").config.gyro.noise_density;
+    nc.rate_noise_var = setup.radar_filter.process_noise_scale * N * N / to_seconds(imu_period);
+  }
   nc.egi_errors.white_fraction = setup.radar_filter.aiding_white_fraction;
   nc.egi_errors.aiding_period_s = 1.0 / setup.truth.egi.rate_hz;
   const nav::StatisticalEgiConfig& egi = setup.assumed.egi;
@@ -223,7 +242,7 @@ std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSe
   out.push_back({std::make_unique<nav::RadarNavigator>(
                      nc, nav::perturbed_initial_estimate(radar_truth0, nc.filter, init), 0, imu_period),
                  ImuSource::radar_imu, AidingSource::egi,
-                 period_from_rate_hz(setup.truth.egi.rate_hz, "sensors.egi.rate_hz")});
+                 period_from_rate_hz(setup.truth.egi.rate_hz, "sensors.egi.rate_hz"), bias_cuts(setup.radar_filter)});
   return out;
 }
 

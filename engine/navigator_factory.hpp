@@ -39,11 +39,20 @@ enum class AidingSource : std::uint8_t {
 };
 
 /// A navigator of one run with its wiring.
+/// [s] Per triad, the τ below which a filter takes its IMU's flicker components for noise
+/// (FilterSpec::bias_truth_cut_s; 0: its bias states estimate the whole bias).
+struct BiasCuts {
+  double accel_s = 0.0;
+  double gyro_s = 0.0;
+};
+
 struct NavigatorSlot {
   std::unique_ptr<nav::Navigator> navigator;
   ImuSource imu = ImuSource::radar_imu;
   AidingSource aiding = AidingSource::egi;
   Ticks aiding_period = 0;  ///< [ns] interval of its aiding messages
+  /// Its bias states estimate its IMU's bias less the flicker components of shorter τ.
+  BiasCuts bias_cuts;
 };
 
 /// What the results file needs to know of a navigator before any run.

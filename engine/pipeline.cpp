@@ -45,21 +45,24 @@ imu::ImuErrorConfig imu_errors(const ImuSpec& spec, const std::string& field) {
 
 namespace {
 
-/// The true state of an IMU's navigation filter.
-nav::InsState ins_truth(const earth::Pva& pva, const imu::ImuErrorModel& m) {
+/// The true state of an IMU's navigation filter, whose bias states estimate the bias less the
+/// flicker components of τ below the cuts (0: the whole bias).
+nav::InsState ins_truth(const earth::Pva& pva, const imu::ImuErrorModel& m, const BiasCuts& cuts) {
   nav::InsState x;
   x.pva = pva;
   x.b_a = m.accel_bias();
   x.b_g = m.gyro_bias();
+  if (cuts.accel_s > 0.0) x.b_a -= m.accel_flicker_below(cuts.accel_s);
+  if (cuts.gyro_s > 0.0) x.b_g -= m.gyro_flicker_below(cuts.gyro_s);
   x.s_a = m.turn_on().scale_factor_a;
   x.s_g = m.turn_on().scale_factor_g;
   return x;
 }
 
-nav::NavigatorTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m,
+nav::NavigatorTruth filter_truth(const earth::Pva& pva, const imu::ImuErrorModel& m, const BiasCuts& bias_cuts,
                                  const std::array<Vec3, 3>& aiding_error, const std::array<Vec3, 4>& aiding_sensor_error) {
   nav::NavigatorTruth t;
-  t.ins = ins_truth(pva, m);
+  t.ins = ins_truth(pva, m, bias_cuts);
   t.aiding_error = aiding_error;
   t.aiding_sensor_error = aiding_sensor_error;
   return t;
@@ -447,6 +450,7 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
   // The navigators, in the order they run, each with its recorder.
   std::vector<NavigatorSlot> slots = make_navigators(c, setup, seed, run, body->body.front().pva, sensors->radar.front(), dt);
   nav::Navigator* egi_navigator = nullptr;
+  BiasCuts egi_bias_cuts;  // what the EGI filter's bias states estimate (its hand-over's truth)
   r.filters.resize(slots.size());
   std::vector<Recorder> recorders;
   recorders.reserve(slots.size());
@@ -465,7 +469,10 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
     r.filters[i] = make_filter_run(n.name(), n.layout(), n.measurement_types(), c.analysis, outages.size());
     recorders.emplace_back(r.filters[i], record_epochs(duration, record_period), record_period, options.full_rate,
                            outages);
-    if (egi_side) egi_navigator = &n;
+    if (egi_side) {
+      egi_navigator = &n;
+      egi_bias_cuts = slots[i].bias_cuts;
+    }
   }
 
   // The error of each navigator's latest aiding message (held between messages): the truth of
@@ -493,8 +500,9 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
       Recorder& rec = recorders[i];
       const auto truth = [&] {
         nav::NavigatorTruth x =
-            egi_side ? filter_truth(ts.pva, *egi_imu, aiding_error[i], aiding_sensor_error[i])
-                     : filter_truth(sensors->radar[k + 1], radar_imu, aiding_error[i], aiding_sensor_error[i]);
+            egi_side ? filter_truth(ts.pva, *egi_imu, slot.bias_cuts, aiding_error[i], aiding_sensor_error[i])
+                     : filter_truth(sensors->radar[k + 1], radar_imu, slot.bias_cuts, aiding_error[i],
+                                    aiding_sensor_error[i]);
         if (egi_side && tightly) x.receiver = &receiver_truth;
         if (!egi_side && !body->w_gust_state.empty()) x.gust_state = body->w_gust_state[k + 1];
         if (!egi_side && !sensors->modal.empty()) x.modal = sensors->modal[k + 1];
@@ -583,7 +591,8 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         aiding_error[i] = {nav::position_error_n(out.pva.pos, ts.pva.pos), out.pva.v_eb_n - ts.pva.v_eb_n,
                            nav::attitude_error_n(out.pva.q_b_n, ts.pva.q_b_n)};
         if (out.has_cross) {  // the filter EGI's sensor errors, as its own error against its truth
-          const nav::StateVec e = nav::local(egi_navigator->solution(), ins_truth(ts.pva, *egi_imu));
+          const nav::StateVec e =
+              nav::local(egi_navigator->solution(), ins_truth(ts.pva, *egi_imu, egi_bias_cuts));
           for (std::size_t g = 0; g < 4; ++g) aiding_sensor_error[i][g] = e.segment<3>(nav::kIdxBa + 3 * static_cast<int>(g));
         }
       }

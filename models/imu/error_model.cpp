@@ -102,6 +102,36 @@ double flicker_change_variance(const TriadErrorConfig& c, double T_s) {
   return d;
 }
 
+double flicker_variance(const TriadErrorConfig& c, double tau_from_s) {
+  if (tau_from_s <= 0.0) return flicker_variance(c);  // the whole bank, to the bit
+  const double var_i = c.bias_instability * c.bias_instability * kGmPerDecadeVariance;
+  double v = 0.0;
+  for (int i = 0; i < flicker_components(c); ++i) {
+    if (component_tau(c.flicker_tau_min_s, i) >= tau_from_s) v += var_i;
+  }
+  return v;
+}
+
+double flicker_change_variance(const TriadErrorConfig& c, double T_s, double tau_from_s) {
+  const double var_i = c.bias_instability * c.bias_instability * kGmPerDecadeVariance;
+  double d = 0.0;
+  for (int i = 0; i < flicker_components(c); ++i) {
+    const double tau = component_tau(c.flicker_tau_min_s, i);
+    if (tau >= tau_from_s) d += 2.0 * var_i * -std::expm1(-T_s / tau);
+  }
+  return d;
+}
+
+double flicker_white_psd(const TriadErrorConfig& c, double tau_below_s) {
+  const double var_i = c.bias_instability * c.bias_instability * kGmPerDecadeVariance;
+  double q = 0.0;
+  for (int i = 0; i < flicker_components(c); ++i) {
+    const double tau = component_tau(c.flicker_tau_min_s, i);
+    if (tau < tau_below_s) q += 2.0 * var_i * tau;
+  }
+  return q;
+}
+
 FlickerGenerator::FlickerGenerator(double B, double tau_min_s, double tau_max_s, double dt, RandomStream& s) {
   if (!(B > 0.0)) return;  // no flicker: n_ = 0
   n_ = component_count(tau_min_s, tau_max_s);
@@ -143,6 +173,7 @@ double FlickerGenerator::next(RandomStream& s) {
   // At its update point a component's interpolated value has reached b (to rounding), so
   // only the slope changes.
   for (int i = 0; i < n_ && (sample_ & (M_[i] - 1)) == 0; ++i) {
+    s_prev_[i] = s_[i];
     a_[i] = b_[i];
     b_[i] = phi_[i] * b_[i] + q_[i] * s.normal();
     const double s_new = (b_[i] - a_[i]) / static_cast<double>(M_[i]);
@@ -152,6 +183,18 @@ double FlickerGenerator::next(RandomStream& s) {
   // Exact recomputation every 1024 samples bounds the incremental sums' rounding.
   if ((sample_ & 1023) == 0) resync();
   return current_;
+}
+
+double FlickerGenerator::current_below(double tau_s) const {
+  if (sample_ == 0) return 0.0;
+  double v = 0.0;
+  for (int i = 0; i < n_ && T_[i] < tau_s; ++i) {  // T_ ascends with M_
+    const std::uint64_t mask = M_[i] - 1;
+    // The last next() returned sample n = sample_ − 1. A component updated at sample_ has moved
+    // a_ to the next segment's start (the value at sample_): n was its old segment's last sample.
+    v += (sample_ & mask) == 0 ? a_[i] - s_prev_[i] : a_[i] + s_[i] * static_cast<double>((sample_ - 1) & mask);
+  }
+  return v;
 }
 
 ImuErrorModel::ImuErrorModel(const ImuErrorConfig& cfg, std::uint64_t seed, std::uint64_t run,
@@ -228,6 +271,14 @@ ImuIncrement ImuErrorModel::apply(const ImuIncrement& truth) {
   if (cfg_.gyro.quantization > 0.0) quantize(out.dtheta_ib_b, quant_res_g_, cfg_.gyro.quantization * dt_);
   if (cfg_.accel.quantization > 0.0) quantize(out.dv_ib_b, quant_res_a_, cfg_.accel.quantization * dt_);
   return out;
+}
+
+Vec3 ImuErrorModel::gyro_flicker_below(double tau_s) const {
+  return {flicker_g_[0].current_below(tau_s), flicker_g_[1].current_below(tau_s), flicker_g_[2].current_below(tau_s)};
+}
+
+Vec3 ImuErrorModel::accel_flicker_below(double tau_s) const {
+  return {flicker_a_[0].current_below(tau_s), flicker_a_[1].current_below(tau_s), flicker_a_[2].current_below(tau_s)};
 }
 
 }  // namespace navmc::imu

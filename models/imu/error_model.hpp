@@ -91,6 +91,13 @@ struct TurnOnErrors {
 int flicker_components(const TriadErrorConfig& c);
 double flicker_variance(const TriadErrorConfig& c);
 double flicker_change_variance(const TriadErrorConfig& c, double T_s);
+/// The same over the components whose τ_i is at least `tau_from_s` (the slow part of a split
+/// model: the rest taken for white noise), and the white-noise PSD Σ 2σ_i²τ_i of those below
+/// it (a Gauss–Markov process's PSD below its corner frequency: what it looks like over spans
+/// much longer than its τ).
+double flicker_variance(const TriadErrorConfig& c, double tau_from_s);
+double flicker_change_variance(const TriadErrorConfig& c, double T_s, double tau_from_s);
+double flicker_white_psd(const TriadErrorConfig& c, double tau_below_s);
 
 /// Flicker (1/f) noise on one axis as a sum of Gauss–Markov processes (see the file notes).
 class FlickerGenerator {
@@ -106,6 +113,9 @@ class FlickerGenerator {
   double next(RandomStream& stream);
   /// The value returned by the last next() (0 before the first).
   double current() const { return current_; }
+  /// The share of current() from the components whose τ_i is below `tau_s` (0 before the first
+  /// next()): what a model taking them for white noise leaves out of its bias state.
+  double current_below(double tau_s) const;
 
   int components() const { return n_; }
   double correlation_time_s(int i) const { return T_[i]; }
@@ -122,6 +132,7 @@ class FlickerGenerator {
   double value_ = 0.0;        ///< Σ of the interpolated components at the next sample
   double slope_ = 0.0;        ///< Σ of their per-sample slopes
   std::array<double, kMaxComponents> T_{}, sigma_{}, phi_{}, q_{}, a_{}, b_{}, s_{};
+  std::array<double, kMaxComponents> s_prev_{};  ///< the slope before a component's last update
   std::array<std::uint64_t, kMaxComponents> M_{};  ///< update interval, a power of two
 };
 
@@ -140,6 +151,11 @@ class ImuErrorModel {
   const Vec3& gyro_bias() const { return bias_g_; }
   /// [m/s²] total accelerometer bias in effect in the last sample.
   const Vec3& accel_bias() const { return bias_a_; }
+  /// The part of gyro_bias() / accel_bias() from flicker components whose τ_i is below `tau_s`
+  /// (FlickerGenerator::current_below): the bias a split model's state estimates is the total
+  /// less this.
+  Vec3 gyro_flicker_below(double tau_s) const;
+  Vec3 accel_flicker_below(double tau_s) const;
   const ImuErrorConfig& config() const { return cfg_; }
   double dt() const { return dt_; }
 

@@ -3,8 +3,8 @@
 // filter's budget is the true one: matched models), the kinematic paper weave, the epoch
 // dispersed over the day:
 //  - with its range, multipath and common-rate states it is consistent as a whole and in every
-//    block but the gyro biases' (the time-averaged ANEES within 15 % of the dimension and inside
-//    the 99.9 % bounds at ≥ 90 % of the record epochs); so is the loosely coupled one with its
+//    block but the accelerometer scale factors' (the time-averaged ANEES within 15 % of the
+//    dimension and inside the 99.9 % bounds at ≥ 90 % of the record epochs); so is the loosely coupled one with its
 //    fix-error states where the fix error is what it models (Gauss–Markov plus white), and
 //    optimistic as a whole where the receiver's multipath is correlated; the naive (white)
 //    configurations are far outside;
@@ -29,6 +29,18 @@
 namespace navmc::engine {
 namespace {
 
+/// The filters' bias model (engine/navigator_factory.cpp, bias_assumption): split, the flicker
+/// bank's fast components taken for white noise, the rest one Gauss–Markov state per axis. The
+/// EGI, aided by 1 Hz pseudoranges, takes the accelerometers' components of τ < 10 s and the
+/// gyros' of τ < 30 s for noise, matching the rest at 10 s and 100 s; the radar filter, aided at
+/// 10 Hz by an EGI output that reaches it exactly, sees the gyros' 10 s decade too and matches
+/// both triads at 100 s. (One Gauss–Markov state for the whole bank forgets the turn-on bias and
+/// the slow decades at the fast ones' rate: the gyro biases were pessimistic, 2.37 and 1.81 of 3.)
+const char* const kEgiBiasModel =
+    "bias_model = \"split\"\nbias_white_below_s = 10\nbias_match_s = 10\ngyro_bias_white_below_s = 30\n"
+    "gyro_bias_match_s = 100\n";
+const char* const kRadarBiasModel = "bias_model = \"split\"\nbias_white_below_s = 10\nbias_match_s = 100\n";
+
 /// A campaign of the shipped day (the file sits in campaigns/, so the data paths resolve).
 std::string campaign_text(int runs, const std::string& mode, const std::string& model, const std::string& events,
                           const std::string& oscillator) {
@@ -37,10 +49,10 @@ std::string campaign_text(int runs, const std::string& mode, const std::string& 
          "[sensors.egi]\nmode = \"" + mode +
          "\"\nrate_hz = 1\n[sensors.gnss]\nsource = \"satellites\"\nconstellation = "
          "\"../data/gnss/brdc1820.10n\"\nrate_hz = 1\nmask_deg = 10.0\nerrors = \"sps_l1\"\noscillator = \"" +
-         oscillator + "\"\n[filters.egi]\naiding_errors = \"" + model +
+         oscillator + "\"\n[filters.egi]\naiding_errors = \"" + model + "\"\n" + kEgiBiasModel +
          // The radar filter is not under test: no gate, so an EGI's correction after an outage
          // (a jump the white radar filter would refuse) does not end the run.
-         "\"\n[filters.radar]\ngate_probability = 0\n[record]\ntimeseries_rate_hz = 1\nfull_timeseries_runs = 0\n[dispersions]\n"
+         "[filters.radar]\ngate_probability = 0\n" + kRadarBiasModel + "[record]\ntimeseries_rate_hz = 1\nfull_timeseries_runs = 0\n[dispersions]\n"
          "\"scenario.epoch\" = { uniform_time = [\"2010-07-01T01:15:00Z\", \"2010-07-01T22:25:00Z\"] }\n";
 }
 
@@ -135,19 +147,15 @@ TEST(TightlyCoupledEgi, WithItsRangeErrorStatesItIsConsistentOnTheRealSkyWhereTh
                 100.0 * b.inside);
   }
   // THEN the whole filter (48 states) is consistent: its time-averaged ANEES within 15 % of 48
-  // and inside the 99.9 % bounds at >= 90 % of the epochs (measured 47.13, 100 %; the sum of
-  // its blocks' 48.29, 100 %), and so is every block but two: the gyro biases, a little
-  // pessimistic (2.37 of 3, inside at 56 %: one Gauss–Markov state per axis for the flicker
-  // bank, navigator_factory.cpp bias_assumption), and the accelerometer scale factors, a little
-  // optimistic (3.55, inside throughout)
-  for (const char* name : {"total", "block_sum", "pos", "vel", "att", "b_a", "s_g", "clock_bias", "clock_drift", "prr_common",
-                           "range_err", "range_mp"}) {
+  // and inside the 99.9 % bounds at >= 90 % of the epochs (measured 48.40, 100 %; the sum of
+  // its blocks' 49.44, 95 %; the 21 inertial states' 21.03, 100 %), and so is every block but
+  // the accelerometer scale factors, a little optimistic (3.54, inside throughout)
+  for (const char* name : {"total", "block_sum", "inertial", "pos", "vel", "att", "b_a", "b_g", "s_g", "clock_bias",
+                           "clock_drift", "prr_common", "range_err", "range_mp"}) {
     const BlockConsistency& b = block(aug, name);
     EXPECT_NEAR(b.anees, b.dim, 0.15 * b.dim) << name;
     EXPECT_GE(b.inside, 0.90) << name;
   }
-  EXPECT_NEAR(block(aug, "b_g").anees, 3.0, 0.25 * 3.0);
-  EXPECT_NEAR(block(aug, "inertial").anees, 21.0, 0.15 * 21.0);  // measured 19.76
   EXPECT_NEAR(block(aug, "s_a").anees, 3.0, 0.2 * 3.0);
   // AND where the satellites fly the day's IGS final orbits and clocks while the receiver uses
   // the broadcast ephemerides, the range-error states carry the real orbit and clock errors
@@ -178,16 +186,13 @@ TEST(LooselyCoupledEgi, WithFixErrorStatesItIsConsistentOnTheRealSkyWhereTheWhit
   // variance white (the code noise and multipath share of an SPS fix at mid elevations). Its
   // model is one Gauss–Markov process per axis plus white noise, which the fix error is only
   // where the receiver's multipath is white too: the matched world flies multipath_tau_s = 0.
-  // Its IMU biases are matched at 10 s (bias_match_s): with one Gauss–Markov state per axis
-  // for the flicker bank the horizon is a compromise, and a 1 Hz fix sees the bias over longer
-  // than the 3 s default (at 3 s: whole state 22.50, inside at 74 %, gyro biases 2.38 of 3)
   const auto lc = [](const std::string& model, const std::string& multipath_tau_s) {
     std::string t = campaign_text(100, "loosely_coupled", model, "", "tcxo");
     const std::string budget = "errors = \"sps_l1\"\n";
     t.replace(t.find(budget), budget.size(),
               budget + "tau_pos_s = 1800\ntau_vel_s = 0\nmultipath_tau_s = " + multipath_tau_s + "\n");
     const std::string egi = "[filters.egi]\n";
-    t.replace(t.find(egi), egi.size(), egi + "aiding_white_fraction = 0.1\nbias_match_s = 10\n");
+    t.replace(t.find(egi), egi.size(), egi + "aiding_white_fraction = 0.1\n");
     return parse_campaign(t, std::string(NAVMC_SOURCE_DIR) + "/campaigns/tc_test.toml");
   };
   const std::vector<BlockConsistency> aug = egi_consistency(lc("augmented", "0"));
@@ -197,10 +202,10 @@ TEST(LooselyCoupledEgi, WithFixErrorStatesItIsConsistentOnTheRealSkyWhereTheWhit
                 100.0 * b.inside);
   }
   // THEN the whole state (24, the blocks' cross-covariances included) is consistent, within
-  // 15 % of 24 and inside its 99.9 % bounds at >= 90 % of the epochs, and so are the 21
-  // inertial states (their marginal), position,
-  // attitude, velocity, the accelerometer biases and the fix-error states
-  for (const char* name : {"total", "block_sum", "inertial", "pos", "vel", "att", "b_a", "gnss_pos_err"}) {
+  // 15 % of 24 and inside its 99.9 % bounds at >= 90 % of the epochs (measured 23.79, 100 %),
+  // and so are the 21 inertial states (their marginal: 20.91, 100 %), position, attitude,
+  // velocity, the biases and the fix-error states
+  for (const char* name : {"total", "block_sum", "inertial", "pos", "vel", "att", "b_a", "b_g", "gnss_pos_err"}) {
     const BlockConsistency& b = block(aug, name);
     EXPECT_NEAR(b.anees, b.dim, 0.15 * b.dim) << name;
     EXPECT_GE(b.inside, 0.90) << name;
@@ -227,7 +232,7 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
   // GIVEN the tightly coupled EGI (with its states) at 10 Hz aiding the radar filter, which
   // carries the EGI's output errors and its sensor errors as states moved by the EGI's reported
   // error transition
-  const auto chain = [](const std::string& radar, bool sensor_states = true) {
+  const auto chain = [](const std::string& radar, bool sensor_states = true, const std::string& vibration = "off") {
     std::string t = campaign_text(100, "tightly_coupled", "augmented", "", "tcxo");
     const std::string rate = "mode = \"tightly_coupled\"\nrate_hz = 1\n";
     t.replace(t.find(rate), rate.size(), "mode = \"tightly_coupled\"\nrate_hz = 10\ntau_s = 1000\n");
@@ -235,6 +240,8 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
     t.replace(t.find(r), r.size(),
               r + "aiding_errors = \"" + radar + "\"\naiding_white_fraction = 0.1\negi_sensor_states = " +
                   (sensor_states ? "true" : "false") + "\n");
+    const std::string egi = "[sensors.egi]\n";
+    t.replace(t.find(egi), egi.size(), "[sensors.radar_imu]\nvibration = \"" + vibration + "\"\n" + egi);
     return parse_campaign(t, std::string(NAVMC_SOURCE_DIR) + "/campaigns/tc_test.toml");
   };
   const std::vector<BlockConsistency> aug = consistency(chain("augmented"), "radar");
@@ -243,42 +250,50 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
     std::printf("  radar %-12s dim %2d  ANEES %7.3f  inside 99.9%% bounds %5.1f %%\n", b.block.c_str(), b.dim, b.anees,
                 100.0 * b.inside);
   }
-  // THEN its navigation, accelerometer-bias and EGI-error blocks are each within 15 % and
-  // inside the 99.9 % bounds at >= 90 % of the epochs, and the sum of the blocks' NEES within
-  // 15 % of 42 (measured 38.01). The gyro-bias blocks, its own and the EGI's, are pessimistic
-  // (1.81 and 2.46 of 3: one Gauss–Markov state per axis for the flicker bank); the velocity,
-  // the scale factors and the EGI's scale factors within 20 %. The 21 inertial states' ANEES
-  // (their marginal) is pessimistic with them (measured 17.25 of 21, inside at 9 %). The whole
-  // state's is further below (30.93 of 42, inside at 0 %): the radar measures its own errors
-  // less the EGI's output errors, nine combinations, without noise in this world (the EGI's
-  // output reaches it exactly), so those directions hold a fraction R/(P⁻ + R) of their share
-  // whatever R: the issue's criterion on the whole state is not met here (the closing note
-  // says so)
-  EXPECT_LT(block(aug, "inertial").anees, 0.9 * 21.0);
-  EXPECT_GT(block(aug, "inertial").anees, 0.75 * 21.0);
-  EXPECT_NEAR(block(aug, "block_sum").anees, 42.0, 0.15 * 42.0);
-  EXPECT_LT(block(aug, "total").anees, 0.85 * 42.0);
-  for (const char* name : {"pos", "att", "b_a", "s_a", "egi_pos_err", "egi_vel_err", "egi_att_err", "egi_ba_err"}) {
-    EXPECT_NEAR(block(aug, name).anees, 3.0, 0.15 * 3.0) << name;
-    EXPECT_GE(block(aug, name).inside, 0.90) << name;
+  // THEN the 21 inertial states (their marginal) and the sum of the blocks' NEES are each
+  // within 15 % of their dimension and inside the 99.9 % bounds at >= 90 % of the epochs
+  // (measured 20.59, 100 %; 41.10, 99 %), and so is every block but the gyro biases (inside at
+  // 81 %) and the EGI's accelerometer scale factors (3.56): within 20 %
+  for (const char* name : {"inertial", "block_sum", "pos", "vel", "att", "b_a", "s_a", "s_g", "egi_pos_err", "egi_vel_err",
+                           "egi_att_err", "egi_ba_err", "egi_bg_err", "egi_sg_err"}) {
+    const BlockConsistency& b = block(aug, name);
+    EXPECT_NEAR(b.anees, b.dim, 0.15 * b.dim) << name;
+    EXPECT_GE(b.inside, 0.90) << name;
   }
-  for (const char* name : {"vel", "s_g", "egi_sa_err", "egi_sg_err"}) {
+  for (const char* name : {"b_g", "egi_sa_err"}) {
     EXPECT_NEAR(block(aug, name).anees, 3.0, 0.2 * 3.0) << name;
-    EXPECT_GE(block(aug, name).inside, 0.85) << name;
+    EXPECT_GE(block(aug, name).inside, 0.75) << name;
   }
-  for (const char* name : {"b_g", "egi_bg_err"}) {
-    EXPECT_LT(block(aug, name).anees, 3.0) << name;
-    EXPECT_GT(block(aug, name).anees, 1.5) << name;
+  // AND the whole state's (the blocks' cross-covariances included) is below (35.06 of 42,
+  // inside at 0 %): the radar measures its own errors less the EGI's output errors, nine
+  // combinations, without noise in this world (the EGI's output reaches it exactly). A filter
+  // with R > 0 leaves a fraction (1 − K)/(2 − K) ≤ ½ of its claimed variance in each such
+  // direction (K its gain there), so the whole state can reach at most 42 − 9/2 = 37.5 here
+  EXPECT_LT(block(aug, "total").anees, 37.5);
+  EXPECT_GT(block(aug, "total").anees, 0.8 * 42.0);
+  // AND where the station shakes (the nose vibration, the paper's scenario), the hand-over
+  // carries the station's motion, which the filter models as its mode states: the whole state
+  // (48) and the inertial states are within 15 % (measured 48.95, inside at 74 %; 21.40, 99 %),
+  // the modes within 20 % (6.99 of 6, inside at 28 %)
+  const std::vector<BlockConsistency> nose = consistency(chain("augmented", true, "nose"), "radar");
+  std::printf("  radar with the nose vibration: ANEES total %.2f (inside %.0f %%), inertial %.2f (%.0f %%), radar_modes %.2f\n",
+              block(nose, "total").anees, 100.0 * block(nose, "total").inside, block(nose, "inertial").anees,
+              100.0 * block(nose, "inertial").inside, block(nose, "radar_modes").anees);
+  for (const char* name : {"total", "inertial"}) {
+    const BlockConsistency& b = block(nose, name);
+    EXPECT_NEAR(b.anees, b.dim, 0.15 * b.dim) << name;
   }
+  EXPECT_GE(block(nose, "inertial").inside, 0.90);
+  EXPECT_NEAR(block(nose, "radar_modes").anees, 6.0, 0.2 * 6.0);
   // AND without the EGI's sensor errors as states its output errors are taken for a Markov
-  // sequence: the tilt and the horizontal accelerometer biases turn optimistic (3.88 and 4.03)
+  // sequence: the tilt and the horizontal accelerometer biases turn optimistic
   const std::vector<BlockConsistency> nine = consistency(chain("augmented", false), "radar");
-  std::printf("  radar without the EGI's sensor states: ANEES att %.3f, b_a %.3f, egi_att_err %.3f\n",
-              block(nine, "att").anees, block(nine, "b_a").anees, block(nine, "egi_att_err").anees);
+  std::printf("  radar without the EGI's sensor states: ANEES att %.3f, b_a %.3f, egi_att_err %.3f, inertial %.3f\n",
+              block(nine, "att").anees, block(nine, "b_a").anees, block(nine, "egi_att_err").anees,
+              block(nine, "inertial").anees);
   EXPECT_GT(block(nine, "att").anees, 1.15 * 3.0);
   EXPECT_GT(block(nine, "b_a").anees, 1.15 * 3.0);
-  std::printf("  radar without the EGI's sensor states: ANEES inertial %.3f (inside %.0f %%)\n",
-              block(nine, "inertial").anees, 100.0 * block(nine, "inertial").inside);
+  EXPECT_GT(block(nine, "inertial").anees, 1.15 * 21.0);
   // AND the white radar filter on the same chain is optimistic by orders of magnitude
   const std::vector<BlockConsistency> white = consistency(chain("white"), "radar");
   std::printf("  radar white: ANEES pos %.1f, att %.1f\n", block(white, "pos").anees, block(white, "att").anees);

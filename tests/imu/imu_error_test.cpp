@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -250,6 +251,64 @@ TEST(FlickerGenerator, ItsLawIsTheOneTheFiltersAreGiven) {
   // AND the structure function grows as the 1/f law's logarithm: about 2σ_i² a decade of T
   const double per_decade = 2.0 * std::log(10.0) / std::numbers::pi;
   EXPECT_NEAR((flicker_change_variance(c, 100.0) - flicker_change_variance(c, 10.0)) / per_decade, 1.0, 0.2);
+}
+
+TEST(FlickerGenerator, ItsFastComponentsAreTheLawASplitModelTakesForNoise) {
+  // current_below(c), the share of the components of τ_i < c (what a split bias model takes
+  // for white noise, engine/navigator_factory.cpp), against the law the filters are given:
+  // 4000 stationary axes, c = 30 s (components of τ 0.1, 1 and 10 s below it). The fast part's
+  // variance is Σ_{τ_i < c} σ_i², the slow rest's (the state's truth) Σ_{τ_i ≥ c} σ_i², and the
+  // rest's change over 10 and 100 s is flicker_change_variance(c, T, c); tolerance 5 σ as above.
+  // (Not over 1 s: the slow components are interpolated linearly between update points 1.3 s
+  // and more apart, which smooths them below the exact law at lags shorter than that.)
+  TriadErrorConfig c;
+  c.bias_instability = 1.0;
+  c.flicker_tau_min_s = 1.0;
+  c.flicker_tau_max_s = 1e4;
+  constexpr double kCut = 30.0;
+  const double var_i = std::log(10.0) / std::numbers::pi;
+  ASSERT_NEAR(flicker_variance(c, kCut), 4.0 * var_i, 1e-12);  // τ 100 s .. 1e5 s
+  ASSERT_NEAR(flicker_white_psd(c, kCut), 2.0 * var_i * (0.1 + 1.0 + 10.0), 1e-12);
+  EXPECT_EQ(flicker_variance(c, 0.0), flicker_variance(c));
+  EXPECT_EQ(flicker_change_variance(c, 10.0, 0.0), flicker_change_variance(c, 10.0));
+  constexpr int kAxes = 4000;
+  const std::vector<double> lags{10.0, 100.0};
+  std::vector<double> change(lags.size(), 0.0);
+  double var_fast = 0.0, var_slow = 0.0, worst_all = 0.0;
+  for (int a = 0; a < kAxes; ++a) {
+    RandomStream s({8, static_cast<std::uint64_t>(a), StreamSource::gyro_bias_instability, 0});
+    FlickerGenerator f(c.bias_instability, c.flicker_tau_min_s, c.flicker_tau_max_s, kDt, s);
+    EXPECT_EQ(f.current_below(kCut), 0.0);  // before the first sample
+    const double b0 = f.next(s);
+    const double fast0 = f.current_below(kCut), slow0 = b0 - fast0;
+    var_fast += fast0 * fast0 / kAxes;
+    var_slow += slow0 * slow0 / kAxes;
+    std::size_t j = 0;
+    for (int k = 1; j < lags.size(); ++k) {
+      const double b = f.next(s);
+      // Every component below an infinite cut: the whole value, at every sample (across the
+      // components' update points, where the bookkeeping changes segment).
+      if (a < 20) worst_all = std::max(worst_all, std::abs(f.current_below(1e300) - b));
+      if (std::abs(k * kDt - lags[j]) < 0.5 * kDt) {
+        const double slow = b - f.current_below(kCut);
+        change[j++] += (slow - slow0) * (slow - slow0) / kAxes;
+      }
+    }
+  }
+  const double tol = 5.0 * std::sqrt(2.0 / kAxes);
+  std::printf("split at %g s, generated / analytic: fast variance %.4f, slow %.4f", kCut,
+              var_fast / (3.0 * var_i), var_slow / flicker_variance(c, kCut));
+  EXPECT_LT(worst_all, 1e-10);  // the incremental sums' rounding, resynchronized every 1024 samples
+  EXPECT_NEAR(var_fast / (3.0 * var_i), 1.0, tol);
+  EXPECT_NEAR(var_slow / flicker_variance(c, kCut), 1.0, tol);
+  for (std::size_t j = 0; j < lags.size(); ++j) {
+    const double d = flicker_change_variance(c, lags[j], kCut);
+    std::printf(", slow D(%g s) %.4f", lags[j], change[j] / d);
+    EXPECT_NEAR(change[j] / d, 1.0, tol) << lags[j];
+  }
+  std::printf("\n");
+  // AND over 1 s the slow part changes by under 1 % of what the whole bank does
+  EXPECT_LT(flicker_change_variance(c, 1.0, kCut), 0.01 * flicker_change_variance(c, 1.0));
 }
 
 TEST(FlickerGenerator, ComponentsAreUpdatedSparsely) {
