@@ -609,9 +609,11 @@ void simulate(const Campaign& c, const RunSetup& setup, std::uint64_t run, const
         egi_att2.add(att * att);
       }
       const nav::NavigatorTruth x = truth();
-      rec.before_update(n, x);
       std::span<const nav::InnovationRecord> records;
       try {
+        // The message's a priori: its aiding-error states brought to it first, as the truth is.
+        n.predict(message);
+        rec.before_update(n, x);
         records = n.update(message);
       } catch (const nav::DivergenceError& e) {
         rec.at_divergence(e.innovations());  // a rerun keeps what the filter stopped at

@@ -74,7 +74,14 @@ class Navigator {
   virtual void propagate(const ImuIncrement& measured) = 0;
   /// The updates one aiding message gives (none for an invalid fix); the records stay valid
   /// until the next update. Throws ConfigError for a message of a kind it does not take.
+  /// Does predict(message) first unless it was done for this message.
   virtual std::span<const InnovationRecord> update(const AidingMessage& message) = 0;
+  /// What the message itself brings forward before its measurements are used: the aiding-error
+  /// states moved to it (the EGI's reported error transition, the station's modes, the fix
+  /// errors' σ and restart): after it, estimate and covariance are the message's a priori,
+  /// against the truth of its epoch. Calling it again before update() changes nothing. Throws
+  /// what update() throws for the same reasons (DivergenceError, ConfigError).
+  virtual void predict(const AidingMessage& message) { (void)message; }
 
   /// Brings its covariance (and an unscented filter's estimate, which moves with it) to the
   /// current time, as update() does first: its estimator propagates P at its own rate and at

@@ -183,10 +183,9 @@ std::vector<MeasurementTypeInfo> EgiLooselyCoupled::types() {
   return {{"gnss_position", 3, "m"}, {"gnss_velocity", 3, "m/s"}};
 }
 
-std::span<const InnovationRecord> EgiLooselyCoupled::update(const AidingMessage& message) {
+void EgiLooselyCoupled::predict(const AidingMessage& message) {
   const GnssFix& fix = message_as<GnssFix>(message, name(), "GNSS fix");
-  begin_message();
-  if (!fix.valid) return records();
+  if (!fix.valid || !begin_prediction()) return;
   if (share_ > 0.0) {  // the correlated errors' σ follow the receiver's reported σ
     // Another set of satellites is another least-squares combination of their range errors:
     // the fix error jumps, so its states restart from their prior (conservative: the
@@ -196,6 +195,13 @@ std::span<const InnovationRecord> EgiLooselyCoupled::update(const AidingMessage&
     follow_reported_sigma(gnss_velocity, share_ * fix.sigma_vel_n);
   }
   satellites_ = fix.satellites;
+}
+
+std::span<const InnovationRecord> EgiLooselyCoupled::update(const AidingMessage& message) {
+  const GnssFix& fix = message_as<GnssFix>(message, name(), "GNSS fix");
+  begin_message();
+  if (!fix.valid) return records();
+  predict(message);
   update_with(gnss_position, PositionAtLeverArm(cfg_.antenna_lever_arm_b, fix.pos),
               noise_covariance(fix.sigma_pos_n, r_pos_));
   update_with(gnss_velocity, VelocityAtLeverArm(cfg_.antenna_lever_arm_b, fix.v_n),
@@ -482,9 +488,9 @@ std::vector<AidingQuantity> RadarNavigator::quantities(bool use_attitude) {
   return {AidingQuantity::position, AidingQuantity::velocity};
 }
 
-std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& message) {
+void RadarNavigator::predict(const AidingMessage& message) {
   const EgiOutput& egi = message_as<EgiOutput>(message, name(), "EGI output");
-  begin_message();
+  if (!begin_prediction()) return;
   if (share_ > 0.0 && egi.has_cross) {
     follow_egi_errors(egi);
   } else if (share_ > 0.0) {  // the correlated errors' σ follow the EGI's reported σ
@@ -492,6 +498,13 @@ std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& me
     follow_reported_sigma(egi_velocity, share_ * egi.sigma_vel_n);
     if (cfg_.use_attitude) follow_reported_sigma(egi_attitude, share_ * egi.sigma_att_n);
   }
+  if (station0_ >= 0) advance_station();
+}
+
+std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& message) {
+  const EgiOutput& egi = message_as<EgiOutput>(message, name(), "EGI output");
+  begin_message();
+  predict(message);
   // The station's vibration, white in NED at this epoch's attitude (zero when not modelled).
   const Mat3 C = vibration_ ? solution().pva.q_b_n.toRotationMatrix() : Mat3::Identity();
   const auto vib = [&](int k) -> Mat3 {
@@ -500,7 +513,6 @@ std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& me
   };
   // The mode states' H_a (StationModes), with C at each update.
   const bool station_states = station0_ >= 0;
-  if (station_states) advance_station();
   std::array<AidingTerm, 3 * StationModes::kMaxStates> terms;
   std::array<Vec3, StationModes::kMaxStates> h;  // H_a's column of each station state
   UpdateOptions options;

@@ -67,6 +67,12 @@ class InsNavigator : public Navigator {
   void restart_aiding_errors();
   /// Starts a message: no records yet.
   void begin_message() { used_ = 0; }
+  /// True the first time at this epoch (predict()'s work is then to do), false after.
+  bool begin_prediction() {
+    if (predicted_at_ == time()) return false;
+    predicted_at_ = time();
+    return true;
+  }
   std::span<const InnovationRecord> records() const { return {records_.data(), static_cast<std::size_t>(used_)}; }
 
  private:
@@ -80,6 +86,7 @@ class InsNavigator : public Navigator {
   mutable Eigen::MatrixXd full_P_;              ///< the covariance with aiding-error states (sized once)
   std::vector<InnovationRecord> records_;  ///< one per type, reused every message
   int used_ = 0;
+  Ticks predicted_at_ = -1;  ///< the epoch of the last predict() (-1: none)
 };
 
 struct EgiLooselyCoupledConfig {
@@ -99,6 +106,8 @@ class EgiLooselyCoupled final : public InsNavigator {
   static std::vector<MeasurementTypeInfo> types();
   /// Position and velocity updates from one GnssFix (none when the fix is invalid: an outage).
   std::span<const InnovationRecord> update(const AidingMessage& message) override;
+  /// The fix-error states' σ follow the fix's reported σ; a new satellite set restarts them.
+  void predict(const AidingMessage& message) override;
 
  private:
   EgiLooselyCoupledConfig cfg_;
@@ -219,6 +228,9 @@ class RadarNavigator final : public InsNavigator {
   static std::vector<AidingQuantity> quantities(bool use_attitude);
   /// Position, velocity and (optionally) attitude updates from one EgiOutput.
   std::span<const InnovationRecord> update(const AidingMessage& message) override;
+  /// The EGI-error states moved by its reported transition (or their σ following its reported
+  /// σ), and the station's modes brought to the epoch.
+  void predict(const AidingMessage& message) override;
   /// The inertial and EGI-error states as InsNavigator scores them; the gust and mode states
   /// against NavigatorTruth::gust_state and NavigatorTruth::modal.
   void error_against(const NavigatorTruth& truth, Eigen::Ref<Eigen::VectorXd> e) const override;

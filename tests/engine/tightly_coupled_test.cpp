@@ -71,6 +71,16 @@ struct BlockConsistency {
   double inside = 0.0;
 };
 
+/// Over the runs of `c`: the mean of each run's mean a priori NEES (the whole state just before
+/// the updates of its record epochs, the message's aiding-error transitions applied).
+double prior_anees(const Campaign& c, const std::string& filter) {
+  const DispersionSampler sampler = make_sampler(c);
+  const SharedTruth shared = make_shared_truth(c);
+  double sum = 0.0;
+  for (std::uint64_t r = 0; r < c.runs; ++r) sum += run_one(c, sampler, r, shared).filter(filter).nees_prior_mean;
+  return sum / static_cast<double>(c.runs);
+}
+
 std::vector<BlockConsistency> consistency(const Campaign& c, const std::string& filter) {
   const DispersionSampler sampler = make_sampler(c);
   const SharedTruth shared = make_shared_truth(c);
@@ -271,6 +281,13 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
   // direction (K its gain there), so the whole state can reach at most 42 − 9/2 = 37.5 here
   EXPECT_LT(block(aug, "total").anees, 37.5);
   EXPECT_GT(block(aug, "total").anees, 0.8 * 42.0);
+  // AND the a priori NEES (just before each update, once the message has moved the EGI-error
+  // states by its reported transition) tells the same story, within 15 % of the posterior's
+  // (scored before that transition, against the new message's errors, the summary's median of the
+  // runs' mean a priori NEES was 85.05; it is 35.76)
+  const double prior = prior_anees(chain("augmented"), "radar");
+  std::printf("  radar a priori: mean NEES %.2f (posterior %.2f)\n", prior, block(aug, "total").anees);
+  EXPECT_NEAR(prior / block(aug, "total").anees, 1.0, 0.15);
   // AND where the station shakes (the nose vibration, the paper's scenario), the hand-over
   // carries the station's motion, which the filter models as its mode states: the whole state
   // (48) and the inertial states are within 15 % (measured 48.95, inside at 74 %; 21.40, 99 %),
