@@ -30,16 +30,18 @@ namespace navmc::engine {
 namespace {
 
 /// The filters' bias model (engine/navigator_factory.cpp, bias_assumption): split, the flicker
-/// bank's fast components taken for white noise, the rest one Gauss–Markov state per axis. The
-/// EGI, aided by 1 Hz pseudoranges, takes the accelerometers' components of τ < 10 s and the
-/// gyros' of τ < 30 s for noise, matching the rest at 10 s and 100 s; the radar filter, aided at
-/// 10 Hz by an EGI output that reaches it exactly, sees the gyros' 10 s decade too and matches
-/// both triads at 100 s. (One Gauss–Markov state for the whole bank forgets the turn-on bias and
-/// the slow decades at the fast ones' rate: the gyro biases were pessimistic, 2.37 and 1.81 of 3.)
+/// bank's fast components taken for white noise, the rest one Gauss–Markov state per axis. Both
+/// filters take the accelerometers' components of τ < 10 s and the gyros' of τ < 30 s for
+/// noise, matching the rest of the gyros' at 100 s; the accelerometers' at 10 s in the EGI,
+/// aided by 1 Hz pseudoranges, and at 30 s in the radar filter, aided at 10 Hz by the EGI's
+/// output. (One Gauss–Markov state for the whole bank forgets the turn-on bias and the slow
+/// decades at the fast ones' rate: the gyro biases were pessimistic, 2.37 and 1.81 of 3.)
 const char* const kEgiBiasModel =
     "bias_model = \"split\"\nbias_white_below_s = 10\nbias_match_s = 10\ngyro_bias_white_below_s = 30\n"
     "gyro_bias_match_s = 100\n";
-const char* const kRadarBiasModel = "bias_model = \"split\"\nbias_white_below_s = 10\nbias_match_s = 100\n";
+const char* const kRadarBiasModel =
+    "bias_model = \"split\"\nbias_white_below_s = 10\nbias_match_s = 30\ngyro_bias_white_below_s = 30\n"
+    "gyro_bias_match_s = 100\n";
 
 /// A campaign of the shipped day (the file sits in campaigns/, so the data paths resolve).
 std::string campaign_text(int runs, const std::string& mode, const std::string& model, const std::string& events,
@@ -262,8 +264,8 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
   }
   // THEN the 21 inertial states (their marginal) and the sum of the blocks' NEES are each
   // within 15 % of their dimension and inside the 99.9 % bounds at >= 90 % of the epochs
-  // (measured 20.59, 100 %; 41.10, 99 %), and so is every block but the gyro biases (inside at
-  // 81 %) and the EGI's accelerometer scale factors (3.56): within 20 %
+  // (measured 19.44, 98 %; 40.55, 99 %), and so is every block but the gyro biases (2.57, inside
+  // at 82 %) and the EGI's accelerometer scale factors (3.55): within 20 %
   for (const char* name : {"inertial", "block_sum", "pos", "vel", "att", "b_a", "s_a", "s_g", "egi_pos_err", "egi_vel_err",
                            "egi_att_err", "egi_ba_err", "egi_bg_err", "egi_sg_err"}) {
     const BlockConsistency& b = block(aug, name);
@@ -274,7 +276,7 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
     EXPECT_NEAR(block(aug, name).anees, 3.0, 0.2 * 3.0) << name;
     EXPECT_GE(block(aug, name).inside, 0.75) << name;
   }
-  // AND the whole state's (the blocks' cross-covariances included) is below (35.06 of 42,
+  // AND the whole state's (the blocks' cross-covariances included) is below (33.71 of 42,
   // inside at 0 %): the radar measures its own errors less the EGI's output errors, nine
   // combinations, without noise in this world (the EGI's output reaches it exactly). A filter
   // with R > 0 leaves a fraction (1 − K)/(2 − K) ≤ ½ of its claimed variance in each such
@@ -283,15 +285,17 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
   EXPECT_GT(block(aug, "total").anees, 0.8 * 42.0);
   // AND the a priori NEES (just before each update, once the message has moved the EGI-error
   // states by its reported transition) tells the same story, within 15 % of the posterior's
-  // (scored before that transition, against the new message's errors, the summary's median of the
-  // runs' mean a priori NEES was 85.05; it is 35.76)
+  // (measured 35.48 against 33.71; scored before that transition, against the new message's
+  // errors, the summary's median of the runs' mean a priori NEES was 85.05 where the posterior
+  // was 35.06, the radar's accelerometer biases then matched at 100 s)
   const double prior = prior_anees(chain("augmented"), "radar");
   std::printf("  radar a priori: mean NEES %.2f (posterior %.2f)\n", prior, block(aug, "total").anees);
   EXPECT_NEAR(prior / block(aug, "total").anees, 1.0, 0.15);
   // AND where the station shakes (the nose vibration, the paper's scenario), the hand-over
   // carries the station's motion, which the filter models as its mode states: the whole state
-  // (48) and the inertial states are within 15 % (measured 48.95, inside at 74 %; 21.40, 99 %),
-  // the modes within 20 % (6.99 of 6, inside at 28 %)
+  // (48) is consistent: within 15 % and inside its 99.9 % bounds at >= 90 % of the epochs
+  // (measured 47.63, 91 %), and so are the inertial states (20.25, 100 %); the modes are within
+  // 20 % (6.95 of 6)
   const std::vector<BlockConsistency> nose = consistency(chain("augmented", true, "nose"), "radar");
   std::printf("  radar with the nose vibration: ANEES total %.2f (inside %.0f %%), inertial %.2f (%.0f %%), radar_modes %.2f\n",
               block(nose, "total").anees, 100.0 * block(nose, "total").inside, block(nose, "inertial").anees,
@@ -299,8 +303,8 @@ TEST(TightlyCoupledEgi, TheRadarFilterCarryingItsErrorsAsStatesIsConsistentWhere
   for (const char* name : {"total", "inertial"}) {
     const BlockConsistency& b = block(nose, name);
     EXPECT_NEAR(b.anees, b.dim, 0.15 * b.dim) << name;
+    EXPECT_GE(b.inside, 0.90) << name;
   }
-  EXPECT_GE(block(nose, "inertial").inside, 0.90);
   EXPECT_NEAR(block(nose, "radar_modes").anees, 6.0, 0.2 * 6.0);
   // AND without the EGI's sensor errors as states its output errors are taken for a Markov
   // sequence: the tilt and the horizontal accelerometer biases turn optimistic
