@@ -1,8 +1,9 @@
 // The radar station's structural modes as filter states, forced by the vertical gust
 // (nav::StationModes): the continuous model's stationary law against the analytic one and
 // against the spectrum it is built from, the Van Loan discretisation against the closed form
-// and against quadrature, and the measurement terms' signs against a station that is really
-// deflected.
+// and against quadrature, the measurement terms' signs against a station that is really
+// deflected, and Navigator::predict (the message's transitions of the mode and EGI-error states
+// once, before the update, which is then the update alone bit for bit).
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,7 @@
 
 #include "core/attitude.hpp"
 #include "core/units.hpp"
+#include "nav/nav_state.hpp"
 #include "nav/navigators.hpp"
 #include "nav/sensor_mount.hpp"
 #include "filter_config.hpp"
@@ -186,6 +188,66 @@ TEST(StationModes, TheMeasurementTermsCarryTheDeflectionWithTheRightSign) {
   EXPECT_GT(eta_hat, 0.05 * eta) << eta_hat;  // most of the innovation goes to the attitude, whose prior σ is larger
   EXPECT_LT(eta_hat, 1.2 * eta) << eta_hat;
   std::printf("one update: eta estimate %.3f of the true %.1f\n", eta_hat, eta);
+}
+
+TEST(StationModes, PredictBringsTheModesToTheMessageOnceAndUpdateThenEqualsUpdateAlone) {
+  // GIVEN two radar navigators with the nose preset's modes and the EGI's output errors as
+  // states (these moved by the EGI's reported transition: C = 0.9 P from one output to the
+  // next), the same IMU steps between three EGI messages; the first predicts each message
+  // (twice) before its update, the second only updates (which predicts itself)
+  RadarNavigatorConfig cfg;
+  cfg.filter = test::small_filter_config(EstimatorType::ekf);
+  cfg.lever_arm_to_egi_s = Vec3(-6.2, 0.0, -0.4);
+  cfg.modes = nose_modes(0.0, 0.0);
+  cfg.egi_errors.model = AidingErrorModel::augmented;
+  cfg.egi_errors.white_fraction = 0.1;
+  cfg.egi_errors.aiding_period_s = 0.1;
+  cfg.egi_errors.errors = {CorrelatedError{Vec3::Constant(1.0), 1000.0}, CorrelatedError{Vec3::Constant(0.03), 1000.0},
+                           CorrelatedError{Vec3::Constant(3e-4), 1000.0}};
+  cfg.filter.gate_probability = 0.0;  // the messages below are not consistent with the flight
+  earth::Pva body;
+  body.pos = {37.5 * units::kDeg_rad, 127.0 * units::kDeg_rad, 3000.0};
+  body.v_eb_n = Vec3(200.0, 0.0, 0.0);
+  RadarNavigator a(cfg, body, 0, 10'000'000), b(cfg, body, 0, 10'000'000);
+  ImuIncrement step;
+  step.dv_ib_b = Vec3(0.0, 0.0, -9.80 * 0.01);  // about level, unaccelerated
+  EgiOutput egi;
+  egi.pva = body;
+  egi.sigma_pos_n = Vec3::Constant(1.0);
+  egi.sigma_vel_n = Vec3::Constant(0.03);
+  egi.sigma_att_n = Vec3::Constant(3e-4);
+  egi.has_cross = true;
+  for (int i = 0; i < kEgiHandOverErrors; ++i) egi.P(i, i) = i < 3 ? 1.0 : i < 6 ? 9e-4 : i < 9 ? 9e-8 : 1e-10;
+  egi.C = 0.9 * egi.P;
+  const int modes = a.layout().at("radar_modes").offset;
+  for (int m = 0; m < 3; ++m) {
+    for (int k = 0; k < 10; ++k) {
+      a.propagate(step);
+      b.propagate(step);
+    }
+    a.flush_covariance();
+    b.flush_covariance();
+    egi.pva = a.solution().pva;  // near the flight (the station 6 m ahead)
+    const Eigen::MatrixXd before = a.covariance();
+    a.predict(egi);
+    const Eigen::MatrixXd predicted = a.covariance();
+    a.predict(egi);
+    // THEN a prediction moves the mode states (after the first message, over the 0.1 s since the
+    // last: their covariance changes) and the EGI-error states (by the reported transition, to
+    // 0.81 of their posterior plus 0.19 P), a second one nothing
+    if (m > 0) {
+      EXPECT_GT((predicted - before).block(modes, modes, 6, 6).cwiseAbs().maxCoeff(), 1e-3) << m;
+      EXPECT_GT((predicted - before).block(kNumStates, kNumStates, 3, 3).cwiseAbs().maxCoeff(), 1e-3) << m;
+    }
+    EXPECT_EQ((a.covariance() - predicted).cwiseAbs().maxCoeff(), 0.0) << m;
+    a.update(egi);
+    b.update(egi);
+    // AND the update after it is the update alone, bit for bit
+    EXPECT_EQ((a.covariance() - b.covariance()).cwiseAbs().maxCoeff(), 0.0) << m;
+    EXPECT_EQ((a.estimator().aiding_error_estimate() - b.estimator().aiding_error_estimate()).cwiseAbs().maxCoeff(), 0.0)
+        << m;
+    EXPECT_EQ(nav::local(a.solution(), b.solution()).cwiseAbs().maxCoeff(), 0.0) << m;
+  }
 }
 
 }  // namespace
