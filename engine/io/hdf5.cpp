@@ -1,6 +1,11 @@
 #include "engine/io/hdf5.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <limits>
 #include <optional>
@@ -593,13 +598,36 @@ Object::Object(Hid hid, std::string file, std::string path) noexcept
 
 // ---- File -------------------------------------------------------------------------------------
 
+namespace {
+
+/// Refuses to replace a file another open handle holds locked (a campaign still writing it, a
+/// reader): HDF5 truncates a file it creates before it tries the lock, so its own refusal comes
+/// after the damage. The probe takes the lock HDF5 takes (flock, exclusive), from its own open
+/// file description, and releases it at once; a file system without locks is let through, as
+/// HDF5 lets it (file_access_plist). The window between the probe and HDF5's own lock remains.
+void refuse_if_in_use(const Where& w) {
+  const int fd = ::open(w.file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;  // HDF5 reports what is wrong with it
+  const int locked = ::flock(fd, LOCK_EX | LOCK_NB);
+  const int err = errno;
+  if (locked == 0) ::flock(fd, LOCK_UN);
+  ::close(fd);
+  if (locked != 0 && err == EWOULDBLOCK) {
+    fail(w, "the file is open in another process (a campaign still writing it, or a reader): not replaced");
+  }
+}
+
+}  // namespace
+
 File File::create(const std::filesystem::path& path, Overwrite overwrite) {
   const QuietErrors quiet;
   const Where w{path.string(), "/", "create file"};
   std::error_code ec;
-  if (overwrite == Overwrite::no && std::filesystem::exists(path, ec)) {
+  const bool exists = std::filesystem::exists(path, ec);
+  if (overwrite == Overwrite::no && exists) {
     fail(w, "the file exists (pass Overwrite::yes to replace it)");
   }
+  if (exists) refuse_if_in_use(w);
   Hid fcpl = creation_plist(H5P_FILE_CREATE, w);  // the root group's timestamps
   const Hid fapl = file_access_plist(w);
   const unsigned flags = overwrite == Overwrite::yes ? H5F_ACC_TRUNC : H5F_ACC_EXCL;

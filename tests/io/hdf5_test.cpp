@@ -8,6 +8,7 @@
 #include "engine/io/hdf5.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <bit>
@@ -501,6 +502,56 @@ TEST_F(Hdf5Test, CreateRefusesAnExistingFileUnlessOverwriteIsAsked) {
     EXPECT_FALSE(f.exists("old"));
   }
   EXPECT_FALSE(io::File::open_read_only(path).exists("old"));
+}
+
+TEST_F(Hdf5Test, OverwriteRefusesAFileAnotherProcessHoldsOpenAndLeavesItWhole) {
+  // GIVEN a file another process holds open for writing (as a running campaign does)
+  const fs::path path = file("busy.h5");
+  {
+    io::File f = io::File::create(path, io::Overwrite::no);
+    io::write_dataset(f, "committed", std::vector<double>{1.0, 2.0});
+  }
+  const auto size = fs::file_size(path);
+  int ready[2], go[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  ASSERT_EQ(::pipe(go), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {  // the writer: holds the file open until told to close it
+    int code = 0;
+    try {
+      io::File w = io::File::open_read_write(path);
+      char c = 'r';
+      if (::write(ready[1], &c, 1) != 1) code = 3;
+      if (::read(go[0], &c, 1) != 1) code = 4;
+    } catch (...) {
+      code = 5;
+    }
+    ::_exit(code);
+  }
+  char c = 0;
+  ASSERT_EQ(::read(ready[0], &c, 1), 1);
+  // WHEN this process asks to replace it
+  bool refused = false;
+  try {
+    io::File::create(path, io::Overwrite::yes);
+  } catch (const io::Hdf5Error& e) {
+    // THEN it is refused, naming the file and why, before anything touches it (HDF5's own
+    // refusal came after truncating it: a running campaign then closed an empty file)
+    refused = true;
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("open in another process"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(refused) << "a file held open by another process was replaced";
+  EXPECT_EQ(fs::file_size(path), size);
+  ASSERT_EQ(::write(go[1], &c, 1), 1);
+  int status = -1;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  for (int fd : {ready[0], ready[1], go[0], go[1]}) ::close(fd);
+  // AND the file is whole, and once closed it may be replaced
+  EXPECT_TRUE(io::File::open_read_only(path).exists("committed"));
+  EXPECT_FALSE(io::File::create(path, io::Overwrite::yes).exists("committed"));
 }
 
 TEST_F(Hdf5Test, MissingFileDatasetAndGroupThrowNamingThePath) {
