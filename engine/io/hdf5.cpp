@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <limits>
@@ -61,6 +62,8 @@ std::string take_hdf5_detail() {
   std::string detail;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_innermost, &detail);
   H5Eclear2(H5E_DEFAULT);
+  // One line: the library's own text may break lines (a failed write's "time = ...\n, ...").
+  std::replace(detail.begin(), detail.end(), '\n', ' ');
   return detail.empty() ? std::string("HDF5 reported no detail") : detail;
 }
 
@@ -565,6 +568,20 @@ void Hid::reset() noexcept {
   }
 }
 
+namespace {
+/// Set when a file failed to close (its last writes failed: disk full, file too large): the
+/// library still holds the half-closed file, and closing it again at shutdown crashes HDF5.
+std::atomic<bool> g_file_close_failed{false};
+}  // namespace
+
+void take_over_library_shutdown() noexcept { (void)H5dont_atexit(); }
+
+void shut_down_library() noexcept {
+  if (g_file_close_failed.load()) return;  // leave the broken file to the OS (see above)
+  const QuietErrors quiet;
+  (void)H5close();
+}
+
 herr_t Hid::close() noexcept {
   if (!valid()) {
     return 0;
@@ -574,8 +591,11 @@ herr_t Hid::close() noexcept {
     return 0;  // already closed (e.g. the library was shut down first)
   }
   switch (H5Iget_type(id)) {
-    case H5I_FILE:
-      return H5Fclose(id);
+    case H5I_FILE: {
+      const herr_t r = H5Fclose(id);
+      if (r < 0) g_file_close_failed.store(true);
+      return r;
+    }
     case H5I_GROUP:
       return H5Gclose(id);
     case H5I_DATASET:

@@ -339,6 +339,15 @@ std::vector<std::string> attribute_names(const Object& object);
 /// looks for it); false for any other file, an empty one, or one that cannot be read.
 bool is_hdf5_file(const std::filesystem::path& path);
 
+/// A program that ends the HDF5 library itself: take_over_library_shutdown() first thing in
+/// main (before any other HDF5 call; the library then registers no exit handler), and
+/// shut_down_library() on the way out. The latter closes the library unless a file failed to
+/// close (disk full, file too large), where HDF5's own shutdown would crash closing it again
+/// ("segmentation fault" or "infinite loop closing library" after the real error): the
+/// process then ends with the error it reported and the OS reclaims the rest.
+void take_over_library_shutdown() noexcept;
+void shut_down_library() noexcept;
+
 /// True if `path` (relative to `parent` or absolute) names a group or dataset. A missing
 /// intermediate group is not an error, and "/" always exists.
 bool exists(const Container& parent, std::string_view path);

@@ -113,6 +113,9 @@ add_test(NAME cli_run_wind_turbulence_layout
 add_test(NAME cli_did_you_mean COMMAND bash ${NAVMC_CLI_DIR}/did_you_mean.sh ${NAVMC_CLI} ${PROJECT_SOURCE_DIR})
 # A file that is not HDF5 (or not a results file) given to any reading command exits 2 naming it.
 add_test(NAME cli_not_hdf5_exits_2 COMMAND bash ${NAVMC_CLI_DIR}/not_hdf5_exits_2.sh ${NAVMC_CLI} ${NAVMC_PYTHON})
+# A file-size limit (a full disk): exit 1 naming the file, no signal death, no crash at exit.
+add_test(NAME cli_file_too_large_exits_cleanly
+         COMMAND bash ${NAVMC_CLI_DIR}/file_too_large_exits_cleanly.sh ${NAVMC_CLI} ${PROJECT_SOURCE_DIR})
 # Ctrl-C: the resume hint repeats the overrides and resumes to the uninterrupted file.
 add_test(NAME cli_sigint_hint_resumes
          COMMAND bash ${NAVMC_CLI_DIR}/sigint_hint_resumes.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})

@@ -4,12 +4,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "engine/io/hdf5.hpp"
 #include "engine/toml_reader.hpp"
 #include "navmc/version.hpp"
 
@@ -54,7 +56,9 @@ std::string extras_hint(const CLI::App& app) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_navmc(int argc, char** argv) {
   CLI::App app{"navmc — Monte Carlo campaign engine for integrated GPS/INS navigation"};
   app.require_subcommand(0, 1);
   app.set_version_flag("--version", std::string("navmc ") + navmc::kVersion + " (build " + navmc::kBuildId + ")");
@@ -101,4 +105,16 @@ int main(int argc, char** argv) {
     std::cerr << "navmc: error: " << e.what() << '\n';
     return 1;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  navmc::io::take_over_library_shutdown();
+  // A file-size limit (ulimit -f) fails the write with EFBIG, reported with the file's name,
+  // instead of ending the process on the signal with nothing said.
+  std::signal(SIGXFSZ, SIG_IGN);
+  const int rc = run_navmc(argc, argv);
+  navmc::io::shut_down_library();
+  return rc;
 }
