@@ -2,6 +2,7 @@
 
 #include <boost/math/distributions/chi_squared.hpp>
 
+#include <algorithm>
 #include <string>
 
 #include "core/error.hpp"
@@ -39,6 +40,16 @@ BlockErrorStats stats_of_block(const Eigen::Ref<const Eigen::MatrixXd>& m, Eigen
 }
 
 void check_run(std::int64_t run) { require(run >= 0, "run", run, "must be >= 0"); }
+
+/// ExactSum::from_words at in[0 … kWords−1], a ConfigError naming `state` (with the index of
+/// the sum in the state) if its flags word is bad.
+ExactSum sum_from_state(const std::uint64_t* in, std::size_t index) {
+  try {
+    return ExactSum::from_words(in);
+  } catch (const ConfigError& e) {
+    throw ConfigError("state", "sum " + std::to_string(index), e.what());
+  }
+}
 
 }  // namespace
 
@@ -168,6 +179,15 @@ void EpochAccumulator::add_run(std::int64_t run, std::span<const double> values)
   for (std::size_t k = 0; k < values.size(); ++k) add(run, static_cast<std::int64_t>(k), values[k]);
 }
 
+void EpochAccumulator::merge(const EpochAccumulator& other) {
+  require(other.epochs() == epochs(), "other", other.epochs(), "must have the same number of epochs");
+  for (std::size_t k = 0; k < sum_.size(); ++k) {
+    sum_[k].merge(other.sum_[k]);
+    count_[k] += other.count_[k];
+    last_run_[k] = std::max(last_run_[k], other.last_run_[k]);
+  }
+}
+
 EpochChi2Stats EpochAccumulator::finalize(int dof, double probability) const {
   require(dof >= 1, "dof", dof, "must be >= 1");
   require_probability(probability);
@@ -203,12 +223,8 @@ EpochChi2Stats EpochAccumulator::finalize(int dof, double probability) const {
 
 EpochAccumulator::State EpochAccumulator::state() const {
   State st;
-  st.sums.reserve(2 * sum_.size());
-  for (const CompensatedSum& c : sum_) {
-    const auto p = c.parts();
-    st.sums.push_back(p[0]);
-    st.sums.push_back(p[1]);
-  }
+  st.words.resize(ExactSum::kWords * sum_.size());
+  for (std::size_t k = 0; k < sum_.size(); ++k) sum_[k].write_words(&st.words[ExactSum::kWords * k]);
   st.count = count_;
   st.last_run = last_run_;
   return st;
@@ -216,10 +232,10 @@ EpochAccumulator::State EpochAccumulator::state() const {
 
 EpochAccumulator EpochAccumulator::from_state(const State& st) {
   const std::size_t n = st.count.size();
-  require(st.sums.size() == 2 * n && st.last_run.size() == n, "state", st.sums.size(),
-          "needs 2 sums, 1 count and 1 last run per epoch");
+  require(st.words.size() == ExactSum::kWords * n && st.last_run.size() == n, "state", st.words.size(),
+          "needs 7 sum words (ExactSum::kWords), 1 count and 1 last run per epoch");
   EpochAccumulator a(static_cast<std::int64_t>(n));
-  for (std::size_t k = 0; k < n; ++k) a.sum_[k] = CompensatedSum::from_parts(st.sums[2 * k], st.sums[2 * k + 1]);
+  for (std::size_t k = 0; k < n; ++k) a.sum_[k] = sum_from_state(&st.words[ExactSum::kWords * k], k);
   a.count_ = st.count;
   a.last_run_ = st.last_run;
   return a;
@@ -242,10 +258,11 @@ void ErrorEnvelopeAccumulator::add(std::int64_t run, std::int64_t epoch_index, s
   const auto m = static_cast<std::size_t>(states_);
   require(error.size() == m, "error.size()", error.size(), "must equal states");
   require(sigma.size() == m, "sigma.size()", sigma.size(), "must equal states");
-  for (std::size_t i = 0; i < m; ++i) {
-    const std::string at = "[" + std::to_string(i) + "]";
-    require(std::isfinite(error[i]), "error" + at, error[i], "must be finite");
-    require(std::isfinite(sigma[i]) && sigma[i] >= 0.0, "sigma" + at, sigma[i], "must be finite and >= 0");
+  for (std::size_t i = 0; i < m; ++i) {  // the field names are built only on failure
+    if (!std::isfinite(error[i])) require(false, "error[" + std::to_string(i) + "]", error[i], "must be finite");
+    if (!(std::isfinite(sigma[i]) && sigma[i] >= 0.0)) {
+      require(false, "sigma[" + std::to_string(i) + "]", sigma[i], "must be finite and >= 0");
+    }
   }
   const auto k = static_cast<std::size_t>(epoch_index);
   require(last_run_[k] != run, "run", run, "already added a value at this epoch");
@@ -274,16 +291,30 @@ void ErrorEnvelopeAccumulator::add_run(std::int64_t run, const Eigen::Ref<const 
   }
 }
 
+void ErrorEnvelopeAccumulator::merge(const ErrorEnvelopeAccumulator& other) {
+  require(other.epochs() == epochs(), "other", other.epochs(), "must have the same number of epochs");
+  require(other.states_ == states_, "other", other.states_, "must have the same number of states");
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    cells_[i].e.merge(other.cells_[i].e);
+    cells_[i].e2.merge(other.cells_[i].e2);
+    cells_[i].sigma.merge(other.cells_[i].sigma);
+  }
+  for (std::size_t k = 0; k < count_.size(); ++k) {
+    count_[k] += other.count_[k];
+    last_run_[k] = std::max(last_run_[k], other.last_run_[k]);
+  }
+}
+
 ErrorEnvelopeAccumulator::State ErrorEnvelopeAccumulator::state() const {
+  constexpr std::size_t kW = ExactSum::kWords;
   State st;
   st.states = states_;
-  st.sums.reserve(6 * cells_.size());
-  for (const Cell& c : cells_) {
-    for (const CompensatedSum* s : {&c.e, &c.e2, &c.sigma}) {
-      const auto p = s->parts();
-      st.sums.push_back(p[0]);
-      st.sums.push_back(p[1]);
-    }
+  st.words.resize(3 * kW * cells_.size());
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    std::uint64_t* out = &st.words[3 * kW * i];
+    cells_[i].e.write_words(out);
+    cells_[i].e2.write_words(out + kW);
+    cells_[i].sigma.write_words(out + 2 * kW);
   }
   st.count = count_;
   st.last_run = last_run_;
@@ -294,14 +325,15 @@ ErrorEnvelopeAccumulator ErrorEnvelopeAccumulator::from_state(const State& st) {
   const std::size_t n = st.count.size();
   require(st.states >= 1, "state", st.states, "states must be >= 1");
   const std::size_t cells = n * static_cast<std::size_t>(st.states);
-  require(st.sums.size() == 6 * cells && st.last_run.size() == n, "state", st.sums.size(),
-          "needs 6 sums per epoch and state, 1 count and 1 last run per epoch");
+  constexpr std::size_t kW = ExactSum::kWords;
+  require(st.words.size() == 3 * kW * cells && st.last_run.size() == n, "state", st.words.size(),
+          "needs 21 sum words (3 ExactSum::kWords) per epoch and state, 1 count and 1 last run per epoch");
   ErrorEnvelopeAccumulator a(static_cast<std::int64_t>(n), st.states);
   for (std::size_t i = 0; i < cells; ++i) {
-    const double* p = &st.sums[6 * i];
-    a.cells_[i].e = CompensatedSum::from_parts(p[0], p[1]);
-    a.cells_[i].e2 = CompensatedSum::from_parts(p[2], p[3]);
-    a.cells_[i].sigma = CompensatedSum::from_parts(p[4], p[5]);
+    const std::uint64_t* in = &st.words[3 * kW * i];
+    a.cells_[i].e = sum_from_state(in, 3 * i);
+    a.cells_[i].e2 = sum_from_state(in + kW, 3 * i + 1);
+    a.cells_[i].sigma = sum_from_state(in + 2 * kW, 3 * i + 2);
   }
   a.count_ = st.count;
   a.last_run_ = st.last_run;

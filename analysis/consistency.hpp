@@ -10,7 +10,9 @@
 ///    and Navigation*, Wiley 2001, §5.4.2 (NEES, NIS, their χ² distributions and the
 ///    two-sided acceptance regions of the run-averaged statistics).
 ///  - A. Neumaier, "Rundungsfehleranalyse einiger Verfahren zur Summation endlicher
-///    Summen", ZAMM 54 (1974) 39–51 (the compensated sums of the accumulators).
+///    Summen", ZAMM 54 (1974) 39–51 (CompensatedSum, for sums within one run).
+///  - U. Kulisch & W. L. Miranker, SIAM Review 28 (1986) 1–40 (the exact fixed-point
+///    accumulator of the campaign sums, analysis/exact_sum.hpp).
 ///
 /// This layer does not depend on the navigation library. It assumes the 21-state
 /// error-state layout of models/nav/error_state.hpp, "estimate minus truth":
@@ -30,11 +32,12 @@
 /// χ²(N·n)/N, with the two-sided acceptance region of probability p
 ///   [χ²⁻¹((1−p)/2; N·n)/N, χ²⁻¹((1+p)/2; N·n)/N]   (Bar-Shalom et al. eq. 5.4.2-8).
 ///
-/// Sums over runs. All accumulators keep Neumaier-compensated sums (sum + running
-/// compensation, ~2 ulp of the exact sum for the non-negative sums of ε, e² and σ), so
-/// adding the runs in any order gives the same result up to the final rounding. For
-/// bit-identical results the engine adds runs in increasing run index (a shard merge
-/// therefore equals a single-machine run only when it re-adds runs in that order).
+/// Sums over runs. The campaign accumulators (EpochAccumulator, ErrorEnvelopeAccumulator)
+/// keep exact sums (ExactSum: each value truncated onto the 2⁻¹⁹² grid, then summed exactly
+/// in 384-bit fixed point, rounded once to the nearest double when finalized). Their results
+/// are therefore bit-identical for any order of the runs and any partition of the runs into
+/// accumulators that are merged afterwards (shards, MPI ranks, resumed segments), in any
+/// merge order. A value with |x| ≥ 2¹²⁸ makes its sum +∞ (see exact_sum.hpp).
 /// Memory is O(epochs × states), independent of the number of runs.
 
 #include <Eigen/Cholesky>
@@ -49,11 +52,14 @@
 #include <string>
 #include <vector>
 
+#include "analysis/exact_sum.hpp"
 #include "core/state_layout.hpp"
 
 namespace navmc::analysis {
 
-/// A compensated (Neumaier) running sum. Order-independent up to the final rounding.
+/// A compensated (Neumaier) running sum, ~2 ulp of the exact sum for non-negative addends;
+/// it depends on the order of the addends in the last bits (the campaign accumulators use
+/// ExactSum instead).
 class CompensatedSum {
  public:
   void add(double x) {
@@ -177,11 +183,14 @@ struct EpochChi2Stats {
 ///
 /// Only runs that ended ok are added (N = runs that ended ok). A run that ended early
 /// contributes only to the epochs it recorded, so N is per epoch: the number of runs that
-/// added a value at that epoch. Memory: 32 bytes per epoch.
+/// added a value at that epoch. Memory: 72 bytes per epoch (a 56-byte ExactSum, N, last run).
 ///
 /// The engine streams run by run: all of one run's add() calls come before the next run's.
 /// Under that contract a second value of one run at one epoch is detected (ConfigError
 /// naming `run`); if runs interleave the check is partial, and the sums stay correct.
+///
+/// Accumulators over disjoint sets of runs merge() into the accumulator of their union, bit
+/// for bit the same as if one accumulator had added every run, in any order.
 class EpochAccumulator {
  public:
   /// Throws ConfigError naming `epochs` (must be ≥ 0).
@@ -195,28 +204,35 @@ class EpochAccumulator {
   /// fewer values). Same errors as add(); values.size() ≤ epochs.
   void add_run(std::int64_t run, std::span<const double> values);
 
-  /// Per-epoch averages, N, Eq. (2) bounds (dof, probability) and the fraction of epochs
-  /// inside. Throws ConfigError naming `dof` (≥ 1) or `probability` (in (0, 1)).
+  /// Adds the runs of `other`, an accumulator over a disjoint set of runs with the same
+  /// epochs: per epoch the sums are merged exactly, N added, and the last run is the later
+  /// of the two. Throws ConfigError naming `other` if its epochs differ. Overlapping run
+  /// sets are not detected (a run in both would count twice).
+  void merge(const EpochAccumulator& other);
+
+  /// Per-epoch averages (the exact sum rounded once, over N), N, Eq. (2) bounds (dof,
+  /// probability) and the fraction of epochs inside. Throws ConfigError naming `dof` (≥ 1)
+  /// or `probability` (in (0, 1)).
   EpochChi2Stats finalize(int dof, double probability = 0.95) const;
 
   std::int64_t epochs() const { return static_cast<std::int64_t>(sum_.size()); }
 
   /// The complete internal state, for checkpoints (a resumed campaign continues the sums
-  /// bit for bit). `sums` holds (sum, compensation) pairs per epoch.
+  /// bit for bit). `words` holds each epoch's ExactSum::write_words(), epoch after epoch.
   struct State {
-    std::vector<double> sums;            ///< 2 per epoch
+    std::vector<std::uint64_t> words;    ///< ExactSum::kWords (7) per epoch
     std::vector<std::int64_t> count;     ///< 1 per epoch
     std::vector<std::int64_t> last_run;  ///< 1 per epoch
   };
   State state() const;
   /// Rebuilds an accumulator from state(). Throws ConfigError naming `state` if the sizes
-  /// are inconsistent.
+  /// are inconsistent or a sum's flags word is neither 0 nor 1.
   static EpochAccumulator from_state(const State& state);
   /// N at one epoch so far.
   std::int64_t runs_at(std::int64_t epoch_index) const { return count_.at(static_cast<std::size_t>(epoch_index)); }
 
  private:
-  std::vector<CompensatedSum> sum_;
+  std::vector<ExactSum> sum_;
   std::vector<std::int64_t> count_;
   std::vector<std::int64_t> last_run_;  ///< the run that last added at each epoch, −1 if none
 };
@@ -233,7 +249,8 @@ struct ErrorEnvelope {
 
 /// Accumulates per-state errors (estimate minus truth) and filter σ over runs at common
 /// record epochs. Same run contract as EpochAccumulator (runs that ended ok, early ends
-/// tolerated, N per epoch). Memory: 48 bytes per epoch and state plus 16 per epoch.
+/// tolerated, N per epoch, merge() of disjoint run sets bit-identical to adding them all).
+/// Memory: 168 bytes per epoch and state (3 ExactSum of 7 words: 3·7·8) plus 16 per epoch.
 class ErrorEnvelopeAccumulator {
  public:
   /// Throws ConfigError naming `epochs` (≥ 0) or `states` (≥ 1).
@@ -248,27 +265,35 @@ class ErrorEnvelopeAccumulator {
   void add_run(std::int64_t run, const Eigen::Ref<const Eigen::MatrixXd>& errors,
                const Eigen::Ref<const Eigen::MatrixXd>& sigmas);
 
+  /// Adds the runs of `other`, an accumulator over a disjoint set of runs with the same
+  /// epochs and states (as EpochAccumulator::merge). Throws ConfigError naming `other` if
+  /// its epochs or states differ.
+  void merge(const ErrorEnvelopeAccumulator& other);
+
   ErrorEnvelope finalize() const;
 
   std::int64_t epochs() const { return static_cast<std::int64_t>(count_.size()); }
   int states() const { return states_; }
 
-  /// The complete internal state, for checkpoints. `sums` holds, per epoch and state
-  /// (epoch-major), the (sum, compensation) pairs of e, e² and σ: 6 values.
+  /// The complete internal state, for checkpoints. `words` holds, per epoch and state
+  /// (epoch-major: epoch k, state i at cell k·states + i), the ExactSum::write_words() of
+  /// Σe, Σe² and Σσ in that order: 3 · ExactSum::kWords = 21 words per cell.
   struct State {
     int states = 0;
-    std::vector<double> sums;            ///< 6 per epoch and state
+    std::vector<std::uint64_t> words;    ///< 3 · ExactSum::kWords (21) per epoch and state
     std::vector<std::int64_t> count;     ///< 1 per epoch
     std::vector<std::int64_t> last_run;  ///< 1 per epoch
   };
   State state() const;
   /// Rebuilds an accumulator from state(). Throws ConfigError naming `state` if the sizes
-  /// are inconsistent.
+  /// are inconsistent or a sum's flags word is neither 0 nor 1.
   static ErrorEnvelopeAccumulator from_state(const State& state);
 
  private:
   struct Cell {
-    CompensatedSum e, e2, sigma;
+    ExactSum e;      ///< [unit]  Σ_r e
+    ExactSum e2;     ///< [unit²] Σ_r e²
+    ExactSum sigma;  ///< [unit]  Σ_r σ
   };
   int states_;
   std::vector<Cell> cells_;  ///< epoch-major: cells_[k * states_ + i]

@@ -1,6 +1,7 @@
 # What runs campaigns and experiments, and the only layer that touches files.
 # Includes: #include "engine/io/hdf5.hpp", "engine/imu_allan.hpp"
 add_library(navmc_io
+  io/durable.cpp
   io/hdf5.cpp)
 target_include_directories(navmc_io PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(navmc_io PUBLIC HDF5::HDF5)
@@ -36,6 +37,7 @@ add_library(navmc_engine
   pipeline.cpp
   navigator_factory.cpp
   results.cpp
+  run_set.cpp
   runner.cpp
   summary.cpp
   toml_reader.cpp)

@@ -1,6 +1,10 @@
 #include "engine/results.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
+#include <functional>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -11,6 +15,8 @@
 
 #include "core/error.hpp"
 #include "engine/campaign_params.hpp"
+#include "analysis/exact_sum.hpp"
+#include "engine/io/durable.hpp"
 #include "engine/io/hdf5.hpp"
 #include "engine/groups.hpp"
 #include "engine/navigator_factory.hpp"
@@ -64,49 +70,98 @@ class ColumnBase {
  public:
   virtual ~ColumnBase() = default;
   virtual void flush() = 0;                   ///< appends the buffered rows
-  virtual void truncate(std::size_t rows) = 0;
   virtual std::size_t rows() const = 0;       ///< on disk
+  virtual std::size_t buffered() const = 0;   ///< rows waiting for flush()
+  /// Buffers rows [first, first + n) of the same dataset in `source` (a segment).
+  virtual void copy_rows(const io::File& source, std::size_t first, std::size_t n) = 0;
+  virtual const std::string& path() const = 0;
+  /// Attributes beyond the unit, written on the dataset once it exists (now, or at the flush
+  /// that creates it).
+  virtual void decorate(std::function<void(const io::Dataset&)> f) = 0;
+};
+
+/// How a file stores its columns.
+enum class Storage {
+  appendable,  ///< chunked, deflate-compressed, appended at each flush (results files)
+  once,        ///< contiguous and uncompressed, written whole at the one flush (segments: fast)
 };
 
 template <io::Element T>
 class Column final : public ColumnBase {
  public:
-  Column(io::AppendableDataset<T> ds) : ds_(std::move(ds)) {}  // NOLINT
-  void push(const T* row) { buf_.insert(buf_.end(), row, row + ds_.row_elements()); }
+  Column(const io::File& file, std::string path, io::Dims row_shape, std::string units, Storage storage)
+      : file_(file), path_(std::move(path)), row_shape_(std::move(row_shape)), units_(std::move(units)),
+        storage_(storage) {
+    row_elements_ = 1;
+    for (std::size_t d : row_shape_) row_elements_ *= d;
+    if (storage_ == Storage::appendable) {
+      io::AppendableConfig cfg;
+      cfg.units = units_;
+      ds_.emplace(io::AppendableDataset<T>::create(file_, path_, row_shape_, cfg));
+    }
+  }
+  void push(const T* row) { buf_.insert(buf_.end(), row, row + row_elements_); }
   void push(const T& v) { buf_.push_back(v); }
   void push(std::span<const T> row) { buf_.insert(buf_.end(), row.begin(), row.end()); }
-  std::size_t row_elements() const { return ds_.row_elements(); }
+  std::size_t row_elements() const { return row_elements_; }
   void flush() override {
+    if (storage_ == Storage::once) {
+      if (written_) throw std::logic_error("Column::flush: " + path_ + " is written once");
+      io::Dims dims{buf_.size() / std::max<std::size_t>(1, row_elements_)};
+      dims.insert(dims.end(), row_shape_.begin(), row_shape_.end());
+      const io::Dataset ds = io::write_dataset(file_, path_, std::span<const T>(buf_), dims, units_);
+      if (decorate_) decorate_(ds);
+      rows_ = dims[0];
+      written_ = true;
+      buf_.clear();
+      return;
+    }
     if (buf_.empty()) return;
-    ds_.append(std::span<const T>(buf_));
+    ds_->append(std::span<const T>(buf_));
     buf_.clear();
   }
-  void truncate(std::size_t rows) override {
-    buf_.clear();
-    ds_.resize(rows);
+  std::size_t rows() const override { return ds_ ? ds_->size() : rows_; }
+  std::size_t buffered() const override { return buf_.size() / std::max<std::size_t>(1, row_elements_); }
+  void copy_rows(const io::File& source, std::size_t first, std::size_t n) override {
+    if (n == 0) return;
+    io::Array<T> a = io::read_rows<T>(io::Dataset::open(source, path_), first, n);
+    if (a.data.size() != n * row_elements_) {
+      throw io::Hdf5Error(source.file_name(), "/" + path_, "copy rows", "the rows have another shape than this campaign's");
+    }
+    buf_.insert(buf_.end(), std::make_move_iterator(a.data.begin()), std::make_move_iterator(a.data.end()));
   }
-  std::size_t rows() const override { return ds_.size(); }
+  const std::string& path() const override { return path_; }
+  void decorate(std::function<void(const io::Dataset&)> f) override {
+    if (ds_) {
+      f(io::Dataset::open(file_, path_));
+    } else {
+      decorate_ = std::move(f);
+    }
+  }
 
  private:
-  io::AppendableDataset<T> ds_;
+  std::function<void(const io::Dataset&)> decorate_;
+  const io::File& file_;
+  std::string path_;
+  io::Dims row_shape_;
+  std::string units_;
+  Storage storage_;
+  std::size_t row_elements_ = 1;
+  std::optional<io::AppendableDataset<T>> ds_;
+  std::size_t rows_ = 0;
+  bool written_ = false;
   std::vector<T> buf_;
 };
 
-/// The columns of one file, created or reopened by name.
+/// The columns of one file.
 class Columns {
  public:
-  Columns(const io::File& file, bool reopen) : file_(file), reopen_(reopen) {}
+  Columns(const io::File& file, Storage storage) : file_(file), storage_(storage) {}
 
   template <io::Element T>
   Column<T>& add(const std::string& path, const io::Dims& row_shape, const std::string& units,
                  std::vector<ColumnBase*>& group) {
-    io::AppendableDataset<T> ds = [&] {
-      if (reopen_) return io::AppendableDataset<T>::open(file_, path);
-      io::AppendableConfig cfg;
-      cfg.units = units;
-      return io::AppendableDataset<T>::create(file_, path, row_shape, cfg);
-    }();
-    auto col = std::make_unique<Column<T>>(std::move(ds));
+    auto col = std::make_unique<Column<T>>(file_, path, row_shape, units, storage_);
     Column<T>& ref = *col;
     group.push_back(col.get());
     owned_.push_back(std::move(col));
@@ -118,7 +173,7 @@ class Columns {
 
  private:
   const io::File& file_;
-  bool reopen_;
+  Storage storage_;
   std::vector<std::unique_ptr<ColumnBase>> owned_;
 };
 
@@ -248,20 +303,40 @@ struct GroupingColumns {
 // ---- The writer ---------------------------------------------------------------------------------
 
 struct ResultsWriter::Impl {
+  // The file being written: a segment, a direct file, or an assembled results file.
   std::string path;
   io::File file;
   const Campaign* campaign = nullptr;
+  WriterInfo info;
   Series series = Series::record;
   std::optional<RunSetup> series_setup;  ///< full_rate: the run's setup the plans follow
   std::unique_ptr<Columns> cols;
   std::vector<ColumnBase*> run_cols;     ///< one row per run
   std::vector<ColumnBase*> series_cols;  ///< one row per kept run
-  std::uint64_t next = 0;        ///< runs added
-  std::uint64_t committed = 0;   ///< runs on disk
-  std::uint64_t kept = 0;        ///< /timeseries rows added
-  std::uint64_t keep_limit = 0;  ///< runs that keep series (record mode)
-  int slot = -1;                 ///< last checkpoint slot written
-  RunCounts counts;
+  bool open = false;             ///< a file is being written
+  Storage storage = Storage::appendable;
+  std::uint64_t rows = 0;        ///< runs in the file
+  std::uint64_t first_run = 0;   ///< the file's first run
+  std::int64_t last_run = -1;    ///< the last run added (runs come in increasing order)
+  std::uint64_t kept = 0;        ///< /timeseries rows in the file
+  std::uint64_t keep_limit = 0;  ///< runs below it keep series (record mode)
+  RunCounts counts;              ///< of the file's runs
+
+  // A campaign's segments (open_campaign); a direct file has none of this.
+  bool segmented = false;
+  std::filesystem::path out, folder;
+  std::optional<io::FolderLock> lock;
+  CampaignWriteOptions options;
+  RunSet selection;             ///< the runs this invocation owns
+  RunSet committed_runs;        ///< runs in committed segments
+  RunSet pending;               ///< selection − committed at opening
+  RunCounts committed_counts;   ///< of the committed segments
+  std::uint64_t held = 0;       ///< runs committed or added
+  std::uint64_t sequence = 0;   ///< temporaries made by this process
+  std::vector<std::string> notes;
+  RunSet segment_runs;          ///< the runs of the open segment
+  std::uint64_t direct_committed = 0;  ///< a direct file: rows flushed
+
   double busy = 0.0;
   bool finished = false;
 
@@ -290,17 +365,26 @@ struct ResultsWriter::Impl {
   std::vector<FilterColumns> filters;
   std::vector<GroupingColumns> groupings;
 
-  void build(bool reopen);
+  void build();
   void add_filter_columns(FilterColumns& f);
-  /// The statistics state: (sum, compensation) pairs in `d`; the status counts, the kept-series
-  /// count and each accumulator's counts and last runs in `n` (the order restore_state reads).
-  void state(std::vector<double>& d, std::vector<std::int64_t>& n) const;
-  void restore_state(const std::vector<double>& d, const std::vector<std::int64_t>& n);
-  void create_slots();
-  void write_checkpoint();
+  /// Creates `file_path` (truncating it if `overwrite`) with the header, layout and empty
+  /// columns of the campaign, and fresh statistics.
+  void begin_file(const std::filesystem::path& file_path, bool overwrite);
+  void write_header();
+  /// The statistics state of the file's runs: every exact sum's words in `w`; the status
+  /// counts, the kept-series count and each accumulator's counts and last runs in `n`.
+  void state(std::vector<std::uint64_t>& w, std::vector<std::int64_t>& n) const;
+  /// Adds a state (of another file's runs) to the file's statistics. Throws ConfigError naming
+  /// `where` if its sizes do not match this campaign's layout.
+  void merge_state(const std::vector<std::uint64_t>& w, const std::vector<std::int64_t>& n, const std::string& where);
+  void write_state();
   void write_stats();
   void write_filter_stats(const io::Group& g, const FilterColumns& f, const FilterStats& st) const;
   void write_groups();
+  /// Flushes the columns, writes /state and the final attributes, and closes the file.
+  void close_file(const std::string& status);
+  /// Commits the runs added since the last checkpoint as a segment.
+  void commit_segment();
 };
 
 namespace {
@@ -452,9 +536,13 @@ void write_nominal(const io::Dataset& ds, const Campaign& c, const std::string& 
 
 }  // namespace
 
-void ResultsWriter::Impl::build(bool reopen) {
+void ResultsWriter::Impl::build() {
   const Campaign& c = *campaign;
-  cols = std::make_unique<Columns>(file, reopen);
+  run_cols.clear();
+  series_cols.clear();
+  params.clear();
+  param_kind.clear();
+  cols = std::make_unique<Columns>(file, storage);
   index = &cols->add<std::uint64_t>("runs/index", {}, "1", run_cols);
   status = &cols->add<std::uint8_t>("runs/status", {}, "1", run_cols);
   reason = &cols->add<std::string>("runs/reason", {}, "", run_cols);
@@ -491,16 +579,17 @@ void ResultsWriter::Impl::build(bool reopen) {
       case TargetKind::time: params.push_back(&cols->add<std::int64_t>(path, {}, "ns", run_cols)); break;
     }
   }
-  if (!reopen) {
-    const io::Group rg = io::Group::open(file, "runs");
-    io::write_attribute(io::Dataset::open(rg, "status"), "codes", "0 = ok, 1 = diverged, 2 = failed");
-    for (const Dispersion& d : c.dispersions) {
-      const io::Dataset ds = io::Dataset::open(rg, "params/" + d.target);
-      io::write_attribute(ds, "distribution", d.dist.name());
-      write_nominal(ds, c, d.target);
-      if (const TargetInfo* info = find_target(d.target); info && info->kind == TargetKind::time) {
-        io::write_attribute(ds, "epoch", "1970-01-01T00:00:00Z (UTC, no leap seconds)");
-      }
+  {
+    status->decorate([](const io::Dataset& ds) { io::write_attribute(ds, "codes", "0 = ok, 1 = diverged, 2 = failed"); });
+    for (std::size_t i = 0; i < c.dispersions.size(); ++i) {
+      const Dispersion& d = c.dispersions[i];
+      params[i]->decorate([&c, &d](const io::Dataset& ds) {
+        io::write_attribute(ds, "distribution", d.dist.name());
+        write_nominal(ds, c, d.target);
+        if (const TargetInfo* info = find_target(d.target); info && info->kind == TargetKind::time) {
+          io::write_attribute(ds, "epoch", "1970-01-01T00:00:00Z (UTC, no leap seconds)");
+        }
+      });
     }
   }
 
@@ -519,12 +608,10 @@ void ResultsWriter::Impl::build(bool reopen) {
     f.series_epochs = duration / sp;
     for (std::int64_t k = 0; k < f.series_epochs; ++k) f.series_t_s.push_back(to_seconds((k + 1) * sp));
     add_filter_columns(f);
-    if (!reopen) {
-      io::write_dataset(file, "timeseries/" + plan.name + "/t_s", std::span<const double>(f.series_t_s), {}, "s");
-      write_layout(file, plan);
-    }
+    io::write_dataset(file, "timeseries/" + plan.name + "/t_s", std::span<const double>(f.series_t_s), {}, "s");
+    write_layout(file, plan);
   }
-  if (!reopen) {
+  {
     std::string names;
     for (const NavigatorPlan& p : plans) names += (names.empty() ? "" : " ") + p.name;
     io::write_attribute(io::Group::open(file, "layout"), "filters", names);
@@ -541,12 +628,12 @@ void ResultsWriter::Impl::build(bool reopen) {
   }
 }
 
-void ResultsWriter::Impl::state(std::vector<double>& d, std::vector<std::int64_t>& n) const {
-  d.clear();
+void ResultsWriter::Impl::state(std::vector<std::uint64_t>& w, std::vector<std::int64_t>& n) const {
+  w.clear();
   n = {static_cast<std::int64_t>(counts.ok), static_cast<std::int64_t>(counts.diverged),
        static_cast<std::int64_t>(counts.failed), static_cast<std::int64_t>(kept)};
   const auto put = [&](const auto& st) {
-    d.insert(d.end(), st.sums.begin(), st.sums.end());
+    w.insert(w.end(), st.words.begin(), st.words.end());
     n.insert(n.end(), st.count.begin(), st.count.end());
     n.insert(n.end(), st.last_run.begin(), st.last_run.end());
   };
@@ -564,16 +651,22 @@ void ResultsWriter::Impl::state(std::vector<double>& d, std::vector<std::int64_t
   }
 }
 
-void ResultsWriter::Impl::restore_state(const std::vector<double>& d, const std::vector<std::int64_t>& n) {
-  const auto bad = [&] { throw ConfigError("--resume", path, "the checkpoint does not match this campaign's layout"); };
+void ResultsWriter::Impl::merge_state(const std::vector<std::uint64_t>& w, const std::vector<std::int64_t>& n,
+                                      const std::string& where) {
+  const auto bad = [&] { throw ConfigError("/state", where, "does not match this campaign's layout"); };
   if (n.size() < 4) bad();
-  counts = {static_cast<std::uint64_t>(n[0]), static_cast<std::uint64_t>(n[1]), static_cast<std::uint64_t>(n[2])};
-  kept = static_cast<std::uint64_t>(n[3]);
-  std::size_t di = 0, ni = 4;
-  const auto take_d = [&](std::size_t k) {
-    if (di + k > d.size()) bad();
-    std::vector<double> v(d.begin() + static_cast<std::ptrdiff_t>(di), d.begin() + static_cast<std::ptrdiff_t>(di + k));
-    di += k;
+  const auto add_counts = [](RunCounts& c, const std::int64_t* v) {
+    c.ok += static_cast<std::uint64_t>(v[0]);
+    c.diverged += static_cast<std::uint64_t>(v[1]);
+    c.failed += static_cast<std::uint64_t>(v[2]);
+  };
+  add_counts(counts, n.data());
+  kept += static_cast<std::uint64_t>(n[3]);
+  std::size_t wi = 0, ni = 4;
+  const auto take_w = [&](std::size_t k) {
+    if (wi + k > w.size()) bad();
+    std::vector<std::uint64_t> v(w.begin() + static_cast<std::ptrdiff_t>(wi), w.begin() + static_cast<std::ptrdiff_t>(wi + k));
+    wi += k;
     return v;
   };
   const auto take_n = [&](std::size_t k) {
@@ -582,61 +675,41 @@ void ResultsWriter::Impl::restore_state(const std::vector<double>& d, const std:
     ni += k;
     return v;
   };
-  const auto take_stats = [&](const FilterColumns& f, FilterStats& out) {
+  const auto take_stats = [&](const FilterColumns& f, FilterStats& into) {
     const auto E = static_cast<std::size_t>(f.epochs);
-    for (auto& a : out.acc) {
+    for (auto& a : into.acc) {
       analysis::EpochAccumulator::State st;
-      st.sums = take_d(2 * E);
+      st.words = take_w(analysis::ExactSum::kWords * E);
       st.count = take_n(E);
       st.last_run = take_n(E);
-      a = analysis::EpochAccumulator::from_state(st);
+      a.merge(analysis::EpochAccumulator::from_state(st));
     }
     analysis::ErrorEnvelopeAccumulator::State st;
     st.states = f.layout().dim();
-    st.sums = take_d(6 * E * static_cast<std::size_t>(st.states));
+    st.words = take_w(3 * analysis::ExactSum::kWords * E * static_cast<std::size_t>(st.states));
     st.count = take_n(E);
     st.last_run = take_n(E);
-    out.env = std::make_unique<analysis::ErrorEnvelopeAccumulator>(analysis::ErrorEnvelopeAccumulator::from_state(st));
+    into.env->merge(analysis::ErrorEnvelopeAccumulator::from_state(st));
   };
   for (FilterColumns& f : filters) take_stats(f, f.stats);
   for (GroupingColumns& gc : groupings) {
     for (GroupStats& gs : gc.groups) {
       const std::vector<std::int64_t> c3 = take_n(3);
-      gs.counts = {static_cast<std::uint64_t>(c3[0]), static_cast<std::uint64_t>(c3[1]), static_cast<std::uint64_t>(c3[2])};
+      add_counts(gs.counts, c3.data());
       for (std::size_t i = 0; i < filters.size(); ++i) take_stats(filters[i], gs.filters[i]);
     }
   }
-  if (di != d.size() || ni != n.size()) bad();
+  if (wi != w.size() || ni != n.size()) bad();
 }
 
-void ResultsWriter::Impl::create_slots() {
-  std::vector<double> d;
+void ResultsWriter::Impl::write_state() {
+  std::vector<std::uint64_t> w;
   std::vector<std::int64_t> n;
-  state(d, n);
-  for (int s = 0; s < 2; ++s) {
-    const io::Group g = io::Group::create(file, "checkpoint/slot" + std::to_string(s));
-    io::write_dataset(g, "doubles", std::span<const double>(d));
-    io::write_dataset(g, "integers", std::span<const std::int64_t>(n));
-    io::write_attribute(g, "runs_committed", std::uint64_t{0});
-  }
-}
-
-void ResultsWriter::Impl::write_checkpoint() {
-  cols->flush();
-  const int s = slot == 0 ? 1 : 0;
-  const io::Group g = io::Group::open(file, "checkpoint/slot" + std::to_string(s));
-  std::vector<double> d;
-  std::vector<std::int64_t> n;
-  state(d, n);
-  io::overwrite_dataset(io::Dataset::open(g, "doubles"), std::span<const double>(d));
-  io::overwrite_dataset(io::Dataset::open(g, "integers"), std::span<const std::int64_t>(n));
-  io::write_attribute(g, "runs_committed", next);
-  file.flush();  // the slot is on disk before the root points at it
-  io::write_attribute(file, "runs_committed", next);
-  io::write_attribute(file, "checkpoint_slot", static_cast<std::int64_t>(s));
-  file.flush();
-  slot = s;
-  committed = next;
+  state(w, n);
+  const io::Group g = io::Group::create(file, "state");
+  io::write_dataset(g, "words", std::span<const std::uint64_t>(w));
+  io::write_dataset(g, "integers", std::span<const std::int64_t>(n));
+  io::write_attribute(g, "format", "navmc-state 1: exact sums (analysis::ExactSum words) and counts; see results/README.md");
 }
 
 void ResultsWriter::Impl::write_filter_stats(const io::Group& parent, const FilterColumns& f,
@@ -721,43 +794,31 @@ void ResultsWriter::Impl::write_groups() {
   }
 }
 
-// ---- Public API ---------------------------------------------------------------------------------
+// ---- One file: header, state, close ---------------------------------------------------------------
 
-ResultsWriter::ResultsWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-
-ResultsWriter::~ResultsWriter() = default;
-
-std::unique_ptr<ResultsWriter> ResultsWriter::create(const std::filesystem::path& path, const Campaign& campaign,
-                                                     const WriterInfo& info, bool overwrite, Series series,
-                                                     const RunSetup* series_setup) {
-  auto impl = std::make_unique<Impl>();
-  if (series_setup) impl->series_setup = *series_setup;
-  BusyTimer timer(impl->busy);
-  impl->path = path.string();
-  impl->campaign = &campaign;
-  impl->series = series;
-  impl->file = io::File::create(path, overwrite ? io::Overwrite::yes : io::Overwrite::no);
-  io::File& f = impl->file;
+void ResultsWriter::Impl::write_header() {
+  const Campaign& c = *campaign;
+  io::File& f = file;
   io::write_attribute(f, "format", kFormat);
   io::write_attribute(f, "navmc_version", info.navmc_version);
   io::write_attribute(f, "build_id", info.build_id);
   io::write_attribute(f, "created_utc", utc_now());
-  io::write_attribute(f, "campaign_name", campaign.name);
-  io::write_attribute(f, "campaign_file", campaign.file);
+  io::write_attribute(f, "campaign_name", c.name);
+  io::write_attribute(f, "campaign_file", c.file);
   // The folder its relative data paths resolve from, absolute, so that a rerun from another
   // working directory finds them (the recorded campaign_file may be relative to the cwd of the run).
   {
     std::error_code ec;
-    const std::filesystem::path dir = std::filesystem::absolute(std::filesystem::path(campaign.file), ec).parent_path();
+    const std::filesystem::path dir = std::filesystem::absolute(std::filesystem::path(c.file), ec).parent_path();
     io::write_attribute(f, "campaign_dir", ec ? std::string() : dir.lexically_normal().string());
   }
-  io::write_attribute(f, "campaign_toml", campaign.text);
-  io::write_attribute(f, "campaign_overrides", join_lines(campaign.overrides));
-  io::write_attribute(f, "seed", campaign.seed);
-  io::write_attribute(f, "runs_requested", campaign.runs);
-  io::write_attribute(f, "sampling", sampling_name(campaign.sampling));
+  io::write_attribute(f, "campaign_toml", c.text);
+  io::write_attribute(f, "campaign_overrides", join_lines(c.overrides));
+  io::write_attribute(f, "seed", c.seed);
+  io::write_attribute(f, "runs_requested", c.runs);
+  io::write_attribute(f, "sampling", sampling_name(c.sampling));
   io::write_attribute(f, "series", series == Series::record ? "record" : "full_rate");
-  io::write_attribute(f, "record_rate_hz", campaign.record.timeseries_rate_hz);
+  io::write_attribute(f, "record_rate_hz", c.record.timeseries_rate_hz);
   io::write_attribute(f, "stream_key",
                       "Philox4x64-10 keyed (seed, run index, source, instance); sources: 1 dispersion_sampling, "
                       "2 gyro_noise, 3 accel_noise, 4 gyro_bias_instability, 5 accel_bias_instability, "
@@ -766,66 +827,727 @@ std::unique_ptr<ResultsWriter> ResultsWriter::create(const std::filesystem::path
                       "15 egi_errors, 16 filter_init; instance 0 = EGI, 1 = radar");
   io::write_attribute(f, "status", "running");
   io::write_attribute(f, "runs_committed", std::uint64_t{0});
-  io::write_attribute(f, "checkpoint_slot", std::int64_t{-1});
+}
+
+void ResultsWriter::Impl::begin_file(const std::filesystem::path& file_path, bool overwrite) {
+  path = file_path.string();
+  file = io::File::create(file_path, overwrite ? io::Overwrite::yes : io::Overwrite::no);
+  write_header();
+  build();
+  rows = 0;
+  kept = 0;
+  counts = {};
+  open = true;
+}
+
+void ResultsWriter::Impl::close_file(const std::string& status) {
+  cols->flush();
+  write_state();
+  io::write_attribute(file, "status", status);
+  io::write_attribute(file, "runs_committed", rows);
+  io::write_attribute(file, "run_first", rows ? first_run : std::uint64_t{0});
+  io::write_attribute(file, "run_last", rows ? static_cast<std::uint64_t>(last_run) : std::uint64_t{0});
+  io::write_attribute(file, "run_count", rows);
+  cols.reset();
+  file.close();
+  open = false;
+}
+
+// ---- Segments -------------------------------------------------------------------------------------
+
+namespace {
+
+constexpr const char* kSegmentPrefix = "seg-";
+
+std::string segment_name(std::uint64_t first, std::uint64_t last, std::uint32_t crc) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "seg-%012llu-%012llu-%08x.h5", static_cast<unsigned long long>(first),
+                static_cast<unsigned long long>(last), crc);
+  return buf;
+}
+
+/// The CRC a committed segment's name records; nullopt for a name that is not a segment's.
+std::optional<std::uint32_t> segment_crc(const std::string& name) {
+  unsigned long long a = 0, b = 0;
+  unsigned c = 0;
+  char tail[8] = {};
+  if (name.size() != 4 + 12 + 1 + 12 + 1 + 8 + 3) return std::nullopt;
+  if (std::sscanf(name.c_str(), "seg-%12llu-%12llu-%8x.%2s", &a, &b, &c, tail) != 4 || std::string(tail) != "h5") {
+    return std::nullopt;
+  }
+  return static_cast<std::uint32_t>(c);
+}
+
+/// The committed segments of a folder, in name order (= first-run order).
+std::vector<std::filesystem::path> list_segments(const std::filesystem::path& folder) {
+  std::vector<std::filesystem::path> out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with(kSegmentPrefix) && segment_crc(name)) out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// What a source (segment or assembled file) says about itself, from its root attributes.
+struct SourceMeta {
+  std::filesystem::path path;
+  std::string status, campaign_toml, campaign_overrides, campaign_file, campaign_dir, build_id, navmc_version;
+  std::uint64_t runs_requested = 0;
+  std::uint64_t count = 0, first = 0, last = 0;
+  bool has_state = false;
+  std::vector<std::uint64_t> index;  ///< the runs, when not one contiguous block
+  bool contiguous() const { return count == 0 || last - first + 1 == count; }
+  /// The run at row i.
+  std::uint64_t run(std::size_t i) const { return contiguous() ? first + i : index[i]; }
+  RunSet runs() const {
+    RunSet s;
+    if (contiguous()) {
+      s.insert(first, first + count);
+    } else {
+      for (std::uint64_t r : index) s.insert(r);
+    }
+    return s;
+  }
+};
+
+SourceMeta read_meta(const std::filesystem::path& p) {
+  SourceMeta m;
+  m.path = p;
+  const io::File f = io::File::open_read_only(p);
+  if (!io::has_attribute(f, "format") || io::read_attribute_string(f, "format") != kFormat) {
+    throw DataFileError(p.string(), 0, "not a navmc results file or segment");
+  }
+  m.status = io::read_attribute_string(f, "status");
+  m.campaign_toml = io::read_attribute_string(f, "campaign_toml");
+  m.campaign_overrides = io::read_attribute_string(f, "campaign_overrides");
+  m.campaign_file = io::read_attribute_string(f, "campaign_file");
+  m.campaign_dir = io::has_attribute(f, "campaign_dir") ? io::read_attribute_string(f, "campaign_dir") : "";
+  m.build_id = io::read_attribute_string(f, "build_id");
+  m.navmc_version = io::read_attribute_string(f, "navmc_version");
+  m.runs_requested = io::read_attribute_uint64(f, "runs_requested");
+  m.has_state = io::exists(f, "state") && io::has_attribute(f, "run_count");
+  if (!m.has_state) return m;
+  m.count = io::read_attribute_uint64(f, "run_count");
+  m.first = io::read_attribute_uint64(f, "run_first");
+  m.last = io::read_attribute_uint64(f, "run_last");
+  if (m.count > 0 && (m.last < m.first || m.last - m.first + 1 < m.count)) {
+    throw DataFileError(p.string(), 0, "run_first, run_last and run_count disagree");
+  }
+  if (!m.contiguous()) {
+    m.index = io::read_dataset<std::uint64_t>(f, "runs/index").data;
+    if (m.index.size() != m.count) throw DataFileError(p.string(), 0, "/runs/index has another length than run_count");
+  }
+  return m;
+}
+
+/// Why `m` cannot be combined with `ref` (another campaign or build), or "".
+std::string mismatch(const SourceMeta& m, const SourceMeta& ref) {
+  if (m.campaign_toml != ref.campaign_toml || m.campaign_overrides != ref.campaign_overrides ||
+      m.runs_requested != ref.runs_requested) {
+    return "written from another campaign text or --set/--runs/--seed overrides than " + ref.path.string();
+  }
+  if (m.build_id != ref.build_id || m.navmc_version != ref.navmc_version) {
+    return "written by another build of navmc (" + m.navmc_version + ", build " + m.build_id + ") than " +
+           ref.path.string() + " (" + ref.navmc_version + ", build " + ref.build_id + "): its runs would not be the same";
+  }
+  return "";
+}
+
+/// The sources' run sets: present, duplicated. Throws if one has no /state.
+void run_sets(const std::vector<SourceMeta>& metas, RunSet& present, RunSet& duplicated,
+              std::string* first_duplicate = nullptr) {
+  for (const SourceMeta& m : metas) {
+    const RunSet r = m.runs();
+    const RunSet both = r.intersect(present);  // (a named set: ranges() of a temporary would dangle)
+    if (!both.empty() && first_duplicate && first_duplicate->empty()) *first_duplicate = m.path.string();
+    for (const auto& [a, b] : both.ranges()) duplicated.insert(a, b);
+    for (const auto& [a, b] : r.ranges()) present.insert(a, b);
+  }
+}
+
+/// The reason in an error message, without HDF5's record of the failed system call
+/// ("file write failed: time = …, errno = 27, error message = 'File too large', …").
+std::string short_reason(const std::string& what) {
+  const std::string key = "error message = '";
+  const std::size_t at = what.find(key);
+  if (at == std::string::npos) return what;
+  const std::size_t end = what.find('\'', at + key.size());
+  return what.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+}
+
+void remove_quietly(const std::filesystem::path& p) {
+  std::error_code ec;
+  std::filesystem::remove(p, ec);
+}
+
+}  // namespace
+
+std::filesystem::path segments_folder(const std::filesystem::path& out) {
+  return std::filesystem::path(out.string() + ".segments");
+}
+
+void ResultsWriter::Impl::commit_segment() {
+  if (!open) return;
+  const std::filesystem::path tmp = path;
+  if (rows == 0) {
+    cols.reset();
+    file.close();
+    open = false;
+    remove_quietly(tmp);
+    return;
+  }
+  const std::uint64_t first = first_run, last = static_cast<std::uint64_t>(last_run);
+  try {
+    close_file("segment");
+    const std::uint32_t crc = io::crc32c_of_file(tmp);
+    io::durable_rename(tmp, folder / segment_name(first, last, crc));
+  } catch (const std::exception& e) {
+    cols.reset();
+    file = io::File();
+    open = false;
+    remove_quietly(tmp);
+    throw std::runtime_error(out.string() + ": cannot commit runs " + std::to_string(first) + "-" + std::to_string(last) +
+                             " to " + folder.string() + ": " + short_reason(e.what()) +
+                             " (the runs committed before are intact: --resume completes the campaign)");
+  }
+  committed_counts.ok += counts.ok;
+  committed_counts.diverged += counts.diverged;
+  committed_counts.failed += counts.failed;
+  for (const auto& [a, b] : segment_runs.ranges()) committed_runs.insert(a, b);
+  segment_runs = RunSet();
+}
+
+// ---- Assembly -------------------------------------------------------------------------------------
+
+namespace {
+
+/// Assembles `metas` (checked: one campaign, no duplicates) into `m`'s open file: every run's
+/// rows in run order, series rows likewise, and the statistics from the summed states.
+void assemble_into(ResultsWriter::Impl& m, const std::vector<SourceMeta>& metas) {
+  struct Cursor {
+    std::size_t source;
+    std::uint64_t row;
+    std::uint64_t run;
+  };
+  const auto later = [](const Cursor& a, const Cursor& b) { return a.run > b.run; };
+  std::vector<Cursor> heap;
+  for (std::size_t i = 0; i < metas.size(); ++i) {
+    if (metas[i].count > 0) heap.push_back({i, 0, metas[i].run(0)});
+  }
+  std::make_heap(heap.begin(), heap.end(), later);
+  std::size_t open_source = metas.size();
+  io::File src;
+  std::vector<std::uint64_t> series_runs;  ///< of the open source
+  const auto open = [&](std::size_t i) {
+    if (open_source == i) return;
+    src = io::File();
+    src = io::File::open_read_only(metas[i].path);
+    open_source = i;
+    series_runs.clear();
+    if (!m.filters.empty()) {
+      series_runs = io::read_dataset<std::uint64_t>(src, "timeseries/" + m.filters.front().name() + "/run").data;
+    }
+  };
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), later);
+    Cursor c = heap.back();
+    heap.pop_back();
+    const SourceMeta& s = metas[c.source];
+    const std::uint64_t limit = heap.empty() ? std::numeric_limits<std::uint64_t>::max() : heap.front().run;
+    // The source's rows from c.row whose runs come before any other source's next run.
+    std::uint64_t n = 0;
+    if (s.contiguous()) {
+      n = std::min<std::uint64_t>(s.count - c.row, limit - c.run);
+    } else {
+      const auto end = std::lower_bound(s.index.begin() + static_cast<std::ptrdiff_t>(c.row), s.index.end(), limit);
+      n = static_cast<std::uint64_t>(end - s.index.begin()) - c.row;
+    }
+    if (n == 0) throw std::logic_error("assemble: run " + std::to_string(c.run) + " in two sources");
+    open(c.source);
+    for (ColumnBase* col : m.run_cols) col->copy_rows(src, c.row, n);
+    const std::uint64_t last_run = s.run(c.row + n - 1);
+    const auto lo = std::lower_bound(series_runs.begin(), series_runs.end(), c.run);
+    const auto hi = std::upper_bound(lo, series_runs.end(), last_run);
+    if (hi > lo) {
+      for (ColumnBase* col : m.series_cols) {
+        col->copy_rows(src, static_cast<std::size_t>(lo - series_runs.begin()), static_cast<std::size_t>(hi - lo));
+      }
+    }
+    if (m.rows == 0) m.first_run = c.run;
+    m.rows += n;
+    m.last_run = static_cast<std::int64_t>(last_run);
+    if (hi > lo || m.run_cols.front()->buffered() >= 4096) m.cols->flush();
+    c.row += n;
+    if (c.row < s.count) {
+      c.run = s.run(c.row);
+      heap.push_back(c);
+      std::push_heap(heap.begin(), heap.end(), later);
+    }
+  }
+  src = io::File();
+  m.cols->flush();
+  for (const SourceMeta& s : metas) {
+    const io::File f = io::File::open_read_only(s.path);
+    m.merge_state(io::read_dataset<std::uint64_t>(f, "state/words").data,
+                  io::read_dataset<std::int64_t>(f, "state/integers").data, s.path.string());
+  }
+  if (m.counts.total() != m.rows) {
+    throw DataFileError(metas.empty() ? std::string() : metas.front().path.string(), 0,
+                        "the sources' /state counts " + std::to_string(m.counts.total()) + " runs, their rows " +
+                            std::to_string(m.rows));
+  }
+}
+
+/// Reads and checks the sources of one campaign: the same campaign and build, each with a
+/// /state, no run twice; `require_all`: every run present.
+std::vector<SourceMeta> checked_sources(const std::vector<std::filesystem::path>& sources, bool require_all,
+                                        RunSet& present) {
+  std::vector<SourceMeta> metas;
+  for (const auto& p : sources) {
+    metas.push_back(read_meta(p));
+    const SourceMeta& m = metas.back();
+    if (!m.has_state) {
+      throw ConfigError("results", p.string(),
+                        "was written by a navmc before segments (no /state): it cannot be merged or resumed");
+    }
+    if (const std::string why = mismatch(m, metas.front()); !why.empty()) throw ConfigError("results", p.string(), why);
+  }
+  RunSet duplicated;
+  std::string second;
+  run_sets(metas, present, duplicated, &second);
+  if (!duplicated.empty()) {
+    throw ConfigError("results", second,
+                      "runs " + duplicated.text() + " are held by more than one source (" + std::to_string(duplicated.size()) +
+                          " runs; this one repeats runs of an earlier source): each run must come from exactly one");
+  }
+  if (require_all && !metas.empty()) {
+    const RunSet missing = RunSet::range(0, metas.front().runs_requested).minus(present);
+    if (!missing.empty()) {
+      throw ConfigError("results", sources.front().string(),
+                        "runs " + missing.text() + " are missing (" + std::to_string(missing.size()) + " of " +
+                            std::to_string(metas.front().runs_requested) + ")");
+    }
+  }
+  return metas;
+}
+
+std::string status_for(const RunSet& present, std::uint64_t runs, const RunSet& selection) {
+  if (present.contains(0) && RunSet::range(0, runs).minus(present).empty()) return "complete";
+  if (!selection.empty() && selection.minus(present).empty()) return "partial";
+  return "interrupted";
+}
+
+}  // namespace
+
+Campaign campaign_of_results(const io::File& f) {
+  std::string text = io::read_attribute_string(f, "campaign_toml");
+  std::string file = io::read_attribute_string(f, "campaign_file");
+  const std::string overrides = io::read_attribute_string(f, "campaign_overrides");
+  // The campaign's relative data paths resolve from its folder as the run saw it: the recorded
+  // absolute folder while it exists (a rerun from another working directory), else the path
+  // as recorded.
+  const std::string dir = io::has_attribute(f, "campaign_dir") ? io::read_attribute_string(f, "campaign_dir") : "";
+  if (!dir.empty() && std::filesystem::is_directory(dir)) {
+    file = (std::filesystem::path(dir) / std::filesystem::path(file).filename()).string();
+  }
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  while (start < overrides.size()) {
+    const std::size_t end = overrides.find('\n', start);
+    lines.push_back(overrides.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return parse_campaign(text, file, lines);
+}
+
+namespace {
+
+AssembledResults assemble_checked(const Campaign& c, const WriterInfo& info, const std::vector<SourceMeta>& metas,
+                                  const RunSet& present, const RunSet& selection, const std::string& selection_text,
+                                  const std::filesystem::path& out, bool in_memory, io::File* view) {
+  ResultsWriter::Impl m;
+  m.campaign = &c;
+  m.info = info;
+  m.keep_limit = std::min<std::uint64_t>(
+      c.runs, static_cast<std::uint64_t>(std::max<std::int64_t>(0, c.record.full_timeseries_runs)));
+  if (in_memory) {
+    m.path = out.string();
+    m.file = io::File::create_in_memory(m.path);
+    m.write_header();
+    m.build();
+    m.open = true;
+  } else {
+    m.begin_file(out, true);
+  }
+  assemble_into(m, metas);
+  AssembledResults res;
+  res.status = status_for(present, c.runs, selection);
+  res.runs = m.rows;
+  res.missing = RunSet::range(0, c.runs).minus(present);
+  m.write_stats();
+  io::write_attribute(m.file, "selection", selection_text);
+  if (in_memory) {
+    m.cols->flush();
+    m.write_state();
+    io::write_attribute(m.file, "status", res.status);
+    io::write_attribute(m.file, "runs_committed", m.rows);
+    io::write_attribute(m.file, "run_first", m.rows ? m.first_run : std::uint64_t{0});
+    io::write_attribute(m.file, "run_last", m.rows ? static_cast<std::uint64_t>(m.last_run) : std::uint64_t{0});
+    io::write_attribute(m.file, "run_count", m.rows);
+    m.cols.reset();
+    *view = std::move(m.file);
+  } else {
+    m.close_file(res.status);
+  }
+  return res;
+}
+
+}  // namespace
+
+AssembledResults assemble_results(const std::vector<std::filesystem::path>& sources, const std::filesystem::path& out,
+                                  const WriterInfo& info, bool require_all) {
+  if (sources.empty()) throw ConfigError("results", out.string(), "no sources to merge");
+  RunSet present;
+  const std::vector<SourceMeta> metas = checked_sources(sources, require_all, present);
+  const Campaign c = [&] {
+    const io::File f = io::File::open_read_only(sources.front());
+    return campaign_of_results(f);
+  }();
+  const std::filesystem::path folder = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+  const std::filesystem::path tmp = folder / (".tmp-merge-" + std::to_string(::getpid()) + "-" + out.filename().string());
+  WriterInfo from = info;
+  from.navmc_version = metas.front().navmc_version;  // the runs' build, checked equal across the sources
+  from.build_id = metas.front().build_id;
+  AssembledResults res;
+  try {
+    res = assemble_checked(c, from, metas, present, RunSet(), "merged", tmp, false, nullptr);
+    io::durable_rename(tmp, out);
+  } catch (...) {
+    remove_quietly(tmp);
+    throw;
+  }
+  return res;
+}
+
+ResultsSources find_results_sources(const std::filesystem::path& path) {
+  ResultsSources s;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    s.files = {path};
+    s.description = path.string();
+    return s;
+  }
+  const std::filesystem::path folder = std::filesystem::is_directory(path, ec) ? path : segments_folder(path);
+  if (!std::filesystem::is_directory(folder, ec)) {
+    throw DataFileError(path.string(), 0, "no such results file, and no segments folder " + folder.string());
+  }
+  s.files = list_segments(folder);
+  s.description = folder.string() + " (" + std::to_string(s.files.size()) + " committed segments)";
+  return s;
+}
+
+ResultsInventory inventory(const std::vector<std::filesystem::path>& sources) {
+  ResultsInventory inv;
+  std::vector<SourceMeta> metas;
+  for (const auto& p : sources) {
+    SourceMeta m;
+    try {
+      m = read_meta(p);
+    } catch (const std::exception& e) {
+      inv.problems.push_back(p.string() + ": cannot be read: " + e.what());
+      continue;
+    }
+    if (!m.has_state) {
+      inv.problems.push_back(p.string() + ": written by a navmc before segments (no /state)");
+      continue;
+    }
+    if (!metas.empty()) {
+      if (const std::string why = mismatch(m, metas.front()); !why.empty()) {
+        inv.problems.push_back(p.string() + ": " + why);
+        continue;
+      }
+    }
+    if (const auto crc = segment_crc(p.filename().string()); crc && io::crc32c_of_file(p) != *crc) {
+      inv.problems.push_back(p.string() + ": its bytes do not match the checksum in its name (damaged after it was committed)");
+      continue;
+    }
+    const io::File f = io::File::open_read_only(p);
+    const std::vector<std::uint8_t> status = io::read_dataset<std::uint8_t>(f, "runs/status").data;
+    for (std::size_t i = 0; i < status.size() && i < m.count; ++i) {
+      if (status[i] == 1) inv.diverged.insert(m.run(i));
+      if (status[i] == 2) inv.failed.insert(m.run(i));
+    }
+    metas.push_back(std::move(m));
+  }
+  run_sets(metas, inv.present, inv.duplicated);
+  if (!metas.empty()) {
+    const SourceMeta& r = metas.front();
+    inv.campaign_toml = r.campaign_toml;
+    inv.campaign_overrides = r.campaign_overrides;
+    inv.campaign_file = r.campaign_file;
+    inv.campaign_dir = r.campaign_dir;
+    inv.build_id = r.build_id;
+    inv.navmc_version = r.navmc_version;
+    inv.runs_requested = r.runs_requested;
+  }
+  return inv;
+}
+
+io::File open_results_view(const std::filesystem::path& path) {
+  const ResultsSources s = find_results_sources(path);
+  if (s.files.size() == 1 && s.files.front() == path) return io::File::open_read_only(path);
+  if (s.files.empty()) {
+    throw DataFileError(path.string(), 0, s.description + ": no committed runs yet");
+  }
+  RunSet present;
+  const std::vector<SourceMeta> metas = checked_sources(s.files, false, present);
+  const Campaign c = [&] {
+    const io::File f = io::File::open_read_only(s.files.front());
+    return campaign_of_results(f);
+  }();
+  io::File view;
+  const WriterInfo info{metas.front().navmc_version, metas.front().build_id};
+  assemble_checked(c, info, metas, present, RunSet(), "view of " + s.description, path.string() + " (in memory)", true,
+                   &view);
+  // A campaign still writing the folder is running, not interrupted.
+  const std::filesystem::path folder = s.files.front().parent_path();
+  if (io::read_attribute_string(view, "status") != "complete" && io::folder_locked(folder)) {
+    io::write_attribute(view, "status", "running");
+  }
+  return view;
+}
+
+// ---- The writer's interface -----------------------------------------------------------------------
+
+ResultsWriter::ResultsWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+ResultsWriter::~ResultsWriter() {
+  // A writer destroyed without finish() (an exception on the way) leaves its committed
+  // segments; the open temporary goes (resume would remove it anyway).
+  if (impl_ && impl_->segmented && impl_->open) {
+    impl_->cols.reset();
+    impl_->file = io::File();
+    remove_quietly(impl_->path);
+  }
+}
+
+std::unique_ptr<ResultsWriter> ResultsWriter::create(const std::filesystem::path& path, const Campaign& campaign,
+                                                     const WriterInfo& info, bool overwrite, Series series,
+                                                     const RunSetup* series_setup) {
+  auto impl = std::make_unique<Impl>();
+  if (series_setup) impl->series_setup = *series_setup;
+  BusyTimer timer(impl->busy);
+  impl->campaign = &campaign;
+  impl->info = info;
+  impl->series = series;
   impl->keep_limit = series == Series::full_rate
                          ? std::numeric_limits<std::uint64_t>::max()
                          : std::min<std::uint64_t>(campaign.runs, static_cast<std::uint64_t>(
                                                                       std::max<std::int64_t>(0, campaign.record.full_timeseries_runs)));
-  impl->build(false);
-  impl->create_slots();
-  f.flush();
+  impl->begin_file(path, overwrite);
+  impl->file.flush();
   return std::unique_ptr<ResultsWriter>(new ResultsWriter(std::move(impl)));
 }
 
-std::unique_ptr<ResultsWriter> ResultsWriter::resume(const std::filesystem::path& path, const Campaign& campaign) {
+std::unique_ptr<ResultsWriter> ResultsWriter::open_campaign(const std::filesystem::path& out, const Campaign& campaign,
+                                                            const WriterInfo& info, const CampaignWriteOptions& options) {
+  namespace fs = std::filesystem;
   auto impl = std::make_unique<Impl>();
-  BusyTimer timer(impl->busy);
-  impl->path = path.string();
-  impl->campaign = &campaign;
-  impl->file = io::File::open_read_write(path);
-  io::File& f = impl->file;
-  const auto refuse = [&](const std::string& why) { throw ConfigError("--resume", impl->path, why); };
-  if (!io::has_attribute(f, "format") || io::read_attribute_string(f, "format") != kFormat) {
-    refuse("not a navmc results file");
-  }
-  if (io::read_attribute_string(f, "series") != "record") refuse("a rerun file cannot be resumed");
-  if (io::read_attribute_string(f, "campaign_toml") != campaign.text ||
-      io::read_attribute_string(f, "campaign_overrides") != join_lines(campaign.overrides)) {
-    refuse("the file was written from a different campaign text or --set/--runs/--seed overrides");
-  }
-  impl->keep_limit = std::min<std::uint64_t>(
+  Impl& m = *impl;
+  BusyTimer timer(m.busy);
+  m.segmented = true;
+  m.campaign = &campaign;
+  m.info = info;
+  m.options = options;
+  m.out = out;
+  m.folder = segments_folder(out);
+  m.selection = options.selection.empty() ? RunSet::range(0, campaign.runs) : options.selection;
+  m.keep_limit = std::min<std::uint64_t>(
       campaign.runs, static_cast<std::uint64_t>(std::max<std::int64_t>(0, campaign.record.full_timeseries_runs)));
-  impl->build(true);
-  const std::int64_t slot = io::read_attribute_int64(f, "checkpoint_slot");
-  const std::uint64_t K = io::read_attribute_uint64(f, "runs_committed");
-  if (slot >= 0) {
-    const io::Group g = io::Group::open(f, "checkpoint/slot" + std::to_string(slot));
-    if (io::read_attribute_uint64(g, "runs_committed") != K) refuse("its checkpoint slot does not match runs_committed");
-    impl->restore_state(io::read_dataset<double>(g, "doubles").data, io::read_dataset<std::int64_t>(g, "integers").data);
-  } else if (K != 0) {
-    refuse("runs_committed is set but no checkpoint slot is");
+  std::error_code ec;
+  const bool had_folder = fs::is_directory(m.folder, ec);
+  const bool had_file = fs::exists(out, ec);
+  const std::string o = out.string();
+  if (options.resume && !had_folder && !had_file) {
+    throw ConfigError("--resume", o, "nothing to resume: neither the file nor its segments folder " + m.folder.string() +
+                                         " exists");
   }
-  impl->slot = static_cast<int>(slot);
-  impl->next = impl->committed = K;
-  for (ColumnBase* c : impl->run_cols) {
-    if (c->rows() < K) refuse("a per-run dataset has fewer rows than runs_committed");
-    c->truncate(K);
+  if (!options.resume && !options.overwrite) {
+    if (had_file) throw ConfigError("-o", o, "exists: pass --overwrite to replace it or --resume to complete it");
+    if (had_folder && !list_segments(m.folder).empty()) {
+      throw ConfigError("-o", o, "its segments folder " + m.folder.string() +
+                                     " holds the runs of an unfinished campaign: --resume completes it, --overwrite "
+                                     "discards it");
+    }
   }
-  for (ColumnBase* c : impl->series_cols) {
-    if (c->rows() < impl->kept) refuse("a time-series dataset has fewer rows than the checkpoint");
-    c->truncate(impl->kept);
+  fs::create_directories(m.folder);
+  std::string holder;
+  m.lock = io::FolderLock::try_lock(m.folder, holder);
+  if (!m.lock) {
+    throw ConfigError(options.resume ? "--resume" : "-o", o,
+                      "is being written by another navmc process (" + holder + "): nothing was changed");
   }
-  if (io::exists(f, "stats")) io::remove(f, "stats");
-  io::write_attribute(f, "status", "running");
-  f.flush();
+  // We hold the folder: temporaries are a dead writer's (or a killed assembly's).
+  std::size_t removed = 0;
+  for (const auto& e : fs::directory_iterator(m.folder)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with(".tmp-")) {
+      remove_quietly(e.path());
+      ++removed;
+    }
+  }
+  if (removed) m.notes.push_back("removed " + std::to_string(removed) + " unfinished temporary file(s) of a killed writer");
+  if (!options.resume) {
+    for (const auto& p : list_segments(m.folder)) remove_quietly(p);
+    if (had_file) {
+      if (fs::is_directory(out, ec)) throw ConfigError("-o", o, "is a folder");
+      remove_quietly(out);
+    }
+  } else {
+    std::vector<fs::path> segs = list_segments(m.folder);
+    if (segs.empty() && had_file) {
+      // An assembled file (interrupted, or a shard's) continues as the folder's first segment.
+      SourceMeta sm = read_meta(out);
+      if (!sm.has_state) {
+        throw ConfigError("--resume", o, "was written by a navmc before segments (no /state): it cannot be resumed; "
+                                         "run the campaign again with --overwrite");
+      }
+      if (sm.count > 0) {
+        const fs::path tmp = m.folder / (".tmp-import-" + std::to_string(::getpid()) + ".h5");
+        fs::copy_file(out, tmp, fs::copy_options::overwrite_existing);
+        const std::uint32_t crc = io::crc32c_of_file(tmp);
+        io::durable_rename(tmp, m.folder / segment_name(sm.first, sm.last, crc));
+        segs = list_segments(m.folder);
+      }
+    }
+    std::vector<SourceMeta> metas;
+    for (const fs::path& p : segs) {
+      const std::string name = p.filename().string();
+      bool whole = io::crc32c_of_file(p) == *segment_crc(name);
+      std::optional<SourceMeta> sm;
+      if (whole) {
+        try {
+          sm = read_meta(p);
+        } catch (const std::exception&) {
+          whole = false;
+        }
+      }
+      if (!whole) {
+        const fs::path aside = m.folder / ("damaged-" + name);
+        fs::rename(p, aside);
+        m.notes.push_back(p.string() + " does not match its checksum (damaged after it was committed): set aside as " +
+                          aside.filename().string() + "; its runs run again");
+        continue;
+      }
+      if (!sm->has_state) throw ConfigError("--resume", p.string(), "a segment without /state");
+      if (sm->campaign_toml != campaign.text || sm->campaign_overrides != join_lines(campaign.overrides) ||
+          sm->runs_requested != campaign.runs) {
+        throw ConfigError("--resume", o, "was written from a different campaign text or --set/--runs/--seed overrides (" +
+                                             p.filename().string() + ")");
+      }
+      if (sm->build_id != info.build_id || sm->navmc_version != info.navmc_version) {
+        throw ConfigError("--resume", o, "was written by another build of navmc (" + sm->navmc_version + ", build " +
+                                             sm->build_id + "; this is " + info.navmc_version + ", build " + info.build_id +
+                                             "): resumed runs would not match; finish it with that build");
+      }
+      metas.push_back(std::move(*sm));
+    }
+    RunSet duplicated;
+    run_sets(metas, m.committed_runs, duplicated);
+    if (!duplicated.empty()) {
+      throw ConfigError("--resume", m.folder.string(), "runs " + duplicated.text() + " are in more than one segment");
+    }
+    for (const SourceMeta& sm : metas) {
+      const io::File f = io::File::open_read_only(sm.path);
+      const std::vector<std::int64_t> n = io::read_dataset<std::int64_t>(f, "state/integers").data;
+      if (n.size() < 3) throw ConfigError("--resume", sm.path.string(), "/state/integers is too short");
+      m.committed_counts.ok += static_cast<std::uint64_t>(n[0]);
+      m.committed_counts.diverged += static_cast<std::uint64_t>(n[1]);
+      m.committed_counts.failed += static_cast<std::uint64_t>(n[2]);
+    }
+    if (had_file && !fs::is_directory(out, ec)) remove_quietly(out);  // reassembled at the end
+  }
+  m.pending = m.selection.minus(m.committed_runs);
+  m.held = m.committed_runs.size();
   return std::unique_ptr<ResultsWriter>(new ResultsWriter(std::move(impl)));
 }
 
-std::uint64_t ResultsWriter::next_run() const { return impl_->next; }
-std::uint64_t ResultsWriter::committed() const { return impl_->committed; }
-bool ResultsWriter::complete() const { return impl_->next >= impl_->campaign->runs; }
-RunCounts ResultsWriter::counts() const { return impl_->counts; }
+const RunSet& ResultsWriter::pending() const { return impl_->pending; }
+std::uint64_t ResultsWriter::committed() const {
+  return impl_->segmented ? impl_->committed_runs.size() : impl_->direct_committed;
+}
+std::uint64_t ResultsWriter::runs_held() const { return impl_->held; }
+const std::vector<std::string>& ResultsWriter::notes() const { return impl_->notes; }
+RunCounts ResultsWriter::counts() const {
+  const Impl& m = *impl_;
+  if (!m.segmented) return m.counts;
+  RunCounts c = m.committed_counts;
+  if (m.open) {
+    c.ok += m.counts.ok;
+    c.diverged += m.counts.diverged;
+    c.failed += m.counts.failed;
+  }
+  return c;
+}
 double ResultsWriter::busy_seconds() const { return impl_->busy; }
+
+void ResultsWriter::checkpoint() {
+  Impl& m = *impl_;
+  BusyTimer timer(m.busy);
+  if (m.segmented) {
+    m.commit_segment();
+  } else if (m.open) {
+    m.cols->flush();
+    m.file.flush();
+    m.direct_committed = m.rows;
+  }
+}
+
+AssembledResults ResultsWriter::finish() {
+  Impl& m = *impl_;
+  AssembledResults res;
+  if (m.finished) return res;
+  BusyTimer timer(m.busy);
+  m.finished = true;
+  if (!m.segmented) {
+    m.write_stats();
+    res.status = m.series == Series::full_rate ? "rerun" : (m.rows >= m.campaign->runs ? "complete" : "interrupted");
+    res.runs = m.rows;
+    m.close_file(res.status);
+    m.direct_committed = m.rows;
+    return res;
+  }
+  m.commit_segment();
+  const std::vector<std::filesystem::path> segs = list_segments(m.folder);
+  RunSet present;
+  const std::vector<SourceMeta> metas = checked_sources(segs, false, present);
+  const std::filesystem::path tmp = m.folder / (".tmp-assembled-" + std::to_string(::getpid()) + ".h5");
+  try {
+    res = assemble_checked(*m.campaign, m.info, metas, present, m.selection,
+                           m.options.selection_text.empty() ? "all" : m.options.selection_text, tmp, false, nullptr);
+    io::durable_rename(tmp, m.out);
+  } catch (const std::exception& e) {
+    remove_quietly(tmp);
+    throw std::runtime_error(m.out.string() + ": cannot assemble the results file from " + m.folder.string() + ": " +
+                             short_reason(e.what()) + " (every run is committed there: --resume assembles it)");
+  }
+  if (res.status != "interrupted") {
+    // Every run the invocation owns is in the file: the segments have served.
+    for (const auto& p : segs) remove_quietly(p);
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(m.folder, ec)) {
+      if (e.path().filename().string().starts_with("damaged-")) return res;  // kept for the user to look at
+    }
+    m.lock->release();
+    remove_quietly(m.folder / "lock");
+    remove_quietly(m.folder);
+    res.segments_removed = true;
+  }
+  return res;
+}
 
 namespace {
 
@@ -865,9 +1587,15 @@ void count(RunCounts& c, RunStatus s) {
 void ResultsWriter::add(const RunResult& r) {
   Impl& m = *impl_;
   BusyTimer timer(m.busy);
-  if (m.series == Series::record && r.run != m.next) {
-    throw std::logic_error("ResultsWriter::add: run " + std::to_string(r.run) + " out of order (expected " +
-                           std::to_string(m.next) + ")");
+  if (m.finished) throw std::logic_error("ResultsWriter::add after finish");
+  if (static_cast<std::int64_t>(r.run) <= m.last_run) {
+    throw std::logic_error("ResultsWriter::add: run " + std::to_string(r.run) + " after run " +
+                           std::to_string(m.last_run) + " (runs come in increasing order)");
+  }
+  if (m.segmented && !m.open) {
+    m.storage = Storage::once;
+    m.begin_file(m.folder / (".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(m.sequence++) + ".h5"), false);
+    m.first_run = r.run;
   }
   m.index->push(r.run);
   m.status->push(static_cast<std::uint8_t>(r.status));
@@ -901,7 +1629,7 @@ void ResultsWriter::add(const RunResult& r) {
       case TargetKind::time: static_cast<Column<std::int64_t>*>(m.params[i])->push(v.time_ns); break;
     }
   }
-  const bool keep = m.kept < m.keep_limit && (m.series == Series::full_rate || r.run < m.keep_limit);
+  const bool keep = m.series == Series::full_rate || r.run < m.keep_limit;
   const bool ok = r.status == RunStatus::ok;
   std::vector<GroupStats*> groups;  // the run's group in each grouping
   for (GroupingColumns& gc : m.groupings) {
@@ -1012,26 +1740,10 @@ void ResultsWriter::add(const RunResult& r) {
   if (keep) ++m.kept;
   count(m.counts, r.status);
   for (GroupStats* g : groups) count(g->counts, r.status);
-  ++m.next;
-}
-
-void ResultsWriter::checkpoint() {
-  BusyTimer timer(impl_->busy);
-  impl_->write_checkpoint();
-}
-
-void ResultsWriter::finish() {
-  Impl& m = *impl_;
-  if (m.finished) return;
-  BusyTimer timer(m.busy);
-  m.write_checkpoint();
-  m.write_stats();
-  const char* status = m.series == Series::full_rate ? "rerun" : (m.next >= m.campaign->runs ? "complete" : "interrupted");
-  io::write_attribute(m.file, "status", status);
-  m.file.flush();
-  m.cols.reset();
-  m.file.close();
-  m.finished = true;
+  ++m.rows;
+  ++m.held;
+  m.last_run = static_cast<std::int64_t>(r.run);
+  if (m.segmented) m.segment_runs.insert(r.run);
 }
 
 }  // namespace navmc::engine

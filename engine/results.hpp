@@ -1,27 +1,43 @@
 #pragma once
 /// @file results.hpp
-/// The campaign results file (HDF5): one writer that receives runs in run-index order,
-/// buffers their rows, and appends them in batches at checkpoints; the campaign statistics,
-/// accumulated run by run in index order; resume after an interruption or a kill.
-/// The layout is documented field by field in results/README.md.
+/// The campaign results: a writer that receives runs in increasing index order and commits
+/// them in immutable segment files, the assembly of segments into the results file, and the
+/// readers' view of a folder of segments. The file layout is documented field by field in
+/// results/README.md.
 ///
-/// Checkpoints and crash safety. At a checkpoint the writer (1) appends every buffered row,
-/// (2) writes the complete state of the statistics accumulators and the status counts into
-/// the checkpoint slot not used by the previous checkpoint (/checkpoint/slot0 or slot1,
-/// with that slot's `runs_committed`), (3) sets the root attributes `runs_committed` and
-/// `checkpoint_slot`, and (4) flushes the file. A file killed at any point therefore holds
-/// a consistent checkpoint: the root attributes name a slot whose state matches the first
-/// `runs_committed` rows, and rows written after it are ignored (and cut off on resume).
-/// Resume reopens the file, checks that it was made from the same campaign text, overrides
-/// and build layout, truncates every per-run dataset to `runs_committed` rows, restores the
-/// accumulators from the slot, and continues with run `runs_committed`.
+/// Segments. A campaign writing OUT (results/<name>.h5) keeps its committed runs in the folder
+/// OUT.segments/. At each checkpoint the runs added since the last one are written as one
+/// segment: a results file of those runs alone (the same /runs, /timing and /timeseries layout,
+/// rows in run order) with /state, the exact partial sums of the campaign statistics over its
+/// runs (analysis::ExactSum: the statistics of any set of runs are the sum of its segments'
+/// states, bit for bit, in any order). It is written under a temporary name (.tmp-*), synced,
+/// renamed to seg-FIRST-LAST-CRC.h5 (first and last run, the CRC-32C of its bytes) and the
+/// folder synced; a committed segment is never modified. A kill at any instant therefore leaves
+/// committed segments that are whole and temporaries that are not.
+///
+/// The results file OUT is assembled from the segments (rows of every segment in run order, the
+/// statistics from the summed states) when the campaign ends, completely or by SIGINT/SIGTERM,
+/// written under a temporary name and renamed, so that it exists only whole; its status is
+/// "complete" only if it holds every run of the campaign. A complete campaign's segments are
+/// then removed. `--resume` takes the folder's lock, deletes the temporaries, verifies every
+/// segment (its CRC, and that it was written from the same campaign text, overrides and build)
+/// and runs exactly the runs no segment holds.
+///
+/// One process writes a folder at a time (an exclusive flock on OUT.segments/lock): a second
+/// writer (--overwrite, --resume, another campaign into the same output) is refused before it
+/// changes anything. Readers (navmc summarize, h5py) may open the committed segments, or OUT,
+/// at any moment.
 
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
+
+#include "engine/run_set.hpp"
 
 #include "engine/campaign.hpp"
+#include "engine/io/hdf5.hpp"
 #include "engine/pipeline.hpp"
 
 namespace navmc::engine {
@@ -38,6 +54,23 @@ struct RunCounts {
   std::uint64_t total() const { return ok + diverged + failed; }
 };
 
+/// What a campaign invocation is responsible for and how it treats existing results.
+struct CampaignWriteOptions {
+  bool resume = false;     ///< continue the segments in OUT.segments (or an interrupted OUT)
+  bool overwrite = false;  ///< discard an existing OUT and its segments
+  /// The runs this invocation owns: every run (empty = all), a shard's block, a --runs-only list.
+  RunSet selection;
+  std::string selection_text;  ///< how it was chosen, for the file ("all", "shard 2/7", "runs 3-9")
+};
+
+/// What finish() assembled.
+struct AssembledResults {
+  std::string status;             ///< "complete", "partial" (a selection's runs, all present) or "interrupted"
+  std::uint64_t runs = 0;         ///< runs in the file
+  RunSet missing;                 ///< runs of the campaign it does not hold
+  bool segments_removed = false;  ///< the folder was removed (complete or partial)
+};
+
 class ResultsWriter {
  public:
   enum class Series {
@@ -45,46 +78,94 @@ class ResultsWriter {
     full_rate,  ///< /timeseries at every aiding update, every run written (rerun)
   };
 
-  /// Creates a results file for `campaign`. Throws Hdf5Error if `path` exists and
-  /// `overwrite` is false (before touching it).
+  /// A campaign's writer into `out` through its segments folder (see the file notes). Throws
+  /// ConfigError naming -o or --resume (and the reason) for an output another process writes,
+  /// results that exist without --resume or --overwrite, nothing to resume, segments of another
+  /// campaign or build, or segments that overlap.
+  static std::unique_ptr<ResultsWriter> open_campaign(const std::filesystem::path& out, const Campaign& campaign,
+                                                      const WriterInfo& info, const CampaignWriteOptions& options);
+
+  /// A single results file written directly (a rerun's full-rate file, tests): runs in
+  /// increasing order, the statistics and status at finish(). Throws Hdf5Error if `path`
+  /// exists and `overwrite` is false (before touching it).
   /// `series_setup` (full_rate: the run's applied setup) sets the navigators' aiding periods the
   /// full-rate series and /layout follow; null: the campaign's nominal.
   static std::unique_ptr<ResultsWriter> create(const std::filesystem::path& path, const Campaign& campaign,
                                                const WriterInfo& info, bool overwrite,
                                                Series series = Series::record, const RunSetup* series_setup = nullptr);
-  /// Reopens a file for `--resume`. Throws ConfigError naming `--resume` if the file was
-  /// made from another campaign (text, overrides) or has no consistent checkpoint.
-  static std::unique_ptr<ResultsWriter> resume(const std::filesystem::path& path, const Campaign& campaign);
 
   ~ResultsWriter();
   ResultsWriter(const ResultsWriter&) = delete;
   ResultsWriter& operator=(const ResultsWriter&) = delete;
 
-  /// Runs in the file so far (committed and buffered): the index the next add() must carry
-  /// in record mode.
-  std::uint64_t next_run() const;
-  /// Runs safely on disk (at the last checkpoint).
+  /// The runs of the selection that no committed segment holds: what the runner must run, in
+  /// increasing order.
+  const RunSet& pending() const;
+  /// Runs committed (in segments, or on disk for a direct file).
   std::uint64_t committed() const;
-  /// True if the file's status is "complete".
-  bool complete() const;
+  /// Runs added so far, committed or not, including those committed before a resume.
+  std::uint64_t runs_held() const;
+  /// Notes for the user from opening (segments found damaged and set aside, temporaries removed).
+  const std::vector<std::string>& notes() const;
+  /// Status counts of the runs held.
   RunCounts counts() const;
 
-  /// Adds one run. In record mode `r.run` must be next_run(). Rows are buffered until the
-  /// next checkpoint.
+  /// Adds one run; runs must come in increasing index order. Rows are buffered until the next
+  /// checkpoint.
   void add(const RunResult& r);
-  /// Writes the buffered rows and the statistics state and flushes (see the file notes).
+  /// Commits the runs added since the last checkpoint (a segment; a direct file is flushed).
   void checkpoint();
-  /// Checkpoints, writes /stats over every run so far and sets the status to "complete"
-  /// (all runs present) or "interrupted", then closes the file.
-  void finish();
+  /// Checkpoints and assembles the results file (a direct file: writes /stats and the status),
+  /// then closes.
+  AssembledResults finish();
 
   /// [s] wall time spent inside the writer (add, checkpoint, finish).
   double busy_seconds() const;
 
+  struct Impl;  ///< (the implementation; public for results.cpp's assembly functions)
+
  private:
-  struct Impl;
   explicit ResultsWriter(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+/// The segments folder of a results file: OUT.segments.
+std::filesystem::path segments_folder(const std::filesystem::path& out);
+
+/// Where results live: a results file, a segments folder (or a missing file whose folder exists).
+struct ResultsSources {
+  std::vector<std::filesystem::path> files;  ///< segments and assembled files, each holding some runs
+  std::string description;                   ///< "results/x.h5", "results/x.h5.segments (12 segments)"
+};
+/// The sources behind `path`: the file itself if it exists and is a file, else the committed
+/// segments of `path` (a folder) or of segments_folder(path). Throws DataFileError naming the
+/// path if there is neither.
+ResultsSources find_results_sources(const std::filesystem::path& path);
+
+/// What a set of sources holds, without reading its rows: for `navmc status` and merge's checks.
+struct ResultsInventory {
+  std::string campaign_toml, campaign_overrides, campaign_file, campaign_dir, build_id, navmc_version;
+  std::uint64_t runs_requested = 0;
+  RunSet present;     ///< runs held
+  RunSet duplicated;  ///< runs held by more than one source
+  RunSet failed, diverged;
+  std::vector<std::string> problems;  ///< sources of another campaign or build, damaged segments
+};
+ResultsInventory inventory(const std::vector<std::filesystem::path>& sources);
+
+/// Assembles `sources` (of one campaign: checked) into the results file `out`, written under a
+/// temporary name in `out`'s folder and renamed. `require_all`: refuse (ConfigError naming the
+/// runs) unless every run of the campaign is present exactly once; otherwise duplicates are
+/// still refused and missing runs make the status "interrupted".
+AssembledResults assemble_results(const std::vector<std::filesystem::path>& sources, const std::filesystem::path& out,
+                                  const WriterInfo& info, bool require_all);
+
+/// The results file a reader sees for `path` (find_results_sources): the file itself, or the
+/// sources assembled in memory (nothing is written).
+io::File open_results_view(const std::filesystem::path& path);
+
+/// The campaign a results file or segment was written from (its recorded text, overrides and
+/// folder), parsed again.
+Campaign campaign_of_results(const io::File& file);
 
 }  // namespace navmc::engine

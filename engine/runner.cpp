@@ -20,29 +20,36 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunnerOptions& opti
     return std::chrono::duration<double>(Clock::now() - t).count();
   };
   CampaignOutcome out;
-  out.runs_total = campaign.runs;
   out.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
-  std::unique_ptr<ResultsWriter> writer =
-      options.resume ? ResultsWriter::resume(options.output, campaign)
-                     : ResultsWriter::create(options.output, campaign, options.info, options.overwrite);
-  const std::uint64_t first = writer->next_run();
-  if (options.resume && first >= campaign.runs) {
-    out.already_complete = true;
-    writer->finish();
-    out.runs_in_file = campaign.runs;
+  CampaignWriteOptions wo;
+  wo.resume = options.resume;
+  wo.overwrite = options.overwrite;
+  wo.selection = options.selection;
+  wo.selection_text = options.selection_text;
+  std::unique_ptr<ResultsWriter> writer = ResultsWriter::open_campaign(options.output, campaign, options.info, wo);
+  out.notes = writer->notes();
+  const RunSet todo = writer->pending();
+  const RunSet selection = options.selection.empty() ? RunSet::range(0, campaign.runs) : options.selection;
+  out.runs_total = selection.size();
+  const std::uint64_t done_before = out.runs_total - todo.size();
+  if (todo.empty()) {
+    out.already_complete = options.resume;
+    out.assembled = writer->finish();
+    out.runs_in_file = out.runs_total;
     out.counts = writer->counts();
+    out.writer_s = writer->busy_seconds();
     out.wall_s = seconds_since(t0);
     return out;
   }
-
   const auto t_truth = Clock::now();
   const DispersionSampler sampler = make_sampler(campaign);
   const SharedTruth shared = make_shared_truth(campaign);
   out.truth_s = seconds_since(t_truth);
 
   const int tokens = options.max_in_flight > 0 ? options.max_in_flight : 4 * out.threads;
-  std::uint64_t next = first;
+  std::size_t range = 0;  // the next run to hand out: todo.ranges()[range].first + offset
+  std::uint64_t offset = 0;
   std::uint64_t since_checkpoint = 0;
   auto last_checkpoint = Clock::now();
   const auto stop_requested = [&] { return options.stop && options.stop->load(std::memory_order_relaxed); };
@@ -53,11 +60,17 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunnerOptions& opti
         static_cast<std::size_t>(tokens),
         tbb::make_filter<void, std::uint64_t>(tbb::filter_mode::serial_in_order,
                                               [&](tbb::flow_control& fc) -> std::uint64_t {
-                                                if (next >= campaign.runs || stop_requested()) {
+                                                if (range >= todo.ranges().size() || stop_requested()) {
                                                   fc.stop();
                                                   return 0;
                                                 }
-                                                return next++;
+                                                const auto [a, b] = todo.ranges()[range];
+                                                const std::uint64_t run = a + offset++;
+                                                if (a + offset >= b) {
+                                                  ++range;
+                                                  offset = 0;
+                                                }
+                                                return run;
                                               }) &
             tbb::make_filter<std::uint64_t, std::shared_ptr<RunResult>>(
                 tbb::filter_mode::parallel,
@@ -77,8 +90,8 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunnerOptions& opti
                   }
                   if (options.on_progress) {
                     Progress p;
-                    p.done = writer->next_run();
-                    p.total = campaign.runs;
+                    p.done = done_before + out.executed;
+                    p.total = out.runs_total;
                     p.executed = out.executed;
                     p.elapsed_s = seconds_since(t0);
                     p.counts = writer->counts();
@@ -87,9 +100,9 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunnerOptions& opti
                 }));
   });
 
-  out.runs_in_file = writer->next_run();
-  out.interrupted = out.runs_in_file < campaign.runs;
-  writer->finish();
+  out.runs_in_file = done_before + out.executed;
+  out.interrupted = out.runs_in_file < out.runs_total;
+  out.assembled = writer->finish();
   out.counts = writer->counts();
   out.writer_s = writer->busy_seconds();
   out.wall_s = seconds_since(t0);

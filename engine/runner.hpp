@@ -18,8 +18,8 @@
 namespace navmc::engine {
 
 struct Progress {
-  std::uint64_t done = 0;      ///< runs in the file (including those from before a resume)
-  std::uint64_t total = 0;     ///< runs of the campaign
+  std::uint64_t done = 0;      ///< runs of the selection done (including those from before a resume)
+  std::uint64_t total = 0;     ///< runs of the selection (the campaign's, a shard's, a --runs-only list)
   std::uint64_t executed = 0;  ///< runs executed by this invocation
   double elapsed_s = 0.0;      ///< [s] wall time of this invocation
   RunCounts counts;
@@ -30,6 +30,8 @@ struct RunnerOptions {
   int threads = 0;              ///< 0 = every core
   bool resume = false;
   bool overwrite = false;
+  RunSet selection;            ///< the runs to own; empty = every run of the campaign
+  std::string selection_text;  ///< how they were chosen ("shard 2/7", "runs 3-9"), for the file
   WriterInfo info;
   /// Set (e.g. by a signal handler) to stop scheduling new runs; runs in flight finish and
   /// are written, then the file is marked interrupted.
@@ -42,12 +44,14 @@ struct RunnerOptions {
 };
 
 struct CampaignOutcome {
-  std::uint64_t runs_total = 0;
-  std::uint64_t runs_in_file = 0;
+  std::uint64_t runs_total = 0;    ///< of the selection
+  std::uint64_t runs_in_file = 0;  ///< of the selection, committed
+  AssembledResults assembled;      ///< the results file written at the end
+  std::vector<std::string> notes;  ///< from opening the results (damaged segments set aside, ...)
   std::uint64_t executed = 0;   ///< by this invocation
   RunCounts counts;
   bool interrupted = false;
-  bool already_complete = false;  ///< --resume on a complete file: nothing was run
+  bool already_complete = false;  ///< --resume with every run of the selection committed: nothing was run
   double wall_s = 0.0;            ///< [s] this invocation
   double writer_s = 0.0;          ///< [s] inside the writer
   double truth_s = 0.0;           ///< [s] building the shared truth

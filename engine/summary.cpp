@@ -1,5 +1,7 @@
 #include "engine/summary.hpp"
 
+#include "engine/results.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -254,14 +256,14 @@ std::string chi2_verdict(double inside, double above, double below, std::int64_t
 }
 
 ResultsSummary summarize_results(const std::filesystem::path& path, const std::string& by) {
-  const io::File f = io::File::open_read_only(path);
+  // A results file, or a campaign's committed segments (running, or killed) seen as one.
+  const io::File f = open_results_view(path);
   ResultsSummary s;
   s.file = path.string();
   s.campaign = io::read_attribute_string(f, "campaign_name");
   s.status = io::read_attribute_string(f, "status");
   s.seed = io::read_attribute_uint64(f, "seed");
   s.runs_requested = io::read_attribute_uint64(f, "runs_requested");
-  // Complete and interrupted files end on a checkpoint; a killed one is trusted up to it.
   const std::size_t n = io::read_attribute_uint64(f, "runs_committed");
   s.runs_in_file = n;
   const auto status = rows<std::uint8_t>(f, "runs/status", n);

@@ -655,6 +655,16 @@ File File::create(const std::filesystem::path& path, Overwrite overwrite) {
   return File(std::move(id), w.file, false);
 }
 
+File File::create_in_memory(const std::string& name) {
+  const QuietErrors quiet;
+  const Where w{name, "/", "create in-memory file"};
+  Hid fcpl = creation_plist(H5P_FILE_CREATE, w);
+  const Hid fapl = file_access_plist(w);
+  check(H5Pset_fapl_core(fapl.get(), std::size_t{1} << 22, 0), w);  // grows in 4 MiB steps, never written
+  Hid id = checked(H5Fcreate(w.file.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), w);
+  return File(std::move(id), w.file, false);
+}
+
 bool is_hdf5_file(const std::filesystem::path& path) {
   const QuietErrors quiet;
   const htri_t r = H5Fis_hdf5(path.string().c_str());

@@ -150,6 +150,9 @@ class File : public Container {
   /// Creates a new file. Throws Hdf5Error if it exists and `overwrite` is Overwrite::no;
   /// with Overwrite::yes an existing file is truncated.
   static File create(const std::filesystem::path& path, Overwrite overwrite);
+  /// Creates a file that lives in memory only (HDF5's core driver, no backing store): a view
+  /// assembled for a reader, gone when closed. `name` is what error messages call it.
+  static File create_in_memory(const std::string& name);
   /// Opens an existing file for reading only.
   static File open_read_only(const std::filesystem::path& path);
   /// Opens an existing file for reading and writing (appending, resuming, updating attributes).

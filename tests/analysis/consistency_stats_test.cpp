@@ -319,7 +319,9 @@ TEST(EpochAccumulator, OrderOfRunsDoesNotChangeTheResult) {
   for (int r = 0; r < kRuns; ++r) forward.add_run(r, data[r]);
   for (int r = kRuns - 1; r >= 0; --r) backward.add_run(r, data[r]);
   const auto f = forward.finalize(6), b = backward.finalize(6);
-  for (int k = 0; k < kEpochs; ++k) EXPECT_DOUBLE_EQ(f.average[k], b.average[k]) << "epoch " << k;
+  // THEN the averages are bit-identical (exact sums, rounded once), and so are the sums
+  for (int k = 0; k < kEpochs; ++k) EXPECT_EQ(f.average[k], b.average[k]) << "epoch " << k;
+  EXPECT_EQ(forward.state().words, backward.state().words);
 }
 
 TEST(EpochAccumulator, InvalidInputIsNamed) {
@@ -509,7 +511,8 @@ TEST(ErrorEnvelopeAccumulator, RmsOfGaussianErrorsMatchesSigmaAndMeanSigmaIsExac
     ASSERT_EQ(env.runs[k], n);
     for (int i = 0; i < kStates; ++i) {
       const double b = base(k, i);
-      // AND the mean σ is exact up to rounding of the compensated sum, and 3σ is 3 × it
+      // AND the mean σ is exact up to the final rounding of the sum and the division by N,
+      // and 3σ is 3 × it
       EXPECT_NEAR(env.mean_sigma(k, i), b * f1 / n, 1e-14 * b);
       EXPECT_NEAR(env.mean_3sigma()(k, i), 3.0 * b * f1 / n, 3e-14 * b);
       // AND the RMS over runs is √(b² Σf²/N) within 5 SE: the mean square has variance

@@ -49,10 +49,26 @@ navmc_bad_campaign_test(misspelt_key "[campaign]\nname = 'x'\nruns = 2\nseed = 1
 navmc_bad_campaign_test(wrong_type "[campaign]\nname = 'x'\nruns = 'two'\nseed = 1" "campaign.runs")
 navmc_bad_campaign_test(negative_sigma "[campaign]\nname = 'x'\nruns = 2\nseed = 1\n[dispersions]\n'sensors.egi.tau_s' = { normal = { mean = 1.0, sigma = -1.0 } }" "sensors.egi.tau_s")
 navmc_bad_campaign_test(unknown_preset "[campaign]\nname = 'x'\nruns = 2\nseed = 1\n[sensors.radar_imu]\ngrade = 'tactical_memz'" "sensors.radar_imu.grade")
+# Crash consistency (no retries): kill -9 at seeded random instants; kill just before every
+# 23rd call that changes a file (an LD_PRELOAD shim counts them: every checkpoint and the final
+# assembly), whole and torn; SIGINT. Each resume equals the uninterrupted run bit for bit.
+add_library(navmc_kill_at_write SHARED "${PROJECT_SOURCE_DIR}/tests/support/kill_at_write.cpp")
+target_link_libraries(navmc_kill_at_write PRIVATE dl)
+set_target_properties(navmc_kill_at_write PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
 add_test(NAME cli_kill_9_then_resume_equals_uninterrupted
          COMMAND bash ${NAVMC_CLI_DIR}/kill_9_then_resume_equals_uninterrupted.sh
-                 ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_kill_9_then_resume_equals_uninterrupted PROPERTIES TIMEOUT 300)
+                 ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR} random --trials 8 --seed 16)
+add_test(NAME cli_kill_at_every_write_then_resume
+         COMMAND bash ${NAVMC_CLI_DIR}/kill_9_then_resume_equals_uninterrupted.sh
+                 ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR} sweep --shim $<TARGET_FILE:navmc_kill_at_write> --every 31)
+add_test(NAME cli_kill_torn_write_then_resume
+         COMMAND bash ${NAVMC_CLI_DIR}/kill_9_then_resume_equals_uninterrupted.sh
+                 ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR} sweep --shim $<TARGET_FILE:navmc_kill_at_write> --every 97 --torn)
+add_test(NAME cli_sigint_stops_cleanly_then_resume
+         COMMAND bash ${NAVMC_CLI_DIR}/kill_9_then_resume_equals_uninterrupted.sh
+                 ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR} sigint)
+set_tests_properties(cli_kill_9_then_resume_equals_uninterrupted cli_kill_at_every_write_then_resume
+                     cli_kill_torn_write_then_resume cli_sigint_stops_cleanly_then_resume PROPERTIES TIMEOUT 400)
 
 # navmc validate (campaign files): every committed campaign file validates (exit 0, ends with
 # "campaign OK"); a bad file, or a bad --set override, exits 2 with FILE:LINE:COL and the key path.
@@ -115,7 +131,12 @@ add_test(NAME cli_did_you_mean COMMAND bash ${NAVMC_CLI_DIR}/did_you_mean.sh ${N
 add_test(NAME cli_not_hdf5_exits_2 COMMAND bash ${NAVMC_CLI_DIR}/not_hdf5_exits_2.sh ${NAVMC_CLI} ${NAVMC_PYTHON})
 # A file-size limit (a full disk): exit 1 naming the file, no signal death, no crash at exit.
 add_test(NAME cli_file_too_large_exits_cleanly
-         COMMAND bash ${NAVMC_CLI_DIR}/file_too_large_exits_cleanly.sh ${NAVMC_CLI} ${PROJECT_SOURCE_DIR})
+         COMMAND bash ${NAVMC_CLI_DIR}/file_too_large_exits_cleanly.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+# Shards merged equal one machine; a second writer is refused while readers read.
+add_test(NAME cli_shards_merge_equal_one_machine
+         COMMAND bash ${NAVMC_CLI_DIR}/shards_merge_equal_one_machine.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_second_writer_refused
+         COMMAND bash ${NAVMC_CLI_DIR}/second_writer_refused.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
 # Ctrl-C: the resume hint repeats the overrides and resumes to the uninterrupted file.
 add_test(NAME cli_sigint_hint_resumes
          COMMAND bash ${NAVMC_CLI_DIR}/sigint_hint_resumes.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})

@@ -6,7 +6,8 @@
 The ground truth is engine/results.cpp (ResultsWriter). Checked:
 
 - every root attribute, with its HDF5 type (string / u64 / i64 / f64) and allowed values
-  (format, series, sampling, status, checkpoint_slot), and campaign_toml not empty;
+  (format, series, sampling, status), and campaign_toml not empty; run_first/run_last/run_count
+  against /runs/index;
 - /runs/{index,status,reason,end_time_s}, /timing/wall_time_s and /runs/params/*: present,
   documented dtypes (and each parameter's `distribution` and `nominal` attributes), first dimension runs_committed (>= while the status is "running": a file
   killed inside a checkpoint may hold rows past it), status codes in {0, 1, 2};
@@ -23,7 +24,8 @@ The ground truth is engine/results.cpp (ResultsWriter). Checked:
 - every numeric dataset under /runs, /timing, /timeseries and /stats has a "units" attribute
   that is a string (and the documented unit where the layout fixes one); appendable
   (per-run) numeric datasets are chunked with deflate;
-- /checkpoint/slot0|slot1 and the slot named by checkpoint_slot.
+- /state (the exact statistics state): words (u64, 7 per sum) and integers (i64), whose status
+  counts agree with /runs/status and whose series count with the /timeseries rows.
 
 Prints "layout OK: …" and exits 0, or prints every problem and exits 1. Uses Debian's
 python3-h5py and python3-numpy (run with /usr/bin/python3).
@@ -45,13 +47,13 @@ DOCUMENTED = {
     "radar": (INS_BLOCKS, (("egi_position", 3, "m"), ("egi_velocity", 3, "m/s"), ("egi_attitude", 3, "rad"))),
     "egi": (INS_BLOCKS, (("gnss_position", 3, "m"), ("gnss_velocity", 3, "m/s"))),
 }
-STATUSES = ("running", "interrupted", "complete", "rerun")
+STATUSES = ("running", "interrupted", "complete", "partial", "rerun", "segment")
 STR, U64, I64, F64 = "str", "u64", "i64", "f64"
 ROOT_ATTRS = {
     "format": STR, "navmc_version": STR, "build_id": STR, "created_utc": STR, "campaign_name": STR,
     "campaign_file": STR, "campaign_dir": STR, "campaign_toml": STR, "campaign_overrides": STR, "seed": U64,
     "runs_requested": U64, "sampling": STR, "series": STR, "record_rate_hz": F64, "stream_key": STR,
-    "status": STR, "runs_committed": U64, "checkpoint_slot": I64,
+    "status": STR, "runs_committed": U64, "run_first": U64, "run_last": U64, "run_count": U64,
 }
 NUMPY_OF = {U64: np.dtype("<u8"), I64: np.dtype("<i8"), F64: np.dtype("<f8")}
 PYTYPE_OF = {U64: np.uint64, I64: np.int64, F64: np.float64}
@@ -185,12 +187,10 @@ class Checker:
             self.bad(f"/: status '{a['status']}' not one of {', '.join(STATUSES)}")
         if a["record_rate_hz"] is not None and not (np.isfinite(a["record_rate_hz"]) and a["record_rate_hz"] > 0):
             self.bad(f"/: record_rate_hz {a['record_rate_hz']} must be finite and > 0")
-        if a["checkpoint_slot"] is not None and a["checkpoint_slot"] not in (-1, 0, 1):
-            self.bad(f"/: checkpoint_slot {a['checkpoint_slot']} not in {{-1, 0, 1}}")
         status, series = a["status"], a["series"]
         if status == "rerun" and series not in (None, "full_rate"):
             self.bad(f"/: status 'rerun' with series '{series}' (expected full_rate)")
-        if status in ("complete", "interrupted") and series not in (None, "record"):
+        if status in ("complete", "interrupted", "partial", "segment") and series not in (None, "record"):
             self.bad(f"/: status '{status}' with series '{series}' (expected record)")
         committed, requested = a["runs_committed"], a["runs_requested"]
         if committed is not None and requested is not None and series == "record":
@@ -200,8 +200,8 @@ class Checker:
                 self.bad(f"/: status 'complete' but runs_committed {committed} != runs_requested {requested}")
             if status == "interrupted" and committed >= requested:
                 self.bad(f"/: status 'interrupted' but runs_committed {committed} >= runs_requested {requested}")
-        if committed is not None and a["checkpoint_slot"] == -1 and committed != 0:
-            self.bad(f"/: checkpoint_slot -1 but runs_committed {committed}")
+        if committed is not None and a["run_count"] is not None and committed != a["run_count"]:
+            self.bad(f"/: run_count {a['run_count']} != runs_committed {committed}")
         return a
 
     def row_count(self, a):
@@ -732,32 +732,27 @@ class Checker:
         if extra:
             self.bad(f"/runs/group: groupings {extra} without a /groups entry")
 
-    def checkpoint(self, a, status, kept):
-        g = self.f.get("checkpoint")
+    def state(self, a, status, index, kept):
+        g = self.f.get("state")
         if not isinstance(g, h5py.Group):
-            self.bad("/checkpoint: missing")
+            self.bad("/state: missing")
             return
-        for s in ("slot0", "slot1"):
-            p = f"checkpoint/{s}"
-            if p not in self.f:
-                self.bad(f"/{p}: missing")
-                continue
-            self.dataset(p + "/doubles", "<f8", (None,))
-            self.dataset(p + "/integers", "<i8", (None,))
-            self.attr(self.f[p], "runs_committed", U64)
-        slot = a["checkpoint_slot"]
-        if slot in (0, 1) and f"checkpoint/slot{slot}/integers" in self.f:
-            g = self.f[f"checkpoint/slot{slot}"]
-            rc = g.attrs.get("runs_committed")
-            if a["runs_committed"] is not None and rc is not None and rc != a["runs_committed"]:
-                self.bad(f"/checkpoint/slot{slot}: runs_committed {rc} != root runs_committed {a['runs_committed']}")
-            ints = g["integers"][()]
-            if ints.dtype == np.dtype("<i8") and len(ints) >= 4:
-                if status is not None and list(ints[:3]) != [int(np.sum(status == c)) for c in range(3)]:
-                    self.bad(f"/checkpoint/slot{slot}: status counts {list(ints[:3])} disagree with /runs/status")
-                for flt, R in kept.items():
-                    if R is not None and a["status"] != "running" and ints[3] != R:
-                        self.bad(f"/checkpoint/slot{slot}: kept series {ints[3]} != /timeseries/{flt} rows {R}")
+        words = self.dataset("state/words", "<u8", (None,))
+        ints = self.dataset("state/integers", "<i8", (None,))
+        if words is not None and len(words) % 7 != 0:
+            self.bad(f"/state/words: {len(words)} words, not a multiple of 7 (one ExactSum each)")
+        if ints is not None and len(ints) >= 4:
+            if status is not None and list(ints[:3]) != [int(np.sum(status == c)) for c in range(3)]:
+                self.bad(f"/state/integers: status counts {list(ints[:3])} disagree with /runs/status")
+            for flt, R in kept.items():
+                if R is not None and ints[3] != R:
+                    self.bad(f"/state/integers: series rows {ints[3]} != /timeseries/{flt} rows {R}")
+        if index is not None and len(index) > 0 and a["run_first"] is not None:
+            if int(index[0]) != a["run_first"] or int(index[-1]) != a["run_last"]:
+                self.bad(f"/: run_first/run_last {a['run_first']}/{a['run_last']} != /runs/index ends "
+                         f"{int(index[0])}/{int(index[-1])}")
+            if np.any(np.diff(index.astype(np.int64)) <= 0):
+                self.bad("/runs/index: not strictly increasing")
 
     def campaign_egi_mode(self, a):
         """'loosely_coupled' / 'statistical' from the campaign text and overrides, None if unknown."""
@@ -822,10 +817,11 @@ class Checker:
             t, e = series.get(flt), stat_t.get(flt)
             if a["series"] == "record" and t is not None and e is not None and not np.array_equal(t, e):
                 self.bad(f"/timeseries/{flt}/t_s ({len(t)}) differs from /stats/{flt}/t_s ({len(e)}) in a record-series file")
-        self.checkpoint(a, status, kept)
+        if a["series"] == "record":
+            self.state(a, status, index, kept)
         for top in ("runs", "timing", "timeseries", "stats"):
             self.units_everywhere(top)
-        self.members("/", ("runs", "timing", "timeseries", "stats", "checkpoint", "layout", "groups"))
+        self.members("/", ("runs", "timing", "timeseries", "stats", "state", "layout", "groups"))
         summary = {
             "status": a["status"], "series": a["series"], "runs": n, "filters": flts,
             "kept": kept, "epochs": {f: (None if t is None else len(t)) for f, t in series.items()},

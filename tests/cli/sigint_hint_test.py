@@ -3,8 +3,8 @@
 resume hint repeats every one of them (shell-quoted), and running the hint as printed
 completes the file to equal an uninterrupted run of the same command bit for bit.
 
-The signal is sent as soon as the results file exists (navmc installs its handler before it
-creates the file), long before the campaign's runs can finish; no timing is retried.
+The signal is sent as soon as the results' segments folder exists (navmc installs its handler
+before it creates it), long before the campaign's runs can finish; no timing is retried.
 
 usage: sigint_hint_test.py NAVMC CAMPAIGN.toml WORKDIR
 """
@@ -39,7 +39,7 @@ def main():
     cmd = [navmc, "run", campaign, "-o", stopped, *OVERRIDES, "-j", "2", "--checkpoint-runs", "4", "--no-summary"]
     p = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 30
-    while not os.path.exists(stopped) and p.poll() is None and time.monotonic() < deadline:
+    while not os.path.isdir(stopped + ".segments") and p.poll() is None and time.monotonic() < deadline:
         time.sleep(0.001)
     p.send_signal(signal.SIGINT)
     _, err = p.communicate()

@@ -346,15 +346,24 @@ TEST(CampaignEngine, StatisticsStateRoundTripsThroughACheckpoint) {
   }
   analysis::EpochAccumulator a2 = analysis::EpochAccumulator::from_state(a.state());
   analysis::ErrorEnvelopeAccumulator e2 = analysis::ErrorEnvelopeAccumulator::from_state(e.state());
+  EXPECT_EQ(a2.state().words, a.state().words);  // ExactSum::kWords per epoch
+  EXPECT_EQ(e2.state().words, e.state().words);  // 3 · ExactSum::kWords per epoch and state
   a.add(3, 0, 5.0);
   a2.add(3, 0, 5.0);
   EXPECT_EQ(a.finalize(3).average, a2.finalize(3).average);
+  EXPECT_EQ(a.state().words, a2.state().words);
   EXPECT_EQ(e.finalize().rms, e2.finalize().rms);
   EXPECT_EQ(e.finalize().mean_sigma, e2.finalize().mean_sigma);
   EXPECT_THROW(a2.add(3, 0, 1.0), ConfigError);  // the run bookkeeping came along too
   auto bad = a.state();
   bad.count.pop_back();
   EXPECT_THROW(analysis::EpochAccumulator::from_state(bad), ConfigError);
+  auto short_words = a.state();
+  short_words.words.pop_back();
+  EXPECT_THROW(analysis::EpochAccumulator::from_state(short_words), ConfigError);
+  auto bad_flags = e.state();
+  bad_flags.words[analysis::ExactSum::kWords - 1] = 2;  // the flags word of cell 0's Σe: 0 or 1 only
+  EXPECT_THROW(analysis::ErrorEnvelopeAccumulator::from_state(bad_flags), ConfigError);
 }
 
 

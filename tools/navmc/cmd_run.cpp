@@ -2,7 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <limits>
+#include <charconv>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -16,6 +19,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "engine/campaign.hpp"
+#include "engine/io/durable.hpp"
 #include "engine/io/hdf5.hpp"
 #include "engine/pipeline.hpp"
 #include "engine/results.hpp"
@@ -102,6 +106,7 @@ struct RunArgs {
   std::uint64_t checkpoint_runs = 512;
   double checkpoint_s = 2.0;
   std::vector<std::string> sets;
+  std::string shard, runs_only;
   bool resume = false, overwrite = false, quiet = false, no_summary = false;
 };
 
@@ -123,7 +128,25 @@ std::string resume_command(const RunArgs& a, const std::filesystem::path& out) {
   if (a.runs > 0) cmd += " --runs " + std::to_string(a.runs);
   if (a.seed >= 0) cmd += " --seed " + std::to_string(a.seed);
   for (const std::string& set : a.sets) cmd += " --set " + shell_word(set);
+  if (!a.shard.empty()) cmd += " --shard " + shell_word(a.shard);
+  if (!a.runs_only.empty()) cmd += " --runs-only " + shell_word(a.runs_only);
   return cmd + " --resume";
+}
+
+/// --shard I/N: shard I (0 ≤ I < N) of N.
+engine::RunSet shard_selection(const std::string& text, std::uint64_t runs) {
+  const std::size_t slash = text.find('/');
+  std::uint64_t i = 0, n = 0;
+  const auto parse = [&](std::string_view v, std::uint64_t& out) {
+    const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
+    return !v.empty() && ec == std::errc() && p == v.data() + v.size();
+  };
+  if (slash == std::string::npos || !parse(std::string_view(text).substr(0, slash), i) ||
+      !parse(std::string_view(text).substr(slash + 1), n) || n == 0 || i >= n) {
+    throw ConfigError("--shard", text, "must be I/N with 0 <= I < N (e.g. --shard 0/4 ... --shard 3/4)");
+  }
+  if (n > runs) throw ConfigError("--shard", text, "more shards than the campaign's " + std::to_string(runs) + " runs");
+  return engine::RunSet::shard(i, n, runs);
 }
 
 int do_run(const RunArgs& a) {
@@ -134,14 +157,24 @@ int do_run(const RunArgs& a) {
   std::filesystem::path out = a.output.empty() ? std::filesystem::path("results") / (c.name + ".h5")
                                                : std::filesystem::path(a.output);
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-  if (!a.resume && !a.overwrite && std::filesystem::exists(out)) {
-    throw ConfigError("-o", out.string(), "exists: pass --overwrite to replace it or --resume to complete it");
+  engine::RunSet selection;
+  std::string selection_text = "all";
+  if (!a.shard.empty() && !a.runs_only.empty()) throw ConfigError("--shard", a.shard, "choose --shard or --runs-only");
+  if (!a.shard.empty()) {
+    selection = shard_selection(a.shard, c.runs);
+    selection_text = "shard " + a.shard + " (runs " + selection.text() + ")";
+  }
+  if (!a.runs_only.empty()) {
+    selection = engine::RunSet::parse(a.runs_only, "--runs-only", c.runs);
+    selection_text = "runs " + selection.text();
   }
   engine::RunnerOptions opt;
   opt.output = out;
   opt.threads = a.threads;
   opt.resume = a.resume;
   opt.overwrite = a.overwrite;
+  opt.selection = selection;
+  opt.selection_text = selection_text;
   opt.info = writer_info();
   opt.stop = &g_stop;
   opt.checkpoint_runs = a.checkpoint_runs;
@@ -153,6 +186,7 @@ int do_run(const RunArgs& a) {
   const engine::CampaignOutcome r = engine::run_campaign(c, opt);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  for (const std::string& note : r.notes) std::fprintf(stderr, "navmc: %s\n", note.c_str());
   if (!a.quiet) {
     std::fprintf(stderr,
                  "navmc: %s: %llu runs executed on %d threads in %.2f s (%.3f ms per run per thread; truth %.3f s, "
@@ -167,23 +201,15 @@ int do_run(const RunArgs& a) {
                  resume_command(a, out).c_str());
     return 128 + (g_signal ? static_cast<int>(g_signal) : SIGINT);
   }
+  if (r.assembled.status == "partial" && !a.quiet) {
+    std::fprintf(stderr, "navmc: %s holds its %llu runs (%s); combine the parts with: navmc merge OUT.h5 PART.h5...\n",
+                 out.string().c_str(), static_cast<unsigned long long>(r.runs_total), selection_text.c_str());
+  }
   if (!a.no_summary) std::cout << summary_text(engine::summarize_results(out));
   return 0;
 }
 
 // ---- rerun --------------------------------------------------------------------------------------
-
-std::vector<std::string> split_lines(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start < s.size()) {
-    const std::size_t end = s.find('\n', start);
-    out.push_back(s.substr(start, end == std::string::npos ? std::string::npos : end - start));
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return out;
-}
 
 /// Compares row `ra` of every /runs dataset of `a` with row `rb` of `b`, bit for bit; returns
 /// the paths that differ.
@@ -201,21 +227,10 @@ std::vector<std::string> differing_rows(const io::File& a, std::size_t ra, const
 }
 
 int do_rerun(const std::string& results, std::uint64_t run, std::string output, bool overwrite, bool quiet) {
-  std::string text, file, overrides;
-  {
+  const engine::Campaign c = [&] {
     const io::File f = open_results_file(results);
-    text = io::read_attribute_string(f, "campaign_toml");
-    file = io::read_attribute_string(f, "campaign_file");
-    overrides = io::read_attribute_string(f, "campaign_overrides");
-    // The campaign's relative data paths resolve from its folder as the run saw it: the recorded
-    // absolute folder while it exists (a rerun from another working directory), else the path
-    // as recorded.
-    const std::string dir = io::has_attribute(f, "campaign_dir") ? io::read_attribute_string(f, "campaign_dir") : "";
-    if (!dir.empty() && std::filesystem::is_directory(dir)) {
-      file = (std::filesystem::path(dir) / std::filesystem::path(file).filename()).string();
-    }
-  }
-  const engine::Campaign c = engine::parse_campaign(text, file, split_lines(overrides));
+    return engine::campaign_of_results(f);
+  }();
   if (run >= c.runs) throw ConfigError("--run", std::to_string(run), "must be below the campaign's runs (" + std::to_string(c.runs) + ")");
   std::filesystem::path in(results);
   std::filesystem::path out = output.empty()
@@ -239,17 +254,20 @@ int do_rerun(const std::string& results, std::uint64_t run, std::string output, 
   // The row of the original file, if it holds this run.
   const io::File a = io::File::open_read_only(results);
   const io::File b = io::File::open_read_only(out);
-  const std::uint64_t committed = io::read_attribute_uint64(a, "runs_committed");
+  // The row of the original file that holds this run (rows are in run order, not always all runs).
+  const std::vector<std::uint64_t> index = io::read_dataset<std::uint64_t>(a, "runs/index").data;
+  const auto at = std::lower_bound(index.begin(), index.end(), run);
+  const bool held = at != index.end() && *at == run;
   if (!quiet) {
     std::printf("run %llu: %s%s%s, full-rate series in %s\n", static_cast<unsigned long long>(run), engine::to_string(r.status),
                 r.reason.empty() ? "" : ": ", r.reason.c_str(), out.string().c_str());
   }
-  if (run >= committed) {
+  if (!held) {
     std::printf("run %llu is not in %s yet: nothing to compare\n", static_cast<unsigned long long>(run), results.c_str());
     return 0;
   }
   std::size_t compared = 0;
-  const auto diff = differing_rows(a, run, b, 0, compared);
+  const auto diff = differing_rows(a, static_cast<std::size_t>(at - index.begin()), b, 0, compared);
   if (diff.empty()) {
     std::printf("bit-identical: all %zu /runs fields of run %llu equal those in %s\n", compared,
                 static_cast<unsigned long long>(run), results.c_str());
@@ -259,6 +277,69 @@ int do_rerun(const std::string& results, std::uint64_t run, std::string output, 
               static_cast<unsigned long long>(run), results.c_str());
   for (const auto& p : diff) std::printf("  %s\n", p.c_str());
   return 1;
+}
+
+// ---- merge, status ------------------------------------------------------------------------------
+
+int do_merge(const std::string& output, const std::vector<std::string>& inputs, bool overwrite, bool quiet) {
+  const std::filesystem::path out(output);
+  std::error_code ec;
+  if (std::filesystem::exists(out, ec) && !overwrite) {
+    throw ConfigError("OUT", output, "exists: pass --overwrite to replace it");
+  }
+  std::vector<std::filesystem::path> sources;
+  for (const std::string& in : inputs) {
+    for (const auto& p : engine::find_results_sources(in).files) {
+      if (std::filesystem::exists(out, ec) && std::filesystem::equivalent(p, out, ec)) {
+        throw ConfigError("OUT", output, "is one of the inputs: merge into a new file");
+      }
+      sources.push_back(p);
+    }
+  }
+  if (sources.empty()) throw ConfigError("SOURCES", inputs.empty() ? "" : inputs.front(), "hold no committed runs");
+  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  const engine::AssembledResults r = engine::assemble_results(sources, out, writer_info(), true);
+  if (!quiet) {
+    std::fprintf(stderr, "navmc: merged %zu sources into %s: %llu runs, %s\n", sources.size(), output.c_str(),
+                 static_cast<unsigned long long>(r.runs), r.status.c_str());
+  }
+  return 0;
+}
+
+int do_status(const std::vector<std::string>& inputs) {
+  std::vector<std::filesystem::path> sources;
+  std::vector<std::string> writing;
+  for (const std::string& in : inputs) {
+    const engine::ResultsSources s = engine::find_results_sources(in);
+    sources.insert(sources.end(), s.files.begin(), s.files.end());
+    std::printf("%s\n", s.description.c_str());
+    std::error_code ec;
+    const std::filesystem::path folder =
+        std::filesystem::is_directory(in, ec) ? std::filesystem::path(in) : engine::segments_folder(in);
+    if (std::string holder; io::folder_locked(folder, &holder)) {
+      writing.push_back(folder.string() + ": being written by " + holder);
+    }
+  }
+  const engine::ResultsInventory inv = engine::inventory(sources);
+  const std::uint64_t R = inv.runs_requested;
+  const engine::RunSet missing = engine::RunSet::range(0, R).minus(inv.present);
+  std::printf("campaign runs  %llu\n", static_cast<unsigned long long>(R));
+  std::printf("present        %llu\n", static_cast<unsigned long long>(inv.present.size()));
+  std::printf("missing        %llu: %s\n", static_cast<unsigned long long>(missing.size()), missing.text().c_str());
+  std::printf("failed         %llu: %s\n", static_cast<unsigned long long>(inv.failed.size()), inv.failed.text().c_str());
+  std::printf("diverged       %llu: %s\n", static_cast<unsigned long long>(inv.diverged.size()),
+              inv.diverged.text().c_str());
+  if (!inv.duplicated.empty()) {
+    std::printf("duplicated     %llu: %s\n", static_cast<unsigned long long>(inv.duplicated.size()),
+                inv.duplicated.text().c_str());
+  }
+  for (const std::string& w : writing) std::printf("%s\n", w.c_str());
+  for (const std::string& p : inv.problems) std::printf("problem: %s\n", p.c_str());
+  if (!missing.empty() && R > 0 && writing.empty()) {
+    std::printf("run the missing ones with: navmc run CAMPAIGN --runs-only %s -o PART.h5 (then navmc merge)\n",
+                missing.text(std::numeric_limits<std::size_t>::max()).c_str());
+  }
+  return inv.problems.empty() ? 0 : 1;
 }
 
 }  // namespace
@@ -277,7 +358,11 @@ void register_run(CLI::App& app, std::vector<Command>& commands) {
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
   run->add_option("--checkpoint-seconds", args->checkpoint_s, "...and at least every S seconds (default 2)")
       ->check(CLI::Range(0.0, 86400.0));
-  run->add_flag("--resume", args->resume, "Complete an interrupted or killed results file");
+  run->add_option("--shard", args->shard,
+                  "Run shard I of N (0 <= I < N): the block of runs [I*R/N, (I+1)*R/N) into its own results; "
+                  "combine the N files with navmc merge");
+  run->add_option("--runs-only", args->runs_only, "Run only these runs, e.g. 0-99,250 (navmc status lists the missing ones)");
+  run->add_flag("--resume", args->resume, "Complete an interrupted or killed campaign from its committed segments");
   run->add_flag("--overwrite", args->overwrite, "Replace an existing results file");
   run->add_flag("-q,--quiet", args->quiet, "No progress and no summary");
   run->add_flag("--no-summary", args->no_summary, "Do not print the summary tables");
@@ -308,17 +393,39 @@ void register_run(CLI::App& app, std::vector<Command>& commands) {
   };
   auto sa = std::make_shared<SumArgs>();
   CLI::App* sum = app.add_subcommand("summarize", "Print the first tables of a results file");
-  sum->add_option("results", sa->results, "Results file")->required()->check(CLI::ExistingFile);
+  sum->add_option("results", sa->results, "Results file, or the segments folder of a running or killed campaign")
+      ->required();
   sum->add_flag("--json", sa->json, "Machine-readable output");
   sum->add_option("--by", sa->by,
                   "Full tables per group: a grouping of the file (analysis.group_by, \"cell\"), or any dispersed "
                   "target grouped after the fact (target[i] for a vector's component)");
   commands.push_back({sum, [sa] {
-                        check_results_file(sa->results);  // not HDF5, not ours: an input error (exit 2)
+                        // not HDF5, not ours: an input error (exit 2); a folder of segments is read as one
+                        std::error_code ec;
+                        if (std::filesystem::is_regular_file(sa->results, ec)) check_results_file(sa->results);
                         const engine::ResultsSummary s = engine::summarize_results(sa->results, sa->by);
                         std::cout << (sa->json ? summary_json(s) : summary_text(s, !sa->by.empty()));
                         return 0;
                       }});
+
+  struct MergeArgs {
+    std::string output;
+    std::vector<std::string> inputs;
+    bool overwrite = false, quiet = false;
+  };
+  auto ma = std::make_shared<MergeArgs>();
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Combine the results of shards (files or segments folders) into the file one machine would write");
+  merge->add_option("output", ma->output, "Merged results file")->required();
+  merge->add_option("sources", ma->inputs, "Shard results files or segments folders")->required();
+  merge->add_flag("--overwrite", ma->overwrite, "Replace an existing output file");
+  merge->add_flag("-q,--quiet", ma->quiet, "Print nothing");
+  commands.push_back({merge, [ma] { return do_merge(ma->output, ma->inputs, ma->overwrite, ma->quiet); }});
+
+  auto st = std::make_shared<std::vector<std::string>>();
+  CLI::App* status = app.add_subcommand("status", "List the runs results hold, and the missing, failed and diverged ones");
+  status->add_option("results", *st, "Results files or segments folders (of one campaign)")->required();
+  commands.push_back({status, [st] { return do_status(*st); }});
 }
 
 }  // namespace navmc::cli
