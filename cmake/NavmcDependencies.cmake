@@ -27,6 +27,16 @@ add_library(navmc_random123 INTERFACE)
 target_include_directories(navmc_random123 SYSTEM INTERFACE "${NAVMC_RANDOM123_INCLUDE_DIR}")
 add_library(Random123::Random123 ALIAS navmc_random123)
 
+# MPI for navmc run --mpi (Debian's libopenmpi-dev; tools/setup installs it). Without one the
+# build still works and --mpi is refused with what to install.
+option(NAVMC_WITH_MPI "Build navmc run --mpi" ON)
+if(NAVMC_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(NOT MPI_CXX_FOUND)
+  message(STATUS "navmc: no MPI found: navmc run --mpi will be refused (install libopenmpi-dev)")
+endif()
+
 if(NAVMC_BUILD_TESTS)
   find_package(GTest REQUIRED CONFIG)
 endif()

@@ -4,7 +4,7 @@ add_library(navmc_io
   io/durable.cpp
   io/hdf5.cpp)
 target_include_directories(navmc_io PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(navmc_io PUBLIC HDF5::HDF5)
+target_link_libraries(navmc_io PUBLIC HDF5::HDF5 Boost::headers)
 navmc_target_options(navmc_io)
 
 # Campaign files compiled in (engine/builtin_campaigns.hpp), regenerated when they change.

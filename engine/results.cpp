@@ -967,6 +967,13 @@ void run_sets(const std::vector<SourceMeta>& metas, RunSet& present, RunSet& dup
   }
 }
 
+/// This machine's name, for temporaries that processes on several machines make in one folder.
+std::string host_name() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "host";
+  return buf;
+}
+
 /// The reason in an error message, without HDF5's record of the failed system call
 /// ("file write failed: time = …, errno = 27, error message = 'File too large', …").
 std::string short_reason(const std::string& what) {
@@ -1037,18 +1044,26 @@ void assemble_into(ResultsWriter::Impl& m, const std::vector<SourceMeta>& metas)
     if (metas[i].count > 0) heap.push_back({i, 0, metas[i].run(0)});
   }
   std::make_heap(heap.begin(), heap.end(), later);
-  std::size_t open_source = metas.size();
-  io::File src;
-  std::vector<std::uint64_t> series_runs;  ///< of the open source
-  const auto open = [&](std::size_t i) {
-    if (open_source == i) return;
-    src = io::File();
-    src = io::File::open_read_only(metas[i].path);
-    open_source = i;
-    series_runs.clear();
-    if (!m.filters.empty()) {
-      series_runs = io::read_dataset<std::uint64_t>(src, "timeseries/" + m.filters.front().name() + "/run").data;
+  // Sources open at once: one for consecutive blocks, a few where ranks' blocks interleave.
+  struct Open {
+    std::size_t source;
+    io::File file;
+    std::vector<std::uint64_t> series_runs;
+  };
+  constexpr std::size_t kOpenSources = 16;
+  std::vector<Open> cache;
+  const auto open = [&](std::size_t i) -> Open& {
+    for (Open& o : cache) {
+      if (o.source == i) return o;
     }
+    if (cache.size() >= kOpenSources) cache.erase(cache.begin());
+    cache.reserve(kOpenSources);
+    Open o{i, io::File::open_read_only(metas[i].path), {}};
+    if (!m.filters.empty()) {
+      o.series_runs = io::read_dataset<std::uint64_t>(o.file, "timeseries/" + m.filters.front().name() + "/run").data;
+    }
+    cache.push_back(std::move(o));
+    return cache.back();
   };
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), later);
@@ -1065,7 +1080,9 @@ void assemble_into(ResultsWriter::Impl& m, const std::vector<SourceMeta>& metas)
       n = static_cast<std::uint64_t>(end - s.index.begin()) - c.row;
     }
     if (n == 0) throw std::logic_error("assemble: run " + std::to_string(c.run) + " in two sources");
-    open(c.source);
+    Open& o = open(c.source);
+    const io::File& src = o.file;
+    const std::vector<std::uint64_t>& series_runs = o.series_runs;
     for (ColumnBase* col : m.run_cols) col->copy_rows(src, c.row, n);
     const std::uint64_t last_run = s.run(c.row + n - 1);
     const auto lo = std::lower_bound(series_runs.begin(), series_runs.end(), c.run);
@@ -1086,7 +1103,7 @@ void assemble_into(ResultsWriter::Impl& m, const std::vector<SourceMeta>& metas)
       std::push_heap(heap.begin(), heap.end(), later);
     }
   }
-  src = io::File();
+  cache.clear();
   m.cols->flush();
   for (const SourceMeta& s : metas) {
     const io::File f = io::File::open_read_only(s.path);
@@ -1368,6 +1385,10 @@ std::unique_ptr<ResultsWriter> ResultsWriter::open_campaign(const std::filesyste
   m.keep_limit = std::min<std::uint64_t>(
       campaign.runs, static_cast<std::uint64_t>(std::max<std::int64_t>(0, campaign.record.full_timeseries_runs)));
   std::error_code ec;
+  if (options.worker) {
+    if (!fs::is_directory(m.folder, ec)) throw ConfigError("-o", out.string(), "the coordinator has not made " + m.folder.string());
+    return std::unique_ptr<ResultsWriter>(new ResultsWriter(std::move(impl)));
+  }
   const bool had_folder = fs::is_directory(m.folder, ec);
   const bool had_file = fs::exists(out, ec);
   const std::string o = out.string();
@@ -1521,6 +1542,7 @@ AssembledResults ResultsWriter::finish() {
     return res;
   }
   m.commit_segment();
+  if (m.options.worker) return res;  // the coordinator assembles
   const std::vector<std::filesystem::path> segs = list_segments(m.folder);
   RunSet present;
   const std::vector<SourceMeta> metas = checked_sources(segs, false, present);
@@ -1594,7 +1616,7 @@ void ResultsWriter::add(const RunResult& r) {
   }
   if (m.segmented && !m.open) {
     m.storage = Storage::once;
-    m.begin_file(m.folder / (".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(m.sequence++) + ".h5"), false);
+    m.begin_file(m.folder / (".tmp-" + host_name() + "-" + std::to_string(::getpid()) + "-" + std::to_string(m.sequence++) + ".h5"), false);
     m.first_run = r.run;
   }
   m.index->push(r.run);

@@ -61,11 +61,15 @@ struct CampaignWriteOptions {
   /// The runs this invocation owns: every run (empty = all), a shard's block, a --runs-only list.
   RunSet selection;
   std::string selection_text;  ///< how it was chosen, for the file ("all", "shard 2/7", "runs 3-9")
+  /// A worker of a distributed campaign: commits segments into the folder a coordinator opened
+  /// (and holds, checked, and assembles at the end); takes no lock, checks and removes nothing,
+  /// and its finish() only commits.
+  bool worker = false;
 };
 
 /// What finish() assembled.
 struct AssembledResults {
-  std::string status;             ///< "complete", "partial" (a selection's runs, all present) or "interrupted"
+  std::string status;             ///< "complete", "partial" (a selection's runs, all present), "interrupted"; "" for a worker
   std::uint64_t runs = 0;         ///< runs in the file
   RunSet missing;                 ///< runs of the campaign it does not hold
   bool segments_removed = false;  ///< the folder was removed (complete or partial)

@@ -14,9 +14,10 @@ RunSet RunSet::range(std::uint64_t first, std::uint64_t end) {
 }
 
 RunSet RunSet::shard(std::uint64_t i, std::uint64_t n, std::uint64_t runs) {
-  const auto bound = [&](std::uint64_t k) {
-    return static_cast<std::uint64_t>((static_cast<unsigned __int128>(k) * runs) / n);
-  };
+  // ⌊k·runs/n⌋ without overflow: k·runs = k·(q·n + r), and k·r < n² (n ≤ 2^32 is checked by
+  // the caller's range; q·k ≤ runs).
+  const std::uint64_t q = runs / n, r = runs % n;
+  const auto bound = [&](std::uint64_t k) { return k * q + (k * r) / n; };
   return range(bound(i), bound(i + 1));
 }
 

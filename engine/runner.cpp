@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <stdexcept>
 
 #include "engine/pipeline.hpp"
 
@@ -27,13 +28,14 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunnerOptions& opti
   wo.overwrite = options.overwrite;
   wo.selection = options.selection;
   wo.selection_text = options.selection_text;
+  wo.worker = options.worker;
   std::unique_ptr<ResultsWriter> writer = ResultsWriter::open_campaign(options.output, campaign, options.info, wo);
   out.notes = writer->notes();
-  const RunSet todo = writer->pending();
+  const RunSet todo = options.worker ? RunSet() : writer->pending();
   const RunSet selection = options.selection.empty() ? RunSet::range(0, campaign.runs) : options.selection;
   out.runs_total = selection.size();
-  const std::uint64_t done_before = out.runs_total - todo.size();
-  if (todo.empty()) {
+  const std::uint64_t done_before = options.worker ? 0 : out.runs_total - todo.size();
+  if (todo.empty() && !options.worker) {
     out.already_complete = options.resume;
     out.assembled = writer->finish();
     out.runs_in_file = out.runs_total;
@@ -48,8 +50,15 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunnerOptions& opti
   out.truth_s = seconds_since(t_truth);
 
   const int tokens = options.max_in_flight > 0 ? options.max_in_flight : 4 * out.threads;
-  std::size_t range = 0;  // the next run to hand out: todo.ranges()[range].first + offset
-  std::uint64_t offset = 0;
+  // The runs to hand out: the pending set's ranges in order, or the blocks a coordinator gives.
+  std::size_t range = 0;
+  RunSet::Range block{0, 0};
+  const auto next_block = [&]() -> RunSet::Range {
+    if (options.worker) return options.blocks();
+    return range < todo.ranges().size() ? todo.ranges()[range++] : RunSet::Range{0, 0};
+  };
+  std::uint64_t previous = 0;
+  bool any = false;
   std::uint64_t since_checkpoint = 0;
   auto last_checkpoint = Clock::now();
   const auto stop_requested = [&] { return options.stop && options.stop->load(std::memory_order_relaxed); };
@@ -60,17 +69,19 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunnerOptions& opti
         static_cast<std::size_t>(tokens),
         tbb::make_filter<void, std::uint64_t>(tbb::filter_mode::serial_in_order,
                                               [&](tbb::flow_control& fc) -> std::uint64_t {
-                                                if (range >= todo.ranges().size() || stop_requested()) {
+                                                if (block.first >= block.second && !stop_requested()) {
+                                                  block = next_block();
+                                                  if (block.first < block.second && any && block.first <= previous) {
+                                                    throw std::logic_error("runner: blocks out of order");
+                                                  }
+                                                }
+                                                if (block.first >= block.second || stop_requested()) {
                                                   fc.stop();
                                                   return 0;
                                                 }
-                                                const auto [a, b] = todo.ranges()[range];
-                                                const std::uint64_t run = a + offset++;
-                                                if (a + offset >= b) {
-                                                  ++range;
-                                                  offset = 0;
-                                                }
-                                                return run;
+                                                previous = block.first++;
+                                                any = true;
+                                                return previous;
                                               }) &
             tbb::make_filter<std::uint64_t, std::shared_ptr<RunResult>>(
                 tbb::filter_mode::parallel,
@@ -101,7 +112,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunnerOptions& opti
   });
 
   out.runs_in_file = done_before + out.executed;
-  out.interrupted = out.runs_in_file < out.runs_total;
+  out.interrupted = !options.worker && out.runs_in_file < out.runs_total;
   out.assembled = writer->finish();
   out.counts = writer->counts();
   out.writer_s = writer->busy_seconds();

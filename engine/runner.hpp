@@ -25,6 +25,11 @@ struct Progress {
   RunCounts counts;
 };
 
+/// Where a distributed runner gets its runs: the next block [first, end) to run, or an empty
+/// range when none are left. Called from one thread (the pipeline's first stage); blocks must
+/// come in increasing run order.
+using BlockSource = std::function<RunSet::Range()>;
+
 struct RunnerOptions {
   std::filesystem::path output;
   int threads = 0;              ///< 0 = every core
@@ -41,6 +46,11 @@ struct RunnerOptions {
   double checkpoint_interval_s = 2.0;   ///< [s] checkpoint at least this often...
   std::uint64_t checkpoint_runs = 512;  ///< ...and every this many runs
   int max_in_flight = 0;                ///< 0 = 4 × threads
+  /// A worker of a distributed campaign (navmc run --mpi): the runs come from `blocks`, and
+  /// the writer commits segments into the output's folder, which the coordinator holds,
+  /// checked and will assemble (CampaignWriteOptions::worker).
+  bool worker = false;
+  BlockSource blocks;
 };
 
 struct CampaignOutcome {

@@ -3,6 +3,12 @@ add_executable(navmc navmc/main.cpp navmc/cmd_demo.cpp navmc/cmd_imu.cpp navmc/c
 target_include_directories(navmc PRIVATE "${CMAKE_BINARY_DIR}/generated")
 target_link_libraries(navmc PRIVATE navmc_engine navmc_io navmc_analysis CLI11::CLI11)
 add_dependencies(navmc navmc_version)
+if(MPI_CXX_FOUND)
+  target_sources(navmc PRIVATE navmc/mpi_runner.cpp)
+  target_link_libraries(navmc PRIVATE MPI::MPI_CXX)
+else()
+  target_sources(navmc PRIVATE navmc/mpi_runner_none.cpp)
+endif()
 navmc_target_options(navmc)
 
 if(NAVMC_BUILD_BENCH)

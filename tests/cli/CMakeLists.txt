@@ -135,6 +135,16 @@ add_test(NAME cli_file_too_large_exits_cleanly
 # Shards merged equal one machine; a second writer is refused while readers read.
 add_test(NAME cli_shards_merge_equal_one_machine
          COMMAND bash ${NAVMC_CLI_DIR}/shards_merge_equal_one_machine.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME cli_mpi_equals_one_process
+           COMMAND bash ${NAVMC_CLI_DIR}/mpi_equals_one_process.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR}
+                   ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(cli_mpi_equals_one_process PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "navmc: no MPI: the test cli_mpi_equals_one_process is not registered")
+endif()
+add_test(NAME cli_cluster_scripts_merge
+         COMMAND bash ${NAVMC_CLI_DIR}/cluster_scripts_merge.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_second_writer_refused
          COMMAND bash ${NAVMC_CLI_DIR}/second_writer_refused.sh ${NAVMC_CLI} ${NAVMC_PYTHON} ${PROJECT_SOURCE_DIR})
 # Ctrl-C: the resume hint repeats the overrides and resumes to the uninterrupted file.

@@ -26,6 +26,7 @@
 #include "engine/runner.hpp"
 #include "engine/summary.hpp"
 #include "navmc/version.hpp"
+#include "mpi_runner.hpp"
 #include "results_input.hpp"
 #include "summary_format.hpp"
 
@@ -107,7 +108,7 @@ struct RunArgs {
   double checkpoint_s = 2.0;
   std::vector<std::string> sets;
   std::string shard, runs_only;
-  bool resume = false, overwrite = false, quiet = false, no_summary = false;
+  bool resume = false, overwrite = false, quiet = false, no_summary = false, mpi = false;
 };
 
 /// `s` as one POSIX shell word: unchanged if it holds only characters no shell treats
@@ -130,6 +131,7 @@ std::string resume_command(const RunArgs& a, const std::filesystem::path& out) {
   for (const std::string& set : a.sets) cmd += " --set " + shell_word(set);
   if (!a.shard.empty()) cmd += " --shard " + shell_word(a.shard);
   if (!a.runs_only.empty()) cmd += " --runs-only " + shell_word(a.runs_only);
+  if (a.mpi) cmd = "mpirun -n RANKS " + cmd + " --mpi";
   return cmd + " --resume";
 }
 
@@ -146,6 +148,7 @@ engine::RunSet shard_selection(const std::string& text, std::uint64_t runs) {
     throw ConfigError("--shard", text, "must be I/N with 0 <= I < N (e.g. --shard 0/4 ... --shard 3/4)");
   }
   if (n > runs) throw ConfigError("--shard", text, "more shards than the campaign's " + std::to_string(runs) + " runs");
+  if (n > (std::uint64_t{1} << 32)) throw ConfigError("--shard", text, "at most 2^32 shards");
   return engine::RunSet::shard(i, n, runs);
 }
 
@@ -183,16 +186,27 @@ int do_run(const RunArgs& a) {
   opt.on_progress = [&](const engine::Progress& p) { progress(p); };
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  const engine::CampaignOutcome r = engine::run_campaign(c, opt);
+  int ranks = 1;
+  engine::CampaignOutcome r;
+  if (a.mpi) {
+    const MpiOutcome m = run_campaign_mpi(c, opt);
+    if (!m.coordinator) return 0;  // rank 0 reports for the job
+    r = m.outcome;
+    ranks = m.ranks;
+  } else {
+    r = engine::run_campaign(c, opt);
+  }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   for (const std::string& note : r.notes) std::fprintf(stderr, "navmc: %s\n", note.c_str());
   if (!a.quiet) {
+    const int cores = r.threads * ranks;
     std::fprintf(stderr,
-                 "navmc: %s: %llu runs executed on %d threads in %.2f s (%.3f ms per run per thread; truth %.3f s, "
+                 "navmc: %s: %llu runs executed on %s%d threads in %.2f s (%.3f ms per run per thread; truth %.3f s, "
                  "writer %.3f s = %.2f %% of wall time)\n",
-                 out.string().c_str(), static_cast<unsigned long long>(r.executed), r.threads, r.wall_s,
-                 r.executed ? 1e3 * r.wall_s * r.threads / static_cast<double>(r.executed) : 0.0, r.truth_s, r.writer_s,
+                 out.string().c_str(), static_cast<unsigned long long>(r.executed),
+                 ranks > 1 ? (std::to_string(ranks) + " ranks × ").c_str() : "", r.threads, r.wall_s,
+                 r.executed ? 1e3 * r.wall_s * cores / static_cast<double>(r.executed) : 0.0, r.truth_s, r.writer_s,
                  r.wall_s > 0 ? 100.0 * r.writer_s / r.wall_s : 0.0);
   }
   if (r.interrupted) {
@@ -362,6 +376,9 @@ void register_run(CLI::App& app, std::vector<Command>& commands) {
                   "Run shard I of N (0 <= I < N): the block of runs [I*R/N, (I+1)*R/N) into its own results; "
                   "combine the N files with navmc merge");
   run->add_option("--runs-only", args->runs_only, "Run only these runs, e.g. 0-99,250 (navmc status lists the missing ones)");
+  run->add_flag("--mpi", args->mpi,
+                "Run across the ranks of an MPI job (mpirun -n R navmc run ... --mpi): rank 0 hands out blocks of "
+                "runs and assembles the file");
   run->add_flag("--resume", args->resume, "Complete an interrupted or killed campaign from its committed segments");
   run->add_flag("--overwrite", args->overwrite, "Replace an existing results file");
   run->add_flag("-q,--quiet", args->quiet, "No progress and no summary");
