@@ -707,7 +707,12 @@ void ResultsWriter::Impl::write_state() {
   std::vector<std::int64_t> n;
   state(w, n);
   const io::Group g = io::Group::create(file, "state");
-  io::write_dataset(g, "words", std::span<const std::uint64_t>(w));
+  // Deflated: most of an exact sum's words are its sign's extension (a fifth of the bytes at level 1).
+  io::AppendableConfig cfg;
+  cfg.deflate_level = 1;
+  cfg.shuffle = false;
+  auto words = io::AppendableDataset<std::uint64_t>::create(g, "words", {}, cfg);
+  words.append(std::span<const std::uint64_t>(w));
   io::write_dataset(g, "integers", std::span<const std::int64_t>(n));
   io::write_attribute(g, "format", "navmc-state 1: exact sums (analysis::ExactSum words) and counts; see results/README.md");
 }
