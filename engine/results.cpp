@@ -1106,6 +1106,9 @@ void assemble_into(ResultsWriter::Impl& m, const std::vector<SourceMeta>& metas)
       c.run = s.run(c.row);
       heap.push_back(c);
       std::push_heap(heap.begin(), heap.end(), later);
+    } else {
+      // Done with this source: close it (memory stays flat in the number of sources).
+      std::erase_if(cache, [&](const Open& x) { return x.source == c.source; });
     }
   }
   cache.clear();

@@ -574,7 +574,12 @@ namespace {
 std::atomic<bool> g_file_close_failed{false};
 }  // namespace
 
-void take_over_library_shutdown() noexcept { (void)H5dont_atexit(); }
+void take_over_library_shutdown() noexcept {
+  (void)H5dont_atexit();
+  // HDF5 keeps freed blocks on free lists of its own, unbounded by default, so a long merge's
+  // memory would grow with what it has copied; 4 MiB per kind of list keeps it flat.
+  (void)H5set_free_list_limits(4 << 20, 1 << 20, 4 << 20, 1 << 20, 4 << 20, 1 << 20);
+}
 
 void shut_down_library() noexcept {
   if (g_file_close_failed.load()) return;  // leave the broken file to the OS (see above)
@@ -1168,8 +1173,15 @@ AppendableDataset<T> AppendableDataset<T>::create(const Container& parent, std::
   } else {
     file_type = Traits<T>::file();
   }
+  // Rows are only appended: the cache needs the chunk being filled, not HDF5's default 1 MiB
+  // per dataset, which would keep whole columns of a long campaign in memory (a results file
+  // has hundreds of datasets).
+  const Hid dapl = checked(H5Pcreate(H5P_DATASET_ACCESS), w);
+  std::size_t chunk_bytes = element_bytes<T>();
+  for (hsize_t c : chunk) chunk_bytes *= static_cast<std::size_t>(c);
+  check(H5Pset_chunk_cache(dapl.get(), 101, std::max<std::size_t>(2 * chunk_bytes, 64 * 1024), 1.0), w);
   Hid id =
-      checked(H5Dcreate2(parent.id(), nm.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), w);
+      checked(H5Dcreate2(parent.id(), nm.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), dapl.get()), w);
   AppendableDataset out(Dataset(std::move(id), w.file, w.object), row_shape, 0);
   write_units(out, config.units);
   return out;
