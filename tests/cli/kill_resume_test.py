@@ -4,7 +4,7 @@ uninterrupted run's bit for bit; no file ever says `complete` unless it is. No k
 every trial must pass, wherever it lands.
 
     kill_resume_test.py NAVMC CAMPAIGN.toml WORKDIR random [--trials N] [--seed S]
-    kill_resume_test.py NAVMC CAMPAIGN.toml WORKDIR sweep --shim LIB.so [--every K] [--torn]
+    kill_resume_test.py NAVMC CAMPAIGN.toml WORKDIR sweep --shim LIB.so [--every K] [--torn] [--runs R]
     kill_resume_test.py NAVMC CAMPAIGN.toml WORKDIR sigint
 
 random: kill -9 at N seeded random instants of the campaign's run time (0 … 1.1 × the
@@ -193,7 +193,9 @@ def main():
     ap.add_argument("--shim")
     ap.add_argument("--every", type=int, default=1)
     ap.add_argument("--torn", action="store_true")
+    ap.add_argument("--runs", type=int, default=RUNS, help="runs of the test campaign (8 per segment)")
     a = ap.parse_args()
+    globals()["RUNS"] = a.runs
     os.makedirs(a.work, exist_ok=True)
     t = Trials(a.navmc, a.campaign, a.work)
     if a.mode == "random":
