@@ -1321,7 +1321,29 @@ ResultsInventory inventory(const std::vector<std::filesystem::path>& sources) {
   return inv;
 }
 
+namespace {
+
+io::File assemble_view(const std::filesystem::path& path);
+
+}  // namespace
+
 io::File open_results_view(const std::filesystem::path& path) {
+  try {
+    return assemble_view(path);
+  } catch (const std::exception&) {
+    // The campaign may have completed while we read its folder (its segments are removed once
+    // the file is whole): the file, if it is there now.
+    std::error_code ec;
+    if (!std::filesystem::is_directory(path, ec) && std::filesystem::is_regular_file(path, ec)) {
+      return io::File::open_read_only(path);
+    }
+    throw;
+  }
+}
+
+namespace {
+
+io::File assemble_view(const std::filesystem::path& path) {
   const ResultsSources s = find_results_sources(path);
   if (s.files.size() == 1 && s.files.front() == path) return io::File::open_read_only(path);
   if (s.files.empty()) {
@@ -1344,6 +1366,8 @@ io::File open_results_view(const std::filesystem::path& path) {
   }
   return view;
 }
+
+}  // namespace
 
 // ---- The writer's interface -----------------------------------------------------------------------
 
