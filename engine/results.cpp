@@ -335,6 +335,7 @@ struct ResultsWriter::Impl {
   std::uint64_t sequence = 0;   ///< temporaries made by this process
   std::vector<std::string> notes;
   RunSet segment_runs;          ///< the runs of the open segment
+  std::string whole_file;       ///< --resume of a file that needs nothing: its status (finish() leaves it)
   std::uint64_t direct_committed = 0;  ///< a direct file: rows flushed
 
   double busy = 0.0;
@@ -1443,85 +1444,108 @@ std::unique_ptr<ResultsWriter> ResultsWriter::open_campaign(const std::filesyste
     throw ConfigError(options.resume ? "--resume" : "-o", o,
                       "is being written by another navmc process (" + holder + "): nothing was changed");
   }
-  // We hold the folder: temporaries are a dead writer's (or a killed assembly's).
-  std::size_t removed = 0;
-  for (const auto& e : fs::directory_iterator(m.folder)) {
-    const std::string name = e.path().filename().string();
-    if (name.starts_with(".tmp-")) {
-      remove_quietly(e.path());
-      ++removed;
-    }
-  }
-  if (removed) m.notes.push_back("removed " + std::to_string(removed) + " unfinished temporary file(s) of a killed writer");
-  if (!options.resume) {
-    for (const auto& p : list_segments(m.folder)) remove_quietly(p);
-    if (had_file) {
-      if (fs::is_directory(out, ec)) throw ConfigError("-o", o, "is a folder");
-      remove_quietly(out);
-    }
-  } else {
-    std::vector<fs::path> segs = list_segments(m.folder);
-    if (segs.empty() && had_file) {
-      // An assembled file (interrupted, or a shard's) continues as the folder's first segment.
-      SourceMeta sm = read_meta(out);
-      if (!sm.has_state) {
-        throw ConfigError("--resume", o, "was written by a navmc before segments (no /state): it cannot be resumed; "
-                                         "run the campaign again with --overwrite");
-      }
-      if (sm.count > 0) {
-        const fs::path tmp = m.folder / (".tmp-import-" + std::to_string(::getpid()) + ".h5");
-        fs::copy_file(out, tmp, fs::copy_options::overwrite_existing);
-        const std::uint32_t crc = io::crc32c_of_file(tmp);
-        io::durable_rename(tmp, m.folder / segment_name(sm.first, sm.last, crc));
-        segs = list_segments(m.folder);
+  // A refusal below leaves no folder behind that was not there before.
+  const auto drop_new_folder = [&] {
+    if (had_folder) return;
+    m.lock->release();
+    remove_quietly(m.folder / "lock");
+    remove_quietly(m.folder);
+  };
+  try {
+    // We hold the folder: temporaries are a dead writer's (or a killed assembly's).
+    std::size_t removed = 0;
+    for (const auto& e : fs::directory_iterator(m.folder)) {
+      const std::string name = e.path().filename().string();
+      if (name.starts_with(".tmp-")) {
+        remove_quietly(e.path());
+        ++removed;
       }
     }
-    std::vector<SourceMeta> metas;
-    for (const fs::path& p : segs) {
-      const std::string name = p.filename().string();
-      bool whole = io::crc32c_of_file(p) == *segment_crc(name);
-      std::optional<SourceMeta> sm;
-      if (whole) {
-        try {
-          sm = read_meta(p);
-        } catch (const std::exception&) {
-          whole = false;
+    if (removed) m.notes.push_back("removed " + std::to_string(removed) + " unfinished temporary file(s) of a killed writer");
+    if (!options.resume) {
+      for (const auto& p : list_segments(m.folder)) remove_quietly(p);
+      if (had_file) {
+        if (fs::is_directory(out, ec)) throw ConfigError("-o", o, "is a folder");
+        remove_quietly(out);
+      }
+    } else {
+      std::vector<fs::path> segs = list_segments(m.folder);
+      if (segs.empty() && had_file) {
+        SourceMeta sm = read_meta(out);
+        if (sm.campaign_toml != campaign.text || sm.campaign_overrides != join_lines(campaign.overrides)) {
+          throw ConfigError("--resume", o, "was written from a different campaign text or --set/--runs/--seed overrides");
+        }
+        // A whole file (complete, or a partial one holding every run asked for) stays as it is.
+        const bool whole = sm.status == "complete" ||
+                           (sm.status == "partial" && sm.has_state && m.selection.minus(sm.runs()).empty());
+        if (whole) {
+          m.whole_file = sm.status;
+          m.held = sm.has_state ? sm.count : io::read_attribute_uint64(io::File::open_read_only(out), "runs_committed");
+          return std::unique_ptr<ResultsWriter>(new ResultsWriter(std::move(impl)));
+        }
+        // An assembled file (interrupted, or a shard's) continues as the folder's first segment.
+        if (!sm.has_state) {
+          throw ConfigError("--resume", o, "was written by a navmc before segments (no /state): it cannot be resumed; "
+                                           "run the campaign again with --overwrite");
+        }
+        if (sm.count > 0) {
+          const fs::path tmp = m.folder / (".tmp-import-" + std::to_string(::getpid()) + ".h5");
+          fs::copy_file(out, tmp, fs::copy_options::overwrite_existing);
+          const std::uint32_t crc = io::crc32c_of_file(tmp);
+          io::durable_rename(tmp, m.folder / segment_name(sm.first, sm.last, crc));
+          segs = list_segments(m.folder);
         }
       }
-      if (!whole) {
-        const fs::path aside = m.folder / ("damaged-" + name);
-        fs::rename(p, aside);
-        m.notes.push_back(p.string() + " does not match its checksum (damaged after it was committed): set aside as " +
-                          aside.filename().string() + "; its runs run again");
-        continue;
+      std::vector<SourceMeta> metas;
+      for (const fs::path& p : segs) {
+        const std::string name = p.filename().string();
+        bool whole = io::crc32c_of_file(p) == *segment_crc(name);
+        std::optional<SourceMeta> sm;
+        if (whole) {
+          try {
+            sm = read_meta(p);
+          } catch (const std::exception&) {
+            whole = false;
+          }
+        }
+        if (!whole) {
+          const fs::path aside = m.folder / ("damaged-" + name);
+          fs::rename(p, aside);
+          m.notes.push_back(p.string() + " does not match its checksum (damaged after it was committed): set aside as " +
+                            aside.filename().string() + "; its runs run again");
+          continue;
+        }
+        if (!sm->has_state) throw ConfigError("--resume", p.string(), "a segment without /state");
+        if (sm->campaign_toml != campaign.text || sm->campaign_overrides != join_lines(campaign.overrides) ||
+            sm->runs_requested != campaign.runs) {
+          throw ConfigError("--resume", o, "was written from a different campaign text or --set/--runs/--seed overrides (" +
+                                               p.filename().string() + ")");
+        }
+        if (sm->build_id != info.build_id || sm->navmc_version != info.navmc_version) {
+          throw ConfigError("--resume", o, "was written by another build of navmc (" + sm->navmc_version + ", build " +
+                                               sm->build_id + "; this is " + info.navmc_version + ", build " + info.build_id +
+                                               "): resumed runs would not match; finish it with that build");
+        }
+        metas.push_back(std::move(*sm));
       }
-      if (!sm->has_state) throw ConfigError("--resume", p.string(), "a segment without /state");
-      if (sm->campaign_toml != campaign.text || sm->campaign_overrides != join_lines(campaign.overrides) ||
-          sm->runs_requested != campaign.runs) {
-        throw ConfigError("--resume", o, "was written from a different campaign text or --set/--runs/--seed overrides (" +
-                                             p.filename().string() + ")");
+      RunSet duplicated;
+      run_sets(metas, m.committed_runs, duplicated);
+      if (!duplicated.empty()) {
+        throw ConfigError("--resume", m.folder.string(), "runs " + duplicated.text() + " are in more than one segment");
       }
-      if (sm->build_id != info.build_id || sm->navmc_version != info.navmc_version) {
-        throw ConfigError("--resume", o, "was written by another build of navmc (" + sm->navmc_version + ", build " +
-                                             sm->build_id + "; this is " + info.navmc_version + ", build " + info.build_id +
-                                             "): resumed runs would not match; finish it with that build");
+      for (const SourceMeta& sm : metas) {
+        const io::File f = io::File::open_read_only(sm.path);
+        const std::vector<std::int64_t> n = io::read_dataset<std::int64_t>(f, "state/integers").data;
+        if (n.size() < 3) throw ConfigError("--resume", sm.path.string(), "/state/integers is too short");
+        m.committed_counts.ok += static_cast<std::uint64_t>(n[0]);
+        m.committed_counts.diverged += static_cast<std::uint64_t>(n[1]);
+        m.committed_counts.failed += static_cast<std::uint64_t>(n[2]);
       }
-      metas.push_back(std::move(*sm));
+      if (had_file && !fs::is_directory(out, ec)) remove_quietly(out);  // reassembled at the end
     }
-    RunSet duplicated;
-    run_sets(metas, m.committed_runs, duplicated);
-    if (!duplicated.empty()) {
-      throw ConfigError("--resume", m.folder.string(), "runs " + duplicated.text() + " are in more than one segment");
-    }
-    for (const SourceMeta& sm : metas) {
-      const io::File f = io::File::open_read_only(sm.path);
-      const std::vector<std::int64_t> n = io::read_dataset<std::int64_t>(f, "state/integers").data;
-      if (n.size() < 3) throw ConfigError("--resume", sm.path.string(), "/state/integers is too short");
-      m.committed_counts.ok += static_cast<std::uint64_t>(n[0]);
-      m.committed_counts.diverged += static_cast<std::uint64_t>(n[1]);
-      m.committed_counts.failed += static_cast<std::uint64_t>(n[2]);
-    }
-    if (had_file && !fs::is_directory(out, ec)) remove_quietly(out);  // reassembled at the end
+  } catch (...) {
+    drop_new_folder();
+    throw;
   }
   m.pending = m.selection.minus(m.committed_runs);
   m.held = m.committed_runs.size();
@@ -1571,6 +1595,15 @@ AssembledResults ResultsWriter::finish() {
     res.runs = m.rows;
     m.close_file(res.status);
     m.direct_committed = m.rows;
+    return res;
+  }
+  if (!m.whole_file.empty()) {
+    res.status = m.whole_file;
+    res.runs = m.held;
+    m.lock->release();
+    remove_quietly(m.folder / "lock");
+    remove_quietly(m.folder);
+    res.segments_removed = true;
     return res;
   }
   m.commit_segment();
