@@ -19,6 +19,7 @@
 #include "engine/io/durable.hpp"
 #include "engine/io/hdf5.hpp"
 #include "engine/groups.hpp"
+#include "gnss/text_fields.hpp"
 #include "engine/navigator_factory.hpp"
 #include "nav/error_state.hpp"
 
@@ -382,7 +383,9 @@ struct ResultsWriter::Impl {
   void write_stats();
   void write_filter_stats(const io::Group& g, const FilterColumns& f, const FilterStats& st) const;
   void write_groups();
-  /// Flushes the columns, writes /state and the final attributes, and closes the file.
+  /// Flushes the columns, writes /state and the final attributes (the file stays open).
+  void end_file(const std::string& status);
+  /// end_file(), then closes the file.
   void close_file(const std::string& status);
   /// Commits the runs added since the last checkpoint as a segment.
   void commit_segment();
@@ -846,7 +849,7 @@ void ResultsWriter::Impl::begin_file(const std::filesystem::path& file_path, boo
   open = true;
 }
 
-void ResultsWriter::Impl::close_file(const std::string& status) {
+void ResultsWriter::Impl::end_file(const std::string& status) {
   cols->flush();
   write_state();
   io::write_attribute(file, "status", status);
@@ -855,8 +858,12 @@ void ResultsWriter::Impl::close_file(const std::string& status) {
   io::write_attribute(file, "run_last", rows ? static_cast<std::uint64_t>(last_run) : std::uint64_t{0});
   io::write_attribute(file, "run_count", rows);
   cols.reset();
-  file.close();
   open = false;
+}
+
+void ResultsWriter::Impl::close_file(const std::string& status) {
+  end_file(status);
+  file.close();
 }
 
 // ---- Segments -------------------------------------------------------------------------------------
@@ -864,6 +871,11 @@ void ResultsWriter::Impl::close_file(const std::string& status) {
 namespace {
 
 constexpr const char* kSegmentPrefix = "seg-";
+
+/// Runs below it keep their series in a record-series file: the first record.full_timeseries_runs.
+std::uint64_t record_keep_limit(const Campaign& c) {
+  return std::min<std::uint64_t>(c.runs, static_cast<std::uint64_t>(std::max<std::int64_t>(0, c.record.full_timeseries_runs)));
+}
 
 std::string segment_name(std::uint64_t first, std::uint64_t last, std::uint32_t crc) {
   char buf[64];
@@ -899,7 +911,8 @@ std::vector<std::filesystem::path> list_segments(const std::filesystem::path& fo
 /// What a source (segment or assembled file) says about itself, from its root attributes.
 struct SourceMeta {
   std::filesystem::path path;
-  std::string status, campaign_toml, campaign_overrides, campaign_file, campaign_dir, build_id, navmc_version;
+  std::string status, campaign_toml, campaign_overrides, build_id, navmc_version;
+  RunCounts counts;  ///< of its runs, from /state
   std::uint64_t runs_requested = 0;
   std::uint64_t count = 0, first = 0, last = 0;
   bool has_state = false;
@@ -928,13 +941,14 @@ SourceMeta read_meta(const std::filesystem::path& p) {
   m.status = io::read_attribute_string(f, "status");
   m.campaign_toml = io::read_attribute_string(f, "campaign_toml");
   m.campaign_overrides = io::read_attribute_string(f, "campaign_overrides");
-  m.campaign_file = io::read_attribute_string(f, "campaign_file");
-  m.campaign_dir = io::has_attribute(f, "campaign_dir") ? io::read_attribute_string(f, "campaign_dir") : "";
   m.build_id = io::read_attribute_string(f, "build_id");
   m.navmc_version = io::read_attribute_string(f, "navmc_version");
   m.runs_requested = io::read_attribute_uint64(f, "runs_requested");
   m.has_state = io::exists(f, "state") && io::has_attribute(f, "run_count");
   if (!m.has_state) return m;
+  const std::vector<std::int64_t> n = io::read_dataset<std::int64_t>(f, "state/integers").data;
+  if (n.size() < 4) throw DataFileError(p.string(), 0, "/state/integers is too short");
+  m.counts = {static_cast<std::uint64_t>(n[0]), static_cast<std::uint64_t>(n[1]), static_cast<std::uint64_t>(n[2])};
   m.count = io::read_attribute_uint64(f, "run_count");
   m.first = io::read_attribute_uint64(f, "run_first");
   m.last = io::read_attribute_uint64(f, "run_last");
@@ -1179,13 +1193,7 @@ Campaign campaign_of_results(const io::File& f) {
     file = (std::filesystem::path(dir) / std::filesystem::path(file).filename()).string();
   }
   std::vector<std::string> lines;
-  std::size_t start = 0;
-  while (start < overrides.size()) {
-    const std::size_t end = overrides.find('\n', start);
-    lines.push_back(overrides.substr(start, end == std::string::npos ? std::string::npos : end - start));
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
+  for (std::string_view l : gnss::text::split_lines(overrides)) lines.emplace_back(l);
   return parse_campaign(text, file, lines);
 }
 
@@ -1197,8 +1205,7 @@ AssembledResults assemble_checked(const Campaign& c, const WriterInfo& info, con
   ResultsWriter::Impl m;
   m.campaign = &c;
   m.info = info;
-  m.keep_limit = std::min<std::uint64_t>(
-      c.runs, static_cast<std::uint64_t>(std::max<std::int64_t>(0, c.record.full_timeseries_runs)));
+  m.keep_limit = record_keep_limit(c);
   if (in_memory) {
     m.path = out.string();
     m.file = io::File::create_in_memory(m.path);
@@ -1216,14 +1223,7 @@ AssembledResults assemble_checked(const Campaign& c, const WriterInfo& info, con
   m.write_stats();
   io::write_attribute(m.file, "selection", selection_text);
   if (in_memory) {
-    m.cols->flush();
-    m.write_state();
-    io::write_attribute(m.file, "status", res.status);
-    io::write_attribute(m.file, "runs_committed", m.rows);
-    io::write_attribute(m.file, "run_first", m.rows ? m.first_run : std::uint64_t{0});
-    io::write_attribute(m.file, "run_last", m.rows ? static_cast<std::uint64_t>(m.last_run) : std::uint64_t{0});
-    io::write_attribute(m.file, "run_count", m.rows);
-    m.cols.reset();
+    m.end_file(res.status);
     *view = std::move(m.file);
   } else {
     m.close_file(res.status);
@@ -1309,16 +1309,7 @@ ResultsInventory inventory(const std::vector<std::filesystem::path>& sources) {
     metas.push_back(std::move(m));
   }
   run_sets(metas, inv.present, inv.duplicated);
-  if (!metas.empty()) {
-    const SourceMeta& r = metas.front();
-    inv.campaign_toml = r.campaign_toml;
-    inv.campaign_overrides = r.campaign_overrides;
-    inv.campaign_file = r.campaign_file;
-    inv.campaign_dir = r.campaign_dir;
-    inv.build_id = r.build_id;
-    inv.navmc_version = r.navmc_version;
-    inv.runs_requested = r.runs_requested;
-  }
+  if (!metas.empty()) inv.runs_requested = metas.front().runs_requested;
   return inv;
 }
 
@@ -1393,10 +1384,8 @@ std::unique_ptr<ResultsWriter> ResultsWriter::create(const std::filesystem::path
   impl->campaign = &campaign;
   impl->info = info;
   impl->series = series;
-  impl->keep_limit = series == Series::full_rate
-                         ? std::numeric_limits<std::uint64_t>::max()
-                         : std::min<std::uint64_t>(campaign.runs, static_cast<std::uint64_t>(
-                                                                      std::max<std::int64_t>(0, campaign.record.full_timeseries_runs)));
+  impl->keep_limit =
+      series == Series::full_rate ? std::numeric_limits<std::uint64_t>::max() : record_keep_limit(campaign);
   impl->begin_file(path, overwrite);
   impl->file.flush();
   return std::unique_ptr<ResultsWriter>(new ResultsWriter(std::move(impl)));
@@ -1415,8 +1404,7 @@ std::unique_ptr<ResultsWriter> ResultsWriter::open_campaign(const std::filesyste
   m.out = out;
   m.folder = segments_folder(out);
   m.selection = options.selection.empty() ? RunSet::range(0, campaign.runs) : options.selection;
-  m.keep_limit = std::min<std::uint64_t>(
-      campaign.runs, static_cast<std::uint64_t>(std::max<std::int64_t>(0, campaign.record.full_timeseries_runs)));
+  m.keep_limit = record_keep_limit(campaign);
   std::error_code ec;
   if (options.worker) {
     if (!fs::is_directory(m.folder, ec)) throw ConfigError("-o", out.string(), "the coordinator has not made " + m.folder.string());
@@ -1534,12 +1522,9 @@ std::unique_ptr<ResultsWriter> ResultsWriter::open_campaign(const std::filesyste
         throw ConfigError("--resume", m.folder.string(), "runs " + duplicated.text() + " are in more than one segment");
       }
       for (const SourceMeta& sm : metas) {
-        const io::File f = io::File::open_read_only(sm.path);
-        const std::vector<std::int64_t> n = io::read_dataset<std::int64_t>(f, "state/integers").data;
-        if (n.size() < 3) throw ConfigError("--resume", sm.path.string(), "/state/integers is too short");
-        m.committed_counts.ok += static_cast<std::uint64_t>(n[0]);
-        m.committed_counts.diverged += static_cast<std::uint64_t>(n[1]);
-        m.committed_counts.failed += static_cast<std::uint64_t>(n[2]);
+        m.committed_counts.ok += sm.counts.ok;
+        m.committed_counts.diverged += sm.counts.diverged;
+        m.committed_counts.failed += sm.counts.failed;
       }
       if (had_file && !fs::is_directory(out, ec)) remove_quietly(out);  // reassembled at the end
     }

@@ -148,7 +148,6 @@ ResultsSources find_results_sources(const std::filesystem::path& path);
 
 /// What a set of sources holds, without reading its rows: for `navmc status` and merge's checks.
 struct ResultsInventory {
-  std::string campaign_toml, campaign_overrides, campaign_file, campaign_dir, build_id, navmc_version;
   std::uint64_t runs_requested = 0;
   RunSet present;     ///< runs held
   RunSet duplicated;  ///< runs held by more than one source

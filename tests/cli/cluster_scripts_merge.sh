@@ -12,10 +12,16 @@ export PATH="$(dirname "$navmc"):$PATH"
 args=(--runs 18 --set scenario.duration_s=10 --checkpoint-runs 4 -q)
 "$navmc" run "$src/campaigns/paper_case.toml" -o "$d/one.h5" "${args[@]}"
 mkdir -p "$d/c.h5.parts"
-for i in 0 1 2 1; do  # task 1 twice: a re-submitted task resumes
-  SLURM_ARRAY_TASK_ID=$i SLURM_CPUS_PER_TASK=2 \
+task() {
+  SLURM_ARRAY_TASK_ID=$1 SLURM_CPUS_PER_TASK=2 \
     bash "$src/tools/cluster/slurm_shard.sbatch" "$src/campaigns/paper_case.toml" "$d/c.h5" 3 "${args[@]}"
-done
+}
+for i in 0 1 2; do task $i; done
+# A re-submitted task resumes its whole part: it runs nothing and leaves the file as it is.
+before=$(sha256sum < "$d/c.h5.parts/shard_1.h5")
+task 1
+test "$before" = "$(sha256sum < "$d/c.h5.parts/shard_1.h5")"
+test ! -e "$d/c.h5.parts/shard_1.h5.segments"
 bash "$src/tools/cluster/slurm_merge.sbatch" "$d/c.h5" 3 > "$d/merge.log"
 grep -q "missing        0: none" "$d/merge.log"
 "$python" -c "

@@ -29,8 +29,8 @@ def mpi(mpirun, ranks, cmd):
     return [mpirun, "-n", str(ranks), "--oversubscribe", *cmd, "--mpi"]
 
 
-def rank_pids(mpirun_pid):
-    """{rank: pid} of the navmc processes mpirun started (from their environment)."""
+def rank_pids():
+    """{rank: pid} of the running navmc ranks (from their environment)."""
     out = {}
     for env in glob.glob("/proc/[0-9]*/environ"):
         pid = int(env.split("/")[2])
@@ -73,7 +73,7 @@ def main():
         deadline = time.monotonic() + 60
         while job.poll() is None and time.monotonic() < deadline and len(glob.glob(out + ".segments/seg-*")) < 3:
             time.sleep(0.002)
-        pids = rank_pids(job.pid)
+        pids = rank_pids()
         if victim not in pids or job.poll() is not None:
             problems.append(f"could not find rank {victim} of a running job (found {pids}, job exit {job.poll()})")
             job.kill()
