@@ -29,6 +29,7 @@ add_library(navmc_engine
   campaign_overrides.cpp
   campaign_params.cpp
   campaign_read.cpp
+  campaign_limits.cpp
   campaign_satellites.cpp
   campaign_spec.cpp
   dispersion.cpp

@@ -289,6 +289,23 @@ struct AnalysisSpec {
   int group_bins = 4;  ///< equal-probability bins of a continuous target in group_by
 };
 
+/// `[limits]`: what a campaign may cost, checked when the file is read (campaign_footprint()).
+struct LimitsSpec {
+  /// [GiB] memory the campaign may imply (runs in flight × threads + statistics); 0 = 3/4 of
+  /// this machine's physical memory.
+  double memory_gib = 0.0;
+  /// truth samples per run (duration_s × truth_rate_hz): the time a run costs.
+  double samples_per_run = 1e8;
+};
+
+/// The memory a campaign implies (estimated from its sizes; campaign_limits.cpp).
+struct CampaignFootprint {
+  double truth_samples_per_run = 0;
+  double record_epochs = 0;
+  double run_bytes = 0;         ///< one run in flight: its truth, sensors, filters and record
+  double statistics_bytes = 0;  ///< the writer's: exact sums of the campaign and its groups, buffered series
+  double total_bytes(int threads) const { return threads * run_bytes + statistics_bytes; }
+};
 struct Campaign {
   std::string name;
   std::uint64_t runs = 1;
@@ -299,6 +316,7 @@ struct Campaign {
   std::vector<Dispersion> dispersions;  ///< targets as written, e.g. "truth.sensors.radar_imu.lever_arm_m"
   RecordSpec record;
   AnalysisSpec analysis;
+  LimitsSpec limits;
   /// `sensors.gnss.constellation` as written: "builtin", or a RINEX navigation or SP3 file
   /// (relative paths from the campaign file's folder), and the source loaded from it, shared
   /// by every run (truth and receiver see the same satellites).
@@ -314,6 +332,19 @@ struct Campaign {
   std::string text;                    ///< the campaign file's text, as read
   std::vector<std::string> overrides;  ///< the --set key=value strings, in order
 };
+
+/// The memory and time `c` implies.
+CampaignFootprint campaign_footprint(const Campaign& c);
+/// [bytes] limits.memory_gib, or 3/4 of this machine's physical memory when it is 0.
+double memory_limit_bytes(const Campaign& c);
+/// Why `threads` concurrent runs of `c` would exceed its memory limit ("" if they would not):
+/// the figures, the limit and how to raise it.
+std::string memory_violation(const Campaign& c, int threads);
+
+/// Why `name` cannot name a campaign ("" if it can): the default output is
+/// results/<name>.h5, so a name is one file name in that folder: not empty, at most 200
+/// bytes, no '/', '\\' or control character, not starting with '.' (hidden files, "..").
+std::string campaign_name_violation(const std::string& name);
 
 /// Parses and validates a campaign file. `overrides` are `key.path=value` strings (the CLI's
 /// --set) applied on top of the file before it is read: the value is TOML

@@ -288,6 +288,8 @@ std::string describe(const Campaign& c) {
   describe_campaign_section(os, "analysis", c);
   os << "\n[analysis.scale_factor_converged]  # SI (the file's scale_factor_converged_ppm)\n";
   describe_campaign_section(os, "analysis.scale_factor_converged_ppm", c);
+  os << "\n[limits]\n";
+  describe_campaign_section(os, "limits", c);
 
   os << "\n[dispersions]  # " << c.dispersions.size() << ", sampled by "
      << name_of(kSamplingNames, c.sampling) << "\n";

@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "core/text_file.hpp"
 #include "engine/campaign_internal.hpp"
 #include "imu/grades.hpp"
 
@@ -584,7 +585,8 @@ void add_campaign_params(std::vector<Param>& v) {
   name.required = true;
   name.get_campaign_text = [](const Campaign& c) { return c.name; };
   name.set_campaign_text = [](Campaign& c, const std::string& x) { c.name = x; };
-  name.campaign_rule = [](const Campaign& c) { return c.name.empty() ? std::string("must not be empty") : std::string(); };
+  // The default output is results/<name>.h5: a name must stay a file name in that folder.
+  name.campaign_rule = [](const Campaign& c) { return campaign_name_violation(c.name); };
   v.push_back(std::move(name));
 
   // Run indices are 40-bit (navmc run --runs has the same limit).
@@ -649,6 +651,23 @@ void add_campaign_params(std::vector<Param>& v) {
   bins.get_campaign_integer = [](const Campaign& c) { return static_cast<std::int64_t>(c.analysis.group_bins); };
   bins.set_campaign_integer = [](Campaign& c, std::int64_t x) { c.analysis.group_bins = static_cast<int>(x); };
   v.push_back(std::move(bins));
+  const Unit gib{"GiB", "GiB", "GiB", 1.0, "", ""};
+  Param memory = fixed(entry("limits.memory_gib", ParamKind::number, gib, Range::non_negative(),
+                             "GiB, 0 = 3/4 of this machine's memory"));
+  memory.campaign_number = [](Campaign& c) -> double& { return c.limits.memory_gib; };
+  memory.campaign_comment = [](const Campaign& c) {
+    const CampaignFootprint f = campaign_footprint(c);
+    return "limit " + format_bytes(memory_limit_bytes(c)) + "; this campaign: about " + format_bytes(f.run_bytes) +
+           " per thread + " + format_bytes(f.statistics_bytes);
+  };
+  v.push_back(std::move(memory));
+  Param samples = fixed(entry("limits.samples_per_run", ParamKind::number, kOne, Range::positive(),
+                              "truth samples per run (duration_s × truth_rate_hz)"));
+  samples.campaign_number = [](Campaign& c) -> double& { return c.limits.samples_per_run; };
+  samples.campaign_comment = [](const Campaign& c) {
+    return "this campaign: " + to_error_string(campaign_footprint(c).truth_samples_per_run);
+  };
+  v.push_back(std::move(samples));
   for (const auto& [key, field] : {std::pair{"accel", &AnalysisSpec::sf_threshold_accel},
                                    std::pair{"gyro", &AnalysisSpec::sf_threshold_gyro}}) {
     Param t = fixed(entry(std::string("analysis.scale_factor_converged_ppm.") + key, ParamKind::number, ppm,

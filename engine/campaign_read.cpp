@@ -602,6 +602,8 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     read_campaign_section(analysis, "analysis", c);
     Section sf = analysis.sub("scale_factor_converged_ppm");
     read_campaign_section(sf, "analysis.scale_factor_converged_ppm", c);
+    Section limits = rd.root.sub("limits");
+    read_campaign_section(limits, "limits", c);
 
     rd.dispersions = rd.root.sub("dispersions");
     std::vector<ParsedDispersion> parsed;
@@ -627,6 +629,7 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     } catch (const ConfigError& e) {
       analysis.fail("group_by", e.value() + " " + e.rule());
     }
+    check_limits(rd, c);
   } catch (const CampaignError& e) {
     throw relocate(e, root);
   }

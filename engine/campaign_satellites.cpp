@@ -4,9 +4,8 @@
 /// file of the true orbits and clocks), read once and shared by every run.
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "core/text_file.hpp"
 #include "engine/campaign_internal.hpp"
 #include "gnss/broadcast.hpp"
 #include "gnss/builtin_constellation.hpp"
@@ -23,16 +22,15 @@ std::shared_ptr<const gnss::SatelliteSource> load_satellite_file(Section& g, con
                                                                  bool sp3_only) {
   std::filesystem::path path(name);
   if (path.is_relative()) path = std::filesystem::path(campaign_file).parent_path() / path;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    g.fail(key, "cannot open " + path.string() +
-                    (sp3_only ? " (an SP3 file)" : " (\"builtin\", or a RINEX navigation or SP3 file)"));
+  std::string t;
+  try {
+    t = read_text_file(path, path.string(), kMaxOrbitFileBytes,
+                       sp3_only ? "an SP3 file" : "a RINEX navigation or SP3 file");
+  } catch (const DataFileError& e) {
+    g.fail(key, e.what() + std::string(sp3_only ? " (an SP3 file)" : " (\"builtin\", or a RINEX navigation or SP3 file)"));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
   std::shared_ptr<const gnss::SatelliteSource> out;
   try {
-    const std::string t = text.str();
     if (t.starts_with("#c") || t.starts_with("#d")) {
       out = std::make_shared<gnss::Sp3Source>(gnss::parse_sp3(t, path.string()));
     } else if (sp3_only) {

@@ -13,6 +13,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/text_file.hpp"
 #include "earth/earth.hpp"
 #include "engine/campaign_internal.hpp"
 
@@ -337,13 +338,26 @@ std::optional<std::int64_t> parse_epoch_utc(const std::string& text) {
 
 std::string format_epoch_utc(std::int64_t epoch_ns) { return format_calendar(epoch_ns) + "Z"; }
 
+std::string campaign_name_violation(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  if (name.size() > 200) return "must be at most 200 bytes (it names the results file)";
+  if (name.front() == '.') return "must not start with '.' (it names the file results/<name>.h5)";
+  for (const char ch : name) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '/' || ch == '\\') return "must not contain '/' or '\\' (it names the file results/<name>.h5, in that folder)";
+    if (u < 0x20 || u == 0x7f) return "must not contain control characters (it names the file results/<name>.h5)";
+  }
+  return "";
+}
+
 Campaign load_campaign(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CampaignError(path.string(), 0, 0, "", "cannot open the campaign file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw CampaignError(path.string(), 0, 0, "", "cannot read the campaign file");
-  return parse_campaign(text.str(), path.string(), overrides);
+  std::string text;
+  try {
+    text = read_text_file(path, path.string(), kMaxCampaignFileBytes, "a campaign file");
+  } catch (const DataFileError& e) {
+    throw CampaignError(path.string(), 0, 0, "", e.rule());
+  }
+  return parse_campaign(text, path.string(), overrides);
 }
 
 bool trajectory_shared(const Campaign& campaign) {

@@ -931,6 +931,63 @@ struct SourceMeta {
   }
 };
 
+}  // namespace
+
+void check_results_layout(const io::File& f, const std::string& name) {
+  const auto fail = [&](const std::string& rule) { throw DataFileError(name, 0, rule + ": the file is damaged"); };
+  const auto first_dim = [&](const std::string& path) -> std::size_t {
+    const io::Dims d = io::Dataset::open(f, path).dims();
+    if (d.empty()) fail(path + " is a scalar, not a dataset of rows");
+    return d[0];
+  };
+  if (!io::exists(f, "runs/index")) fail("no /runs/index");
+  const std::size_t rows = first_dim("/runs/index");
+  if (io::has_attribute(f, "runs_committed")) {
+    const std::uint64_t committed = io::read_attribute_uint64(f, "runs_committed");
+    if (committed > rows) {
+      fail("root attribute runs_committed = " + std::to_string(committed) + " but /runs/index has " +
+           std::to_string(rows) + " rows");
+    }
+  }
+  for (const char* group : {"/runs", "/timing"}) {
+    if (!io::exists(f, group)) continue;
+    for (const std::string& p : io::dataset_paths(f, group)) {
+      if (const std::size_t n = first_dim(p); n != rows) {
+        fail(p + " has " + std::to_string(n) + " rows, /runs/index has " + std::to_string(rows));
+      }
+    }
+  }
+  // Per-epoch statistics and kept series: every dataset of a group that has t_s has its
+  // epochs (series: runs × epochs, the runs being the group's `run`).
+  for (const char* top : {"/stats", "/timeseries"}) {
+    if (!io::exists(f, top)) continue;
+    const bool series = std::string_view(top) == "/timeseries";
+    for (const std::string& p : io::dataset_paths(f, top)) {
+      if (p.ends_with("/t_s") || (series && p.ends_with("/run"))) continue;
+      // The nearest enclosing group with t_s.
+      std::string g = p.substr(0, p.rfind('/'));
+      while (g.size() > std::string_view(top).size() && !io::exists(f, g + "/t_s")) g = g.substr(0, g.rfind('/'));
+      if (!io::exists(f, g + "/t_s")) continue;
+      const std::size_t epochs = first_dim(g + "/t_s");
+      const io::Dims d = io::Dataset::open(f, p).dims();
+      if (!series) {
+        if (d.empty() || d[0] != epochs) {
+          fail(p + " has " + std::to_string(d.empty() ? 0 : d[0]) + " epochs, " + g + "/t_s has " +
+               std::to_string(epochs));
+        }
+        continue;
+      }
+      const std::size_t kept = io::exists(f, g + "/run") ? first_dim(g + "/run") : 0;
+      if (d.size() < 2 || d[0] != kept || d[1] != epochs) {
+        fail(p + " is not (" + std::to_string(kept) + " runs × " + std::to_string(epochs) + " epochs) as " + g +
+             "/run and " + g + "/t_s say");
+      }
+    }
+  }
+}
+
+namespace {
+
 SourceMeta read_meta(const std::filesystem::path& p) {
   SourceMeta m;
   m.path = p;
@@ -944,6 +1001,7 @@ SourceMeta read_meta(const std::filesystem::path& p) {
   m.build_id = io::read_attribute_string(f, "build_id");
   m.navmc_version = io::read_attribute_string(f, "navmc_version");
   m.runs_requested = io::read_attribute_uint64(f, "runs_requested");
+  check_results_layout(f, p.string());
   m.has_state = io::exists(f, "state") && io::has_attribute(f, "run_count");
   if (!m.has_state) return m;
   const std::vector<std::int64_t> n = io::read_dataset<std::int64_t>(f, "state/integers").data;
@@ -1320,17 +1378,21 @@ io::File assemble_view(const std::filesystem::path& path);
 }  // namespace
 
 io::File open_results_view(const std::filesystem::path& path) {
-  try {
-    return assemble_view(path);
-  } catch (const std::exception&) {
-    // The campaign may have completed while we read its folder (its segments are removed once
-    // the file is whole): the file, if it is there now.
-    std::error_code ec;
-    if (!std::filesystem::is_directory(path, ec) && std::filesystem::is_regular_file(path, ec)) {
-      return io::File::open_read_only(path);
+  io::File f = [&] {
+    try {
+      return assemble_view(path);
+    } catch (const std::exception&) {
+      // The campaign may have completed while we read its folder (its segments are removed once
+      // the file is whole): the file, if it is there now.
+      std::error_code ec;
+      if (!std::filesystem::is_directory(path, ec) && std::filesystem::is_regular_file(path, ec)) {
+        return io::File::open_read_only(path);
+      }
+      throw;
     }
-    throw;
-  }
+  }();
+  check_results_layout(f, path.string());
+  return f;
 }
 
 namespace {

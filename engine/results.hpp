@@ -163,6 +163,11 @@ ResultsInventory inventory(const std::vector<std::filesystem::path>& sources);
 AssembledResults assemble_results(const std::vector<std::filesystem::path>& sources, const std::filesystem::path& out,
                                   const WriterInfo& info, bool require_all);
 
+/// Throws DataFileError naming `name` unless the datasets of `f` agree in length: every
+/// /runs and /timing dataset has the rows of /runs/index (at least runs_committed), every
+/// /stats dataset the epochs of its t_s, every kept series (runs × epochs) its group's run
+/// and t_s. Every reader checks this first: a damaged file is refused, never read short.
+void check_results_layout(const io::File& f, const std::string& name);
 /// The results file a reader sees for `path` (find_results_sources): the file itself, or the
 /// sources assembled in memory (nothing is written).
 io::File open_results_view(const std::filesystem::path& path);

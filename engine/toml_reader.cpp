@@ -16,7 +16,9 @@ namespace {
 std::string format_message(const std::string& file, std::uint32_t line, std::uint32_t column,
                            const std::string& key_path, const std::string& rule) {
   std::ostringstream os;
-  os << file << ':' << line << ':' << column << ": ";
+  os << file;
+  if (line > 0) os << ':' << line << ':' << column;  // a whole-file error has no position
+  os << ": ";
   if (!key_path.empty()) os << key_path << ": ";
   os << rule;
   return os.str();

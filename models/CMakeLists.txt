@@ -5,7 +5,8 @@ add_library(navmc_core
   core/time.cpp
   core/attitude.cpp
   core/random.cpp
-  core/state_layout.cpp)
+  core/state_layout.cpp
+  core/text_file.cpp)
 target_include_directories(navmc_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(navmc_core PUBLIC Eigen3::Eigen Random123::Random123)
 navmc_target_options(navmc_core)

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -57,6 +58,65 @@ extern "C" herr_t collect_innermost(unsigned n, const H5E_error2_t* err, void* c
   return 0;
 }
 
+/// The value of `key = 'VALUE'` in HDF5's text, or "".
+std::string quoted_field(const std::string& d, const std::string& key) {
+  const std::size_t at = d.find(key + " = '");
+  if (at == std::string::npos) return "";
+  const std::size_t from = at + key.size() + 4, to = d.find('\'', from);
+  return to == std::string::npos ? "" : d.substr(from, to - from);
+}
+
+/// The number after `key = ` in HDF5's text, or "".
+std::string number_field(const std::string& d, const std::string& key) {
+  const std::size_t at = d.find(key + " = ");
+  if (at == std::string::npos) return "";
+  const std::size_t from = at + key.size() + 3;
+  std::size_t to = from;
+  while (to < d.size() && std::isdigit(static_cast<unsigned char>(d[to]))) ++to;
+  return d.substr(from, to - from);
+}
+
+}  // namespace
+
+std::string plain_hdf5_detail(std::string d) {
+  // HDF5's innermost descriptions dump its internal state ("time = …, file descriptor = 4,
+  // errno = 27, error message = 'File too large', buf = 0x…"): say what a user can act on.
+  const std::string os_message = quoted_field(d, "error message");
+  if (d.starts_with("truncated file")) {
+    const std::string have = number_field(d, "eof"), want = number_field(d, "stored_eof");
+    return "the file is truncated" + (have.empty() || want.empty() ? "" : " (" + have + " of its " + want + " bytes)") +
+           ": a copy or a write that did not finish";
+  }
+  if (d.find("file signature not found") != std::string::npos) return "not an HDF5 file (no HDF5 signature)";
+  if (d.starts_with("unable to lock file")) {
+    return "the file is locked by another process (a campaign still writing it?)" +
+           (os_message.empty() ? "" : ": " + os_message);
+  }
+  if (!os_message.empty()) {
+    if (d.starts_with("file write failed")) return "writing the file failed: " + os_message;
+    if (d.starts_with("file read failed")) return "reading the file failed: " + os_message;
+    if (d.starts_with("unable to open file")) return os_message;
+    return os_message;
+  }
+  // Any other dump of internal fields ("…: addr = 123, size = 4"): the description before it.
+  for (std::size_t i = 0; i + 3 < d.size(); ++i) {
+    if ((d[i] == ',' || d[i] == ':') && d[i + 1] == ' ') {
+      std::size_t j = i + 2;
+      while (j < d.size() && (std::isalnum(static_cast<unsigned char>(d[j])) || d[j] == '_' || d[j] == '-' ||
+                              d[j] == '>' || d[j] == '.')) {
+        ++j;
+      }
+      if (j > i + 2 && d.compare(j, 3, " = ") == 0) {
+        d.resize(i);
+        break;
+      }
+    }
+  }
+  return d;
+}
+
+namespace {
+
 /// HDF5's most specific description of the error on the default stack, then clears the stack.
 std::string take_hdf5_detail() {
   std::string detail;
@@ -64,7 +124,7 @@ std::string take_hdf5_detail() {
   H5Eclear2(H5E_DEFAULT);
   // One line: the library's own text may break lines (a failed write's "time = ...\n, ...").
   std::replace(detail.begin(), detail.end(), '\n', ' ');
-  return detail.empty() ? std::string("HDF5 reported no detail") : detail;
+  return detail.empty() ? std::string("HDF5 reported no detail") : plain_hdf5_detail(detail);
 }
 
 /// What is being done where, for error messages.
@@ -547,6 +607,15 @@ Hdf5Error::Hdf5Error(std::string file, std::string object, std::string operation
       object_(std::move(object)),
       operation_(std::move(operation)),
       detail_(std::move(detail)) {}
+
+bool is_read_error(const Hdf5Error& e) {
+  const std::string& op = e.operation();
+  for (const char* read : {"open file read-only", "open group", "open dataset", "open member", "read", "look up", "list",
+                           "compare"}) {
+    if (op.starts_with(read)) return true;
+  }
+  return false;
+}
 
 Hid::Hid(Hid&& other) noexcept : id_(std::exchange(other.id_, H5I_INVALID_HID)) {}
 

@@ -78,6 +78,16 @@ class Hdf5Error : public std::runtime_error {
   std::string file_, object_, operation_, detail_;
 };
 
+/// HDF5's description of an error in words a user can act on: the operating system's message
+/// where HDF5 dumps its internal state around one ("file write failed: time = …, errno = 27,
+/// error message = 'File too large', …" → "writing the file failed: File too large"), a
+/// truncated or non-HDF5 file said plainly, and any other dump of internal fields cut off.
+std::string plain_hdf5_detail(std::string detail);
+
+/// True if `e` arose reading a file (opening it read-only, reading or listing its objects):
+/// the file given to the command is bad input (exit 2), where a failed write is not (exit 1).
+bool is_read_error(const Hdf5Error& e);
+
 /// Unique ownership of one HDF5 identifier; the destructor calls the H5?close that matches the
 /// identifier's type (file, group, dataset, dataspace, datatype, attribute, property list).
 /// Never wrap a library-owned identifier such as H5T_NATIVE_DOUBLE.

@@ -36,6 +36,7 @@ using text::trim;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kBadClock_us = 999999.0;      // [µs] 999999.999999 marks a missing clock
+constexpr double kMaxRecords = 33554432.0;    // 2^25 satellite-epochs (1 GiB of positions and clocks)
 constexpr std::size_t kIdsPerPlusLine = 17;
 constexpr std::size_t kPositionRecordWidth = 60;  // through the clock field
 constexpr std::size_t kEpochLineWidth = 31;       // through the seconds field
@@ -215,12 +216,23 @@ Sp3Data Sp3Parser::run() {
   // ---- data ----
   const std::size_t n_sats = out.satellites.size();
   const auto n_exp = static_cast<std::size_t>(*n_epochs);
-  out.epochs.reserve(n_exp);
+  // The header's count is checked against the epoch lines the file holds, never trusted to
+  // size memory: storage is sized by what is there, and capped (every epoch stores a record
+  // of every listed satellite).
+  const auto epoch_lines = static_cast<std::size_t>(
+      std::count_if(lines_.begin() + static_cast<std::ptrdiff_t>(li), lines_.end(),
+                    [](std::string_view l) { return !l.empty() && l[0] == '*'; }));
+  if (epoch_lines > 0 && static_cast<double>(epoch_lines) * static_cast<double>(n_sats) > kMaxRecords) {
+    fail(0, std::to_string(epoch_lines) + " epochs of " + std::to_string(n_sats) + " satellites are more than the " +
+                to_error_string(kMaxRecords) + " records navmc holds from one SP3 file (split the file)");
+  }
+  const std::size_t n_hold = std::min(n_exp, epoch_lines);
+  out.epochs.reserve(n_hold);
   out.r_e_m.assign(n_sats, {});
   out.clock_s.assign(n_sats, {});
   for (std::size_t s = 0; s < n_sats; ++s) {
-    out.r_e_m[s].reserve(n_exp);
-    out.clock_s[s].reserve(n_exp);
+    out.r_e_m[s].reserve(n_hold);
+    out.clock_s[s].reserve(n_hold);
   }
   std::vector<unsigned char> seen(n_sats, 0);  // record already read at the current epoch
   std::size_t last_line = lines_.size() - 1;

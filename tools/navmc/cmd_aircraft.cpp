@@ -26,6 +26,7 @@
 #include "engine/io/hdf5.hpp"
 #include "engine/pipeline.hpp"
 #include "navmc/version.hpp"
+#include "outputs.hpp"
 #include "core/units.hpp"
 
 namespace navmc::cli {
@@ -138,10 +139,10 @@ void write_trajectory(const io::Group& g, const std::vector<Ticks>& t, const std
                       "the true (error-free) IMU increments over [t_k, t_k+1] by the inverse INS, row k");
 }
 
-void write_flight_h5(const FlyOptions& o, const engine::Campaign& c, const engine::ScenarioSpec& sc,
+void write_flight_h5(const std::filesystem::path& path, const FlyOptions& o, const engine::Campaign& c, const engine::ScenarioSpec& sc,
                      const aircraft::FlightConfig& cfg, const engine::BodyTruth& body, const engine::SensorTruth& radar,
                      const aircraft::FlightResult& f) {
-  io::File file = io::File::create(o.out, o.overwrite ? io::Overwrite::yes : io::Overwrite::no);
+  io::File file = io::File::create(path, io::Overwrite::yes);
   io::write_attribute(file, "navmc_version", kVersion);
   io::write_attribute(file, "build_id", kBuildId);
   io::write_attribute(file, "content", "one run's truth of a 6-DOF campaign (navmc aircraft fly)");
@@ -293,6 +294,7 @@ int run_fly(const FlyOptions& o) {
   if (!o.out.empty() && !o.overwrite && std::filesystem::exists(o.out)) {
     throw ConfigError("-o", o.out, "exists; pass --overwrite to replace it");
   }
+  if (!o.out.empty()) refuse_output_over_input(o.out, "-o", {o.campaign});
   const engine::Campaign c = engine::load_campaign(o.campaign, o.sets);
   if (!c.nominal.scenario.is_six_dof()) {
     throw ConfigError("scenario.truth",
@@ -315,7 +317,11 @@ int run_fly(const FlyOptions& o) {
     return 2;
   }
   const std::shared_ptr<const engine::SensorTruth> radar = engine::make_sensor_truth(*body, setup.truth, c.seed, o.run);
-  if (!o.out.empty()) write_flight_h5(o, c, sc, cfg, *body, *radar, f);
+  if (!o.out.empty()) {  // under a temporary name, renamed once whole
+    PendingOutput out(o.out, "-o", o.overwrite);
+    write_flight_h5(out.path(), o, c, sc, cfg, *body, *radar, f);
+    out.commit();
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const engine::FlightSummary& m = body->flight;
   const aircraft::ControlUsage& u = f.usage;

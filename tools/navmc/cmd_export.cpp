@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "outputs.hpp"
 #include "results_input.hpp"
 
 namespace navmc::cli {
@@ -132,19 +133,17 @@ int do_export(const ExportArgs& a) {
     if (!std::cout) throw std::runtime_error("writing the CSV to standard output failed");
     return 0;
   }
-  if (!a.overwrite && std::filesystem::exists(a.output)) {
-    throw ConfigError("-o", a.output, "exists: pass --overwrite to replace it");
-  }
+  refuse_output_over_input(a.output, "-o", {a.results});
   // Written beside the output and renamed when complete, so a failed export leaves no half file.
-  const std::filesystem::path out(a.output), part(a.output + ".part");
+  PendingOutput out(a.output, "-o", a.overwrite);
   {
-    std::ofstream os(part, std::ios::binary | std::ios::trunc);
+    std::ofstream os(out.path(), std::ios::binary | std::ios::trunc);
     if (!os) throw ConfigError("-o", a.output, "cannot be written");
     write_csv(f, os);
     os.close();
-    if (!os) throw std::runtime_error(part.string() + ": writing failed");
+    if (!os) throw std::runtime_error(a.output + ": writing failed");
   }
-  std::filesystem::rename(part, out);
+  out.commit();
   return 0;
 }
 

@@ -19,6 +19,7 @@
 #include "gnss/rinex_nav.hpp"
 #include "gnss/sky.hpp"
 #include "gnss/sp3.hpp"
+#include "core/text_file.hpp"
 #include "core/units.hpp"
 
 namespace navmc::cli {
@@ -26,12 +27,7 @@ namespace {
 
 /// The whole file; DataFileError (exit 2) if it cannot be read.
 std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DataFileError(path, 0, "cannot open the file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw DataFileError(path, 0, "cannot read the file");
-  return s.str();
+  return read_text_file(path, path, kMaxOrbitFileBytes, "a RINEX navigation or SP3 file");
 }
 
 // ---- orbit-check ------------------------------------------------------------------------------
@@ -45,6 +41,17 @@ int run_orbit_check(const OrbitCheckOptions& o) {
   const gnss::BroadcastEphemerides brdc(gnss::parse_rinex_nav(read_file(o.nav), o.nav));
   const gnss::Sp3Data sp3 = gnss::parse_sp3(read_file(o.sp3), o.sp3);
   const gnss::OrbitCheck r = gnss::check_broadcast_against_sp3(brdc, sp3);
+  if (r.n == 0) {  // nothing compared: no RMS to report (an RMS of 0 m would be a lie)
+    std::string why = "no (epoch, satellite) pair to compare with " + o.sp3 + " (" + std::to_string(sp3.epochs.size()) +
+                      " epochs from " + gnss::format_gpst(sp3.epochs.front()) + "): the broadcast file holds " +
+                      brdc.describe();
+    if (!r.excluded.empty()) {
+      const std::string& reason = r.excluded.front().reason;
+      why += "; " + std::to_string(r.excluded.size()) + " satellite(s) left out, e.g. " + r.excluded.front().sat + ": " +
+             reason.substr(0, reason.find("; "));
+    }
+    throw DataFileError(o.nav, 0, why);
+  }
   if (o.json) {
     std::string out = "{\"nav\": " + json_string(o.nav) + ", \"sp3\": " + json_string(o.sp3) +
                       ", \"n\": " + std::to_string(r.n) + ", \"rms_3d_m\": " + json_number(r.rms_3d_m) +

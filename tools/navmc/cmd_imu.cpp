@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "outputs.hpp"
 #include "core/error.hpp"
 #include "engine/imu_allan.hpp"
 #include "engine/io/hdf5.hpp"
@@ -178,7 +179,11 @@ int run_allan(const AllanCliOptions& o) {
     vrw.estimated[i] = r.accel[i].fit.N * kVrwToMpsPerRootHour;
     abi.estimated[i] = r.accel[i].fit.B * kAccelToMicroG;
   }
-  if (!o.out.empty()) write_allan_h5(o.out, o.overwrite, o, c, r);
+  if (!o.out.empty()) {  // under a temporary name, renamed once whole
+    PendingOutput out(o.out, "-o", o.overwrite);
+    write_allan_h5(out.path(), true, o, c, r);
+    out.commit();
+  }
   if (o.json) {
     std::printf("{\"grade\": %s, \"hours\": %s, \"rate_hz\": %s, \"seed\": %llu, \"gyro\": {%s, %s}, \"accel\": {%s, %s}}\n",
                 json_string(o.grade).c_str(), json_number(o.hours).c_str(), json_number(o.rate_hz).c_str(),

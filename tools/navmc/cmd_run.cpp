@@ -14,6 +14,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -27,6 +28,7 @@
 #include "engine/summary.hpp"
 #include "navmc/version.hpp"
 #include "mpi_runner.hpp"
+#include "outputs.hpp"
 #include "results_input.hpp"
 #include "summary_format.hpp"
 
@@ -159,6 +161,13 @@ int do_run(const RunArgs& a) {
   const engine::Campaign c = engine::load_campaign(a.campaign, overrides);
   std::filesystem::path out = a.output.empty() ? std::filesystem::path("results") / (c.name + ".h5")
                                                : std::filesystem::path(a.output);
+  refuse_output_over_input(out, "-o", {a.campaign});
+  {
+    const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (const std::string why = engine::memory_violation(c, threads); !why.empty()) {
+      throw ConfigError("-j", std::to_string(threads), why);
+    }
+  }
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
   engine::RunSet selection;
   std::string selection_text = "all";
@@ -250,9 +259,15 @@ int do_rerun(const std::string& results, std::uint64_t run, std::string output, 
   std::filesystem::path out = output.empty()
                                   ? in.parent_path() / (in.stem().string() + "_run" + std::to_string(run) + ".h5")
                                   : std::filesystem::path(output);
-  if (!overwrite && std::filesystem::exists(out)) {
-    throw ConfigError("-o", out.string(), "exists: pass --overwrite to replace it");
-  }
+  refuse_output_over_input(out, "-o", {in});
+  // The row of the original file that holds this run (rows are in run order, not always all
+  // runs), read before any work so that a file the comparison cannot read fails first.
+  const io::File a = open_results_file(results);
+  const std::vector<std::uint64_t> index = io::read_dataset<std::uint64_t>(a, "runs/index").data;
+  const auto at = std::lower_bound(index.begin(), index.begin() + static_cast<std::ptrdiff_t>(committed_runs(a)), run);
+  const bool held = at != index.begin() + static_cast<std::ptrdiff_t>(committed_runs(a)) && *at == run;
+  // Written under a temporary name and renamed once whole: a rerun that fails leaves no file.
+  PendingOutput pending(out, "-o", overwrite);
   const engine::DispersionSampler sampler = engine::make_sampler(c);
   engine::RunOptions ro;
   ro.full_rate = true;
@@ -260,18 +275,13 @@ int do_rerun(const std::string& results, std::uint64_t run, std::string output, 
   {
     // The series follow this run's own aiding periods (a dispersed EGI rate changes them).
     const engine::RunSetup setup = engine::apply_sample(c, sampler.sample(run));
-    auto w = engine::ResultsWriter::create(out, c, writer_info(), overwrite, engine::ResultsWriter::Series::full_rate,
-                                           &setup);
+    auto w = engine::ResultsWriter::create(pending.path(), c, writer_info(), true,
+                                           engine::ResultsWriter::Series::full_rate, &setup);
     w->add(r);
     w->finish();
   }
-  // The row of the original file, if it holds this run.
-  const io::File a = io::File::open_read_only(results);
+  pending.commit();
   const io::File b = io::File::open_read_only(out);
-  // The row of the original file that holds this run (rows are in run order, not always all runs).
-  const std::vector<std::uint64_t> index = io::read_dataset<std::uint64_t>(a, "runs/index").data;
-  const auto at = std::lower_bound(index.begin(), index.end(), run);
-  const bool held = at != index.end() && *at == run;
   if (!quiet) {
     std::printf("run %llu: %s%s%s, full-rate series in %s\n", static_cast<unsigned long long>(run), engine::to_string(r.status),
                 r.reason.empty() ? "" : ": ", r.reason.c_str(), out.string().c_str());
@@ -349,11 +359,13 @@ int do_status(const std::vector<std::string>& inputs) {
   }
   for (const std::string& w : writing) std::printf("%s\n", w.c_str());
   for (const std::string& p : inv.problems) std::printf("problem: %s\n", p.c_str());
+  // A source that cannot be read is bad input: exit 2, said on stderr too.
+  for (const std::string& p : inv.problems) std::fprintf(stderr, "navmc: error: %s\n", p.c_str());
   if (!missing.empty() && R > 0 && writing.empty()) {
     std::printf("run the missing ones with: navmc run CAMPAIGN --runs-only %s -o PART.h5 (then navmc merge)\n",
                 missing.text(std::numeric_limits<std::size_t>::max()).c_str());
   }
-  return inv.problems.empty() ? 0 : 1;
+  return inv.problems.empty() ? 0 : 2;
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -54,6 +56,32 @@ std::string extras_hint(const CLI::App& app) {
   return "";
 }
 
+/// Every numeric option of every command gets the checks CLI11's conversions skip: a FLOAT
+/// must be finite (CLI11 takes "nan" and "inf", and a range check lets NaN through), an
+/// unsigned one must not be negative ("-1" would wrap to 2^64 - 1).
+void guard_numeric_options(CLI::App& app) {
+  for (CLI::Option* o : app.get_options()) {
+    const std::string type = o->get_type_name();
+    if (type.starts_with("FLOAT")) {
+      o->check(CLI::Validator(
+          [](std::string& v) {
+            char* end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            return end != v.c_str() && std::isfinite(x) ? std::string() : "must be a finite number (got " + v + ")";
+          },
+          "", "finite"));
+    } else if (type.starts_with("UINT")) {
+      o->check(CLI::Validator(
+          [](std::string& v) {
+            const std::size_t first = v.find_first_not_of(" \t");
+            return first != std::string::npos && v[first] == '-' ? "must not be negative (got " + v + ")" : std::string();
+          },
+          "", "unsigned"));
+    }
+  }
+  for (CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) guard_numeric_options(*sub);
+}
+
 }  // namespace
 
 namespace {
@@ -73,6 +101,7 @@ int run_navmc(int argc, char** argv) {
   navmc::cli::register_export(app, commands);
   navmc::cli::register_sensitivity(app, commands);
   navmc::cli::register_compare(app, commands);
+  guard_numeric_options(app);
 
   try {
     app.parse(argc, argv);
@@ -101,6 +130,10 @@ int run_navmc(int argc, char** argv) {
   } catch (const navmc::DataFileError& e) {
     std::cerr << "navmc: error: " << e.what() << '\n';
     return 2;
+  } catch (const navmc::io::Hdf5Error& e) {
+    // A file the command was given that HDF5 cannot read is bad input; a failed write is not.
+    std::cerr << "navmc: error: " << e.what() << '\n';
+    return navmc::io::is_read_error(e) ? 2 : 1;
   } catch (const std::exception& e) {
     std::cerr << "navmc: error: " << e.what() << '\n';
     return 1;

@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "core/error.hpp"
+#include "engine/results.hpp"
 
 namespace navmc::cli {
 namespace {
@@ -62,7 +63,9 @@ void check_results_file(const std::string& path) {
 
 io::File open_results_file(const std::string& path) {
   check_results_file(path);
-  return io::File::open_read_only(path);
+  io::File f = io::File::open_read_only(path);
+  engine::check_results_layout(f, path);
+  return f;
 }
 
 std::size_t committed_runs(const io::File& f) {
