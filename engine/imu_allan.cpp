@@ -12,6 +12,9 @@ namespace navmc::engine {
 void StaticAllanOptions::validate() const {
   require(std::isfinite(hours) && hours > 0.0 && hours <= 240.0, "--hours", hours, "must be in (0, 240] hours");
   (void)period_from_rate_hz(rate_hz, "--rate");
+  // The record is held in memory (six increments per sample): 10^8 samples is 240 h at 116 Hz.
+  require(hours * 3600.0 * rate_hz <= 1e8, "--rate", rate_hz,
+          "gives more than 10^8 samples over --hours (the most navmc imu allan holds: 4.5 GiB); lower --rate or --hours");
   require(points_per_decade >= 1 && points_per_decade <= 100, "points_per_decade", points_per_decade,
           "must be in [1, 100]");
 }

@@ -178,6 +178,10 @@ def case_options_nan_negative(work):
                     "2020-06-25T12:00:00Z"], r"--alt-m: must be a finite number \(got inf\)")
     expect_refused(["gnss", "sky", "--builtin", "--lat-deg", "nan", "--lon-deg", "0", "--alt-m", "0", "--time",
                     "2020-06-25T12:00:00Z"], r"--lat-deg: must be a finite number")
+    # Rates by the memory they imply (both used to end in std::bad_alloc).
+    expect_refused(["imu", "allan", "--grade", "navigation", "--hours", "0.01", "--rate", "1e9"],
+                   r"--rate = 1000000000: gives more than 10\^8 samples", within_s=5)
+    expect_refused(["demo", "--rate-hz", "1e9"], r"--rate-hz = 1000000000: gives more than 10\^7 samples", within_s=5)
     f = small_results(work, runs=2)
     expect_refused(["rerun", f, "--run", "-1"], r"--run: must not be negative \(got -1\)")
     assert sorted(os.listdir(work)) == ["f.h5"], os.listdir(work)

@@ -36,6 +36,13 @@ aircraft::KinematicTrajectoryConfig preset(const std::string& name) {
   throw ConfigError("--preset", name, "unknown trajectory preset (paper_weave_north, closure_2g)");
 }
 
+/// The samples of the preset at --rate-hz are held in memory: at most 10^7 (100 kHz over the
+/// 100 s presets).
+void require_sample_count(const aircraft::KinematicTrajectory& traj, double rate_hz) {
+  require(to_seconds(traj.duration()) * rate_hz <= 1e7, "--rate-hz", rate_hz,
+          "gives more than 10^7 samples over the preset (the most the demo holds); lower --rate-hz");
+}
+
 struct DemoOptions {
   std::string preset = "paper_weave_north";
   double rate_hz = 100.0;
@@ -105,6 +112,7 @@ int run_demo(const DemoOptions& o) {
   const Ticks period = period_from_rate_hz(o.rate_hz, "--rate-hz");
   const double dt = to_seconds(period);
   const aircraft::KinematicTrajectory traj(preset(o.preset));
+  require_sample_count(traj, o.rate_hz);
   const std::vector<aircraft::TruthSample> samples = traj.sample(period);
   std::vector<earth::Pva> truth;
   truth.reserve(samples.size());
@@ -203,6 +211,7 @@ int run_trajectory(const TrajectoryOptions& o) {
   const Ticks period = period_from_rate_hz(o.rate_hz, "--rate-hz");
   const double dt = to_seconds(period);
   const aircraft::KinematicTrajectory traj(preset(o.preset));
+  require_sample_count(traj, o.rate_hz);
   const std::vector<aircraft::TruthSample> samples = traj.sample(period);
   std::ofstream file;
   if (!o.out.empty()) {
