@@ -1084,19 +1084,46 @@ std::vector<std::string> child_names(const Container& parent) {
   return names;
 }
 
-std::vector<std::string> dataset_paths(const Container& parent, std::string_view group) {
-  const Group g = Group::open(parent, group);
-  std::vector<std::string> out;
+namespace {
+
+/// The file address of an open object (its identity: hard links share it).
+haddr_t object_address(hid_t obj, const Where& w) {
+  H5O_info_t info;
+  check(H5Oget_info2(obj, &info, H5O_INFO_BASIC), w);
+  return info.addr;
+}
+
+/// dataset_paths() below `g`, whose ancestors (and itself) are at `ancestors`: a group linked
+/// into itself or one of its ancestors is a cycle, refused (it would recurse forever).
+void collect_dataset_paths(const Group& g, std::vector<haddr_t>& ancestors, std::vector<std::string>& out) {
+  constexpr std::size_t kMaxDepth = 64;
   for (const std::string& name : child_names(g)) {
     const QuietErrors quiet;
     const std::string path = join_path(g.path(), name);
-    const Hid obj = checked(H5Oopen(g.id(), name.c_str(), H5P_DEFAULT), Where{g.file_name(), path, "open member"});
+    const Where w{g.file_name(), path, "open member"};
+    const Hid obj = checked(H5Oopen(g.id(), name.c_str(), H5P_DEFAULT), w);
     if (H5Iget_type(obj.get()) == H5I_GROUP) {
-      for (std::string& p : dataset_paths(g, name)) out.push_back(std::move(p));
+      const haddr_t addr = object_address(obj.get(), w);
+      if (std::find(ancestors.begin(), ancestors.end(), addr) != ancestors.end()) {
+        fail(w, "the group is linked into itself (a cycle of links): the file is damaged");
+      }
+      if (ancestors.size() >= kMaxDepth) fail(w, "groups nested deeper than 64 levels: the file is damaged");
+      ancestors.push_back(addr);
+      collect_dataset_paths(Group::open(g, name), ancestors, out);
+      ancestors.pop_back();
     } else if (H5Iget_type(obj.get()) == H5I_DATASET) {
       out.push_back(path);
     }
   }
+}
+
+}  // namespace
+
+std::vector<std::string> dataset_paths(const Container& parent, std::string_view group) {
+  const Group g = Group::open(parent, group);
+  std::vector<haddr_t> ancestors{object_address(g.id(), Where{g.file_name(), g.path(), "list members"})};
+  std::vector<std::string> out;
+  collect_dataset_paths(g, ancestors, out);
   return out;
 }
 

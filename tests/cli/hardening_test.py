@@ -292,6 +292,16 @@ def case_hdf5_errors_translated(work):
     assert rc == 1 and "No such file or directory" in err and "errno" not in err and "o_flags" not in err, err
 
 
+def case_link_cycle(work):
+    """A group hard-linked into itself (found by the results fuzzer): every reader used to
+    recurse until memory ran out; now refused at once, naming the link."""
+    f = small_results(work)
+    loop = damage(f, os.path.join(work, "loop.h5"), lambda h: h["stats/radar/rms"].__setitem__("again", h["stats/radar"]))
+    for args in (["summarize", loop], ["export", loop, "--csv"], ["status", loop]):
+        expect_refused(args, r"loop.h5: /stats/radar/rms/again: cannot open member: the group is linked into itself",
+                       limit_as=2 << 30, within_s=20)
+
+
 def main():
     fn = globals().get("case_" + CASE)
     if fn is None:
