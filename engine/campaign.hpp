@@ -303,7 +303,7 @@ struct CampaignFootprint {
   double truth_samples_per_run = 0;
   double record_epochs = 0;
   double run_bytes = 0;         ///< one run in flight: its truth, sensors, filters and record
-  double statistics_bytes = 0;  ///< the writer's: exact sums of the campaign and its groups, buffered series
+  double statistics_bytes = 0;  ///< the writer's exact sums (campaign, groups), buffered series; a Latin hypercube's permutations
   double total_bytes(int threads) const { return threads * run_bytes + statistics_bytes; }
 };
 struct Campaign {

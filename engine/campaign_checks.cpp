@@ -10,6 +10,7 @@
 #include <charconv>
 
 #include "aircraft/f16_trim.hpp"
+#include "core/text_file.hpp"
 #include "engine/campaign_internal.hpp"
 #include "engine/campaign_params.hpp"
 #include "gnss/constellation.hpp"
@@ -304,6 +305,19 @@ void check_dispersions(Readers& rd, const toml::table& root, const std::string& 
       p.d.validate();
     } catch (const ConfigError& e) {
       field_error(e);
+    }
+  }
+  // A Latin hypercube holds a permutation of the runs per dimension: checked against the
+  // memory limit before the sampler is built.
+  if (c.sampling == SamplingMethod::latin_hypercube && c.runs <= (std::uint64_t{1} << 32)) {  // more: the sampler's rule
+    double dims = 0;
+    for (const Dispersion& d : c.dispersions) dims += d.dimensions();
+    const double bytes = 4.0 * static_cast<double>(c.runs) * dims, limit = memory_limit_bytes(c);
+    if (limit > 0 && bytes > limit) {
+      rd.campaign.fail("runs", "Latin hypercube sampling of " + std::to_string(c.runs) + " runs in " +
+                                   to_error_string(dims) + " dimensions holds " + format_bytes(bytes) +
+                                   " of permutations, more than the limit of " + format_bytes(limit) +
+                                   " (limits.memory_gib): fewer runs, sampling = \"monte_carlo\", or raise limits.memory_gib");
     }
   }
   try {

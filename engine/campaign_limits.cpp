@@ -65,6 +65,11 @@ CampaignFootprint campaign_footprint(const Campaign& c) {
       std::min({static_cast<double>(c.record.full_timeseries_runs), static_cast<double>(c.runs), kBufferedSeriesRuns});
   f.run_bytes = f.truth_samples_per_run * kRunBytesPerTruthSample + f.record_epochs * record_bytes;
   f.statistics_bytes = f.record_epochs * (groups * stats_bytes + series_runs * record_bytes);
+  if (c.sampling == SamplingMethod::latin_hypercube) {  // the sampler's permutations: 4 bytes per run and dimension
+    double dims = 0;
+    for (const Dispersion& d : c.dispersions) dims += d.dimensions();
+    f.statistics_bytes += 4.0 * static_cast<double>(c.runs) * dims;
+  }
   return f;
 }
 
@@ -80,7 +85,7 @@ std::string memory_violation(const Campaign& c, int threads) {
   return "the campaign implies about " + format_bytes(need) + " of memory (" + format_bytes(f.run_bytes) +
          " per run in flight × " + std::to_string(threads) + (threads == 1 ? " thread" : " threads") + ": " +
          to_error_string(f.truth_samples_per_run) + " truth samples and " + to_error_string(f.record_epochs) +
-         " record epochs; " + format_bytes(f.statistics_bytes) + " of statistics), more than the limit of " +
+         " record epochs; " + format_bytes(f.statistics_bytes) + " of statistics and sampler), more than the limit of " +
          format_bytes(limit) +
          (c.limits.memory_gib > 0 ? " (limits.memory_gib)" : " (3/4 of this machine's memory; limits.memory_gib unset)") +
          ": shorten scenario.duration_s, lower scenario.truth_rate_hz or record.timeseries_rate_hz" +

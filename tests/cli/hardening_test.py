@@ -127,6 +127,12 @@ def case_duration_memory(work):
     rc, out, err, _ = navmc("validate", PAPER, *args[:4], "--set", "limits.memory_gib=1000")
     assert rc == 0, err
     assert re.search(r"memory_gib = 1000 +# limit 1000 GiB; this campaign: about", out), out
+    # A Latin hypercube's permutations (4 bytes per run and dimension; found by the campaign
+    # fuzzer: runs = 2^32 ended in bad_alloc).
+    lhs = os.path.join(SRC, "campaigns", "overnight.toml")
+    expect_refused(["validate", lhs, "--set", "campaign.runs=4294967296", "--set", "limits.memory_gib=8"],
+                   r"campaign.runs: Latin hypercube sampling of 4294967296 runs in \d+ dimensions holds [0-9.]+ GiB",
+                   limit_as=4 << 30, within_s=20)
     # The threads of a run count: 40 runs in flight need more than one.
     one = ["--set", "scenario.duration_s=20000", "--set", "limits.memory_gib=8"]
     rc, _, err, _ = navmc("validate", PAPER, *one)
