@@ -33,6 +33,7 @@ add_subdirectory(models)
 add_subdirectory(analysis)
 add_subdirectory(engine)
 add_subdirectory(tools)
+add_subdirectory(tools/fuzz)  # fuzz targets and their mutation drivers (NAVMC_BUILD_FUZZ, NAVMC_FUZZ_ENGINE)
 
 if(NAVMC_BUILD_TESTS)
   enable_testing()

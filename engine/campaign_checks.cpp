@@ -13,6 +13,7 @@
 #include "core/text_file.hpp"
 #include "engine/campaign_internal.hpp"
 #include "engine/campaign_params.hpp"
+#include "engine/navigator_factory.hpp"
 #include "gnss/constellation.hpp"
 
 namespace navmc::engine::campaign_detail {
@@ -242,6 +243,34 @@ void check_models(const toml::table& root, const std::string& file, const Sensor
   }
 }
 
+/// The nominal navigators built as `navmc run` builds them (navigator_plans()): a rule between
+/// the filter and the sensor keys that only the navigators check (an unscented filter asked to
+/// carry aiding errors as states, a lever arm whose components are each within range but whose
+/// length is not) is reported here, at its key, instead of by the run with no line.
+void check_navigators(const toml::table& root, const std::string& file, const Campaign& c) {
+  try {
+    (void)navigator_plans(c);
+  } catch (const ConfigError& e) {
+    const auto carries_states = [](const FilterSpec& f) {
+      return f.type == nav::EstimatorType::ukf && (f.aiding_errors == nav::AidingErrorModel::augmented ||
+                                                   f.aiding_errors == nav::AidingErrorModel::schmidt);
+    };
+    std::string key = "filters.radar";
+    if (e.field() == "aiding_errors") {
+      key = carries_states(c.nominal.radar_filter) ? "filters.radar.aiding_errors" : "filters.egi.aiding_errors";
+      fail_config(root, file, key,
+                  ConfigError(e.field(), nav::to_string(carries_states(c.nominal.radar_filter)
+                                                            ? c.nominal.radar_filter.aiding_errors
+                                                            : c.nominal.egi_filter.aiding_errors),
+                              "needs type = \"ekf\": aiding-error states are the extended filter's (the "
+                              "unscented filter treats the aiding errors as white)"));
+    }
+    if (e.field() == "lever_arm_to_egi_s") key = "sensors.radar_imu.lever_arm_m";
+    if (e.field() == "antenna_lever_arm_b") key = "sensors.gnss.antenna_lever_arm_m";
+    fail_config(root, file, key, ConfigError(e.field(), e.field() + " = " + e.value() + " in SI", e.rule()));
+  }
+}
+
 /// Phase 3 for a satellite GNSS receiver on a file's satellites: the flight must lie where
 /// the files have data (else every epoch would be an outage).
 void check_gnss_coverage(Readers& rd, const Campaign& c, const std::vector<ParsedDispersion>& parsed) {
@@ -321,7 +350,8 @@ void check_dispersions(Readers& rd, const toml::table& root, const std::string& 
     }
   }
   try {
-    (void)make_sampler(c);
+    // the sampler's rules, without its O(runs x dimensions) permutations
+    (void)DispersionSampler::check(c.dispersions, c.sampling, c.runs, c.grid_repeats);
   } catch (const ConfigError& e) {
     field_error(e);
   }

@@ -201,6 +201,8 @@ void check_gnss_events(Readers& rd, const Campaign& c);
 /// Phase 3 for a satellite GNSS receiver on a file's satellites: the flight must lie where
 /// the files have data (else every epoch would be an outage).
 void check_gnss_coverage(Readers& rd, const Campaign& c, const std::vector<ParsedDispersion>& parsed);
+/// The nominal navigators, built as a run builds them: their own rules at the file's keys.
+void check_navigators(const toml::table& root, const std::string& file, const Campaign& c);
 /// `[limits]`: the truth samples per run and the memory one thread's campaign implies
 /// (campaign_limits.cpp), at scenario.duration_s (or truth_rate_hz).
 void check_limits(Readers& rd, const Campaign& c);

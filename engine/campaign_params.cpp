@@ -32,7 +32,7 @@ using SensorFlag = std::function<bool&(SensorSpec&)>;
 using ScenarioNumber = std::function<double&(ScenarioSpec&)>;
 
 /// [lo, hi] in the file's unit for every component of a lever arm.
-Range lever_arm_range() { return Range::in_range(-kMaxLeverArm_m, kMaxLeverArm_m); }
+Range lever_arm_range() { return Range::open(-kMaxLeverArm_m, kMaxLeverArm_m); }  // as nav::SensorMount
 
 /// What every entry has; the builders below add the accessor and the flags.
 Param entry(std::string path, ParamKind kind, const Unit& unit, Range range, std::string comment) {

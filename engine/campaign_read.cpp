@@ -629,6 +629,7 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     } catch (const ConfigError& e) {
       analysis.fail("group_by", e.value() + " " + e.rule());
     }
+    check_navigators(root, file, c);
     check_limits(rd, c);
   } catch (const CampaignError& e) {
     throw relocate(e, root);

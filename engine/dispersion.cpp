@@ -254,37 +254,8 @@ DispersionSampler::DispersionSampler(std::vector<Dispersion> dispersions, Sampli
       seed_(seed),
       runs_(runs),
       grid_repeats_(grid_repeats) {
-  require(runs >= 1, "runs", runs, "must be >= 1");
-  require(dispersions_.size() < (std::uint64_t{1} << 32), "dispersions", dispersions_.size(),
-          "at most 2^32 - 1 dispersions (the stream instance is 32-bit)");
-  for (const auto& d : dispersions_) d.validate();
-
-  if (method_ == SamplingMethod::grid) {
-    require(grid_repeats >= 1, "grid_repeats", grid_repeats, "must be >= 1");
-    std::uint64_t product = 1;
-    for (const auto& d : dispersions_) {
-      const auto& k = d.dist.kind;
-      std::uint64_t n = 0;
-      if (const auto* c = std::get_if<Choice>(&k)) n = c->options.size();
-      if (const auto* g = std::get_if<GridValues>(&k)) n = g->values.size();
-      require(n > 0 && d.per_component.empty(), d.field(), d.dist.name(),
-              "grid sampling needs every dispersion to be a choice or a list of grid values");
-      require(product <= std::numeric_limits<std::uint64_t>::max() / n, "runs", runs,
-              "the grid has more than 2^64 combinations");
-      product *= n;
-    }
-    grid_combinations_ = product;
-    const auto repeats = static_cast<std::uint64_t>(grid_repeats);
-    const bool overflow = product > std::numeric_limits<std::uint64_t>::max() / repeats;
-    require(!overflow && product * repeats == runs, "runs", runs,
-            ("must equal the grid's " + std::to_string(product) + " combinations x " +
-             std::to_string(repeats) + " repeats")
-                .c_str());
-  }
-
+  grid_combinations_ = check(dispersions_, method, runs, grid_repeats);
   if (method_ == SamplingMethod::latin_hypercube) {
-    require(runs <= (std::uint64_t{1} << 32), "runs", runs,
-            "Latin hypercube sampling supports at most 2^32 runs");
     permutations_.resize(dispersions_.size());
     for (std::size_t i = 0; i < dispersions_.size(); ++i) {
       RandomStream s(StreamKey{seed_, kLatinHypercubePermutationRun,
@@ -299,6 +270,44 @@ DispersionSampler::DispersionSampler(std::vector<Dispersion> dispersions, Sampli
       }
     }
   }
+}
+
+std::uint64_t DispersionSampler::check(const std::vector<Dispersion>& dispersions, SamplingMethod method,
+                                       std::uint64_t runs, int grid_repeats) {
+  require(runs >= 1, "runs", runs, "must be >= 1");
+  require(dispersions.size() < (std::uint64_t{1} << 32), "dispersions", dispersions.size(),
+          "at most 2^32 - 1 dispersions (the stream instance is 32-bit)");
+  for (const auto& d : dispersions) d.validate();
+
+  std::uint64_t combinations = 0;
+  if (method == SamplingMethod::grid) {
+    require(grid_repeats >= 1, "grid_repeats", grid_repeats, "must be >= 1");
+    std::uint64_t product = 1;
+    for (const auto& d : dispersions) {
+      const auto& k = d.dist.kind;
+      std::uint64_t n = 0;
+      if (const auto* c = std::get_if<Choice>(&k)) n = c->options.size();
+      if (const auto* g = std::get_if<GridValues>(&k)) n = g->values.size();
+      require(n > 0 && d.per_component.empty(), d.field(), d.dist.name(),
+              "grid sampling needs every dispersion to be a choice or a list of grid values");
+      require(product <= std::numeric_limits<std::uint64_t>::max() / n, "runs", runs,
+              "the grid has more than 2^64 combinations");
+      product *= n;
+    }
+    combinations = product;
+    const auto repeats = static_cast<std::uint64_t>(grid_repeats);
+    const bool overflow = product > std::numeric_limits<std::uint64_t>::max() / repeats;
+    require(!overflow && product * repeats == runs, "runs", runs,
+            ("must equal the grid's " + std::to_string(product) + " combinations x " +
+             std::to_string(repeats) + " repeats")
+                .c_str());
+  }
+
+  if (method == SamplingMethod::latin_hypercube) {
+    require(runs <= (std::uint64_t{1} << 32), "runs", runs,
+            "Latin hypercube sampling supports at most 2^32 runs");
+  }
+  return combinations;
 }
 
 void DispersionSampler::check_run(std::uint64_t run) const {

@@ -197,6 +197,12 @@ class DispersionSampler {
   DispersionSampler(std::vector<Dispersion> dispersions, SamplingMethod method,
                     std::uint64_t seed, std::uint64_t runs, int grid_repeats = 1);
 
+  /// The constructor's rules without building anything (O(dispersions), where construction
+  /// is O(runs · dimensions) under a Latin hypercube): what a reader checks. Returns the
+  /// number of grid combinations (0 unless method = grid).
+  static std::uint64_t check(const std::vector<Dispersion>& dispersions, SamplingMethod method, std::uint64_t runs,
+                             int grid_repeats = 1);
+
   /// The sampled values of run `run` (< runs), in dispersion order.
   std::vector<SampledValue> sample(std::uint64_t run) const;
   /// The probabilities u fed to the quantiles for run `run`: one vector per dispersion,

@@ -115,7 +115,10 @@ std::vector<Grouping> make_groupings(const Campaign& c) {
       out.push_back(cell_grouping(c));
       continue;
     }
-    const auto [target, component] = split_component(entry);
+    // (named, not a structured binding: the lambda below captures `target`, which clang < 16 refuses)
+    const std::pair<std::string, int> split = split_component(entry);
+    const std::string& target = split.first;
+    const int component = split.second;
     const auto it = std::find_if(c.dispersions.begin(), c.dispersions.end(),
                                  [&](const Dispersion& d) { return d.target == target; });
     if (it == c.dispersions.end()) {

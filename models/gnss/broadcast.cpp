@@ -36,6 +36,30 @@ std::string implausible(const LnavEphemeris& e) {
   if (!(std::abs(e.af0_s) <= 1e-2)) return fmt("clock bias af0 = %.6g s is not plausible", e.af0_s);
   if (!std::isfinite(e.omega0_rad + e.omega_rad + e.m0_rad + e.omega_dot_rps + e.delta_n_rps))
     return "an orbit element is not finite";
+  // Every other element within what its LNAV field can encode (IS-GPS-200 Table 20-III: bits ×
+  // scale factor), with margin: a value beyond is no broadcast orbit, and would carry the
+  // state out of the finite numbers (the RINEX fuzzer's finding: Δn = 1.8e308 rad/s).
+  constexpr double kAngle = 2.0 * std::numbers::pi;  // Ω0, ω, M0: ±π
+  const struct {
+    const char* name;
+    double value, limit;
+  } bounded[] = {{"Omega0", e.omega0_rad, kAngle}, {"omega", e.omega_rad, kAngle}, {"M0", e.m0_rad, kAngle},
+                 {"delta n", e.delta_n_rps, 1e-7},     // ±1.2e-8 rad/s
+                 {"Omega dot", e.omega_dot_rps, 1e-5},  // ±3.0e-6 rad/s
+                 {"IDOT", e.idot_rps, 1e-7},             // ±2.9e-9 rad/s
+                 {"Crs", e.crs_m, 2048.0},  {"Crc", e.crc_m, 2048.0},  // ±1024 m
+                 {"Cuc", e.cuc_rad, 1e-3},  {"Cus", e.cus_rad, 1e-3},  // ±6.1e-5 rad
+                 {"Cic", e.cic_rad, 1e-3},  {"Cis", e.cis_rad, 1e-3},
+                 {"af1", e.af1_sps, 1e-7},   // ±3.7e-9 s/s
+                 {"af2", e.af2_sps2, 1e-12},  // ±3.6e-15 s/s²
+                 {"TGD", e.tgd_s, 1e-6}};    // ±6e-8 s
+  for (const auto& b : bounded) {
+    if (!(std::abs(b.value) <= b.limit)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s = %.6g is beyond its broadcast field (|x| <= %.6g)", b.name, b.value, b.limit);
+      return buf;
+    }
+  }
   return {};
 }
 

@@ -38,6 +38,8 @@ constexpr int kMaxGpsPrnInFile = 32;        // LnavEphemeris: PRN 1..32 (G01..G3
 constexpr int kMaxWeek = 9999;              // [-] GPS week sanity bound (year ~2171)
 constexpr int kMinYear = 1980;              // GPS time starts 1980-01-06
 constexpr int kMaxYear = 2200;              // keeps GpsTime's int64 ns far from overflow
+constexpr double kMaxFitInterval_h = 168.0; // [h] a week: LNAV fit intervals are 4 h to a few days
+constexpr double kMaxTransmissionTime_s = 1e9;  // [s] |time of week|: 0.999999999999E+09 marks "unknown"
 
 /// Field names of the 31 numeric fields of a GPS record, in file order.
 constexpr std::array<const char*, 31> kGpsFieldNames{
@@ -333,7 +335,18 @@ void NavParser::parse_gps(std::size_t first, int prn, RinexNavData& out) const {
   e.tgd_s = f[25];
   e.iodc = integer(26, 0, 1023);        // 10 bits
   e.transmission_tow_s = f[27];
+  // Seconds of the week, a little outside it near a week's turn, or RINEX's "unknown" (1e9):
+  // beyond that it is no time (and would leave GpsTime's range).
+  if (!(std::abs(f[27]) <= kMaxTransmissionTime_s)) {
+    fail(line_of[27], sat + " transmission time = " + to_error_string(f[27]) + " s is not within +-" +
+                          to_error_string(kMaxTransmissionTime_s) + " s");
+  }
   // RINEX: fit interval 0 = "not known"; for LNAV that is the nominal 4 h (IS-GPS-200 §20.3.4.4).
+  // Beyond a week it is no fit interval (and toe +- fit/2 would leave GpsTime's range).
+  if (!(f[28] >= 0.0 && f[28] <= kMaxFitInterval_h)) {
+    fail(line_of[28], sat + " fit interval = " + to_error_string(f[28]) + " h is not in 0.." +
+                          to_error_string(kMaxFitInterval_h) + " h");
+  }
   e.fit_interval_h = f[28] == 0.0 ? 4.0 : f[28];
   e.source_line = static_cast<int>(first + 1);
 

@@ -315,8 +315,11 @@ Sp3Orbit::Sp3Orbit(Sp3Data data, int order) : data_(std::move(data)), order_(ord
     throw ConfigError("order", std::to_string(order), "must be in 1.." + std::to_string(kSp3MaxOrder));
   }
   if (static_cast<std::size_t>(order) >= n) {
-    throw ConfigError("order", std::to_string(order),
-                      "must be less than the number of epochs (" + std::to_string(n) + ")");
+    // The file's epoch count is at fault: the message names the file (a whole-file error).
+    throw ConfigError((data_.file_name.empty() ? std::string() : data_.file_name + ": ") + "epochs",
+                      std::to_string(n),
+                      "are too few: interpolation of order " + std::to_string(order) + " needs at least " +
+                          std::to_string(order + 1));
   }
   for (std::size_t k = 1; k < n; ++k) {
     if (!(data_.epochs[k - 1] < data_.epochs[k])) {

@@ -19,6 +19,7 @@
 #include "engine/campaign.hpp"
 #include "engine/navigator_factory.hpp"
 #include "engine/pipeline.hpp"
+#include "engine/toml_reader.hpp"
 
 namespace navmc::engine {
 namespace {
@@ -130,10 +131,16 @@ TEST(AidingErrors, LooselyCoupledEgiWithFixErrorStatesIsConsistentWhereTheWhiteO
 TEST(AidingErrors, UnscentedFilterRefusesAidingErrorStatesNamingTheKey) {
   std::vector<std::string> o = egi_case("augmented");
   o.push_back("filters.radar.type=\"ukf\"");
-  const Campaign c = parse_campaign(builtin_campaign("paper_case_kinematic").text, "paper_case_kinematic", o);
-  const RunResult r = run_one(c, make_sampler(c), 0, make_shared_truth(c));
-  EXPECT_EQ(r.status, RunStatus::failed);
-  EXPECT_NE(r.reason.find("aiding_errors"), std::string::npos) << r.reason;
+  // Refused when the campaign is read, at the key (until the --set fuzzer found it, every run
+  // failed with this reason and `navmc run` exited 2 naming no line).
+  try {
+    (void)parse_campaign(builtin_campaign("paper_case_kinematic").text, "paper_case_kinematic", o);
+    ADD_FAILURE() << "the campaign was accepted";
+  } catch (const CampaignError& e) {
+    EXPECT_EQ(e.key_path(), "filters.radar.aiding_errors") << e.what();
+    EXPECT_NE(e.rule().find("needs type = \"ekf\""), std::string::npos) << e.what();
+    EXPECT_GE(e.line(), 1u) << e.what();
+  }
 }
 
 TEST(StationVibration, ModesBecomeMeasurementCovarianceThroughTheLeverArm) {

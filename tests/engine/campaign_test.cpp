@@ -496,7 +496,7 @@ TEST(CampaignApply, SampledValuesAreHeldToTheRuleOfTheirKey) {
   const Campaign l = one("sensors.radar_imu.lever_arm_m", "{ normal = { mean = [6.2, 0.0, 0.4], sigma = 1.0 } }");
   const ConfigError el = expect_config_error(
       [&] { apply_sample(l, {value("sensors.radar_imu.lever_arm_m", {6.2, 1500.0, 0.4})}); });
-  EXPECT_NE(el.rule().find("lever_arm_m[1] = 1500: must be in [-1000, 1000] m"), std::string::npos) << el.what();
+  EXPECT_NE(el.rule().find("lever_arm_m[1] = 1500: must be in (-1000, 1000) m"), std::string::npos) << el.what();
 }
 
 // ---- sampling ------------------------------------------------------------------------------------
@@ -615,6 +615,24 @@ TEST(CampaignErrors, NegativeSigmaInADispersion) {
       "[dispersions]\n\"sensors.gnss.sigma_pos_m\" = { normal = { mean = [1.5, 1.5, 3.0], sigma = -1.0 } }\n";
   expect_at(parse_error(bc), "test.toml", 6, column_of(bc, 6, "-1.0"),
             "dispersions.\"sensors.gnss.sigma_pos_m\".normal.sigma", "[0] = -1: must be >= 0");
+}
+
+TEST(CampaignErrors, TheNavigatorsRulesAreReportedAtTheirKeys) {
+  // Found by the campaign fuzzer: each component within range, the lever arm's length not
+  // (the radar navigator refused it in every run, with no line).
+  const std::string arm = kHead + "[sensors.radar_imu]\nlever_arm_m = [6.2, 999.99, 0.4]\n";
+  expect_at(parse_error(arm), "test.toml", 6, column_of(arm, 6, "["), "sensors.radar_imu.lever_arm_m",
+            "must be finite and shorter than 1 km");
+  // A component of 1 km is refused at the component, as nav::SensorMount refuses it.
+  const std::string km = kHead + "[sensors.radar_imu]\nlever_arm_m = [6.2, 1000.0, 0.4]\n";
+  expect_at(parse_error(km), "test.toml", 6, column_of(km, 6, "1000.0"), "sensors.radar_imu.lever_arm_m[1]",
+            "must be in (-1000, 1000)");
+  // Found by the --set fuzzer (`@full_chain filters.radar.type="ukf"`): an unscented filter
+  // asked to carry the (Gauss-Markov) EGI errors as states.
+  const std::string ukf =
+      kHead + "[sensors.egi]\ntau_s = 60.0\n[filters.radar]\ntype = \"ukf\"\naiding_errors = \"augmented\"\n";
+  expect_at(parse_error(ukf), "test.toml", 9, column_of(ukf, 9, "\"augmented\""), "filters.radar.aiding_errors",
+            "needs type = \"ekf\"");
 }
 
 TEST(CampaignErrors, UnknownTargetSuggestsTheClosestOrListsTheKnownOnes) {

@@ -3,9 +3,10 @@
 # finding (fuzz_contract.hpp). The corpus is written at test time from the shipped files and
 # results files made by the built navmc (fixture fuzz_corpus); without the reference data
 # (NAVMC_SHARED_DATA_DIR) it holds the repository's files only, and says so.
-# Iterations are sized for about 10-25 s per family in Release on two cores; the TIMEOUT
-# catches a hang (no per-input time limit: machines are noisy).
-if(NOT TARGET fuzz_mutation_campaign)
+# Iterations are sized for about 5-15 s per family in Release; a fixed count, never a time,
+# so that every machine runs the same inputs. The TIMEOUT catches a hang (no per-input time
+# limit: machines are noisy; an input still running after 30 s fails the test as a hang).
+if(NOT TARGET fuzz_mutation)
   return()
 endif()
 
@@ -17,14 +18,14 @@ set_tests_properties(fuzz_corpus PROPERTIES FIXTURES_SETUP navmc_fuzz_corpus TIM
 
 function(navmc_fuzz_mutation_test family iterations)
   add_test(NAME fuzz_mutation_${family}
-           COMMAND fuzz_mutation_${family} --seed 17 --iterations ${iterations} --max-seconds 90
+           COMMAND fuzz_mutation --family ${family} --seed 17 --iterations ${iterations} --hang-s 30
                    --artifacts "${CMAKE_CURRENT_BINARY_DIR}/artifacts" "${NAVMC_FUZZ_CORPUS}/${family}")
   set_tests_properties(fuzz_mutation_${family} PROPERTIES
     FIXTURES_REQUIRED navmc_fuzz_corpus TIMEOUT 240 LABELS fuzz
     ENVIRONMENT "NAVMC_FUZZ_CAMPAIGNS=${PROJECT_SOURCE_DIR}/campaigns")
 endfunction()
-navmc_fuzz_mutation_test(campaign 15000)
-navmc_fuzz_mutation_test(set 12000)
-navmc_fuzz_mutation_test(rinex 40000)
-navmc_fuzz_mutation_test(sp3 30000)
-navmc_fuzz_mutation_test(results 120)
+navmc_fuzz_mutation_test(campaign 10000)
+navmc_fuzz_mutation_test(set 8000)
+navmc_fuzz_mutation_test(rinex 30000)
+navmc_fuzz_mutation_test(sp3 20000)
+navmc_fuzz_mutation_test(results 80)

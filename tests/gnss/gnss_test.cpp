@@ -306,6 +306,39 @@ TEST(BroadcastOrbits, ScreeningRemovesTheMislabelledRecordAndNamesItsTwin) {
   EXPECT_EQ(brdc.select(23, GpsTime::from_calendar(2010, 7, 1, 6, 0, 0.0))->source_line, 1089);
 }
 
+TEST(BroadcastOrbits, ElementsBeyondWhatTheirBroadcastFieldsEncodeAreScreenedOut) {
+  // Found by the RINEX fuzzer: a finite but absurd element (delta n = 1.8e308 rad/s) passed the
+  // screening and gave a state that is not finite.
+  NAVMC_REQUIRE_SHARED_DATA(nav_path, "gnss/brdc1820.10n");
+  RinexNavData nav = parse_rinex_nav(slurp(nav_path), nav_path.string());
+  std::vector<std::size_t> healthy;
+  for (std::size_t i = 0; i < nav.gps.size() && healthy.size() < 3; ++i) {
+    if (nav.gps[i].health == 0 && nav.gps[i].source_line != 937) healthy.push_back(i);
+  }
+  ASSERT_EQ(healthy.size(), 3u);
+  nav.gps[healthy[0]].delta_n_rps = 1.797e308;
+  nav.gps[healthy[1]].crs_m = 1e6;
+  nav.gps[healthy[2]].af2_sps2 = 1e-6;
+  const std::pair<std::size_t, const char*> expected[] = {{healthy[0], "delta n = 1.797e+308 is beyond its broadcast field"},
+                                                          {healthy[1], "Crs = 1e+06 is beyond"},
+                                                          {healthy[2], "af2 = 1e-06 is beyond"}};
+  const int lines[] = {nav.gps[healthy[0]].source_line, nav.gps[healthy[1]].source_line, nav.gps[healthy[2]].source_line};
+  const BroadcastEphemerides brdc(nav);
+  for (int k = 0; k < 3; ++k) {
+    const auto it = std::find_if(brdc.excluded().begin(), brdc.excluded().end(),
+                                 [&](const ExcludedRecord& x) { return x.source_line == lines[k]; });
+    ASSERT_NE(it, brdc.excluded().end()) << "the record at line " << lines[k] << " was kept";
+    EXPECT_NE(it->reason.find(expected[k].second), std::string::npos) << it->reason;
+  }
+  for (int prn : brdc.prns()) {
+    for (const LnavEphemeris& e : brdc.usable(prn)) {
+      const std::optional<SatState> st = brdc.state(prn, e.toe);
+      ASSERT_TRUE(st.has_value());
+      EXPECT_TRUE(st->r_es_e.allFinite() && st->v_es_e.allFinite() && std::isfinite(st->clock_s)) << "G" << prn;
+    }
+  }
+}
+
 TEST(BroadcastOrbits, BroadcastMinusPreciseMatchesTheReadme) {
   for (const DayPair& day : kDays) {
     NAVMC_REQUIRE_SHARED_DATA(nav_path, day.nav);

@@ -35,13 +35,9 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   (void)fuzz::campaign_vocabulary();
   std::vector<std::string> seeds = fuzz::seed_files();
   if (seeds.empty()) seeds = fuzz::shipped_campaigns();
-  for (const std::string& f : seeds) {
-    try {
-      fuzz::seed_campaigns().insert(fuzz::campaign_digest(engine::parse_campaign(fuzz::read_file(f), input_name())));
-    } catch (const std::exception&) {
-      // a refused seed has no digest
-    }
-  }
+  fuzz::digest_seeds(seeds, fuzz::seed_campaigns(), [](const std::string& f) {
+    return fuzz::campaign_digest(engine::parse_campaign(fuzz::read_file(f), input_name()));
+  });
   std::atexit(fuzz::print_statistics);
   return 0;
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/campaign.hpp"
+#include "engine/navigator_factory.hpp"
 #include "fuzz_contract.hpp"
 #include "fuzz_mutators.hpp"
 
@@ -109,14 +110,25 @@ inline std::set<std::uint64_t>& seed_campaigns() {
 
 /// How an accepted campaign was judged benign; a finding if a step that must not fail after
 /// the reader accepted the file fails. The campaign is described (navmc validate), its
-/// sampler built (navmc run's first step) and the first, second and last runs sampled and
-/// applied (a run whose applied values break a model rule fails with its reason: allowed,
-/// campaigns/README.md "Sampling").
+/// sampler built and the first, second and last runs sampled and applied (a run whose applied
+/// values break a model rule fails with its reason: allowed, campaigns/README.md "Sampling"),
+/// and its nominal navigators built (navmc run's first step).
 inline std::string judge_campaign(const engine::Campaign& c) {
   std::string text;
   must_not_throw("describe()", [&] { text = engine::describe(c); });
   const std::size_t nl = text.find('\n');  // the first line names the file
   const bool seen = seed_campaigns().contains(text_digest(nl == std::string::npos ? text : text.substr(nl)));
+  // A Latin hypercube's permutations cost O(runs x dimensions) to build (about 0.1 us each):
+  // a campaign of 10^8 runs legitimately spends a minute there, which is no hang of the
+  // reader. Beyond 10^6 cells the sampler is not built (counted apart).
+  double cells = 0.0;
+  for (const engine::Dispersion& d : c.dispersions) cells += static_cast<double>(d.dimensions());
+  cells *= static_cast<double>(c.runs);
+  if (c.sampling == engine::SamplingMethod::latin_hypercube && cells > 1e6) {
+    if (seen) return "the campaign a seed resolves to (a comment, blank, key order or default changed)";
+    return "a new campaign within the key rules, described; a Latin hypercube of over 10^6 cells, its sampler "
+           "not built (O(runs x dimensions), legitimately long)";
+  }
   bool run_fails = false;
   must_not_throw("make_sampler() / sample()", [&] {
     const engine::DispersionSampler sampler = engine::make_sampler(c);
@@ -130,6 +142,14 @@ inline std::string judge_campaign(const engine::Campaign& c) {
       }
     }
   });
+  // navmc run's first step: the nominal navigators (the results file's layout). A campaign the
+  // reader accepted must build them; a ConfigError here exits 2 with no file or line.
+  try {
+    (void)engine::navigator_plans(c);
+  } catch (const ConfigError& x) {
+    finding(std::string("accepted campaign whose navigators cannot be built (navmc run: exit 2 without "
+                        "FILE:LINE): ") + x.what());
+  }
   if (seen) return "the campaign a seed resolves to (a comment, blank, key order or default changed)";
   if (run_fails) return "a new campaign within the key rules; some sampled runs fail with a recorded reason";
   return "a new campaign within the key rules; described, sampled and applied";

@@ -33,6 +33,7 @@
 #include <memory>
 #include <new>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -155,8 +156,9 @@ inline std::string write_current_input(const char* kind) {
     const std::string path = write_current_input("finding");
     current_input().written = true;
     s.finding_inputs[kind] = path;
+    const std::string shown = what.size() > 600 ? what.substr(0, 600) + " [...]" : what;
     std::fprintf(stderr, "\nnavmc-fuzz: FINDING in %s: %s\nnavmc-fuzz: input (%zu bytes) written to %s\n",
-                 s.family.c_str(), what.c_str(), current_input().size,
+                 s.family.c_str(), shown.c_str(), current_input().size,
                  path.empty() ? "(could not write)" : path.c_str());
     std::fflush(stderr);
   }
@@ -209,6 +211,8 @@ inline Position position_of(const std::string& message, const std::vector<std::s
 /// Checks one refusal by `type` with `message`; a finding unless it keeps the contract. A
 /// refusal without a line is counted by the whole-file rule that allows it.
 inline void check_refusal(const Expectation& e, const std::string& type, const std::string& message) {
+  static const bool verbose = std::getenv("NAVMC_FUZZ_VERBOSE") != nullptr;
+  if (verbose) std::fprintf(stderr, "navmc-fuzz: refused (%s): %s\n", type.c_str(), message.c_str());
   if (e.any_name) return;
   const Position p = position_of(message, e.names);
   if (!p.named) finding(type + " names no input of the harness: \"" + message + "\"");
@@ -244,6 +248,7 @@ std::optional<std::string> refusal_type(const Expectation& e, Body&& body) {
     check_refusal(e, "ConfigError", x.what());
     return "ConfigError";
   } catch (const io::Hdf5Error& x) {
+    if (std::getenv("NAVMC_FUZZ_VERBOSE")) std::fprintf(stderr, "navmc-fuzz: refused (io::Hdf5Error): %s\n", x.what());
     if (!e.hdf5_errors) finding(std::string("io::Hdf5Error from a text reader: ") + x.what());
     // navmc exits 2 on a read error (the file is bad input), 1 on any other (main.cpp)
     if (!io::is_read_error(x)) finding(std::string("io::Hdf5Error that is no read error (exit 1): ") + x.what());
@@ -290,6 +295,19 @@ void must_not_throw(const char* what, Body&& body) {
 inline void count_accepted(const std::string& judgement) {
   ++statistics().accepted;
   ++statistics().accepted_by_judgement[judgement];
+}
+
+/// The digests of the seeds the reader accepts, that accepted inputs are judged against:
+/// `digest_of(path)` reads and digests one seed; a seed it refuses has no digest.
+template <class DigestOf>
+void digest_seeds(const std::vector<std::string>& seeds, std::set<std::uint64_t>& digests, DigestOf&& digest_of) {
+  for (const std::string& f : seeds) {
+    try {
+      digests.insert(digest_of(f));
+    } catch (const std::exception&) {
+      // a refused seed is a seed like any other
+    }
+  }
 }
 
 /// The table printed at the end (once).

@@ -154,7 +154,11 @@ std::string read_all(Reading& out) {
         const io::File f = io::File::open_read_only(path);
         if (io::exists(f, "/runs/params")) {
           const std::vector<std::string> names = io::child_names(io::Group::open(f, "/runs/params"));
-          if (!names.empty()) by = names.front();
+          if (!names.empty()) {
+            // a vector target groups by a component (`target[0]`), as summarize --by takes it
+            const io::Dims d = io::Dataset::open(f, "/runs/params/" + names.front()).dims();
+            by = names.front() + (d.size() > 1 ? "[0]" : "");
+          }
         }
       } catch (const io::Hdf5Error&) {
         // the readers below say what is wrong with the file
@@ -200,6 +204,8 @@ std::string read_all(Reading& out) {
     fuzz::require_benign(status.size() == runs, "read_numeric_column(status) gave another length than the runs");
     if (io::exists(f, "/runs/params")) {
       for (const std::string& p : io::child_names(io::Group::open(f, "/runs/params"))) {
+        // presets (strings) are not what sensitivity reads as numbers
+        if (io::Dataset::open(f, "/runs/params/" + p).element_kind() == io::ElementKind::string) continue;
         std::size_t width = 0;
         const std::vector<double> v = cli::read_numeric_column(f, "params/" + p, runs, &width);
         fuzz::require_benign(v.size() == runs * width, "read_numeric_column gave another size than runs x width");
@@ -741,6 +747,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   return 0;
 }
 
+/// For the standalone driver: in the structure-aware mode no byte mutation or splice of its own.
+extern "C" int navmc_fuzz_custom_mutator_only() { return mutation_mode() == "structure" ? 1 : 0; }
+
 extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t size, std::size_t max_size,
                                                unsigned int seed) {
   fuzz::Rng r(seed);
@@ -760,7 +769,19 @@ extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t s
       if (!f.ok()) std::_Exit(1);  // not an HDF5 file any more (a truncated one): left as it is
       for (std::size_t k = r.between(1, 2); k > 0; --k) mutate_structure(f, r);
     }
-    std::_Exit(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0 ? 0 : 2);
+    if (H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) != 0) std::_Exit(2);
+    // libhdf5 1.10.8 sometimes writes a root object header that fails its own checksum (large
+    // attributes): such a file stops every reader at its first look, so most are dropped
+    const bool keep_damaged = r.one_in(8);
+    {
+      const Id f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+      std::vector<std::string> names;
+      if (!keep_damaged && (!f.ok() || H5Aiterate2(f, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_attribute, &names) < 0 ||
+                            H5Aexists(f, "format") < 0)) {
+        std::_Exit(3);
+      }
+    }
+    std::_Exit(0);
   }
   int status = 0;
   if (child < 0 || ::waitpid(child, &status, 0) != child || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
@@ -768,6 +789,9 @@ extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t s
     const bool unclosed = child > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 2;
     if (crashed) ++fuzz::statistics().notes["mutator: libhdf5 crashed mutating a file (the mutation dropped)"];
     if (unclosed) ++fuzz::statistics().notes["mutator: libhdf5 could not close a mutated file (dropped)"];
+    if (child > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 3) {
+      ++fuzz::statistics().notes["mutator: libhdf5 wrote a root it cannot read back (dropped)"];
+    }
     std::filesystem::remove(path);
     return size;
   }

@@ -108,13 +108,8 @@ void exercise(const gnss::BroadcastEphemerides& b) {
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   fuzz::statistics().family = "rinex";
-  for (const std::string& f : fuzz::seed_files()) {
-    try {
-      seed_digests().insert(digest(gnss::parse_rinex_nav(fuzz::read_file(f), kName)));
-    } catch (const std::exception&) {
-      // a seed that is refused is a seed like any other; it has no digest
-    }
-  }
+  fuzz::digest_seeds(fuzz::seed_files(), seed_digests(),
+                     [](const std::string& f) { return digest(gnss::parse_rinex_nav(fuzz::read_file(f), kName)); });
   std::atexit(fuzz::print_statistics);
   return 0;
 }

@@ -126,23 +126,16 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     std::fprintf(stderr, "fuzz_set: no campaign in %s (set NAVMC_FUZZ_CAMPAIGNS)\n", fuzz::campaigns_dir().c_str());
     std::exit(1);
   }
-  for (const std::string& f : fuzz::seed_files()) {
+  fuzz::digest_seeds(fuzz::seed_files(), fuzz::seed_campaigns(), [](const std::string& f) {
     const std::string text = fuzz::read_file(f);
     const Parsed p = split(text);
-    try {
-      const engine::Campaign c = engine::parse_campaign(p.base->text, p.base->path, p.overrides);
-      fuzz::seed_campaigns().insert(fuzz::campaign_digest(c));
-    } catch (const std::exception&) {
-      // a refused seed has no digest
-    }
-  }
-  for (const auto& [k, b] : bases()) {
-    try {
-      fuzz::seed_campaigns().insert(fuzz::campaign_digest(engine::parse_campaign(b.text, b.path)));
-    } catch (const std::exception&) {
-      // a shipped campaign that is refused (a missing data file) has no digest
-    }
-  }
+    return fuzz::campaign_digest(engine::parse_campaign(p.base->text, p.base->path, p.overrides));
+  });
+  // and the shipped campaigns themselves (one refused for a missing data file has no digest)
+  fuzz::digest_seeds(base_names(), fuzz::seed_campaigns(), [](const std::string& k) {
+    const Base& b = bases().at(k);
+    return fuzz::campaign_digest(engine::parse_campaign(b.text, b.path));
+  });
   std::atexit(fuzz::print_statistics);
   return 0;
 }

@@ -96,13 +96,8 @@ void exercise(const gnss::Sp3Source& src) {
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   fuzz::statistics().family = "sp3";
-  for (const std::string& f : fuzz::seed_files()) {
-    try {
-      seed_digests().insert(digest(gnss::parse_sp3(fuzz::read_file(f), kName)));
-    } catch (const std::exception&) {
-      // a refused seed has no digest
-    }
-  }
+  fuzz::digest_seeds(fuzz::seed_files(), seed_digests(),
+                     [](const std::string& f) { return digest(gnss::parse_sp3(fuzz::read_file(f), kName)); });
   std::atexit(fuzz::print_statistics);
   return 0;
 }

@@ -39,7 +39,7 @@ write_set paper_wind paper_case 'scenario.wind.speed_mps=5' 'scenario.duration_s
 write_set gnss_mask gnss_day 'sensors.gnss.mask_deg=15'
 write_set heading_record heading_error 'scenario.duration_s=50' 'record.timeseries_rate_hz=2'
 write_set sweep_ukf imu_grade_sweep 'filters.radar.type="ukf"'
-write_set grid_runs filter_tuning_grid 'campaign.grid_repeats=1'
+write_set grid_runs filter_tuning_grid 'campaign.grid_repeats=5' 'campaign.runs=100'
 write_set turbulence wind_turbulence 'campaign.runs=10'
 write_set dispersions_table paper_case_kinematic \
   'dispersions={ "sensors.egi.tau_s" = { uniform = [10.0, 100.0] } }' 'campaign.runs=8'

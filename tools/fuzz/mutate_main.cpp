@@ -1,16 +1,18 @@
 // The standalone mutation driver: the fuzzing engine when there is none (the suite's seeded
-// mutation tests, and a build without clang). It links with one fuzz target
-// (LLVMFuzzerTestOneInput, optionally LLVMFuzzerInitialize and LLVMFuzzerCustomMutator),
-// runs every corpus file once, then `--iterations` mutants: input i is a corpus file picked
+// mutation tests, and a build without clang). It links with every fuzz target (their
+// libFuzzer entry points renamed per family: fuzz_families.hpp) and runs the one --family
+// names: every corpus file once, then `--iterations` mutants: input i is a corpus file picked
 // by a generator seeded with (--seed, i), sometimes spliced with another, then mutated 1 to
 // 4 times by the target's custom mutator (which falls back on LLVMFuzzerMutate, defined here
-// with fuzz_mutators.hpp's byte and line mutations) or by LLVMFuzzerMutate alone. No
+// with fuzz_mutators.hpp's byte and line mutations) or by LLVMFuzzerMutate alone (never when the
+// target's navmc_fuzz_custom_mutator_only() says so: structure-aware results files). No
 // coverage feedback: the same seed gives the same inputs on any machine.
 //
-//   fuzz_mutation_X [--seed N] [--iterations N] [--first-iteration K] [--max-seconds S]
-//                   [--timeout-s S] [--hang-s S] [--max-len BYTES] [--rss-limit-mb MB]
-//                   [--artifacts DIR] [--stop-at-first] [--no-seeds] CORPUS_FILE_OR_FOLDER...
-//   fuzz_mutation_X --replay FILE...     run the given inputs only (a finding's file)
+//   fuzz_mutation --family F [--seed N] [--iterations N] [--first-iteration K] [--max-seconds S]
+//                 [--timeout-s S] [--hang-s S] [--max-len BYTES] [--rss-limit-mb MB]
+//                 [--artifacts DIR] [--stop-at-first] [--no-seeds] CORPUS_FILE_OR_FOLDER...
+//   fuzz_mutation --family F --replay FILE...     run the given inputs only (a finding's file)
+// with F one of campaign, set, rinex, sp3, results.
 //
 // A finding (fuzz_contract.hpp) is counted by its message and the first input of each is
 // written to --artifacts (finding-<family>-<hash>); the run goes on and exits 1 at the end
@@ -39,17 +41,15 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "fuzz_contract.hpp"
+#include "fuzz_families.hpp"
 #include "fuzz_mutators.hpp"
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
-extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) __attribute__((weak));
-extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t size, std::size_t max_size,
-                                               unsigned int seed) __attribute__((weak));
 extern "C" void __sanitizer_set_death_callback(void (*callback)()) __attribute__((weak));
 
 namespace {
@@ -171,15 +171,17 @@ struct Options {
   bool replay = false;
   bool stop_at_first = false;
   std::vector<std::string> corpus;
+  std::string family;
 };
 
 [[noreturn]] void usage(const char* argv0) {
   std::fprintf(stderr,
-               "usage: %s [--seed N] [--iterations N] [--first-iteration K] [--max-seconds S] [--timeout-s S]\n"
+               "usage: %s --family F [--seed N] [--iterations N] [--first-iteration K] [--max-seconds S] [--timeout-s S]\n"
                "          [--hang-s S] [--max-len BYTES] [--rss-limit-mb MB] [--artifacts DIR] [--stop-at-first]\n"
                "          [--no-seeds] CORPUS_FILE_OR_FOLDER...\n"
-               "       %s --replay FILE...\n",
-               argv0, argv0);
+               "       %s --family F --replay FILE...\n"
+               "F: %s\n",
+               argv0, argv0, navmc::fuzz::family_names().c_str());
   std::exit(2);
 }
 
@@ -192,7 +194,9 @@ Options parse_options(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--seed") {
+      if (a == "--family") {
+        o.family = value();
+      } else if (a == "--seed") {
         o.seed = std::stoull(value());
       } else if (a == "--iterations") {
         o.iterations = std::stoull(value());
@@ -225,7 +229,7 @@ Options parse_options(int argc, char** argv) {
       usage(argv[0]);
     }
   }
-  if (o.corpus.empty()) usage(argv[0]);
+  if (o.corpus.empty() || !navmc::fuzz::find_target(o.family)) usage(argv[0]);
   return o;
 }
 
@@ -271,6 +275,7 @@ extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t* data, std::size_t size, st
 
 int main(int argc, char** argv) {
   const Options o = parse_options(argc, argv);
+  const navmc::fuzz::Target& target = *navmc::fuzz::find_target(o.family);
   if (artifact_prefix().empty()) {
     const char* env = std::getenv("NAVMC_FUZZ_ARTIFACTS");
     if (env && *env) artifact_prefix() = std::string(env) + "/";
@@ -300,7 +305,7 @@ int main(int argc, char** argv) {
     const rlimit limit{bytes, bytes};
     if (::setrlimit(RLIMIT_AS, &limit) != 0) std::fprintf(stderr, "navmc-fuzz: cannot limit the address space\n");
   }
-  if (LLVMFuzzerInitialize) LLVMFuzzerInitialize(&argc, &argv);
+  if (target.initialize) target.initialize(&argc, &argv);
   install_crash_handlers();
   const double hang_s = o.hang_s > 0.0 ? o.hang_s : (o.timeout_s > 0.0 ? std::max(10.0 * o.timeout_s, 10.0) : 0.0);
   if (hang_s > 0.0) start_watchdog(hang_s);
@@ -319,8 +324,12 @@ int main(int argc, char** argv) {
     const Clock::time_point t0 = Clock::now();
     // The input is copied to a buffer of its own size, so that ASan sees a read past its end.
     std::vector<std::uint8_t> exact(data, data + size);
+    if (const char* keep = std::getenv("NAVMC_FUZZ_KEEP_INPUTS")) {  // every input, to look at
+      std::ofstream(std::string(keep) + "/input-" + std::to_string(run), std::ios::binary)
+          .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+    }
     try {
-      LLVMFuzzerTestOneInput(exact.data(), exact.size());
+      target.test_one_input(exact.data(), exact.size());
     } catch (const navmc::fuzz::Finding&) {
       // counted; the next input
     }
@@ -361,14 +370,18 @@ int main(int argc, char** argv) {
       mutate_rng() = Rng(r.next());
       const Seed& base = corpus[r.below(corpus.size())];
       std::string s = base.bytes;
-      if (corpus.size() > 1 && r.one_in(8)) s = navmc::fuzz::splice_lines(s, r.pick(corpus).bytes, r, max_len);
+      const bool custom_only = target.custom_mutator_only && target.custom_mutator_only() != 0;
+      if (!custom_only && corpus.size() > 1 && r.one_in(8)) {
+        s = navmc::fuzz::splice_lines(s, r.pick(corpus).bytes, r, max_len);
+      }
       if (s.size() > max_len) s.resize(max_len);
       std::size_t size = s.size();
       std::memcpy(buf.data(), s.data(), size);
       for (std::size_t k = r.between(1, 4); k > 0; --k) {
         const auto seed32 = static_cast<unsigned int>(r.next());
-        size = LLVMFuzzerCustomMutator && !r.one_in(5) ? LLVMFuzzerCustomMutator(buf.data(), size, max_len, seed32)
-                                                       : LLVMFuzzerMutate(buf.data(), size, max_len);
+        const bool custom = target.custom_mutator && (custom_only || !r.one_in(5));
+        size = custom ? target.custom_mutator(buf.data(), size, max_len, seed32)
+                      : LLVMFuzzerMutate(buf.data(), size, max_len);
       }
       run_one(buf.data(), size, "mutant " + std::to_string(i) + " of " + base.path, static_cast<std::int64_t>(i));
       ++mutants;
