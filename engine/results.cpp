@@ -1247,7 +1247,9 @@ Campaign campaign_of_results(const io::File& f) {
   // absolute folder while it exists (a rerun from another working directory), else the path
   // as recorded.
   const std::string dir = io::has_attribute(f, "campaign_dir") ? io::read_attribute_string(f, "campaign_dir") : "";
-  if (!dir.empty() && std::filesystem::is_directory(dir)) {
+  // (error_code: a recorded folder the OS cannot look up, e.g. a name too long, is no folder)
+  std::error_code ec;
+  if (!dir.empty() && std::filesystem::is_directory(dir, ec)) {
     file = (std::filesystem::path(dir) / std::filesystem::path(file).filename()).string();
   }
   std::vector<std::string> lines;

@@ -308,6 +308,16 @@ def case_link_cycle(work):
                        limit_as=2 << 30, within_s=20)
 
 
+def case_recorded_folder_unreadable(work):
+    """A results file whose recorded campaign folder the OS cannot look up (a name of 5000
+    bytes; found by the results fuzzer): rerun used to end in an uncaught filesystem_error;
+    the folder is taken as gone and the campaign is read as recorded."""
+    f = small_results(work)
+    odd = damage(f, os.path.join(work, "odd.h5"), lambda h: h.attrs.__setitem__("campaign_dir", "/" + "x" * 5000))
+    rc, out_text, err, _ = navmc("rerun", odd, "--run", "1", "-o", os.path.join(work, "r.h5"))
+    assert rc == 0 and "bit-identical" in out_text and "filesystem" not in err, (rc, err[:300])
+
+
 def main():
     fn = globals().get("case_" + CASE)
     if fn is None:

@@ -685,6 +685,20 @@ TEST(Sp3Orbit, LeaveOneOutPredictsTheRemovedEpoch) {
   }
 }
 
+TEST(Sp3Orbit, TooFewEpochsForTheOrderNamesTheFile) {
+  // A file of fewer epochs than the interpolation needs is the file's fault, not of one line:
+  // the error names the file and the count (the SP3 fuzzer's finding: it said "order = 10").
+  NAVMC_REQUIRE_SHARED_DATA(path, kIgs);
+  Sp3Data d = parse_sp3(read_text(path), "short.sp3");
+  while (d.epochs.size() > 10) d = without_epoch(d, d.epochs.size() - 1);
+  try {
+    const Sp3Orbit orbit(d);
+    ADD_FAILURE() << "10 epochs accepted for an order-10 interpolation";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("short.sp3: epochs = 10: are too few", 0), 0u) << e.what();
+  }
+}
+
 TEST(Sp3Orbit, AtAnEpochReturnsTheSample) {
   NAVMC_REQUIRE_SHARED_DATA(path, kGrg);
   const Sp3Data d = parse_sp3(read_text(path), "GRG.SP3");

@@ -27,7 +27,7 @@ const fuzz::Expectation& expectation() {
       {kName},
       true,
       {{"empty file", "a file of no bytes has no line to name"},
-       {"order = ", "Sp3Source's order-10 interpolation needs 11 epochs: the file's epoch count, no one line"}},
+       {"epochs = ", "Sp3Source's order-10 interpolation needs 11 epochs: the file's epoch count, no one line"}},
       false};
   return e;
 }

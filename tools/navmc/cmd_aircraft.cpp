@@ -291,7 +291,8 @@ void write_flight_h5(const std::filesystem::path& path, const FlyOptions& o, con
 
 int run_fly(const FlyOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (!o.out.empty() && !o.overwrite && std::filesystem::exists(o.out)) {
+  std::error_code exists_ec;  // a path the OS cannot look up is taken as absent; opening it then says why
+  if (!o.out.empty() && !o.overwrite && std::filesystem::exists(o.out, exists_ec)) {
     throw ConfigError("-o", o.out, "exists; pass --overwrite to replace it");
   }
   if (!o.out.empty()) refuse_output_over_input(o.out, "-o", {o.campaign});

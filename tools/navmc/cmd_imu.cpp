@@ -159,7 +159,8 @@ void write_allan_h5(const std::string& path, bool overwrite, const AllanCliOptio
 
 int run_allan(const AllanCliOptions& o) {
   const imu::GradePreset& preset = imu::grade_preset(o.grade, "--grade");
-  if (!o.out.empty() && !o.overwrite && std::filesystem::exists(o.out)) {
+  std::error_code exists_ec;  // a path the OS cannot look up is taken as absent; opening it then says why
+  if (!o.out.empty() && !o.overwrite && std::filesystem::exists(o.out, exists_ec)) {
     throw ConfigError("-o", o.out, "exists; pass --overwrite to replace it");
   }
   engine::StaticAllanOptions opt;
