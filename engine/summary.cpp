@@ -58,6 +58,14 @@ Chi2Summary chi2(const io::File& f, const std::string& path, const std::string& 
   const auto avg = io::read_dataset<double>(g, "average").data;
   const auto lo = io::read_dataset<double>(g, "lo").data;
   const auto hi = io::read_dataset<double>(g, "hi").data;
+  // One value per epoch in each (the results fuzzer's finding: a shorter bound was read past its end).
+  for (const auto& [which, v] : {std::pair{"lo", &lo}, std::pair{"hi", &hi}}) {
+    if (v->size() != avg.size()) {
+      throw DataFileError(f.file_name(), 0,
+                          path + "/" + which + " has " + std::to_string(v->size()) + " epochs, " + path + "/average has " +
+                              std::to_string(avg.size()) + ": the file is damaged");
+    }
+  }
   s.lo = kNaN;
   s.hi = kNaN;
   std::int64_t above = 0, below = 0, with_data = 0;

@@ -256,6 +256,16 @@ def case_dataset_lengths_disagree(work):
         expect_refused(args, want)
     stats = damage(f, os.path.join(work, "stats.h5"), shorten("stats/radar/rms/pos", 7))
     expect_refused(["summarize", stats], r"/stats/radar/rms/pos has 7 epochs, /stats/radar/t_s has 10")
+    # a χ² bound shorter than its average (found by the results fuzzer: engine::summarize_results,
+    # called without the layout check, read past its end; it now checks too)
+    bound = damage(f, os.path.join(work, "bound.h5"), shorten("stats/radar/anees/hi", 3))
+    expect_refused(["summarize", bound], r"bound.h5: /stats/radar/anees/hi has 3 epochs")
+    # a /runs column claiming billions of values per run (the results fuzzer: bad_alloc)
+    def wide(h):
+        del h["runs/radar/nees_mean"]
+        h.create_dataset("runs/radar/nees_mean", shape=(6, 1 << 20, 1 << 12), dtype="f8")
+    huge = damage(f, os.path.join(work, "wide.h5"), wide)
+    expect_refused(["export", huge, "--csv"], r"wide.h5: /runs/radar/nees_mean: more than 4096 values per run")
 
     def series(h):
         data = h["timeseries/radar/nees"][:, :5]
@@ -263,7 +273,7 @@ def case_dataset_lengths_disagree(work):
         h["timeseries/radar/nees"] = data
     ts = damage(f, os.path.join(work, "ts.h5"), series)
     expect_refused(["export", ts, "--csv"], r"/timeseries/radar/nees is not \(6 runs × 10 epochs\)")
-    assert sorted(os.listdir(work)) == ["bad.h5", "f.h5", "stats.h5", "ts.h5"], os.listdir(work)
+    assert sorted(os.listdir(work)) == ["bad.h5", "bound.h5", "f.h5", "stats.h5", "ts.h5", "wide.h5"], os.listdir(work)
 
 
 def case_failed_rerun_leaves_nothing(work):

@@ -40,8 +40,18 @@ RunColumn make_column(const io::File& f, const std::string& path, std::size_t ru
     throw DataFileError(f.file_name(), 0, path + ": elements are neither numbers nor strings");
   }
   const io::Dims row(dims.begin() + 1, dims.end());
+  // navmc writes a few values per run and column (a vector, a state block); a damaged file may
+  // claim billions (the results fuzzer's finding: the components' names ran out of memory).
+  constexpr std::size_t kMaxWidth = 4096;
   c.width = 1;
-  for (std::size_t d : row) c.width *= d;
+  for (std::size_t d : row) {
+    if (d != 0 && c.width > kMaxWidth / d) {
+      throw DataFileError(f.file_name(), 0,
+                          path + ": more than " + std::to_string(kMaxWidth) +
+                              " values per run, which no navmc results file holds: the file is damaged");
+    }
+    c.width *= d;
+  }
   for (std::size_t k = 0; k < c.width; ++k) c.components.push_back(component_suffix(row, k));
   if (io::has_attribute(c.dataset, "units")) c.units = io::read_attribute_string(c.dataset, "units");
   return c;
