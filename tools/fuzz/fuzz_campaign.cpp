@@ -31,20 +31,18 @@ const fuzz::Expectation& expectation() {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  fuzz::statistics().family = "campaign";
+  fuzz::begin_family("campaign");
   (void)fuzz::campaign_vocabulary();
   std::vector<std::string> seeds = fuzz::seed_files();
   if (seeds.empty()) seeds = fuzz::shipped_campaigns();
   fuzz::digest_seeds(seeds, fuzz::seed_campaigns(), [](const std::string& f) {
     return fuzz::campaign_digest(engine::parse_campaign(fuzz::read_file(f), input_name()));
   });
-  std::atexit(fuzz::print_statistics);
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const fuzz::InputScope scope(data, size);
-  ++fuzz::statistics().tried;
+  const fuzz::TriedInput scope(data, size);
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   engine::Campaign c;
   if (!fuzz::keeps_contract(expectation(), [&] { c = engine::parse_campaign(text, input_name()); })) return 0;

@@ -337,6 +337,23 @@ inline void print_statistics() {
   std::fflush(stderr);
 }
 
+/// LLVMFuzzerInitialize's first step: names the family and prints its statistics at exit.
+inline void begin_family(const char* family) {
+  statistics().family = family;
+  std::atexit(print_statistics);
+}
+
+/// One input of the target, counted as tried (LLVMFuzzerTestOneInput's first line).
+class TriedInput : public InputScope {
+ public:
+  TriedInput(const std::uint8_t* data, std::size_t size) : InputScope(data, size) { ++statistics().tried; }
+};
+
+/// Counts `note`; the first input that earns it is written (kind-<family>-<hash>), to look at.
+inline void note_first(const std::string& note, const char* kind) {
+  if (statistics().notes[note]++ == 0) write_current_input(kind);
+}
+
 /// A folder from the environment, or the build's default.
 inline std::string env_or(const char* name, const char* fallback) {
   const char* v = std::getenv(name);

@@ -698,7 +698,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     std::error_code ec;
     std::filesystem::remove_all(work_dir(), ec);
   });
-  fuzz::statistics().family = "results";
+  fuzz::begin_family("results");
   (void)fuzz::campaign_vocabulary();
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::vector<std::string> seeds;
@@ -720,13 +720,11 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   fuzz::statistics().notes.clear();
   fuzz::statistics().refused_by_type.clear();
   fuzz::statistics().refused = 0;
-  std::atexit(fuzz::print_statistics);
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const fuzz::InputScope scope(data, size);
-  ++fuzz::statistics().tried;
+  const fuzz::TriedInput scope(data, size);
   write_bytes(input_path(), data, size);
   Reading r;
   const std::string refusal = read_all(r);

@@ -95,9 +95,7 @@ void exercise(const gnss::BroadcastEphemerides& b) {
     for (const gnss::GpsTime t : {u.front().toe, u.back().toe, gnss::GpsTime{span->first.ns / 2 + span->last.ns / 2}}) {
       if (const std::optional<gnss::SatState> s = b.state(prn, t)) {
         if (!s->r_es_e.allFinite() || !s->v_es_e.allFinite() || !std::isfinite(s->clock_s)) {
-          if (fuzz::statistics().notes["a usable record whose state is not finite"]++ == 0) {
-            fuzz::write_current_input("nonfinite");  // the first, to look at
-          }
+          fuzz::note_first("a usable record whose state is not finite", "nonfinite");
         }
       }
     }
@@ -107,16 +105,14 @@ void exercise(const gnss::BroadcastEphemerides& b) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  fuzz::statistics().family = "rinex";
+  fuzz::begin_family("rinex");
   fuzz::digest_seeds(fuzz::seed_files(), seed_digests(),
                      [](const std::string& f) { return digest(gnss::parse_rinex_nav(fuzz::read_file(f), kName)); });
-  std::atexit(fuzz::print_statistics);
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const fuzz::InputScope scope(data, size);
-  ++fuzz::statistics().tried;
+  const fuzz::TriedInput scope(data, size);
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   gnss::RinexNavData nav;
   if (!fuzz::keeps_contract(expectation(), [&] { nav = gnss::parse_rinex_nav(text, kName); })) return 0;

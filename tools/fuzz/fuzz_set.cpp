@@ -120,7 +120,7 @@ std::string override_value(fuzz::Rng& r) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  fuzz::statistics().family = "set";
+  fuzz::begin_family("set");
   (void)fuzz::campaign_vocabulary();
   if (bases().empty()) {
     std::fprintf(stderr, "fuzz_set: no campaign in %s (set NAVMC_FUZZ_CAMPAIGNS)\n", fuzz::campaigns_dir().c_str());
@@ -136,13 +136,11 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     const Base& b = bases().at(k);
     return fuzz::campaign_digest(engine::parse_campaign(b.text, b.path));
   });
-  std::atexit(fuzz::print_statistics);
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const fuzz::InputScope scope(data, size);
-  ++fuzz::statistics().tried;
+  const fuzz::TriedInput scope(data, size);
   const Parsed p = split(std::string_view(reinterpret_cast<const char*>(data), size));
   const fuzz::Expectation e = expectation_for(p);
   engine::Campaign c;

@@ -83,9 +83,7 @@ void exercise(const gnss::Sp3Source& src) {
     for (const gnss::GpsTime t : {span->first, span->last, middle, between}) {
       if (const std::optional<gnss::SatState> s = src.state(prn, t)) {
         if (!s->r_es_e.allFinite() || !s->v_es_e.allFinite()) {
-          if (fuzz::statistics().notes["an interpolated state that is not finite"]++ == 0) {
-            fuzz::write_current_input("nonfinite");  // the first, to look at
-          }
+          fuzz::note_first("an interpolated state that is not finite", "nonfinite");
         }
       }
     }
@@ -95,16 +93,14 @@ void exercise(const gnss::Sp3Source& src) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  fuzz::statistics().family = "sp3";
+  fuzz::begin_family("sp3");
   fuzz::digest_seeds(fuzz::seed_files(), seed_digests(),
                      [](const std::string& f) { return digest(gnss::parse_sp3(fuzz::read_file(f), kName)); });
-  std::atexit(fuzz::print_statistics);
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const fuzz::InputScope scope(data, size);
-  ++fuzz::statistics().tried;
+  const fuzz::TriedInput scope(data, size);
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   gnss::Sp3Data sp3;
   if (!fuzz::keeps_contract(expectation(), [&] { sp3 = gnss::parse_sp3(text, kName); })) return 0;
