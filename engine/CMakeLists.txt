@@ -2,7 +2,8 @@
 # Includes: #include "engine/io/hdf5.hpp", "engine/imu_allan.hpp"
 add_library(navmc_io
   io/durable.cpp
-  io/hdf5.cpp)
+  io/hdf5.cpp
+  io/probe.cpp)
 target_include_directories(navmc_io PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(navmc_io PUBLIC HDF5::HDF5 Boost::headers)
 navmc_target_options(navmc_io)

@@ -1,4 +1,5 @@
 #include "engine/io/hdf5.hpp"
+#include "engine/io/probe.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -749,6 +750,7 @@ bool is_hdf5_file(const std::filesystem::path& path) {
 File File::open_read_only(const std::filesystem::path& path) {
   const QuietErrors quiet;
   const Where w{path.string(), "/", "open file read-only"};
+  probe_if_enabled(path);
   const Hid fapl = file_access_plist(w);
   Hid id = checked(H5Fopen(w.file.c_str(), H5F_ACC_RDONLY, fapl.get()), w);
   return File(std::move(id), w.file, true);
@@ -757,6 +759,7 @@ File File::open_read_only(const std::filesystem::path& path) {
 File File::open_read_write(const std::filesystem::path& path) {
   const QuietErrors quiet;
   const Where w{path.string(), "/", "open file read-write"};
+  probe_if_enabled(path);
   const Hid fapl = file_access_plist(w);
   Hid id = checked(H5Fopen(w.file.c_str(), H5F_ACC_RDWR, fapl.get()), w);
   return File(std::move(id), w.file, false);

@@ -173,7 +173,7 @@ set_tests_properties(${navmc_cli_tests} PROPERTIES LABELS cli)
 foreach(hardening_case IN ITEMS constellation_not_a_file campaign_file_not_a_file duration_too_long duration_memory
         runs_one_range name_leaves_results sp3_epoch_count options_nan_negative orbit_check_nothing_to_compare
         output_over_input dataset_lengths_disagree failed_rerun_leaves_nothing hdf5_errors_translated link_cycle
-        recorded_folder_unreadable)
+        recorded_folder_unreadable library_crash_and_loop)
   add_test(NAME cli_hardening_${hardening_case}
            COMMAND ${NAVMC_PYTHON} ${NAVMC_CLI_DIR}/hardening_test.py ${NAVMC_CLI} ${PROJECT_SOURCE_DIR} ${hardening_case})
   set_tests_properties(cli_hardening_${hardening_case} PROPERTIES TIMEOUT 300)

@@ -11,6 +11,7 @@ import os
 import re
 import resource
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -26,20 +27,21 @@ SP3 = os.path.join(SRC, "data", "gnss", "igs15904.sp3")
 SHORT = ["--set", "scenario.duration_s=10"]
 
 
-def navmc(*args, cwd=None, limit_as=None, timeout=120):
-    """Runs navmc; returns (exit code, stdout, stderr, seconds)."""
+def navmc(*args, cwd=None, limit_as=None, timeout=120, env=None):
+    """Runs navmc (with ENV added to the environment); returns (exit code, stdout, stderr, seconds)."""
     pre = None
     if limit_as:
         def pre():
             resource.setrlimit(resource.RLIMIT_AS, (limit_as, limit_as))
     t0 = time.monotonic()
-    p = subprocess.run([NAVMC, *args], cwd=cwd, capture_output=True, text=True, timeout=timeout, preexec_fn=pre)
+    p = subprocess.run([NAVMC, *args], cwd=cwd, capture_output=True, text=True, timeout=timeout, preexec_fn=pre,
+                       env=None if env is None else {**os.environ, **env})
     return p.returncode, p.stdout, p.stderr, time.monotonic() - t0
 
 
-def expect_refused(args, *needles, cwd=None, limit_as=None, within_s=None):
+def expect_refused(args, *needles, cwd=None, limit_as=None, within_s=None, env=None):
     """navmc ARGS exits 2 and its stderr holds every needle (regular expressions)."""
-    rc, out, err, dt = navmc(*args, cwd=cwd, limit_as=limit_as)
+    rc, out, err, dt = navmc(*args, cwd=cwd, limit_as=limit_as, env=env)
     print(f"$ navmc {' '.join(args)}\n  exit {rc} in {dt:.2f} s: {err.strip()[:400]}")
     assert rc == 2, f"exit {rc}, expected 2"
     for n in needles:
@@ -316,6 +318,44 @@ def case_link_cycle(work):
     for args in (["summarize", loop], ["export", loop, "--csv"], ["status", loop]):
         expect_refused(args, r"loop.h5: /stats/radar/rms/again: cannot open member: the group is linked into itself",
                        limit_as=2 << 30, within_s=20)
+
+
+def case_library_crash_and_loop(work):
+    """A byte changed where HDF5 keeps no checksum, or where a failed one leads libhdf5 1.10.8
+    into its own bug (the results fuzzer's crash under H5Literate and loop under H5Aread): the
+    reader used to die on SIGSEGV or spin forever; every reader now refuses the file, from the
+    probe process that reads it first, naming the object, with exit 2."""
+    f = small_results(work)
+    data = open(f, "rb").read()
+    # a v2 B-tree leaf of a group's link names (dense storage): its first record's heap ID
+    leaf = data.find(b"BTLF\x00\x05")
+    assert leaf > 0, "no dense link storage in the file"
+    crash = bytearray(data)
+    crash[leaf + 20] = 0x10 if crash[leaf + 20] != 0x10 else 0x11
+    crash_h5 = os.path.join(work, "crash.h5")
+    open(crash_h5, "wb").write(crash)
+    for args in (["summarize", crash_h5], ["export", crash_h5, "--csv"], ["status", crash_h5],
+                 ["rerun", crash_h5, "--run", "1", "-o", os.path.join(work, "r.h5")]):
+        expect_refused(args, r"crash.h5: /\S.*: cannot open file read-only: the file is damaged: reading this object "
+                             r"crashed the HDF5 library \(SIG[A-Z]+\)", within_s=20)
+    assert not os.path.exists(os.path.join(work, "r.h5"))
+    # the global heap of the string attributes: its second object made a free-space entry of
+    # size 0 (heap index and size zeroed), which libhdf5 1.10.8 steps over by 0 bytes, forever
+    heap = data.find(b"GCOL")
+    assert heap > 0, "no global heap in the file"
+    first_size = struct.unpack("<Q", data[heap + 24:heap + 32])[0]
+    second = heap + 16 + 16 + (first_size + 7) // 8 * 8
+    loop = bytearray(data)
+    loop[second:second + 2] = b"\0\0"
+    loop[second + 8:second + 16] = b"\0" * 8
+    loop_h5 = os.path.join(work, "loop.h5")
+    open(loop_h5, "wb").write(loop)
+    for args in (["summarize", loop_h5], ["status", loop_h5]):
+        expect_refused(args, r"loop.h5: /.*: cannot open file read-only: the file is damaged: reading this object made "
+                             r"no progress for 1 s", r"NAVMC_HDF5_PROBE_STALL_S", env={"NAVMC_HDF5_PROBE_STALL_S": "1"},
+                       within_s=15)
+    rc, _, err, _ = navmc("summarize", f, env={"NAVMC_HDF5_PROBE_STALL_S": "soon"})
+    assert rc == 2 and "NAVMC_HDF5_PROBE_STALL_S = 'soon'" in err, (rc, err)
 
 
 def case_recorded_folder_unreadable(work):

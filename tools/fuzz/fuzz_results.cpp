@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "engine/campaign.hpp"
+#include "engine/io/probe.hpp"
 #include "engine/results.hpp"
 #include "engine/summary.hpp"
 #include "fuzz_contract.hpp"
@@ -701,6 +702,9 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   fuzz::begin_family("results");
   (void)fuzz::campaign_vocabulary();
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  // As navmc reads a file: in a child process first (engine/io/probe.hpp), so that a file on
+  // which libhdf5 crashes or loops is refused; the stall limit is under the 1 s hang rule.
+  io::set_read_probe(io::ReadProbe{true, std::stod(fuzz::env_or("NAVMC_FUZZ_PROBE_STALL_S", "0.5"))});
   std::vector<std::string> seeds;
   std::stringstream list(fuzz::env_or("NAVMC_FUZZ_SEEDS", ""));
   for (std::string item; std::getline(list, item, ':');) {
@@ -714,6 +718,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   for (const std::string& s : seeds) {
     const std::string bytes = fuzz::read_file(s);
     write_bytes(input_path(), reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+    io::forget_probed_files();
     Reading r;
     if (read_all(r).empty()) seed_digests().insert(digest(r));
   }
@@ -726,6 +731,16 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const fuzz::TriedInput scope(data, size);
   write_bytes(input_path(), data, size);
+  io::forget_probed_files();  // the same path, rewritten perhaps within the clock's resolution
+  try {
+    io::probe_if_enabled(input_path());
+  } catch (const io::Hdf5Error& e) {
+    const bool crashed = std::string(e.detail()).find("crashed") != std::string::npos;
+    ++fuzz::statistics().notes[crashed ? "probe: libhdf5 crashed reading the file (refused before any reader)"
+                                       : "probe: libhdf5 made no progress reading the file (refused before any reader)"];
+    fuzz::count_refused("io::Hdf5Error");
+    return 0;
+  }
   Reading r;
   const std::string refusal = read_all(r);
   if (r.lengths_disagree && refusal.empty()) {

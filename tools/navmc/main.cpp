@@ -14,10 +14,33 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "engine/io/hdf5.hpp"
+#include "engine/io/probe.hpp"
 #include "engine/toml_reader.hpp"
 #include "navmc/version.hpp"
 
 namespace {
+
+/// Every HDF5 file a command opens is read in a child process first (engine/io/probe.hpp):
+/// a damaged file that would crash the library or hang it is refused instead. The stall limit
+/// is NAVMC_HDF5_PROBE_STALL_S (seconds, default 10); "off" reads files without the probe.
+void configure_read_probe() {
+  navmc::io::ReadProbe p{true, 10.0};
+  if (const char* env = std::getenv("NAVMC_HDF5_PROBE_STALL_S"); env && *env) {
+    const std::string v = env;
+    if (v == "off") {
+      p.enabled = false;
+    } else {
+      char* end = nullptr;
+      const double s = std::strtod(env, &end);
+      if (end == env || *end != '\0' || !std::isfinite(s) || s <= 0.0 || s > 86400.0) {
+        throw navmc::ConfigError("NAVMC_HDF5_PROBE_STALL_S", "'" + v + "'",
+                                 "expected seconds in (0, 86400], or off (no probe of HDF5 files)");
+      }
+      p.stall_s = s;
+    }
+  }
+  navmc::io::set_read_probe(p);
+}
 
 /// The (sub)command that left `extra` unparsed: the deepest parsed one holding extras.
 const CLI::App* app_with_extras(const CLI::App& app) {
@@ -116,6 +139,7 @@ int run_navmc(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   try {
+    configure_read_probe();
     for (const navmc::cli::Command& c : commands) {
       if (c.app->parsed()) return c.run();
     }

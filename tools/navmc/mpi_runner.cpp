@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "engine/io/probe.hpp"
 #include "engine/results.hpp"
 
 namespace navmc::cli {
@@ -73,6 +74,9 @@ void check(int rc, const char* what) {
 class MpiSession {
  public:
   MpiSession() {
+    // Not every MPI transport survives a fork (engine/io/probe.hpp): the ranks read their own
+    // files without the probe.
+    io::set_read_probe(io::ReadProbe{false, 0.0});
     int provided = 0;
     check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
