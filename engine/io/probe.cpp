@@ -293,10 +293,15 @@ void probe_file(const std::filesystem::path& path, double stall_s) {
                         "file was not read (on a file system that slow, raise the limit with "
                         "NAVMC_HDF5_PROBE_STALL_S)");
   }
-  if (WIFSIGNALED(status)) {
+  // The child ends with 0 (walked), 3 (HDF5 refused the file) or 4 (the parent went away);
+  // anything else is a crash: a signal, or the exit status of a sanitizer's report.
+  const bool signalled = WIFSIGNALED(status);
+  if (signalled || (WIFEXITED(status) && WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != 3 &&
+                    WEXITSTATUS(status) != 4)) {
     throw Hdf5Error(file, where, "open file read-only",
                     "the file is damaged: reading this object crashed the HDF5 library (" +
-                        signal_name(WTERMSIG(status)) +
+                        (signalled ? signal_name(WTERMSIG(status))
+                                   : "exit status " + std::to_string(WEXITSTATUS(status))) +
                         ") in the process navmc reads a file with first; the file was not read");
   }
 }

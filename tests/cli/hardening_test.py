@@ -337,7 +337,7 @@ def case_library_crash_and_loop(work):
     for args in (["summarize", crash_h5], ["export", crash_h5, "--csv"], ["status", crash_h5],
                  ["rerun", crash_h5, "--run", "1", "-o", os.path.join(work, "r.h5")]):
         expect_refused(args, r"crash.h5: /\S.*: cannot open file read-only: the file is damaged: reading this object "
-                             r"crashed the HDF5 library \(SIG[A-Z]+\)", within_s=20)
+                             r"crashed the HDF5 library \((SIG[A-Z]+|exit status \d+)\)", within_s=20)
     assert not os.path.exists(os.path.join(work, "r.h5"))
     # the global heap of the string attributes: its second object made a free-space entry of
     # size 0 (heap index and size zeroed), which libhdf5 1.10.8 steps over by 0 bytes, forever

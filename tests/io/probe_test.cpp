@@ -142,7 +142,8 @@ Outcome outcome_without_probe(const fs::path& p, std::chrono::milliseconds limit
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  return WIFSIGNALED(status) ? Outcome::crashed : Outcome::survived;
+  // a signal, or a sanitizer's report (its exit status): the child ends with 0 otherwise
+  return WIFSIGNALED(status) || WEXITSTATUS(status) != 0 ? Outcome::crashed : Outcome::survived;
 }
 
 /// The byte offsets of every block with signature `sig` ("BTLF", "GCOL", ...).
@@ -226,7 +227,7 @@ TEST_F(Probe, AFileOnWhichTheLibraryCrashesIsRefusedNamingTheObject) {
       EXPECT_TRUE(io::is_read_error(e)) << e.what();
       EXPECT_EQ(e.file(), variant.string());
       EXPECT_TRUE(e.object().starts_with("/")) << e.what();
-      EXPECT_NE(e.detail().find("the file is damaged: reading this object crashed the HDF5 library (SIG"),
+      EXPECT_NE(e.detail().find("the file is damaged: reading this object crashed the HDF5 library ("),
                 std::string::npos)
           << e.what();
     }
