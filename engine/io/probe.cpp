@@ -184,8 +184,9 @@ void walk_object(const Walk& w, std::set<haddr_t>& seen, hid_t obj, const std::s
   }
 }
 
-/// The child: 0 when the walk is over, 3 if HDF5 refused to open the file (the reader will say why).
-[[noreturn]] void child_main(const std::filesystem::path& path, int fd) {
+/// The child's walk: returns when it is over; exits 3 if HDF5 refused to open the file (the
+/// reader will say why).
+void child_walk(const std::filesystem::path& path, int fd) {
   // What the C library prints as it aborts ("free(): invalid pointer") is the probe's
   // business: the parent says what happened, in its own words.
   if (const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC); null >= 0) {
@@ -212,6 +213,16 @@ void walk_object(const Walk& w, std::set<haddr_t>& seen, hid_t obj, const std::s
   if (file < 0) ::_exit(3);
   std::set<haddr_t> seen;
   walk_object(w, seen, file, "/");
+}
+
+/// The child never returns into the caller's code: an exception of the walk itself (memory)
+/// ends it as a walk that could not finish (5), which lets the file through to the reader.
+[[noreturn]] void child_main(const std::filesystem::path& path, int fd) noexcept {
+  try {
+    child_walk(path, fd);
+  } catch (...) {
+    ::_exit(5);
+  }
   ::_exit(0);
 }
 
@@ -293,15 +304,16 @@ void probe_file(const std::filesystem::path& path, double stall_s) {
                         "file was not read (on a file system that slow, raise the limit with "
                         "NAVMC_HDF5_PROBE_STALL_S)");
   }
-  // The child ends with 0 (walked), 3 (HDF5 refused the file) or 4 (the parent went away);
-  // anything else is a crash: a signal, or the exit status of a sanitizer's report.
+  // The child ends with 0 (walked), 3 (HDF5 refused the file), 4 (the parent went away) or 5
+  // (the walk ran out of memory); anything else is a crash: a signal, or the exit status of a
+  // sanitizer's report.
   const bool signalled = WIFSIGNALED(status);
-  if (signalled || (WIFEXITED(status) && WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != 3 &&
-                    WEXITSTATUS(status) != 4)) {
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 0;
+  if (signalled || (code != 0 && code != 3 && code != 4 && code != 5)) {
     throw Hdf5Error(file, where, "open file read-only",
                     "the file is damaged: reading this object crashed the HDF5 library (" +
                         (signalled ? signal_name(WTERMSIG(status))
-                                   : "exit status " + std::to_string(WEXITSTATUS(status))) +
+                                   : "exit status " + std::to_string(code)) +
                         ") in the process navmc reads a file with first; the file was not read");
   }
 }

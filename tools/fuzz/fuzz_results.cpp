@@ -99,12 +99,19 @@ struct Reading {
   bool counts_disagree = false;    ///< ok + diverged + failed != runs in the file
 };
 
+/// The HDF5 identifiers open before any reader ran: libhdf5_cpp, where the link keeps it, holds
+/// its predefined types (H5::PredType, 125 datatypes in 1.10.8) for the process's lifetime.
+ssize_t& identifiers_at_start() {
+  static ssize_t n = 0;
+  return n;
+}
+
 /// One reader: its outcome is counted under `reader`; true if it accepted. A reader that
 /// leaves HDF5 identifiers open (returning or throwing) is a finding naming it.
 template <class Body>
 bool reader(const char* name, std::string& refusal, Body&& body, bool any_name = false) {
   const std::optional<std::string> type = fuzz::refusal_type(any_name ? expectation_any_name() : expectation(), body);
-  if (const ssize_t open = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL); open > 0) {
+  if (const ssize_t open = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) - identifiers_at_start(); open > 0) {
     // The library's state is no longer the next input's own (closing them by force can crash
     // it): the run ends here, with the statistics, even in keep-going mode.
     fuzz::statistics().findings[std::string(name) + " left HDF5 identifiers open"]++;
@@ -702,6 +709,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   fuzz::begin_family("results");
   (void)fuzz::campaign_vocabulary();
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  identifiers_at_start() = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
   // As navmc reads a file: in a child process first (engine/io/probe.hpp), so that a file on
   // which libhdf5 crashes or loops is refused; the stall limit is under the 1 s hang rule.
   io::set_read_probe(io::ReadProbe{true, std::stod(fuzz::env_or("NAVMC_FUZZ_PROBE_STALL_S", "0.5"))});
@@ -782,7 +790,7 @@ extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t s
       if (!f.ok()) std::_Exit(1);  // not an HDF5 file any more (a truncated one): left as it is
       for (std::size_t k = r.between(1, 2); k > 0; --k) mutate_structure(f, r);
     }
-    if (H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) != 0) std::_Exit(2);
+    if (H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) != identifiers_at_start()) std::_Exit(2);
     // libhdf5 1.10.8 sometimes writes a root object header that fails its own checksum (large
     // attributes): such a file stops every reader at its first look, so most are dropped
     const bool keep_damaged = r.one_in(8);
