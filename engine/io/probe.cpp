@@ -72,15 +72,6 @@ void report(const Walk& w, const std::string& where) {
   }
 }
 
-/// RAII close of one identifier in the child (errors ignored: the walk only looks).
-struct Owned {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~Owned() {
-    if (id >= 0) close(id);
-  }
-};
-
 bool is_variable_length(hid_t type) {
   return H5Tis_variable_str(type) > 0 || H5Tdetect_class(type, H5T_VLEN) > 0;
 }
@@ -88,25 +79,25 @@ bool is_variable_length(hid_t type) {
 /// Reads every element of an attribute or dataset in its native type (variable-length
 /// values from the global heap, then reclaimed), if it fits the limits.
 void read_whole(hid_t obj, bool attribute) {
-  const Owned type{attribute ? H5Aget_type(obj) : H5Dget_type(obj), H5Tclose};
-  const Owned space{attribute ? H5Aget_space(obj) : H5Dget_space(obj), H5Sclose};
-  if (type.id < 0 || space.id < 0) return;
-  const hssize_t n = H5Sget_simple_extent_npoints(space.id);
+  const Hid type(attribute ? H5Aget_type(obj) : H5Dget_type(obj));
+  const Hid space(attribute ? H5Aget_space(obj) : H5Dget_space(obj));
+  if (!type.valid() || !space.valid()) return;
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
   if (n <= 0) return;
-  const Owned mem{H5Tget_native_type(type.id, H5T_DIR_ASCEND), H5Tclose};
-  if (mem.id < 0) return;
-  const std::size_t size = H5Tget_size(mem.id);
-  const bool vlen = is_variable_length(mem.id);
-  const std::size_t limit = vlen || H5Tget_class(mem.id) == H5T_STRING ? kMaxItemBytes : kMaxNumericBytes;
+  const Hid mem(H5Tget_native_type(type.get(), H5T_DIR_ASCEND));
+  if (!mem.valid()) return;
+  const std::size_t size = H5Tget_size(mem.get());
+  const bool vlen = is_variable_length(mem.get());
+  const std::size_t limit = vlen || H5Tget_class(mem.get()) == H5T_STRING ? kMaxItemBytes : kMaxNumericBytes;
   if (size == 0 || static_cast<std::size_t>(n) > limit / size) return;
   std::vector<unsigned char> buf(static_cast<std::size_t>(n) * size, 0);
-  const herr_t r = attribute ? H5Aread(obj, mem.id, buf.data())
-                             : H5Dread(obj, mem.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+  const herr_t r = attribute ? H5Aread(obj, mem.get(), buf.data())
+                             : H5Dread(obj, mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
   if (r >= 0 && vlen) {
 #if H5_VERSION_GE(1, 12, 0)
-    H5Treclaim(mem.id, space.id, H5P_DEFAULT, buf.data());
+    H5Treclaim(mem.get(), space.get(), H5P_DEFAULT, buf.data());
 #else
-    H5Dvlen_reclaim(mem.id, space.id, H5P_DEFAULT, buf.data());
+    H5Dvlen_reclaim(mem.get(), space.get(), H5P_DEFAULT, buf.data());
 #endif
   }
 }
@@ -119,8 +110,8 @@ struct AttributeWalk {
 herr_t visit_attribute(hid_t obj, const char* name, const H5A_info_t*, void* op) {
   const AttributeWalk& a = *static_cast<AttributeWalk*>(op);
   report(*a.walk, *a.object + " (attribute " + name + ")");
-  const Owned attr{H5Aopen(obj, name, H5P_DEFAULT), H5Aclose};
-  if (attr.id >= 0) read_whole(attr.id, true);
+  const Hid attr(H5Aopen(obj, name, H5P_DEFAULT));
+  if (attr.valid()) read_whole(attr.get(), true);
   return 0;
 }
 
@@ -160,8 +151,8 @@ void walk_object(const Walk& w, std::set<haddr_t>& seen, hid_t obj, const std::s
   const H5I_type_t type = H5Iget_type(obj);
   if (type == H5I_DATASET) {
 #if H5_VERSION_GE(1, 10, 5)
-    const Owned dcpl{H5Dget_create_plist(obj), H5Pclose};
-    if (dcpl.id >= 0 && H5Pget_layout(dcpl.id) == H5D_CHUNKED) {
+    const Hid dcpl(H5Dget_create_plist(obj));
+    if (dcpl.valid() && H5Pget_layout(dcpl.get()) == H5D_CHUNKED) {
       report(w, path + " (chunk index)");
       hsize_t chunks = 0;
       H5Dget_num_chunks(obj, H5S_ALL, &chunks);
@@ -179,8 +170,8 @@ void walk_object(const Walk& w, std::set<haddr_t>& seen, hid_t obj, const std::s
     const std::string child = (path == "/" ? "/" : path + "/") + l.name;
     report(w, child);
     if (!l.hard) continue;  // soft and external links: not followed (a soft one's target is walked itself)
-    const Owned o{H5Oopen(obj, l.name.c_str(), H5P_DEFAULT), H5Oclose};
-    if (o.id >= 0) walk_object(w, seen, o.id, child);
+    const Hid o(H5Oopen(obj, l.name.c_str(), H5P_DEFAULT));
+    if (o.valid()) walk_object(w, seen, o.get(), child);
   }
 }
 

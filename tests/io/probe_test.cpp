@@ -35,6 +35,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// The libhdf5 on which the fuzzer found the crash and the loop (Debian 12's).
+constexpr bool kLibraryOfTheFindings = H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 10 && H5_VERS_RELEASE == 8;
+
 class Probe : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -212,6 +215,9 @@ TEST_F(Probe, AFileOnWhichTheLibraryCrashesIsRefusedNamingTheObject) {
   for (const Variant& v : scan(base, variant, "BTLF", 48, '\x10', std::chrono::seconds(5))) {
     if (v.outcome == Outcome::crashed) crashing.push_back(v);
   }
+  // On the library the variants were found against an empty scan is a broken scan (a reader
+  // that stops early), not a fixed library: only another version may skip.
+  if (crashing.empty() && kLibraryOfTheFindings) FAIL() << "no variant crashes " << H5_VERS_INFO;
   if (crashing.empty()) GTEST_SKIP() << "this libhdf5 (" << H5_VERS_INFO << ") survives every variant";
   io::set_read_probe(io::ReadProbe{true, 5.0});
   const std::string bytes = read_bytes(base);
@@ -252,6 +258,7 @@ TEST_F(Probe, AFileOnWhichTheLibraryLoopsIsRefusedAtTheStallLimit) {
   std::fill_n(b.begin() + static_cast<std::ptrdiff_t>(second + 8), 8, '\0');
   write_bytes(variant, b);
   if (outcome_without_probe(variant, std::chrono::milliseconds(1500)) != Outcome::hung) {
+    if (kLibraryOfTheFindings) FAIL() << "the zeroed heap entry no longer hangs " << H5_VERS_INFO;
     GTEST_SKIP() << "this libhdf5 (" << H5_VERS_INFO << ") does not loop on a global heap free-space entry of size 0";
   }
   io::set_read_probe(io::ReadProbe{true, 0.5});
