@@ -52,13 +52,15 @@ namespace navmc::engine {
 /// flight_config() turns it into the model's NED vector.
 struct SixDofSpec {
   /// Start, route, turbulence (level, spec), ground height, mass properties (xcg) and
-  /// dynamics rate, resolved (SI; the parser starts from aircraft::paper_route()).
+  /// dynamics rate, resolved (SI; the parser starts from the route's preset,
+  /// aircraft::paper_route() or aircraft::alignment_*_route(), which also sets the autopilot's
+  /// wing rock; explicit waypoints start from paper_route()'s airframe and autopilot).
   /// `wind.steady_n_mps` and `truth_rate_hz` are set by flight_config(), from the fields
   /// below and the scenario.
   aircraft::FlightConfig flight;
-  /// The preset route's waypoints are offsets from its start (`route = "paper_route"`): a
-  /// start moved or turned (in the file or by a dispersion) moves and turns them with it.
-  /// False for explicit `[[scenario.waypoints]]`, which stay where they are.
+  /// The preset route's waypoints are offsets from its start (`route = "paper_route"` or an
+  /// `alignment_*` route): a start moved or turned (in the file or by a dispersion) moves and
+  /// turns them with it. False for explicit `[[scenario.waypoints]]`, which stay where they are.
   bool route_relative = true;
   aircraft::FlightStart route_origin;  ///< the start the relative waypoints were given from
   double wind_speed_mps = 0.0;  ///< [m/s] steady wind speed (`scenario.wind.speed_mps`)
@@ -99,9 +101,20 @@ const std::vector<std::string>& gnss_event_kind_names();
 /// The flight.
 struct ScenarioSpec {
   TruthSource truth = TruthSource::kinematic;  ///< truth source
-  /// A preset (kinematic: paper_weave_north, closure_2g; 6-DOF: paper_route), or explicit
-  /// legs (kinematic [[scenario.legs]]) / waypoints (6-DOF [[scenario.waypoints]]).
-  enum class Route { paper_weave_north, closure_2g, legs, paper_route, waypoints };
+  /// A preset (kinematic: paper_weave_north, closure_2g; 6-DOF: paper_route; both: the
+  /// transfer-alignment manoeuvres alignment_straight, alignment_wing_rock, alignment_s_turns,
+  /// aircraft::alignment_*() as legs and aircraft::alignment_*_route() as waypoints), or
+  /// explicit legs (kinematic [[scenario.legs]]) / waypoints (6-DOF [[scenario.waypoints]]).
+  enum class Route {
+    paper_weave_north,
+    closure_2g,
+    legs,
+    paper_route,
+    waypoints,
+    alignment_straight,
+    alignment_wing_rock,
+    alignment_s_turns
+  };
   Route route = Route::paper_weave_north;
   aircraft::KinematicTrajectoryConfig trajectory;  ///< kinematic truth: start and legs, resolved (SI)
   SixDofSpec six_dof;            ///< 6-DOF truth: start, waypoints, wind, airframe
@@ -225,6 +238,7 @@ struct FilterSpec {
     return t == Triad::gyro && gyro_bias_white_below_s > 0.0 ? gyro_bias_white_below_s : bias_white_below_s;
   }
   bool use_attitude = true;          ///< radar only: aid with the EGI attitude
+  bool use_position = true;          ///< radar only: aid with the EGI position (false: velocity matching)
   /// radar only, with a filter EGI and `augmented` or `schmidt`: carry the EGI's sensor errors
   /// (its biases and scale factors) beside its output errors (nav::RadarNavigatorConfig).
   bool egi_sensor_states = true;
@@ -238,6 +252,9 @@ struct FilterSpec {
   Vec3 init_sigma_pos_m{2.0, 2.0, 3.0};     ///< [m] initial 1σ NED; also the σ of the initial error drawn
   Vec3 init_sigma_vel_mps{0.1, 0.1, 0.1};   ///< [m/s]
   Vec3 init_sigma_att_rad{1e-3, 1e-3, 2e-3};///< [rad]
+  /// How the initial errors are drawn from those σ (`init_error_draw`): normal, or ±σ
+  /// (nav::InitialErrorDraw::sign: a fixed magnitude, as an alignment study's "5° heading error").
+  nav::InitialErrorDraw init_error_draw = nav::InitialErrorDraw::normal;
   double gate_probability = 1e-9;    ///< innovation gate (0 = off), see nav::InsFilterConfig
   /// How the filter treats its aiding source's correlated errors (nav::AidingErrorModel), with
   /// their σ and τ from the filter side (radar: `filter.sensors.egi.*`; egi: `filter.sensors.gnss.*`).
@@ -282,6 +299,14 @@ bool record_period_fits(Ticks record_period, Ticks aiding_period, Ticks covarian
 struct AnalysisSpec {
   double sf_threshold_accel = 100e-6;  ///< [-] scale-factor convergence threshold (file: ppm)
   double sf_threshold_gyro = 100e-6;   ///< [-]
+  /// [rad] Attitude convergence threshold (file: `attitude_converged_deg`; 0: not measured):
+  /// each attitude axis of each filter (the NED components of δψ: north and east tilt,
+  /// heading) gets its convergence time as a scale factor does (block "att"); a run is
+  /// aligned when every axis converged by covariance and by error (summary.hpp).
+  double attitude_threshold = 0.0;
+  /// [s] Times at which each filter's attitude error and 1σ are kept per run (file:
+  /// `attitude_at_s`; record epochs, increasing; empty: none).
+  std::vector<double> attitude_at_s;
   double chi2_probability = 0.95;      ///< two-sided probability of the ANEES/ANIS bounds
   /// Dispersed targets (or `target[i]`, or "cell") whose groups of runs get their own
   /// statistics (engine/groups.hpp); empty: none, or "cell" for a grid campaign.

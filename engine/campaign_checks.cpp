@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 
 #include "aircraft/f16_trim.hpp"
 #include "core/text_file.hpp"
@@ -199,6 +200,24 @@ void check_rates(Readers& rd, const Campaign& c) {
   if (lc) fits("egi", gnss, "sensors.gnss.rate_hz", n.truth.gnss.rate_hz, n.egi_filter.covariance_rate_hz);
 }
 
+void check_analysis(Section& analysis, const Campaign& c) {
+  const std::vector<double>& at = c.analysis.attitude_at_s;
+  const Ticks record = period_from_rate_hz(c.record.timeseries_rate_hz, "timeseries_rate_hz");
+  const double duration_s = c.nominal.scenario.duration_s;
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    const std::string rule_prefix = "attitude_at_s[" + std::to_string(i) + "] = " + num(at[i]) + " s: ";
+    const auto ticks = static_cast<Ticks>(std::llround(at[i] * static_cast<double>(kTicksPerSecond)));
+    if (std::abs(to_seconds(ticks) - at[i]) > 1e-9 || ticks % record != 0) {
+      analysis.fail("attitude_at_s", rule_prefix + "must be a record epoch, a whole number of record periods (" +
+                                         num(to_seconds(record)) + " s, record.timeseries_rate_hz)");
+    }
+    if (at[i] > duration_s) {
+      analysis.fail("attitude_at_s", rule_prefix + "must be <= scenario.duration_s = " + num(duration_s) + " s");
+    }
+    if (i > 0 && at[i] <= at[i - 1]) analysis.fail("attitude_at_s", rule_prefix + "the times must increase");
+  }
+}
+
 void check_outages(Readers& rd, const Campaign& c) {
   for (std::size_t i = 0; i < c.nominal.scenario.outages.size(); ++i) {
     if (const auto bad = outage_violation(c.nominal, i)) rd.outages[i].fail(bad->first, bad->second);
@@ -264,6 +283,9 @@ void check_navigators(const toml::table& root, const std::string& file, const Ca
                                                             : c.nominal.egi_filter.aiding_errors),
                               "needs type = \"ekf\": aiding-error states are the extended filter's (the "
                               "unscented filter treats the aiding errors as white)"));
+    }
+    if (e.field() == "use_position") {
+      fail_config(root, file, "filters.radar.use_position", ConfigError(e.field(), "false", e.rule()));
     }
     if (e.field() == "lever_arm_to_egi_s") key = "sensors.radar_imu.lever_arm_m";
     if (e.field() == "antenna_lever_arm_b") key = "sensors.gnss.antenna_lever_arm_m";

@@ -71,6 +71,11 @@ void describe_kinematic(std::ostringstream& os, RunSetup& setup) {
            "rad (" + deg_note(L.weave_amplitude_rad) + "), > 0 right first");
       line(os, "weave_period_s", num(L.weave_period_s), "s");
     }
+    if (L.heading == aircraft::HeadingManeuver::wing_rock) {
+      line(os, "wing_rock_bank_rad", num(L.wing_rock_bank_rad),
+           "rad (" + deg_note(L.wing_rock_bank_rad) + "), peak bank, > 0 right first");
+      line(os, "wing_rock_period_s", num(L.wing_rock_period_s), "s");
+    }
     if (L.gamma_rad) {
       line(os, "gamma_rad", num(*L.gamma_rad), "rad (" + deg_note(*L.gamma_rad) + ")");
       line(os, "gamma_ramp_s", num(L.gamma_ramp_s), "s (0 = the whole leg)");
@@ -98,6 +103,14 @@ void describe_six_dof_route(std::ostringstream& os, RunSetup& setup) {
     line(os, "lon_rad", num(w.pos.lon), "rad (" + deg_note(w.pos.lon) + ")");
     line(os, "alt_m", num(w.pos.h), "m (" + note(w.pos.h / units::kFoot_m) + " ft)");
     line(os, "airspeed_mps", num(w.airspeed_mps), "m/s, commanded on the leg to this point");
+  }
+  const aircraft::WingRockConfig& rock = f.autopilot.wing_rock;
+  if (rock.bank_rad != 0.0) {
+    os << "\n# the route's wing rock (AutopilotConfig::wing_rock), superimposed on the autopilot's bank\n";
+    line(os, "# bank_rad", num(rock.bank_rad), "rad (" + deg_note(rock.bank_rad) + "), peak bank, > 0 right first");
+    line(os, "# period_s", num(rock.period_s), "s");
+    line(os, "# start_s", num(rock.start_s), "s from the flight's start");
+    line(os, "# end_s", num(rock.end_s), "s (" + note((rock.end_s - rock.start_s) / rock.period_s) + " cycles)");
   }
   os << "\n[scenario.wind]\n";
   describe_section(os, "scenario.wind", setup, setup.truth);

@@ -46,10 +46,25 @@ inline constexpr std::int64_t kDefaultEpoch_ns = 1'614'038'400LL * kTicksPerSeco
 inline constexpr double kSixDofDefaultDuration_s = 100.0;
 
 inline const std::vector<std::string> kSamplingNames = {"monte_carlo", "latin_hypercube", "grid"};
-/// The routes of each truth source (together, in ScenarioSpec::Route order: route_names()).
+/// The transfer-alignment presets, flown by both truth sources (ScenarioSpec::Route's last three).
+inline const std::vector<std::string> kAlignmentRouteNames = {"alignment_straight", "alignment_wing_rock",
+                                                              "alignment_s_turns"};
+/// The route names in ScenarioSpec::Route order, split in two lists that route_names() joins
+/// (so each name is in one of them): the kinematic truth's own routes, then the 6-DOF truth's,
+/// which end with the alignment presets that both fly.
 inline const std::vector<std::string> kRouteNames = {"paper_weave_north", "closure_2g", "legs"};
-inline const std::vector<std::string> kSixDofRouteNames = {"paper_route", "waypoints"};
-inline const std::vector<std::string> kHeadingNames = {"hold", "turn", "weave"};
+inline const std::vector<std::string> kSixDofRouteNames = [] {
+  std::vector<std::string> names = {"paper_route", "waypoints"};
+  names.insert(names.end(), kAlignmentRouteNames.begin(), kAlignmentRouteNames.end());
+  return names;
+}();
+/// The routes the kinematic truth flies: its own and the alignment presets.
+inline const std::vector<std::string> kKinematicRouteNames = [] {
+  std::vector<std::string> names = kRouteNames;
+  names.insert(names.end(), kAlignmentRouteNames.begin(), kAlignmentRouteNames.end());
+  return names;
+}();
+inline const std::vector<std::string> kHeadingNames = {"hold", "turn", "weave", "wing_rock"};
 inline const std::vector<std::string> kEgiModeNames = {"statistical", "loosely_coupled", "tightly_coupled"};
 inline const std::vector<std::string> kGnssSourceNames = {"satellites", "gauss_markov"};
 inline const std::vector<std::string> kGnssErrorNames = {"paper", "sps_l1", "dual_frequency", "error_free"};
@@ -169,7 +184,8 @@ inline constexpr LegKey kLegKeys[] = {
     {"duration_s", "duration_s"},          {"heading_change_rad", "heading_change_deg"},
     {"turn_rate_rps", "turn_rate_dps"},    {"bank_rad", "bank_deg"},
     {"ramp_s", "ramp_s"},                  {"weave_amplitude_rad", "weave_amplitude_deg"},
-    {"weave_period_s", "weave_period_s"},  {"gamma_rad", "gamma_deg"},
+    {"weave_period_s", "weave_period_s"},  {"wing_rock_bank_rad", "wing_rock_bank_deg"},
+    {"wing_rock_period_s", "wing_rock_period_s"}, {"gamma_rad", "gamma_deg"},
     {"gamma_ramp_s", "gamma_ramp_s"},      {"speed_mps", "speed_mps"},
     {"speed_ramp_s", "speed_ramp_s"},
 };
@@ -193,6 +209,9 @@ void check_scenario(Readers& rd, const toml::table& root, const std::string& fil
 /// The models' own validation of the nominal sensors, mapped to the file's keys.
 void check_models(const toml::table& root, const std::string& file, const SensorSpec& sn);
 void check_rates(Readers& rd, const Campaign& c);
+/// `[analysis]` against the record grid: each `attitude_at_s` a record epoch within the
+/// nominal flight, in increasing order.
+void check_analysis(Section& analysis, const Campaign& c);
 /// `[[scenario.outages]]` against the flight and the EGI mode (outage_violation()).
 void check_outages(Readers& rd, const Campaign& c);
 /// `[[scenario.gnss_events]]` against the flight, the GNSS source and the EGI mode

@@ -512,6 +512,11 @@ void add_filter_params(std::vector<Param>& v) {
       att.dispersible = false;
       att.flag = [m = member](RunSetup& s, SensorSpec&) -> bool& { return (s.*m).use_attitude; };
       v.push_back(std::move(att));
+      Param pos = entry(at + "use_position", ParamKind::flag, kNoUnit, Range::any(), {});
+      pos.side = Side::filter;
+      pos.dispersible = false;
+      pos.flag = [m = member](RunSetup& s, SensorSpec&) -> bool& { return (s.*m).use_position; };
+      v.push_back(std::move(pos));
       Param sensors = entry(at + "egi_sensor_states", ParamKind::flag, kNoUnit, Range::any(), {});
       sensors.side = Side::filter;
       sensors.dispersible = false;
@@ -534,6 +539,17 @@ void add_filter_params(std::vector<Param>& v) {
     v.push_back(vec3("init_sigma_pos_m", kMetre, &FilterSpec::init_sigma_pos_m, "m, 1 sigma N, E, D"));
     v.push_back(vec3("init_sigma_vel_mps", kMetrePerSecond, &FilterSpec::init_sigma_vel_mps, "m/s"));
     v.push_back(vec3("init_sigma_att_deg", kDegree, &FilterSpec::init_sigma_att_rad, "rad ({file})"));
+    static const std::vector<std::string> kDraws{"normal", "sign"};
+    Param draw = entry(at + "init_error_draw", ParamKind::preset, kNoUnit, Range::any(),
+                       "normal: each initial error N(0, sigma^2) | sign: +sigma or -sigma (a fixed magnitude)");
+    draw.side = Side::filter;
+    draw.dispersible = false;
+    draw.options = kDraws;
+    draw.get_preset = [m = member](RunSetup& s, SensorSpec&) { return name_of(kDraws, (s.*m).init_error_draw); };
+    draw.set_preset = [m = member](RunSetup& s, SensorSpec&, const std::string& value) {
+      (s.*m).init_error_draw = enum_of<nav::InitialErrorDraw>(kDraws, value);
+    };
+    v.push_back(std::move(draw));
     // nav::InsFilterConfig's rule: the gate is a small tail probability.
     Param gate = number("gate_probability", kOne, Range::half_open(0.0, 0.5), &FilterSpec::gate_probability,
                         "1 (0 = no gate)");
@@ -675,6 +691,14 @@ void add_campaign_params(std::vector<Param>& v) {
     t.campaign_number = [f = field](Campaign& c) -> double& { return c.analysis.*f; };
     v.push_back(std::move(t));
   }
+  Param att = fixed(entry("analysis.attitude_converged_deg", ParamKind::number, kDegree, Range::non_negative(),
+                          "rad ({file}), the attitude convergence threshold per axis (0 = not measured)"));
+  att.campaign_number = [](Campaign& c) -> double& { return c.analysis.attitude_threshold; };
+  v.push_back(std::move(att));
+  Param at = fixed(entry("analysis.attitude_at_s", ParamKind::numbers, kSecond, Range::positive(),
+                         "record epochs at which each run keeps each filter's attitude error and 1 sigma"));
+  at.campaign_numbers = [](Campaign& c) -> std::vector<double>& { return c.analysis.attitude_at_s; };
+  v.push_back(std::move(at));
 }
 
 }  // namespace
@@ -802,7 +826,8 @@ void read_param(Section& s, const Param& p, RunSetup& setup, SensorSpec& sensors
     }
     case ParamKind::string:
     case ParamKind::strings:
-      throw std::logic_error("read_param: " + p.path + ": a string key is campaign-level");
+    case ParamKind::numbers:
+      throw std::logic_error("read_param: " + p.path + ": a string or list key is campaign-level");
     case ParamKind::time:
       if (const toml::node* n = s.node(key)) {
         s.mark(key);
@@ -840,6 +865,14 @@ void read_campaign_section(Section& s, const std::string& section, Campaign& c) 
         p.set_campaign_text(c, p.required ? s.r.string(key) : s.r.string(key, p.get_campaign_text(c)));
         break;
       case ParamKind::strings: p.campaign_strings(c) = s.r.strings(key, p.campaign_strings(c)); break;
+      case ParamKind::numbers: {
+        std::vector<double>& field = p.campaign_numbers(c);
+        std::vector<double> file;
+        for (double x : field) file.push_back(x / p.unit.to_si);
+        field = s.r.numbers(key, file, p.range);
+        for (double& x : field) x *= p.unit.to_si;
+        break;
+      }
       case ParamKind::preset:
         p.set_campaign_text(c, p.required ? s.r.choice(key, p.options)
                                           : s.r.choice(key, p.options, p.get_campaign_text(c)));
@@ -874,6 +907,11 @@ std::string campaign_value_text(const Param& p, const Campaign& c) {
       for (const std::string& x : p.campaign_strings(const_cast<Campaign&>(c))) out += (out.empty() ? "" : ", ") + quoted(x);
       return "[" + out + "]";
     }
+    case ParamKind::numbers: {
+      std::string out;
+      for (double x : p.campaign_numbers(const_cast<Campaign&>(c))) out += (out.empty() ? "" : ", ") + num(x);
+      return "[" + out + "]";
+    }
     default: return {};
   }
 }
@@ -902,7 +940,8 @@ std::string param_value_text(const Param& p, RunSetup& setup, SensorSpec& sensor
     case ParamKind::flag: return bool_text(p.flag(setup, sensors));
     case ParamKind::time: return format_epoch_utc(p.time(setup, sensors));
     case ParamKind::string:
-    case ParamKind::strings: return {};
+    case ParamKind::strings:
+    case ParamKind::numbers: return {};
   }
   return {};
 }
@@ -957,7 +996,8 @@ void apply_one(RunSetup& s, const Param& p, Prefix prefix, const SampledValue& v
       case ParamKind::integer:
       case ParamKind::flag:
       case ParamKind::string:
-      case ParamKind::strings: break;  // never dispersible
+      case ParamKind::strings:
+      case ParamKind::numbers: break;  // never dispersible
     }
     if (p.validate) p.validate(s, sn);
   };

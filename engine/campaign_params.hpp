@@ -49,7 +49,7 @@ enum class Side {
   sensors,  ///< sensors.*: both, or one with a truth./filter. prefix
 };
 
-enum class ParamKind { number, integer, vec3, preset, flag, time, string, strings };
+enum class ParamKind { number, integer, vec3, preset, flag, time, string, strings, numbers };
 
 /// One key of the file.
 struct Param {
@@ -93,11 +93,14 @@ struct Param {
   std::function<std::string(const Campaign&)> get_campaign_text;  ///< string and preset kinds
   std::function<void(Campaign&, const std::string&)> set_campaign_text;
   std::function<std::vector<std::string>&(Campaign&)> campaign_strings;  ///< strings kind
+  std::function<std::vector<double>&(Campaign&)> campaign_numbers;       ///< numbers kind (SI; range in the file's unit)
   /// A rule of the value beyond its range (e.g. a name must not be empty): "" if it holds.
   std::function<std::string(const Campaign&)> campaign_rule;
   /// The description's comment computed from the campaign (replaces `comment`).
   std::function<std::string(const Campaign&)> campaign_comment;
-  bool campaign_level() const { return campaign_number || get_campaign_integer || get_campaign_text || campaign_strings; }
+  bool campaign_level() const {
+    return campaign_number || get_campaign_integer || get_campaign_text || campaign_strings || campaign_numbers;
+  }
 
   // Keys of an element of an array of tables (`[[scenario.outages]]`): `array` is the
   // array's path (= section()); element i's key and dispersion target is `array[i].key`.

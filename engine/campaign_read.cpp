@@ -142,11 +142,15 @@ aircraft::Leg read_leg(Section& s) {
   };
   const bool turn = L.heading == aircraft::HeadingManeuver::turn;
   const bool weave = L.heading == aircraft::HeadingManeuver::weave;
+  const bool wing_rock = L.heading == aircraft::HeadingManeuver::wing_rock;
   for (const char* k : {"heading_change_deg", "turn_rate_dps", "bank_deg", "ramp_s"}) {
     only(k, turn, "is used by heading = \"turn\" legs only");
   }
   for (const char* k : {"weave_amplitude_deg", "weave_period_s"}) {
     only(k, weave, "is used by heading = \"weave\" legs only");
+  }
+  for (const char* k : {"wing_rock_bank_deg", "wing_rock_period_s"}) {
+    only(k, wing_rock, "is used by heading = \"wing_rock\" legs only");
   }
   only("gamma_ramp_s", s.has("gamma_deg"), "is used with gamma_deg only");
   only("speed_ramp_s", s.has("speed_mps"), "is used with speed_mps only");
@@ -157,6 +161,8 @@ aircraft::Leg read_leg(Section& s) {
   L.ramp_s = s.r.number("ramp_s", L.ramp_s, Range::positive());
   L.weave_amplitude_rad = s.r.number("weave_amplitude_deg", 0.0) * kDeg_rad;
   L.weave_period_s = s.r.number("weave_period_s", 0.0, Range::positive());
+  L.wing_rock_bank_rad = s.r.number("wing_rock_bank_deg", 0.0) * kDeg_rad;
+  L.wing_rock_period_s = s.r.number("wing_rock_period_s", 0.0, Range::positive());
   if (s.has("gamma_deg")) L.gamma_rad = s.r.number("gamma_deg", Range::in_range(-90.0, 90.0)) * kDeg_rad;
   L.gamma_ramp_s = s.r.number("gamma_ramp_s", 0.0, Range::non_negative());
   if (s.has("speed_mps")) L.speed_mps = s.r.number("speed_mps", Range::positive());
@@ -236,7 +242,7 @@ void read_scenario(Readers& rd, RunSetup& setup) {
       s.r.choice("truth", truth_source_names(), name_of(truth_source_names(), sc.truth));
   sc.truth = enum_of<TruthSource>(truth_source_names(), truth);
   const bool six = sc.is_six_dof();
-  const std::vector<std::string>& routes = six ? kSixDofRouteNames : kRouteNames;
+  const std::vector<std::string>& routes = six ? kSixDofRouteNames : kKinematicRouteNames;
   const std::string route = s.r.choice("route", route_names(), six ? "paper_route" : name_of(route_names(), sc.route));
   sc.route = enum_of<ScenarioSpec::Route>(route_names(), route);
   if (std::find(routes.begin(), routes.end(), route) == routes.end()) {
@@ -261,11 +267,22 @@ void read_scenario(Readers& rd, RunSetup& setup) {
            "is used with truth = \"kinematic\" only (the 6-DOF truth's autopilot flies [[scenario.waypoints]])");
   }
 
-  if (sc.route == ScenarioSpec::Route::paper_weave_north) sc.trajectory = aircraft::paper_weave_north();
-  if (sc.route == ScenarioSpec::Route::closure_2g) sc.trajectory = aircraft::closure_2g();
-  if (six) {
-    // The preset's start, route, airframe, autopilot and rates; explicit waypoints replace its route.
-    sc.six_dof.flight = aircraft::paper_route();
+  using Route = ScenarioSpec::Route;
+  if (!six) {
+    if (sc.route == Route::paper_weave_north) sc.trajectory = aircraft::paper_weave_north();
+    if (sc.route == Route::closure_2g) sc.trajectory = aircraft::closure_2g();
+    if (sc.route == Route::alignment_straight) sc.trajectory = aircraft::alignment_straight();
+    if (sc.route == Route::alignment_wing_rock) sc.trajectory = aircraft::alignment_wing_rock();
+    if (sc.route == Route::alignment_s_turns) sc.trajectory = aircraft::alignment_s_turns();
+  } else {
+    // The preset's start, route, airframe, autopilot and rates (paper_route()'s for explicit
+    // waypoints, which replace its route).
+    switch (sc.route) {
+      case Route::alignment_straight: sc.six_dof.flight = aircraft::alignment_straight_route(); break;
+      case Route::alignment_wing_rock: sc.six_dof.flight = aircraft::alignment_wing_rock_route(); break;
+      case Route::alignment_s_turns: sc.six_dof.flight = aircraft::alignment_s_turns_route(); break;
+      default: sc.six_dof.flight = aircraft::paper_route(); break;
+    }
     sc.six_dof.route_origin = sc.six_dof.flight.start;
     sc.six_dof.route_relative = !rd.explicit_waypoints;
     if (rd.explicit_waypoints) sc.six_dof.flight.route.clear();
@@ -620,6 +637,7 @@ Campaign parse_campaign(std::string_view text, std::string file, const std::vect
     check_scenario(rd, root, file, c.nominal.scenario);
     check_models(root, file, c.nominal.truth);
     check_rates(rd, c);
+    check_analysis(analysis, c);
     check_outages(rd, c);
     check_gnss_events(rd, c);
     check_dispersions(rd, root, file, parsed, c);

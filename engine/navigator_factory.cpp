@@ -176,7 +176,7 @@ std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSe
     RandomStream init({seed, run, StreamSource::filter_init, 0});
     try {
       out.push_back({std::make_unique<nav::EgiTightlyCoupled>(
-                         tc, nav::perturbed_initial_estimate(egi_truth0, tc.filter, init), 0, imu_period),
+                         tc, nav::perturbed_initial_estimate(egi_truth0, tc.filter, init, setup.egi_filter.init_error_draw), 0, imu_period),
                      ImuSource::egi_imu, AidingSource::gnss,
                      period_from_rate_hz(setup.truth.gnss.rate_hz, "sensors.gnss.rate_hz"), bias_cuts(setup.egi_filter)});
     } catch (const ConfigError& e) {
@@ -195,7 +195,7 @@ std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSe
     ec.gnss_errors.errors[1] = {setup.assumed.gnss.sigma_vel_mps, setup.assumed.gnss.tau_vel_s};
     RandomStream init({seed, run, StreamSource::filter_init, 0});
     out.push_back({std::make_unique<nav::EgiLooselyCoupled>(
-                       ec, nav::perturbed_initial_estimate(egi_truth0, ec.filter, init), 0, imu_period),
+                       ec, nav::perturbed_initial_estimate(egi_truth0, ec.filter, init, setup.egi_filter.init_error_draw), 0, imu_period),
                    ImuSource::egi_imu, AidingSource::gnss,
                    period_from_rate_hz(setup.truth.gnss.rate_hz, "sensors.gnss.rate_hz"), bias_cuts(setup.egi_filter)});
   }
@@ -203,6 +203,7 @@ std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSe
   nc.filter = filter_config(setup.assumed.radar_imu, setup.radar_filter, "sensors.radar_imu.grade");
   nc.r_inflation = setup.radar_filter.r_inflation;
   nc.use_attitude = setup.radar_filter.use_attitude;
+  nc.use_position = setup.radar_filter.use_position;
   nc.egi_errors.model = setup.radar_filter.aiding_errors;
   if (radar_states) {  // the gyro's white noise per sample (a split model's fast flicker is not white at it)
     const double N = imu::grade_preset(setup.assumed.radar_imu.grade, "sensors.radar_imu.grade").config.gyro.noise_density;
@@ -240,7 +241,7 @@ std::vector<NavigatorSlot> make_navigators(const Campaign& campaign, const RunSe
   }
   RandomStream init({seed, run, StreamSource::filter_init, 1});
   out.push_back({std::make_unique<nav::RadarNavigator>(
-                     nc, nav::perturbed_initial_estimate(radar_truth0, nc.filter, init), 0, imu_period),
+                     nc, nav::perturbed_initial_estimate(radar_truth0, nc.filter, init, setup.radar_filter.init_error_draw), 0, imu_period),
                  ImuSource::radar_imu, AidingSource::egi,
                  period_from_rate_hz(setup.truth.egi.rate_hz, "sensors.egi.rate_hz"), bias_cuts(setup.radar_filter)});
   return out;

@@ -76,6 +76,8 @@ void set_all_nan(FilterRun& f) {
   std::fill(f.nees_block_mean.begin(), f.nees_block_mean.end(), kNaN);
   std::fill(f.nis_mean.begin(), f.nis_mean.end(), kNaN);
   for (BlockConvergence& c : f.convergence) std::fill(c.axes.begin(), c.axes.end(), analysis::ConvergenceResult{});
+  std::fill(f.attitude_at_error.begin(), f.attitude_at_error.end(), kNaN);
+  std::fill(f.attitude_at_sigma.begin(), f.attitude_at_sigma.end(), kNaN);
   std::fill(f.rms_prior.begin(), f.rms_prior.end(), kNaN);
   std::fill(f.max_prior.begin(), f.max_prior.end(), kNaN);
   f.nees_prior_mean = kNaN;
@@ -265,6 +267,21 @@ class Recorder {
           s[k] = out_.sigma[k * n + state];
         }
         c.axes[static_cast<std::size_t>(axis)] = analysis::convergence_time(t_s_, e, s, c.threshold);
+      }
+    }
+    if (!out_.attitude_at_s.empty()) {
+      // Each time is a record epoch (check_analysis), found by its recorded time.
+      const StateBlock& att = out_.layout.at("att");
+      for (std::size_t i = 0; i < out_.attitude_at_s.size(); ++i) {
+        const auto ticks = static_cast<Ticks>(std::llround(out_.attitude_at_s[i] * static_cast<double>(kTicksPerSecond)));
+        const auto it = std::find(t_s_.begin(), t_s_.begin() + static_cast<std::ptrdiff_t>(K), to_seconds(ticks));
+        const auto k = static_cast<std::size_t>(it - t_s_.begin());
+        for (std::size_t axis = 0; axis < 3; ++axis) {
+          const bool reached = k < K;
+          const std::size_t at = k * n + static_cast<std::size_t>(att.offset) + axis;
+          out_.attitude_at_error[3 * i + axis] = reached ? out_.error[at] : kNaN;
+          out_.attitude_at_sigma[3 * i + axis] = reached ? out_.sigma[at] : kNaN;
+        }
       }
     }
   }
@@ -651,6 +668,11 @@ FilterRun make_filter_run(const std::string& name, const StateLayout& layout, st
   f.rms_prior.assign(B, 0.0);
   f.max_prior.assign(B, 0.0);
   f.outages.assign(outages, FilterRun::OutageDrift{std::vector<double>(B), std::vector<double>(B), 0.0});
+  if (layout.find("att")) {
+    f.attitude_at_s = a.attitude_at_s;
+    f.attitude_at_error.assign(3 * a.attitude_at_s.size(), 0.0);
+    f.attitude_at_sigma.assign(3 * a.attitude_at_s.size(), 0.0);
+  }
   for (const auto& [block, threshold] : convergence_thresholds(a)) {
     if (const StateBlock* b = layout.find(block)) {
       f.convergence.push_back(
@@ -662,7 +684,9 @@ FilterRun make_filter_run(const std::string& name, const StateLayout& layout, st
 }
 
 std::vector<std::pair<std::string, double>> convergence_thresholds(const AnalysisSpec& a) {
-  return {{"s_a", a.sf_threshold_accel}, {"s_g", a.sf_threshold_gyro}};
+  std::vector<std::pair<std::string, double>> v{{"s_a", a.sf_threshold_accel}, {"s_g", a.sf_threshold_gyro}};
+  if (a.attitude_threshold > 0.0) v.emplace_back("att", a.attitude_threshold);
+  return v;
 }
 
 const FilterRun* RunResult::find_filter(std::string_view name) const {

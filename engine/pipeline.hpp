@@ -200,6 +200,10 @@ struct FilterRun {
   /// T, updates of that type its gate skipped (a tightly coupled EGI's per-satellite exclusion)
   std::vector<std::int64_t> rejected_count;
   std::vector<BlockConvergence> convergence;      ///< the layout's blocks of convergence_thresholds()
+  /// [s] AnalysisSpec::attitude_at_s (A times; empty without an "att" block), and the attitude
+  /// error δψ (NED rotation vector: north and east tilt, heading) and its 1σ at each of them
+  /// (A × 3) [rad]; NaN at a time the run did not reach.
+  std::vector<double> attitude_at_s, attitude_at_error, attitude_at_sigma;
   // A priori: just before each update, over every update of the run.
   std::vector<double> rms_prior;  ///< B [block unit] √(mean over updates of ‖e_block‖²)
   std::vector<double> max_prior;  ///< B [block unit] max over updates of ‖e_block‖

@@ -203,6 +203,8 @@ struct FilterColumns {
   std::vector<Column<std::int64_t>*> nis_count, rejected_count;
   std::vector<Column<double>*> conv_cov_s, conv_err_s;
   std::vector<Column<std::uint8_t>*> conv_cov, conv_err;
+  Column<double>* att_at_error = nullptr;  ///< attitude_at/error (A × 3), null without attitude_at_s
+  Column<double>* att_at_sigma = nullptr;  ///< attitude_at/sigma (A × 3)
   Column<double>* nees_prior_mean = nullptr;
   std::vector<Column<double>*> rms_prior, max_prior;  ///< B
   /// outage/<k>/...: per outage, B final and B max columns and the NEES at its end.
@@ -470,6 +472,11 @@ void ResultsWriter::Impl::add_filter_columns(FilterColumns& f) {
     f.conv_cov.push_back(&cols->add<std::uint8_t>(p + "converged_by_covariance", n, "1", run_cols));
     f.conv_err.push_back(&cols->add<std::uint8_t>(p + "converged_by_error", n, "1", run_cols));
   }
+  if (!f.missing.attitude_at_s.empty()) {
+    const io::Dims d = {f.missing.attitude_at_s.size(), 3};
+    f.att_at_error = &cols->add<double>(r + "attitude_at/error", d, "rad", run_cols);
+    f.att_at_sigma = &cols->add<double>(r + "attitude_at/sigma", d, "rad", run_cols);
+  }
   f.nees_prior_mean = &cols->add<double>(r + "nees_prior_mean", {}, "1", run_cols);
   for (const StateBlock& b : f.layout().blocks()) {
     f.rms_prior.push_back(&cols->add<double>(r + "rms_prior/" + b.name, {}, b.unit, run_cols));
@@ -534,7 +541,8 @@ void write_nominal(const io::Dataset& ds, const Campaign& c, const std::string& 
     case ParamKind::integer:
     case ParamKind::flag:
     case ParamKind::string:
-    case ParamKind::strings: break;  // never dispersible
+    case ParamKind::strings:
+    case ParamKind::numbers: break;  // never dispersible
   }
 }
 
@@ -614,6 +622,10 @@ void ResultsWriter::Impl::build() {
     add_filter_columns(f);
     io::write_dataset(file, "timeseries/" + plan.name + "/t_s", std::span<const double>(f.series_t_s), {}, "s");
     write_layout(file, plan);
+    if (!f.missing.attitude_at_s.empty()) {
+      io::write_dataset(file, "layout/" + plan.name + "/attitude_at_s", std::span<const double>(f.missing.attitude_at_s),
+                        {}, "s");
+    }
   }
   {
     std::string names;
@@ -1810,6 +1822,10 @@ void ResultsWriter::add(const RunResult& r) {
       f.conv_err_s[w]->push(std::span<const double>(es));
       f.conv_cov[w]->push(std::span<const std::uint8_t>(cf));
       f.conv_err[w]->push(std::span<const std::uint8_t>(ef));
+    }
+    if (f.att_at_error) {
+      f.att_at_error->push(std::span<const double>(fr.attitude_at_error));
+      f.att_at_sigma->push(std::span<const double>(fr.attitude_at_sigma));
     }
     f.nees_prior_mean->push(fr.nees_prior_mean);
     for (std::size_t b = 0; b < B; ++b) {

@@ -97,7 +97,7 @@ std::vector<std::string> words(const std::string& text) {
 /// The summary of one filter over the runs `select` marks (ok runs of the set summarized),
 /// with the χ² statistics under `stats` ("" for none: a post-hoc group).
 FilterSummary filter_summary(const io::File& f, const std::string& name, std::size_t n, const std::vector<char>& select,
-                             const std::string& stats) {
+                             const std::string& stats, std::uint64_t lost) {
   const auto only = [&](const std::vector<double>& v) {
     std::vector<double> out;
     for (std::size_t i = 0; i < v.size() && i < select.size(); ++i) {
@@ -176,6 +176,61 @@ FilterSummary filter_summary(const io::File& f, const std::string& name, std::si
       cs.fraction_by_error = fraction(te);
       cs.median_by_error_s = quantile(te, 0.5);
       fs.convergence.push_back(cs);
+    }
+  }
+  if (const std::string a = r + "convergence/att/"; io::exists(f, r + "convergence/att")) {
+    AlignmentSummary& al = fs.alignment;
+    al.has = true;
+    al.lost = lost;
+    const auto by_err = rows<std::uint8_t>(f, a + "converged_by_error", n);
+    const auto by_cov = rows<std::uint8_t>(f, a + "converged_by_covariance", n);
+    const auto err_s = rows<double>(f, a + "by_error_s", n);
+    const auto cov_s = rows<double>(f, a + "by_covariance_s", n);
+    std::array<std::vector<double>, 3> te, tc;
+    std::array<std::size_t, 3> covered{};
+    std::size_t ok_runs = 0;
+    for (std::size_t i = 0; i < select.size() && 3 * i + 2 < by_err.size(); ++i) {
+      if (!select[i]) continue;
+      ++ok_runs;
+      bool aligned = true;
+      for (std::size_t x = 0; x < 3; ++x) aligned = aligned && by_err[3 * i + x] && by_cov[3 * i + x];
+      (aligned ? al.aligned : al.not_aligned) += 1;
+      for (std::size_t x = 0; x < 3; ++x) {
+        if (aligned) te[x].push_back(err_s[3 * i + x]);
+        if (std::isfinite(cov_s[3 * i + x])) {
+          tc[x].push_back(cov_s[3 * i + x]);
+          ++covered[x];
+        }
+      }
+    }
+    for (std::size_t x = 0; x < 3; ++x) {
+      al.median_by_error_s[x] = quantile(te[x], 0.5);
+      al.median_by_covariance_s[x] = quantile(tc[x], 0.5);
+      al.fraction_by_covariance[x] = ok_runs ? static_cast<double>(covered[x]) / static_cast<double>(ok_runs) : kNaN;
+    }
+    if (io::exists(f, lay + "attitude_at_s")) {
+      const std::vector<double> times = io::read_dataset<double>(f, lay + "attitude_at_s").data;
+      const auto e = rows<double>(f, r + "attitude_at/error", n);
+      const auto sg = rows<double>(f, r + "attitude_at/sigma", n);
+      const std::size_t A = times.size();
+      for (std::size_t k = 0; k < A; ++k) {
+        AlignmentSummary::At at;
+        at.t_s = times[k];
+        for (std::size_t x = 0; x < 3; ++x) {
+          std::vector<double> mag, sq, sig;
+          for (std::size_t i = 0; i < select.size() && 3 * (A * i + k) + x < e.size(); ++i) {
+            if (!select[i]) continue;
+            const double v = e[3 * (A * i + k) + x];
+            mag.push_back(std::abs(v));
+            sq.push_back(v * v);
+            sig.push_back(sg[3 * (A * i + k) + x]);
+          }
+          at.rms[x] = std::sqrt(mean(sq));
+          at.p95[x] = quantile(mag, 0.95);
+          at.sigma_median[x] = quantile(sig, 0.5);
+        }
+        al.at.push_back(at);
+      }
     }
   }
   fs.has_stats = !stats.empty() && io::exists(f, stats + "/anees");
@@ -321,7 +376,7 @@ ResultsSummary summarize_results(const std::filesystem::path& path, const std::s
   s.egi_output_pos_rms_median = median_of(ok);
   const std::vector<std::string> filter_names =
       words(io::read_attribute_string(io::Group::open(f, "layout"), "filters"));
-  for (const std::string& name : filter_names) s.filters.push_back(filter_summary(f, name, n, ok, "stats/" + name));
+  for (const std::string& name : filter_names) s.filters.push_back(filter_summary(f, name, n, ok, "stats/" + name, s.diverged + s.failed));
 
   // Groups: the declared groupings (or the one asked for), then a post-hoc one.
   const std::vector<std::string> declared =
@@ -372,7 +427,8 @@ ResultsSummary summarize_results(const std::filesystem::path& path, const std::s
       g.egi_output_pos_rms_median = median_of(sel);
       const std::string stats = is_declared ? "groups/" + name + "/" + std::to_string(k) + "/" : std::string();
       for (const std::string& fname : filter_names) {
-        g.filters.push_back(filter_summary(f, fname, n, sel, stats.empty() ? std::string() : stats + fname));
+        g.filters.push_back(
+            filter_summary(f, fname, n, sel, stats.empty() ? std::string() : stats + fname, g.diverged + g.failed));
       }
       gs.groups.push_back(std::move(g));
     }

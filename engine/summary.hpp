@@ -19,6 +19,7 @@
 /// above its upper bound (the filter claims errors smaller than they are: optimistic), below
 /// its lower bound (pessimistic), or inside (consistent when at least 80 % are).
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -65,6 +66,26 @@ struct OutageSummary {
   double nees_end_mean = 0;             ///< full NEES at the end, mean over runs (χ²(n) if consistent)
 };
 
+/// A filter's alignment (a campaign with `analysis.attitude_converged_deg`): over the runs of
+/// the set, those aligned (ok, and every attitude axis converged by covariance and by error:
+/// from some time on its 3σ stays within the threshold and its error within the threshold and
+/// its 3σ — an error that is small by chance while the filter does not know it is not an
+/// alignment), the ok runs that did not, and those lost (diverged or failed: not aligned
+/// either); the attitude error at `analysis.attitude_at_s` over the ok runs.
+struct AlignmentSummary {
+  bool has = false;
+  std::uint64_t aligned = 0, not_aligned = 0, lost = 0;
+  /// Per axis (north tilt, east tilt, heading): the median time it converged by error over the
+  /// aligned runs [s], and by covariance over the ok runs whose 3σ fell below the threshold.
+  std::array<double, 3> median_by_error_s{}, median_by_covariance_s{};
+  std::array<double, 3> fraction_by_covariance{};  ///< of ok runs, 3σ below the threshold at the end
+  struct At {
+    double t_s = 0;
+    std::array<double, 3> rms{}, p95{}, sigma_median{};  ///< [rad] per axis over ok runs: RMS, 95th pct of |e|, median σ
+  };
+  std::vector<At> at;
+};
+
 struct FilterSummary {
   std::string name;
   std::int64_t states = 0;  ///< the filter's error-state dimension (its layout's, /layout/<name>)
@@ -78,6 +99,7 @@ struct FilterSummary {
   Chi2Summary anees_inertial;
   std::vector<Chi2Summary> anees_block, anis;
   std::vector<ConvergenceSummary> convergence;
+  AlignmentSummary alignment;
   /// The blocks whose ANEES is not consistent, with their verdicts ("pos optimistic").
   std::vector<std::string> inconsistent_blocks;
   std::vector<OutageSummary> outages;  ///< one per [[scenario.outages]] element

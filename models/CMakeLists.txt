@@ -31,7 +31,8 @@ add_library(navmc_nav
   nav/egi_tightly_coupled.cpp
   nav/sensor_mount.cpp
   nav/fix_source.cpp
-  nav/egi_statistical.cpp)
+  nav/egi_statistical.cpp
+  nav/coarse_alignment.cpp)
 target_link_libraries(navmc_nav PUBLIC navmc_earth navmc_gnss PRIVATE Boost::headers)
 navmc_target_options(navmc_nav)
 
@@ -51,7 +52,8 @@ add_library(navmc_aircraft
   aircraft/six_dof.cpp
   aircraft/autopilot.cpp
   aircraft/flight.cpp
-  aircraft/flight_trim.cpp)
+  aircraft/flight_trim.cpp
+  aircraft/ground_sway.cpp)
 target_link_libraries(navmc_aircraft PUBLIC navmc_earth)
 navmc_target_options(navmc_aircraft)
 

@@ -12,7 +12,9 @@ Figures (PNG), for one filter (radar by default, or the loosely coupled EGI's ow
   bounds, for the full state and per block; <filter>_anis.png: ANIS per measurement type.
 - <filter>_convergence_s_a.png, <filter>_convergence_s_g.png: histograms over the runs that
   ended ok of the scale-factor convergence times per axis, by covariance and by error; runs
-  that never converged (NaN) are counted in the titles.
+  that never converged (NaN) are counted in the titles. With analysis.attitude_converged_deg,
+  <filter>_convergence_att.png: the alignment's times per attitude axis (north tilt, east tilt,
+  heading) the same way.
 
 Displayed units: position m, velocity m/s, attitude deg, accelerometer bias µg, gyro bias
 deg/h, scale factors ppm. A file without /stats (a killed campaign) or without kept time
@@ -292,7 +294,10 @@ class Plotter:
         if nok == 0:
             self.note("no run ended ok: convergence histograms skipped")
             return
-        for blk, title in (("s_a", "Accelerometer scale factor"), ("s_g", "Gyro scale factor")):
+        blocks = [("s_a", "Accelerometer scale factor", "xyz"), ("s_g", "Gyro scale factor", "xyz")]
+        if f"{base}/att" in self.f:  # analysis.attitude_converged_deg: the alignment's times
+            blocks.append(("att", "Attitude (alignment)", ("north tilt", "east tilt", "heading")))
+        for blk, title, axes in blocks:
             g = self.f.get(f"{base}/{blk}")
             if g is None or "by_covariance_s" not in g or "by_error_s" not in g:
                 self.note(f"/{base}/{blk} incomplete: skipped")
@@ -303,7 +308,7 @@ class Plotter:
             edges = np.histogram_bin_edges(both, bins=min(40, max(10, int(2 * math.sqrt(nok))))) \
                 if both.size else None
             fig, ax = plt.subplots(3, 1, sharex=True, figsize=(8, 7.5))
-            for j, axis in enumerate("xyz"):
+            for j, axis in enumerate(axes):
                 a = ax[j]
                 c, e = cov[:, j], err[:, j]
                 if edges is not None:

@@ -38,6 +38,66 @@ double clip(double v, double lo, double hi, bool& clipped) {
   return v;
 }
 
+/// [-] 3 sqrt(3) / 4, the peak of sin x - sin(2x)/2 (at x = 2 pi / 3): the wing rock's
+/// normalization (kinematic_trajectory.hpp).
+const double kWingRockPeak = 3.0 * std::sqrt(3.0) / 4.0;
+/// [-] relative slack of "a whole number of wing rock periods" (kinematic_trajectory.cpp's).
+constexpr double kWholePeriodsTol = 1e-9;
+
+/// [periods] length of the smooth turn that takes out the wing rock's mean course offset at its
+/// start and puts it back at its end (autopilot.hpp): 2 periods keep its bank below 2 deg for
+/// the preset's +-20 deg.
+constexpr double kWingRockRampPeriods = 2.0;
+
+/// The quintic smootherstep S(u) = 6 u^5 - 15 u^4 + 10 u^3 on [0, 1] and its first three
+/// derivatives (S', S'' vanish at 0 and 1), constant outside.
+struct Smootherstep {
+  double s = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+};
+Smootherstep smootherstep(double u) {
+  if (u <= 0.0) return {};
+  if (u >= 1.0) return {1.0, 0.0, 0.0, 0.0};
+  return {u * u * u * (10.0 + u * (-15.0 + 6.0 * u)), 30.0 * u * u * (1.0 - u) * (1.0 - u),
+          60.0 * u * (1.0 - u) * (1.0 - 2.0 * u), 60.0 * (1.0 + u * (-6.0 + 6.0 * u))};
+}
+
+/// The wing rock manoeuvre at a flight time (see autopilot.hpp): its bank, the bank's first two
+/// time derivatives, and its course change, which the guidance discounts.
+struct WingRockAt {
+  bool active = false;        ///< inside (start_s, end_s) of a wing rock that is on
+  double phi_rad = 0.0;       ///< [rad] φ_m = atan(u_m)
+  double phi_rate_rps = 0.0;  ///< [rad/s] its rate
+  double phi_acc_rps2 = 0.0;  ///< [rad/s^2] its acceleration
+  double course_rad = 0.0;    ///< [rad] Δχ_m, the course change of a coordinated turn at φ_m
+};
+
+WingRockAt wing_rock_at(const WingRockConfig& c, double t_s, double va_mps) {
+  WingRockAt r;
+  if (c.bank_rad == 0.0 || !(t_s > c.start_s && t_s < c.end_s)) return r;
+  r.active = true;
+  const double tau = t_s - c.start_s, w0 = 2.0 * kPi / c.period_s, x = w0 * tau;
+  const double sx = std::sin(x), s2x = std::sin(2.0 * x), cx = std::cos(x), c2x = std::cos(2.0 * x);
+  // The ramp R = S(τ / T_r) S((D − τ) / T_r) and its first three time derivatives.
+  const double Tr = kWingRockRampPeriods * c.period_s;
+  const Smootherstep a = smootherstep(tau / Tr), b = smootherstep((c.end_s - t_s) / Tr);
+  const double R = a.s * b.s;
+  const double R1 = (a.s1 * b.s - a.s * b.s1) / Tr;
+  const double R2 = (a.s2 * b.s - 2.0 * a.s1 * b.s1 + a.s * b.s2) / (Tr * Tr);
+  const double R3 = (a.s3 * b.s - 3.0 * a.s2 * b.s1 + 3.0 * a.s1 * b.s2 - a.s * b.s3) / (Tr * Tr * Tr);
+  // u_m = tan φ_m = (tan B / k) [sin x − sin(2x)/2 − (3/4) dR/dt / w0] and its time derivatives.
+  const double tb = std::tan(c.bank_rad) / kWingRockPeak;
+  const double u = tb * (sx - 0.5 * s2x - 0.75 * R1 / w0);
+  const double u_d = tb * (w0 * (cx - c2x) - 0.75 * R2 / w0);
+  const double u_dd = tb * (w0 * w0 * (2.0 * s2x - sx) - 0.75 * R3 / w0);
+  const double d = 1.0 + u * u;
+  r.phi_rad = std::atan(u);
+  r.phi_rate_rps = u_d / d;
+  r.phi_acc_rps2 = u_dd / d - 2.0 * u * u_d * u_d / (d * d);
+  // Δχ_m = ∫ g0 u_m / V_a dt = g0 tan B / (k w0 V_a) [(3/4)(1 − R) − cos x + cos(2x)/4] (V_a held).
+  r.course_rad = units::kStandardGravity * tb / (va_mps * w0) * (0.75 * (1.0 - R) - cx + 0.25 * c2x);
+  return r;
+}
+
 void require_positive(double v, const char* field) {
   require(std::isfinite(v) && v > 0.0, std::string("autopilot.") + field, v, "must be finite and > 0");
 }
@@ -83,6 +143,28 @@ void AutopilotConfig::validate() const {
   require_positive(speed_integral_gain_pmps2, "speed_integral_gain_pmps2");
   require_positive(max_speed_integral, "max_speed_integral");
   require_positive(throttle_per_mps2, "throttle_per_mps2");
+  const WingRockConfig& wr = wing_rock;
+  require(std::isfinite(wr.bank_rad) && std::fabs(wr.bank_rad) < max_bank_rad, "autopilot.wing_rock.bank_rad",
+          wr.bank_rad, "must be finite and below autopilot.max_bank_rad in magnitude (0 = off)");
+  if (wr.bank_rad != 0.0) {
+    require(std::isfinite(wr.period_s) && wr.period_s > 0.0, "autopilot.wing_rock.period_s", wr.period_s,
+            "must be finite and > 0 [s]");
+    require(std::isfinite(wr.start_s) && wr.start_s >= 0.0, "autopilot.wing_rock.start_s", wr.start_s,
+            "must be finite and >= 0 [s]");
+    const double cycles = (wr.end_s - wr.start_s) / wr.period_s;
+    const double whole = std::round(cycles);
+    require(std::isfinite(wr.end_s) && whole >= 1.0 && std::fabs(cycles - whole) <= kWholePeriodsTol * whole,
+            "autopilot.wing_rock.end_s", wr.end_s,
+            "must be start_s plus a whole number (>= 1) of period_s [s] (the bank ends at 0 with no rate)");
+    // Its own peak bank rate, tan B (2 / (3 sqrt 3 / 4)) (2 pi / T) at the reversals, must be
+    // one the roll-rate command can give.
+    const double peak_rate = std::tan(std::fabs(wr.bank_rad)) * (2.0 / kWingRockPeak) * (2.0 * kPi / wr.period_s);
+    if (!(peak_rate <= max_roll_rate_rps)) {
+      throw ConfigError("autopilot.wing_rock.period_s", to_error_string(wr.period_s),
+                        "gives a peak bank rate of " + to_error_string(peak_rate) +
+                            " rad/s, beyond autopilot.max_roll_rate_rps = " + to_error_string(max_roll_rate_rps));
+    }
+  }
 }
 
 void validate_route(const std::vector<Waypoint>& route) {
@@ -223,6 +305,18 @@ f16::Controls Autopilot::step(double t_s, const RigidBodyState& x, const AirData
     prev_valid_ = target_ < n;
   }
 
+  // The wing rock at t (inactive outside its window, and when off). The guidance is given the
+  // velocity turned back by the manoeuvre's own course change Δχ_m (zero on average between its
+  // ramps, autopilot.hpp), so that it does not fight the oscillation; what the flown oscillation
+  // leaves it flies off like any other course error.
+  const WingRockAt rock = wing_rock_at(cfg_.wing_rock, t_s, va);
+  double vn_g = vn, ve_g = ve;  // [m/s] the ground velocity the guidance sees
+  if (rock.active) {
+    const double cd = std::cos(rock.course_rad), sd = std::sin(rock.course_rad);
+    vn_g = vn * cd + ve * sd;
+    ve_g = ve * cd - vn * sd;
+  }
+
   // Lateral: the homing law toward the target's crossing line, or the last leg's course.
   double a_lat = 0.0;  // [m/s^2] horizontal acceleration commanded to the right of the track
   if (target_ < n) {
@@ -230,22 +324,28 @@ f16::Controls Autopilot::step(double t_s, const RigidBodyState& x, const AirData
     const double range = std::hypot(g.north_m, g.east_m);
     const double y = -g.north_m * L.sin_cross + g.east_m * L.cos_cross;
     // sin and cos of the course relative to the crossing course, from the velocity
-    const double sin_e = (ve * L.cos_cross - vn * L.sin_cross) / vg;
-    const double cos_e = (vn * L.cos_cross + ve * L.sin_cross) / vg;
+    const double sin_e = (ve_g * L.cos_cross - vn_g * L.sin_cross) / vg;
+    const double cos_e = (vn_g * L.cos_cross + ve_g * L.sin_cross) / vg;
     const double s_e = cos_e >= 0.0 ? sin_e : std::copysign(1.0, sin_e);
     const double tgo = std::max(range / vg, cfg_.terminal_time_s);
     a_lat = -6.0 * y / (tgo * tgo) - 4.0 * vg * s_e / tgo;
   } else {
     const Leg& L = legs_.back();
     // course error c_last − χ from the cross and dot products of the leg and the velocity
-    const double err = std::atan2(vn * L.dir_e - ve * L.dir_n, vn * L.dir_n + ve * L.dir_e);
+    const double err = std::atan2(vn_g * L.dir_e - ve_g * L.dir_n, vn_g * L.dir_n + ve_g * L.dir_e);
     a_lat = vg * cfg_.course_gain_rps * err;
   }
   const double phi_cmd = std::atan(std::clamp(a_lat / units::kStandardGravity, -max_tan_bank_, max_tan_bank_));
-  // Bank reference: critically damped second order, rate limited.
+  // Bank reference: critically damped second order, rate limited. A wing rock is added to its
+  // command with its rate and acceleration as feedforward: the error then obeys the model's own
+  // homogeneous equation from rest, so the reference follows it up to the Euler step's O(h)
+  // error, within the rate limit.
   {
     const double wn = cfg_.bank_reference_wn_rps;
-    const double acc = wn * wn * (phi_cmd - phi_ref_rad_) - 2.0 * wn * phi_ref_rate_rps_;
+    const double acc =
+        rock.active ? wn * wn * (phi_cmd + rock.phi_rad - phi_ref_rad_) +
+                          2.0 * wn * (rock.phi_rate_rps - phi_ref_rate_rps_) + rock.phi_acc_rps2
+                    : wn * wn * (phi_cmd - phi_ref_rad_) - 2.0 * wn * phi_ref_rate_rps_;
     phi_ref_rate_rps_ = std::clamp(phi_ref_rate_rps_ + acc * dt, -cfg_.max_bank_rate_rps, cfg_.max_bank_rate_rps);
     phi_ref_rad_ += phi_ref_rate_rps_ * dt;
     if (std::fabs(phi_ref_rad_) > max_bank_cmd_rad_) {

@@ -71,6 +71,34 @@
 ///
 /// Speed: the airspeed reference moves toward the leg's airspeed at max_speed_rate_mps2.
 ///
+/// ## Wing rock (AutopilotConfig::wing_rock; for transfer alignment)
+/// A bank oscillation superimposed on the guidance's bank over [start_s, end_s] (a whole number
+/// of periods T; 0 outside, so the flight is unchanged bit for bit when it is off or outside the
+/// flight): with x = 2π (t − start_s) / T, k = 3√3/4, w0 = 2π/T and the ramp
+/// R(τ) = S(τ / T_r) S((D − τ) / T_r) (S the quintic smootherstep, τ = t − start_s,
+/// D = end_s − start_s, T_r = 2 T),
+///     tan φ_m = (tan B / k) [sin x − sin(2x)/2 − (3/4) R'(τ) / w0].
+/// The first part is the kinematic generator's wing_rock leg (kinematic_trajectory.hpp):
+/// peaks of exactly ±B at x = 2π/3 and 4π/3, zero bank, bank rate and bank acceleration at each
+/// cycle's ends. On its own it turns the course to one side only (by (3/4) g0 tan B / (k w0 V)
+/// on average, 0.94° for ±20° at 10 s and 200 m/s); the second part is the smooth turn that
+/// takes that mean out over the first two periods and puts it back over the last two (its bank
+/// is at most atan((3/4) tan B / (k w0) · (15/8) / T_r), 1.8° for the preset), so the whole
+/// manoeuvre turns the course by
+///     Δχ_m = g0 tan B / (k w0 V_a) [(3/4)(1 − R) − cos x + cos(2x)/4]
+/// (coordinated turns at V_a), zero on average inside the ramps and zero at both ends.
+/// The guidance is given the ground velocity turned back by Δχ_m, so that neither the homing
+/// law nor the course hold fights the oscillation; whatever the flown oscillation leaves (the
+/// roll loop's lag and its 3–4 % lower amplitude, small biases of the lateral dynamics) they fly
+/// off like any other course error. φ_m enters the bank reference model with its rate and
+/// acceleration as feedforward,
+///     φ̈_ref = ω² (φ_c + φ_m − φ_ref) + 2ω (φ̇_m − φ̇_ref) + φ̈_m,
+/// so the reference follows φ_m up to the Euler step's O(h) error and the model's rate limit and
+/// bank clamp apply to the sum (φ_m and φ̇_m are continuous, so the aileron never steps). The
+/// peak bank rate tan B (2/k) w0 of the oscillation must be within max_roll_rate_rps
+/// (validate()); the preset's (±20°, 10 s: 20.2°/s) is held at the 20°/s bank-rate limit for
+/// 4–5 steps (~0.2 s at 25 Hz) around each reversal.
+///
 /// ## Autopilot
 /// Book sign conventions (+elevator pitches nose down, +aileron rolls left, +rudder yaws
 /// left); the trim controls are the feedforward:
@@ -138,12 +166,25 @@
 /// 41–45° of bank and missed by up to 20 m in a tailwind.) step() costs ≈ 0.22 µs
 /// (BM_AircraftAutopilotStep; one RK4 step of the model ≈ 0.7 µs).
 ///
+/// The transfer-alignment routes (flight.hpp), 300 s in still air: alignment_straight_route()
+/// passes 20, 40, 59 km north within 0.07 m, course within 0.13° of north, bank ≤ 0.56°;
+/// alignment_wing_rock_route() banks 19.80–19.85° right and 19.24–19.25° left in the 23 cycles
+/// between the ramps (≤ 21.1° in them), load factor 0.98–1.08, mean course over the manoeuvre
+/// +0.12° (the ramps' share included), track within 108 m of the line, no saturation or rate
+/// limiting, and its largest aileron change per step at the manoeuvre's ends (0.015°) below
+/// the middle's (0.041°); alignment_s_turns_route() passes its six waypoints within 4 m and
+/// 0.3 m, course −37.9° to +37.9°, bank ≤ 39°, load factor 0.98–1.33.
+///
 /// ## Limitations
 ///  - A fly-over waypoint must be reachable: one inside the turn circle (V²/(g0 tan φ_max) ≈
 ///    4.1 km at 200 m/s and 45°) of the aircraft's approach is circled and never crossed, and
 ///    the route then never completes (route_complete() stays false).
 ///  - The height is the geodetic height (the geoid is not modelled, as in six_dof.hpp); no
 ///    terrain or wind-shear logic.
+///  - A wing rock near a waypoint crossing is bent: the homing law's gains grow as 1 / t_go and
+///    1 / t_go² toward it and react to the oscillation's lateral excursion (about ±8 m for
+///    ±20° at 10 s). Fly it in course hold or far from crossings, as
+///    alignment_wing_rock_route() does.
 
 #include <cstddef>
 #include <vector>
@@ -176,6 +217,17 @@ struct WaypointPass {
 /// finite latitude within 89° of the equator, a finite longitude, a height in [-500, 15240] m
 /// (the engine tables' altitudes) and an airspeed in (50, 1000] m/s.
 void validate_route(const std::vector<Waypoint>& route);
+
+/// A wing rock superimposed on the bank reference (for transfer alignment, see the file notes):
+/// over [start_s, end_s], a whole number of period_s, the bank history of the kinematic
+/// generator's wing_rock leg (kinematic_trajectory.hpp), tan φ_wr = tan B · w(x). bank_rad = 0
+/// is off (the default: no route flies it unless it asks), and the other fields are then unused.
+struct WingRockConfig {
+  double bank_rad = 0.0;  ///< [rad] peak bank B, > 0 banks right first, 0 = off; |B| < max_bank_rad
+  double period_s = 0.0;  ///< [s] one right-left cycle, > 0
+  double start_s = 0.0;   ///< [s] flight time at which the first cycle starts, >= 0
+  double end_s = 0.0;     ///< [s] flight time at which the last cycle ends, start_s + a whole number of periods
+};
 
 /// Tuning and limits of the guidance and the autopilot (see the file notes for the laws).
 struct AutopilotConfig {
@@ -227,7 +279,11 @@ struct AutopilotConfig {
   double max_speed_integral = 0.3;   ///< [-] its anti-windup bound (throttle)
   double throttle_per_mps2 = 0.15;   ///< [1/(m/s^2)] throttle feedforward per m/s^2 of along-path demand
 
-  /// Throws ConfigError naming `autopilot.<field>`, its value and the rule.
+  // ---- manoeuvres ----
+  WingRockConfig wing_rock;          ///< off by default
+
+  /// Throws ConfigError naming `autopilot.<field>` (`autopilot.wing_rock.<field>`), its value
+  /// and the rule.
   void validate() const;
 };
 

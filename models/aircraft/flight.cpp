@@ -4,6 +4,8 @@
 #include "aircraft/flight.hpp"
 
 #include <cmath>
+#include <initializer_list>
+#include <utility>
 #include <sstream>
 #include <stdexcept>
 
@@ -192,6 +194,58 @@ FlightConfig paper_route() {
     c.route.push_back(w);
   }
   return c;
+}
+
+namespace {
+
+/// paper_route()'s start with waypoints at (north, east) offsets [m] from it, at its height
+/// and 200 m/s.
+FlightConfig alignment_route(std::initializer_list<std::pair<double, double>> north_east_m) {
+  FlightConfig c = paper_route();
+  c.route.clear();
+  for (const auto& [north_m, east_m] : north_east_m) {
+    Waypoint w;
+    w.pos = earth::lla_plus_ned(c.start.pos, Vec3(north_m, east_m, 0.0));
+    w.airspeed_mps = 200.0;
+    c.route.push_back(w);
+  }
+  return c;
+}
+
+}  // namespace
+
+FlightConfig alignment_straight_route() {
+  return alignment_route({{20000.0, 0.0}, {40000.0, 0.0}, {59000.0, 0.0}});
+}
+
+FlightConfig alignment_wing_rock_route() {
+  // One waypoint, crossed at ~7.5 s, before the wing rock: the autopilot then holds its course
+  // (a = V_g course_gain_rps (c_last − χ), autopilot.hpp), which keeps the mean course within
+  // 0.05 deg; homing onto a waypoint 59 km ahead left it to drift 0.3 deg (the law's course gain
+  // 4 / t_go is 0.016 1/s at 250 s to go) and the last cycles were bent by the homing near the
+  // crossing.
+  FlightConfig c = alignment_route({{1500.0, 0.0}});
+  c.autopilot.wing_rock.bank_rad = 20.0 * units::kDeg_rad;
+  c.autopilot.wing_rock.period_s = 10.0;
+  c.autopilot.wing_rock.start_s = 10.0;
+  c.autopilot.wing_rock.end_s = 280.0;
+  return c;
+}
+
+FlightConfig alignment_s_turns_route() {
+  // The kinematic alignment_s_turns' track (0.1 s samples): 4 km north where its first turn
+  // starts, then the middle of each of its 90 deg turns, where it heads north (at 81.3, 141.3,
+  // 201.3 s: 14.91 km north 4.74 km east, 25.54 km north 35 m west, 36.18 km north 4.73 km
+  // east), the end of its last turn (262.8 s: 47.11 km north, 42 m west), and 53.5 km north;
+  // the east offsets evened to 4740 m and 0. The homing law crosses each turn point heading
+  // north (the crossing course halves the 47 deg between the legs) and so flies an S of
+  // +-38 deg of course at up to 39 deg of bank.
+  return alignment_route({{4000.0, 0.0},
+                          {14910.0, 4740.0},
+                          {25540.0, 0.0},
+                          {36180.0, 4740.0},
+                          {47110.0, 0.0},
+                          {53500.0, 0.0}});
 }
 
 }  // namespace navmc::aircraft

@@ -139,4 +139,30 @@ void fly_into(const FlightConfig& cfg, Ticks duration, std::uint64_t seed, std::
 /// and the waypoints (see flight.cpp for the numbers and their reading of the paper's Fig. 11).
 FlightConfig paper_route();
 
+/// Transfer-alignment routes (issue 18): the kinematic alignment presets
+/// (kinematic_trajectory.hpp) as routes for the autopilot, each from paper_route()'s start
+/// (Seoul, 3048 m, course north, trimmed level at 200 m/s) and flown for 300 s at 3048 m and
+/// 200 m/s (a campaign gives scenario.duration_s = 300; the 6-DOF default is the paper's 100 s).
+/// See flight.cpp for the waypoints and tests/aircraft/autopilot_test.cpp for the flown figures.
+///
+/// Straight north: waypoints 20, 40 and 59 km north (the last passed at ~295 s), then the course
+/// is held.
+FlightConfig alignment_straight_route();
+
+/// One waypoint 1.5 km north (crossed at ~7.5 s), then the course held north, with the
+/// autopilot's wing rock (AutopilotConfig::wing_rock) of +-20 deg, 10 s period, right first,
+/// from 10 s to 280 s: the kinematic alignment_wing_rock's bank history superimposed on the
+/// guidance's, with the smooth turn over its first and last two periods that keeps its mean
+/// course on the line (autopilot.hpp); flown, it banks 19.2-19.9 deg each way. No crossing
+/// falls inside the manoeuvre (near one the homing law's gains grow as 1 / t_go and 1 / t_go^2
+/// and bend the oscillation).
+FlightConfig alignment_wing_rock_route();
+
+/// S-turns: the kinematic alignment_s_turns' track at the middle of each of its turns:
+/// waypoints 4 km north, then alternately 4.74 km east and back on the start's meridian at
+/// 14.91, 25.54, 36.18 and 47.11 km north, then 53.5 km north (passed at ~292 s). The homing
+/// law crosses each turn point heading north and flies an S of +-38 deg of course at up to
+/// 39 deg of bank (the kinematic one: +-45 deg at 30 deg).
+FlightConfig alignment_s_turns_route();
+
 }  // namespace navmc::aircraft

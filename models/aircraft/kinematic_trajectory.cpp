@@ -12,7 +12,8 @@ namespace navmc::aircraft {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-/// [-] peak of sin x (1 - cos x), at x = 2 pi / 3: the weave's amplitude normalization.
+/// [-] peak of sin x (1 - cos x) = sin x - sin(2x)/2, at x = 2 pi / 3: the normalization of the
+/// weave's heading and of the wing rock's heading rate.
 const double kWeavePeak = 3.0 * std::sqrt(3.0) / 4.0;
 /// [s] step of the central difference of the Coriolis/transport/gravity part of f along the
 /// trajectory tangent. Exact for its quadratic velocity dependence; the position dependence
@@ -127,6 +128,7 @@ void KinematicTrajectoryConfig::validate() const {
     const auto F = [i](const char* name) { return leg_field(i, name); };
     const bool turn = L.heading == HeadingManeuver::turn;
     const bool weave = L.heading == HeadingManeuver::weave;
+    const bool wing_rock = L.heading == HeadingManeuver::wing_rock;
 
     // Duration.
     require(finite(L.duration_s) && (turn ? L.duration_s >= 0.0 : L.duration_s > 0.0),
@@ -189,6 +191,25 @@ void KinematicTrajectoryConfig::validate() const {
               "is used by weave legs only and must stay 0");
       require(L.weave_period_s == 0.0, F("weave_period_s"), L.weave_period_s,
               "is used by weave legs only and must stay 0");
+    }
+
+    // Wing rock fields.
+    if (wing_rock) {
+      require(finite(L.wing_rock_bank_rad) && L.wing_rock_bank_rad != 0.0 &&
+                  std::abs(L.wing_rock_bank_rad) < max_bank_rad,
+              F("wing_rock_bank_rad"), L.wing_rock_bank_rad,
+              "must be finite, non-zero and below max_bank_rad in magnitude");
+      require(finite(L.wing_rock_period_s) && L.wing_rock_period_s > 0.0, F("wing_rock_period_s"),
+              L.wing_rock_period_s, "must be finite and > 0");
+      const double cycles = L.duration_s / L.wing_rock_period_s;
+      const double whole = std::round(cycles);
+      require(whole >= 1.0 && std::abs(cycles - whole) <= kWholePeriodsTol * whole, F("duration_s"),
+              L.duration_s, "must be a whole number (>= 1) of wing_rock_period_s");
+    } else {
+      require(L.wing_rock_bank_rad == 0.0, F("wing_rock_bank_rad"), L.wing_rock_bank_rad,
+              "is used by wing_rock legs only and must stay 0");
+      require(L.wing_rock_period_s == 0.0, F("wing_rock_period_s"), L.wing_rock_period_s,
+              "is used by wing_rock legs only and must stay 0");
     }
 
     // Vertical and speed targets.
@@ -269,6 +290,12 @@ KinematicTrajectory::KinematicTrajectory(KinematicTrajectoryConfig cfg) : cfg_(s
     } else if (L.heading == HeadingManeuver::weave) {
       s.weave_k_rad = L.weave_amplitude_rad / kWeavePeak;
       s.weave_w_rps = 2.0 * kPi / L.weave_period_s;
+    } else if (L.heading == HeadingManeuver::wing_rock) {
+      // Peak heading rate of a level coordinated turn at the peak bank, at the entry:
+      // Omega = g tan(B) / V (signed with B), normalized by the waveform's peak.
+      const double g = earth::gravity_n(pos.lat, pos.h).norm();
+      s.wing_rock_rate_rps = g * std::tan(L.wing_rock_bank_rad) / speed / kWeavePeak;
+      s.wing_rock_w_rps = 2.0 * kPi / L.wing_rock_period_s;
     }
     const double len_s = to_seconds(len);
 
@@ -299,6 +326,9 @@ KinematicTrajectory::KinematicTrajectory(KinematicTrajectoryConfig cfg) : cfg_(s
     } else if (L.heading == HeadingManeuver::weave) {
       blame = F("weave_amplitude_rad");
       blame_value = L.weave_amplitude_rad;
+    } else if (L.heading == HeadingManeuver::wing_rock) {
+      blame = F("wing_rock_bank_rad");
+      blame_value = L.wing_rock_bank_rad;
     } else if (L.gamma_rad) {
       blame = F("gamma_ramp_s");
       blame_value = L.gamma_ramp_s;
@@ -401,6 +431,15 @@ KinematicTrajectory::Profile KinematicTrajectory::profile(double t_s) const {
       p.psi = s.psi0_rad + k * (sx - 0.5 * s2x);
       p.psi_d = k * w * (std::cos(x) - std::cos(2.0 * x));
       p.psi_dd = k * w * w * (2.0 * s2x - sx);
+      break;
+    }
+    case HeadingManeuver::wing_rock: {
+      // psi_dot = r (sin x - sin(2x)/2), r = Omega / (3 sqrt 3 / 4); psi its integral from 0.
+      const double x = s.wing_rock_w_rps * tau, r = s.wing_rock_rate_rps, w = s.wing_rock_w_rps;
+      const double cx = std::cos(x), c2x = std::cos(2.0 * x);
+      p.psi = s.psi0_rad + (r / w) * (0.75 - cx + 0.25 * c2x);
+      p.psi_d = r * (std::sin(x) - 0.5 * std::sin(2.0 * x));
+      p.psi_dd = r * w * (cx - c2x);
       break;
     }
   }
@@ -529,6 +568,63 @@ KinematicTrajectoryConfig paper_weave_north() {
           .weave_amplitude_rad = -10.0 * kDeg_rad,  // left first, then right
           .weave_period_s = 40.0},
       Leg{.duration_s = 10.0, .gamma_rad = 0.0},  // level off
+  };
+  return c;
+}
+
+namespace {
+
+/// The start of the alignment presets: paper_weave_north's (Seoul, 10,000 ft, north, 200 m/s, level).
+KinematicTrajectoryConfig alignment_start() {
+  KinematicTrajectoryConfig c;
+  c.start.pos = earth::Lla{37.5665 * kDeg_rad, 126.9780 * kDeg_rad, 3048.0};
+  c.start.heading_rad = 0.0;
+  c.start.speed_mps = 200.0;
+  c.start.gamma_rad = 0.0;
+  return c;
+}
+
+/// A level coordinated turn through `change_rad` at 30 deg of bank, held to `duration_s`.
+Leg s_turn(double change_rad, double duration_s) {
+  return Leg{.duration_s = duration_s,
+             .heading = HeadingManeuver::turn,
+             .heading_change_rad = change_rad,
+             .bank_rad = 30.0 * kDeg_rad,
+             .ramp_s = 3.0};
+}
+
+}  // namespace
+
+KinematicTrajectoryConfig alignment_straight() {
+  KinematicTrajectoryConfig c = alignment_start();
+  c.legs = {Leg{.duration_s = 300.0}};
+  return c;
+}
+
+KinematicTrajectoryConfig alignment_wing_rock() {
+  KinematicTrajectoryConfig c = alignment_start();
+  c.legs = {
+      Leg{.duration_s = 10.0},
+      Leg{.duration_s = 270.0,
+          .heading = HeadingManeuver::wing_rock,
+          .wing_rock_bank_rad = 20.0 * kDeg_rad,  // right first
+          .wing_rock_period_s = 10.0},
+      Leg{.duration_s = 20.0},
+  };
+  return c;
+}
+
+KinematicTrajectoryConfig alignment_s_turns() {
+  KinematicTrajectoryConfig c = alignment_start();
+  const double d45 = 45.0 * kDeg_rad, d90 = 90.0 * kDeg_rad;
+  c.legs = {
+      Leg{.duration_s = 20.0},
+      s_turn(d45, 32.0),   // to 45 deg right of north
+      s_turn(-d90, 60.0),  // to 45 deg left
+      s_turn(d90, 60.0),
+      s_turn(-d90, 60.0),
+      s_turn(d45, 32.0),   // back to north
+      Leg{.duration_s = 36.0},
   };
   return c;
 }

@@ -16,7 +16,26 @@
 ///       k = A / (3 sqrt(3) / 4): the same as A sin x (1 - cos x) / (3 sqrt(3)/4), peak
 ///       deviation exactly A at x = 2 pi/3 and -A at 4 pi/3, psi_dot ~ cos x - cos 2x and
 ///       psi_ddot vanish at x = 0 and 2 pi, so each cycle starts and ends on the base heading
-///       with zero rate and zero rate derivative.
+///       with zero rate and zero rate derivative;
+///     * a wing rock (a bank oscillation) is defined through its heading rate, since in this
+///       coordinated-flight model the bank follows from it (tan mu ~ V psi_dot / g):
+///           psi_dot = Omega w(x),  w(x) = (sin x - sin(2x)/2) / (3 sqrt(3) / 4),
+///           x = 2 pi tau / T,  Omega = g tan(B) / V  (g = |g_n| and V at the leg's entry),
+///       so tan(mu) ~ tan(B) w(x): w peaks at exactly +1 at x = 2 pi/3 and -1 at 4 pi/3 (a
+///       bank of +B, then -B), and w, w' and w'' vanish at x = 0 and 2 pi (psi is C^3 there,
+///       smoother than the weave's C^2). Its integral
+///           psi = psi0 + (Omega / (k w0)) (3/4 - cos x + cos(2x)/4),  k = 3 sqrt(3)/4, w0 = 2 pi/T,
+///       returns to psi0 at the end of each cycle; in between the heading is on one side of
+///       psi0 only (B > 0: right of it), by at most 2 Omega / (k w0) = 4 Omega T / (3 sqrt(3) pi)
+///       at x = pi, with a mean offset over the cycle of (3/4) Omega / (k w0) =
+///       Omega T / (2 sqrt(3) pi) (for B = 20 deg, T = 10 s at 200 m/s: peak 2.50 deg, mean
+///       0.94 deg, so the track drifts ~3.3 m/s to the side of the first bank). A waveform with
+///       a zero mean offset needs either a bank whose two peaks differ (the weave's rate,
+///       cos x - cos 2x, banks 0.56 B one way and B the other) or three harmonics and several
+///       bank reversals per cycle; a wing rock is a symmetric +-B oscillation, so the offset is
+///       kept and documented. The realized peak bank differs from B by the Coriolis and
+///       transport share of the specific force (< 3e-3 rad at 200 m/s) and by any speed or
+///       gamma change the same leg makes (Omega is fixed at the entry).
 ///    Every leg starts and ends with psi_dot = psi_ddot = 0, and V, gamma are constant
 ///    outside their transitions, so the profiles are C^2 across leg boundaries too.
 ///  - Velocity: v_eb_n = V [cos g cos psi, cos g sin psi, -sin g].
@@ -59,6 +78,10 @@
 ///  - weave: an S-weave about the entry heading, weave_amplitude_rad peak deviation (> 0
 ///    swings right first, < 0 left first) and period weave_period_s; duration_s must be a
 ///    whole number of periods, so the leg ends on its base heading.
+///  - wing_rock: a bank oscillation about the entry heading of peak bank wing_rock_bank_rad
+///    (B, > 0 banks right first, < 0 left first; 0 < |B| < max_bank_rad) and period
+///    wing_rock_period_s (T); duration_s must be a whole number of periods, so the leg ends on
+///    its base heading, wings level, with zero roll rate.
 ///  - Any leg may also change gamma and/or speed: the optional target gamma_rad / speed_mps
 ///    is reached by a smootherstep lasting gamma_ramp_s / speed_ramp_s from the start of the
 ///    leg (0 = over the whole leg), then held.
@@ -86,7 +109,7 @@ namespace navmc::aircraft {
 
 using units::kDeg_rad;  ///< [rad] one degree (core/units.hpp)
 
-enum class HeadingManeuver { hold, turn, weave };
+enum class HeadingManeuver { hold, turn, weave, wing_rock };
 
 /// One leg of the flight. Fields not used by the leg's maneuver must keep their defaults.
 struct Leg {
@@ -102,6 +125,10 @@ struct Leg {
   // weave
   double weave_amplitude_rad = 0.0;  ///< [rad] weave: peak heading deviation, > 0 right first
   double weave_period_s = 0.0;       ///< [s] weave: one left-right cycle
+
+  // wing rock
+  double wing_rock_bank_rad = 0.0;   ///< [rad] wing_rock: peak bank B, > 0 banks right first
+  double wing_rock_period_s = 0.0;   ///< [s] wing_rock: one right-left bank cycle
 
   // vertical and speed
   std::optional<double> gamma_rad{}; ///< [rad] target flight-path angle, climb positive
@@ -134,8 +161,8 @@ struct KinematicTrajectoryConfig {
   double integration_step_s = 0.01;  ///< [s] largest RK4 position substep, in (0, 1]
   double check_step_s = 0.01;        ///< [s] feasibility scan spacing, in (0, 1]
 
-  /// Checks each field on its own (finite, signs, limits, the maneuver's own fields, weave
-  /// whole periods, ramps within a given duration). Throws ConfigError naming the field
+  /// Checks each field on its own (finite, signs, limits, the maneuver's own fields, weave and
+  /// wing rock whole periods, ramps within a given duration). Throws ConfigError naming the field
   /// (e.g. "legs[2].bank_rad"), its value and the rule.
   void validate() const;
 };
@@ -180,6 +207,8 @@ class KinematicTrajectory {
     double heading_change_rad = 0.0;  ///< [rad]
     double weave_k_rad = 0.0;         ///< [rad] A / (3 sqrt 3 / 4)
     double weave_w_rps = 0.0;         ///< [rad/s] 2 pi / T
+    double wing_rock_rate_rps = 0.0;  ///< [rad/s] wing rock: Omega / (3 sqrt 3 / 4), signed
+    double wing_rock_w_rps = 0.0;     ///< [rad/s] wing rock: 2 pi / T
     double speed0_mps = 0.0;    ///< [m/s] speed at the leg start
     double dspeed_mps = 0.0;    ///< [m/s] change over the transition
     double speed_ramp_s = 0.0;  ///< [s] transition length
@@ -223,6 +252,37 @@ class KinematicTrajectory {
 /// while climbing, 10 s levelling off. Exactly 100 s; climbs ~470 m, flies ~20 km north and
 /// ends heading north (load factor 0.90..1.32).
 KinematicTrajectoryConfig paper_weave_north();
+
+/// Transfer-alignment presets (issue 18): three 300 s flights from the paper's start (Seoul,
+/// 37.5665 N, 126.9780 E, 3048 m, heading north at 200 m/s, level, as paper_weave_north), for
+/// comparing how a velocity-matching transfer alignment makes heading observable. They differ
+/// only in the horizontal acceleration they give; all stay level at 200 m/s. The envelopes
+/// are those of the constructor's scan (tests/aircraft/kinematic_trajectory_test.cpp prints
+/// them).
+///
+/// Straight and level: one 300 s hold leg, north; 60.0 km. No horizontal acceleration (bank
+/// -0.10..-0.11 deg, what balances the Coriolis side force; load factor 1.00): heading is
+/// unobservable to velocity matching.
+KinematicTrajectoryConfig alignment_straight();
+
+/// Wing rock: 10 s north, then 27 cycles of wing rock of +-20 deg bank with a 10 s period
+/// (right first; 270 s, to 280 s), then 20 s north (the 6-DOF alignment_wing_rock_route()
+/// rocks over the same window, flight.hpp). Bank -20.11..+19.92 deg (the Coriolis share), roll
+/// rate up to 20.2 deg/s (at the reversals), load factor 1.00..1.06, lateral acceleration up
+/// to 3.56 m/s^2 each way; the heading swings between north and 2.50 deg right (mean 0.94 deg
+/// right, see the wing rock notes above) and ends north, 881 m east of the straight track.
+KinematicTrajectoryConfig alignment_wing_rock();
+
+/// S-turns: 20 s north, then level coordinated turns at 30 deg bank (3 s roll-in and
+/// roll-out) through +45, -90, +90, -90, +45 deg of heading, each in a leg of 32, 60, 60, 60,
+/// 32 s (the turns take 30.8 and 58.6 s; the rest of each leg holds the new heading), then
+/// 36 s north: the heading swings between 45 deg right and 45 deg left of north and ends
+/// north, 54.5 km north and 42 m west of the start. Bank -30.15..+29.96 deg, roll rate up to
+/// 19.3 deg/s, load factor 1.00..1.16, lateral acceleration up to 5.65 m/s^2 each way,
+/// sustained for 52.6 s in each 90 deg turn (24.8 s in the 45 deg ones). (A weave of +-45 deg would bank 0.56 times as far
+/// one way as the other, and at a 120 s period already 52 deg: the turns are the cleaner
+/// S-turn.)
+KinematicTrajectoryConfig alignment_s_turns();
 
 /// The closure-test flight, exactly 100 s from 45 N 7 E, 1000 m, heading north at 200 m/s:
 /// 10 s accelerating to 240 m/s while easing into a 5 deg climb; 10 s levelling off;

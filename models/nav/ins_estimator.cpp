@@ -179,12 +179,19 @@ void follow_corrected_state(StrapdownState& mech) {
   mech.now = now;
 }
 
-earth::Pva perturbed_initial_estimate(const earth::Pva& truth, const InsFilterConfig& cfg, RandomStream& s) {
+const char* to_string(InitialErrorDraw d) { return d == InitialErrorDraw::sign ? "sign" : "normal"; }
+
+earth::Pva perturbed_initial_estimate(const earth::Pva& truth, const InsFilterConfig& cfg, RandomStream& s,
+                                      InitialErrorDraw draw) {
+  const auto deviate = [&] {
+    const double z = s.normal();
+    return draw == InitialErrorDraw::sign ? (z < 0.0 ? -1.0 : 1.0) : z;
+  };
   earth::Pva e = truth;
   Vec3 dp, dv, dpsi;
-  for (int i = 0; i < 3; ++i) dp[i] = cfg.init_sigma_pos_m[i] * s.normal();
-  for (int i = 0; i < 3; ++i) dv[i] = cfg.init_sigma_vel_mps[i] * s.normal();
-  for (int i = 0; i < 3; ++i) dpsi[i] = cfg.init_sigma_att_rad[i] * s.normal();
+  for (int i = 0; i < 3; ++i) dp[i] = cfg.init_sigma_pos_m[i] * deviate();
+  for (int i = 0; i < 3; ++i) dv[i] = cfg.init_sigma_vel_mps[i] * deviate();
+  for (int i = 0; i < 3; ++i) dpsi[i] = cfg.init_sigma_att_rad[i] * deviate();
   e.pos = earth::lla_plus_ned(truth.pos, dp);
   e.v_eb_n = truth.v_eb_n + dv;
   e.q_b_n = (att::quat_from_rotvec(dpsi) * truth.q_b_n).normalized();

@@ -203,9 +203,22 @@ class NisGate {
   std::array<double, kMaxMeasurementDim + 1> gate_{};
 };
 
+/// How the initial errors of position, velocity and attitude are drawn from their σ.
+enum class InitialErrorDraw : std::uint8_t {
+  normal,  ///< each component N(0, σ²)
+  /// each component +σ or −σ with equal probability (a Rademacher draw): the same variance σ²
+  /// as the filter's initial covariance, but a fixed magnitude, so a study of a "5° heading
+  /// error" starts every run exactly 5° off, in either direction
+  sign,
+};
+const char* to_string(InitialErrorDraw d);
+
 /// An initial estimate: truth plus errors drawn with the configured initial σ (from
-/// `stream`); the sensor states start at zero and their true values are the caller's.
-earth::Pva perturbed_initial_estimate(const earth::Pva& truth, const InsFilterConfig& cfg, RandomStream& stream);
+/// `stream`, nine normal deviates in either mode: the draw does not move the stream's later
+/// use); the sensor states start at zero and their true values are the caller's. The
+/// attitude error is the NED rotation vector δψ of error_state.hpp, Ĉ_b_n = exp([δψ×]) C_b_n.
+earth::Pva perturbed_initial_estimate(const earth::Pva& truth, const InsFilterConfig& cfg, RandomStream& stream,
+                                      InitialErrorDraw draw = InitialErrorDraw::normal);
 
 }  // namespace navmc::nav
 

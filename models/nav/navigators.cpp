@@ -249,6 +249,9 @@ void RadarNavigatorConfig::validate(Ticks imu_period) const {
           lever_arm_to_egi_s.norm(), "must be finite and shorter than 1 km");
   require(std::abs(q_egi_s.norm() - 1.0) < 1e-9, "q_egi_s", q_egi_s.norm(), "must be a unit quaternion");
   require_inflation(r_inflation);
+  require(use_position || (egi_errors.model != AidingErrorModel::augmented && egi_errors.model != AidingErrorModel::schmidt),
+          "use_position", 0, "must be true with EGI-error states (aiding_errors augmented or schmidt follow the EGI's "
+                             "position error among its output errors)");
   for (const Mat3& c : vibration_cov_s) {
     require(c.allFinite() && c.isApprox(c.transpose()) && c.diagonal().minCoeff() >= 0.0, "vibration_cov_s",
             c.norm(), "must be a finite symmetric covariance");
@@ -550,8 +553,10 @@ std::span<const InnovationRecord> RadarNavigator::update(const AidingMessage& me
       update_with(type, model, R);
     }
   };
-  update(egi_position, PositionAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.pos),
-         noise_covariance(egi.sigma_pos_n, r_pos_) + vib(0), AidingQuantity::position);
+  if (cfg_.use_position) {
+    update(egi_position, PositionAtLeverArm(cfg_.lever_arm_to_egi_s, egi.pva.pos),
+           noise_covariance(egi.sigma_pos_n, r_pos_) + vib(0), AidingQuantity::position);
+  }
   Mat3 R_vel = noise_covariance(egi.sigma_vel_n, r_vel_) + vib(1);
   if (cfg_.rate_noise_var > 0.0) {  // the gyro noise in ω × l
     const Mat3 Cl = solution().pva.q_b_n.toRotationMatrix() * att::skew(cfg_.lever_arm_to_egi_s);

@@ -188,6 +188,12 @@ struct RadarNavigatorConfig {
   Quat q_egi_s = Quat::Identity();         ///< [-] EGI axes → radar IMU axes (assumed mounting)
   double r_inflation = 1.0;                ///< [-] R = inflation × the EGI's reported covariance
   bool use_attitude = true;                ///< aid with the EGI attitude (eq. 27, third row)
+  /// Aid with the EGI position (eq. 27, first row). Without it the filter is matched on
+  /// velocity (and attitude if used): the transfer alignment of Kain & Cloutier (1989), in which
+  /// the heading is seen only through the horizontal specific force (δv̇ = −[f_n×] δψ) and the
+  /// lever arm's rotation rate, not through the lever arm's offset. EGI-error states
+  /// (augmented, schmidt) need it.
+  bool use_position = true;
   /// The EGI's correlated output errors (position, velocity, attitude).
   AidingErrorAssumption egi_errors;
   /// The structural vibration the filter assumes at its station, as the covariance its

@@ -1,7 +1,9 @@
 // Waypoint guidance and autopilot (models/aircraft/autopilot.hpp) flying the 6-DOF F-16
 // through aircraft::fly(): the paper's route in still air, in a steady crosswind, at 25 Hz
 // dynamics and in moderate Dryden turbulence; step responses of the altitude, speed and
-// course loops from trimmed level flight; validation; no allocation per step.
+// course loops from trimmed level flight; the transfer-alignment routes (straight, wing rock,
+// S-turns) and the wing rock leaving the other routes bit for bit; validation; no allocation
+// per step.
 //
 // Every scenario drives the real nonlinear model (no mocks) and prints its figures with the
 // prefix "[ figures  ]" so that they can be quoted. The bounds are the (50 m lateral
@@ -266,11 +268,180 @@ TEST(AutopilotStepResponse, NinetyDegreeCourseChangeIsCoordinated) {
   EXPECT_EQ(r.usage.saturated_steps, 0u);
 }
 
+// ============================== 4b. transfer-alignment routes ==============================
+
+constexpr double kAlignmentFlight_s = 300.0;  // the alignment presets' length (flight.hpp)
+
+/// [rad] course of a truth sample (ground track from north).
+double course_of(const TruthSample& s) { return std::atan2(s.pva.v_eb_n.y(), s.pva.v_eb_n.x()); }
+
+TEST(AutopilotAlignment, StraightRouteFliesNorthWingsLevel) {
+  // GIVEN the straight alignment route in still air
+  const FlightConfig c = alignment_straight_route();
+  // WHEN flown for its 300 s
+  const FlightResult r = fly(c, seconds(kAlignmentFlight_s), 1, 0);
+  print_flight("alignment straight", r);
+  // THEN every waypoint is passed (the last at ~295 s) within the bounds
+  expect_route_flown_within_bounds(c, r);
+  // AND the flight stays straight: course within 0.2 deg of north, bank within 1 deg (the
+  // start's trim settling on WGS-84), cross-track within 20 m
+  double worst_course = 0.0, worst_east = 0.0;
+  for (const TruthSample& s : r.body) {
+    worst_course = std::max(worst_course, std::fabs(course_of(s)));
+    worst_east = std::max(worst_east, std::fabs(earth::ned_offset(c.start.pos, s.pva.pos).y()));
+  }
+  std::printf("[ figures  ] alignment straight: |course| <= %.3f deg, |east| <= %.2f m\n",
+              worst_course / units::kDeg_rad, worst_east);
+  EXPECT_LT(worst_course, 0.2 * units::kDeg_rad);
+  EXPECT_LT(r.usage.max_abs_bank_rad, 1.0 * units::kDeg_rad);
+  EXPECT_LT(worst_east, 20.0);
+}
+
+TEST(AutopilotAlignment, WingRockBanksNearTheCommandedAmplitudeAndHoldsTheCourse) {
+  // GIVEN the wing rock alignment route: +-20 deg, 10 s period, right first, 10 s to 280 s,
+  // holding the course north after a waypoint 1.5 km ahead
+  const FlightConfig c = alignment_wing_rock_route();
+  const WingRockConfig& rock = c.autopilot.wing_rock;
+  ASSERT_EQ(rock.bank_rad, 20.0 * units::kDeg_rad);
+  // WHEN flown for 300 s
+  const FlightResult r = fly(c, seconds(kAlignmentFlight_s), 1, 0);
+  print_flight("alignment wing rock", r);
+  // THEN the route completes within the bounds
+  expect_route_flown_within_bounds(c, r);
+  // AND each cycle banks right then left, its peaks within 5 % of the commanded 20 deg (the
+  // roll loop's response at the 10 s period, autopilot.hpp); in the first and last two cycles
+  // the turn that takes out (puts back) the mean course offset adds its bank, at most
+  // atan((3/4) tan B / (k w0) · (15/8) / T_r) = 1.8 deg (T_r = 2 periods, k = 3 sqrt 3 / 4)
+  constexpr double kPeakBankRelTol = 0.05;
+  const double w0 = 2.0 * kPi / rock.period_s, k_peak = 3.0 * std::sqrt(3.0) / 4.0, ramp_s = 2.0 * rock.period_s;
+  const double ramp_bank = std::atan(0.75 * std::tan(rock.bank_rad) / (k_peak * w0) * (15.0 / 8.0) / ramp_s);
+  const int cycles = static_cast<int>(std::lround((rock.end_s - rock.start_s) / rock.period_s));
+  double lo_right = 1e9, hi_right = 0.0, lo_left = 1e9, hi_left = 0.0;
+  for (int k = 0; k < cycles; ++k) {
+    const bool in_ramp = k < 2 || k >= cycles - 2;
+    const double tol = kPeakBankRelTol * rock.bank_rad + (in_ramp ? ramp_bank : 0.0);
+    const double c0 = rock.start_s + k * rock.period_s, c1 = c0 + rock.period_s;
+    double right = -1.0, left = 1.0, t_right = 0.0, t_left = 0.0;
+    for (const FlightLogRow& row : r.log) {
+      if (row.t_s < c0 || row.t_s >= c1) continue;
+      if (row.euler_rad.x() > right) right = row.euler_rad.x(), t_right = row.t_s;
+      if (row.euler_rad.x() < left) left = row.euler_rad.x(), t_left = row.t_s;
+    }
+    EXPECT_NEAR(right, rock.bank_rad, tol) << "cycle " << k;
+    EXPECT_NEAR(-left, rock.bank_rad, tol) << "cycle " << k;
+    EXPECT_LT(t_right, t_left) << "cycle " << k;
+    if (!in_ramp) {
+      lo_right = std::min(lo_right, right), hi_right = std::max(hi_right, right);
+      lo_left = std::min(lo_left, -left), hi_left = std::max(hi_left, -left);
+    }
+  }
+  // AND the guidance holds the course on average: the mean course over the wing rock within
+  // 0.2 deg of north (the wing rock alone would leave 0.94 deg right, kinematic_trajectory.hpp),
+  // the track within 200 m of the line (the 0.94 deg would drift 880 m); wings level within
+  // 1 deg from 5 s after it ends
+  double course_sum = 0.0, worst_east = 0.0, late_bank = 0.0;
+  int n = 0;
+  for (const TruthSample& s : r.body) {
+    const double t = to_seconds(s.t);
+    if (t >= rock.start_s && t < rock.end_s) course_sum += course_of(s), ++n;
+    worst_east = std::max(worst_east, std::fabs(earth::ned_offset(c.start.pos, s.pva.pos).y()));
+  }
+  for (const FlightLogRow& row : r.log) {
+    if (row.t_s >= rock.end_s + 5.0) late_bank = std::max(late_bank, std::fabs(row.euler_rad.x()));
+  }
+  const double mean_course = course_sum / n;
+  // AND the aileron never steps: its largest change per step at the wing rock's start and end
+  // is no larger than in the middle of the manoeuvre (a step there would stand out)
+  const auto max_aileron_step = [&](double t0, double t1) {
+    double m = 0.0;
+    for (std::size_t k = 1; k < r.log.size(); ++k) {
+      if (r.log[k].t_s < t0 || r.log[k].t_s > t1) continue;
+      m = std::max(m, std::fabs(r.log[k].controls.aileron_rad - r.log[k - 1].controls.aileron_rad));
+    }
+    return m;
+  };
+  const double edge_step = std::max(max_aileron_step(rock.start_s - 0.5, rock.start_s + 0.5),
+                                    max_aileron_step(rock.end_s - 0.5, rock.end_s + 0.5));
+  const double mid_step = max_aileron_step(100.0, 200.0);
+  std::printf("[ figures  ] alignment wing rock: right peaks %.2f..%.2f deg, left peaks %.2f..%.2f deg over the %d "
+              "cycles outside the ramps (bias bank <= %.2f deg in them); mean course %+.3f deg; |east| <= %.1f m; |bank| <= %.2f deg from 5 s after; aileron "
+              "step <= %.4f deg at the ends, %.4f deg mid-manoeuvre\n",
+              lo_right / units::kDeg_rad, hi_right / units::kDeg_rad, lo_left / units::kDeg_rad,
+              hi_left / units::kDeg_rad, cycles - 4, ramp_bank / units::kDeg_rad, mean_course / units::kDeg_rad, worst_east, late_bank / units::kDeg_rad,
+              edge_step / units::kDeg_rad, mid_step / units::kDeg_rad);
+  EXPECT_LT(std::fabs(mean_course), 0.2 * units::kDeg_rad);
+  EXPECT_LT(worst_east, 200.0);
+  EXPECT_LT(late_bank, 1.0 * units::kDeg_rad);
+  EXPECT_LE(edge_step, mid_step);
+  EXPECT_EQ(r.usage.rate_limited_steps, 0u);
+}
+
+TEST(AutopilotAlignment, STurnsSwingTheCourseBothWays) {
+  // GIVEN the S-turn alignment route (the kinematic S-turns' track at the middle of each turn)
+  const FlightConfig c = alignment_s_turns_route();
+  // WHEN flown for 300 s
+  const FlightResult r = fly(c, seconds(kAlignmentFlight_s), 1, 0);
+  print_flight("alignment S-turns", r);
+  // THEN the route completes within the bounds
+  expect_route_flown_within_bounds(c, r);
+  // AND the course swings more than 30 deg either side of north, ending north
+  double right = 0.0, left = 0.0;
+  for (const TruthSample& s : r.body) {
+    right = std::max(right, course_of(s));
+    left = std::min(left, course_of(s));
+  }
+  std::printf("[ figures  ] alignment S-turns: course %+.2f..%+.2f deg, ends %+.3f deg\n", left / units::kDeg_rad,
+              right / units::kDeg_rad, course_of(r.body.back()) / units::kDeg_rad);
+  EXPECT_GT(right, 30.0 * units::kDeg_rad);
+  EXPECT_LT(left, -30.0 * units::kDeg_rad);
+  EXPECT_LT(std::fabs(course_of(r.body.back())), 1.0 * units::kDeg_rad);
+}
+
+TEST(AutopilotWingRock, OffOrOutsideTheFlightLeavesThePaperRouteBitForBit) {
+  // GIVEN the paper route as flown with its autopilot (no wing rock)
+  const FlightConfig c = paper_route();
+  const FlightResult ref = fly(c, seconds(kPaperFlight_s), 1, 0);
+  // WHEN flown again with a wing rock that is off (bank 0, the other fields set), and with one
+  // that starts after the flight has ended
+  FlightConfig off = c;
+  off.autopilot.wing_rock = WingRockConfig{.bank_rad = 0.0, .period_s = 10.0, .start_s = 10.0, .end_s = 50.0};
+  FlightConfig later = c;
+  later.autopilot.wing_rock = WingRockConfig{.bank_rad = 0.3, .period_s = 10.0, .start_s = 200.0, .end_s = 300.0};
+  for (const FlightConfig* f : {&off, &later}) {
+    const FlightResult r = fly(*f, seconds(kPaperFlight_s), 1, 0);
+    // THEN the truth is the same bit for bit
+    ASSERT_EQ(r.body.size(), ref.body.size());
+    std::size_t differing = 0;
+    for (std::size_t k = 0; k < r.body.size(); ++k) {
+      const TruthSample& a = r.body[k];
+      const TruthSample& b = ref.body[k];
+      const bool same = a.pva.pos.lat == b.pva.pos.lat && a.pva.pos.lon == b.pva.pos.lon && a.pva.pos.h == b.pva.pos.h &&
+                        a.pva.v_eb_n == b.pva.v_eb_n && a.pva.q_b_n.coeffs() == b.pva.q_b_n.coeffs() &&
+                        a.omega_nb_b == b.omega_nb_b && a.a_eb_n == b.a_eb_n;
+      differing += same ? 0 : 1;
+    }
+    EXPECT_EQ(differing, 0u);
+  }
+  // AND the same wing rock inside the flight does change it (the comparison can fail)
+  FlightConfig on = c;
+  on.autopilot.wing_rock = WingRockConfig{.bank_rad = 0.3, .period_s = 10.0, .start_s = 10.0, .end_s = 50.0};
+  EXPECT_NE(fly(on, seconds(kPaperFlight_s), 1, 0).body.back().pva.pos.lon, ref.body.back().pva.pos.lon);
+}
+
 // ===================================== 5. validation =====================================
+
+/// A wing rock of `bank_rad` with a 10 s period from 10 s to 50 s.
+WingRockConfig rock(double bank_rad) {
+  return WingRockConfig{.bank_rad = bank_rad, .period_s = 10.0, .start_s = 10.0, .end_s = 50.0};
+}
 
 TEST(AutopilotConfigValidation, EachErrorNamesItsField) {
   const AutopilotConfig ok;
   EXPECT_NO_THROW(ok.validate());
+  AutopilotConfig rocking;
+  rocking.wing_rock = rock(-0.3);
+  EXPECT_NO_THROW(rocking.validate());
+  EXPECT_NO_THROW(alignment_wing_rock_route().validate());
   struct Case {
     const char* field;
     std::function<void(AutopilotConfig&)> spoil;
@@ -311,6 +482,16 @@ TEST(AutopilotConfigValidation, EachErrorNamesItsField) {
       {"autopilot.speed_integral_gain_pmps2", [](AutopilotConfig& a) { a.speed_integral_gain_pmps2 = 0.0; }},
       {"autopilot.max_speed_integral", [](AutopilotConfig& a) { a.max_speed_integral = 0.0; }},
       {"autopilot.throttle_per_mps2", [](AutopilotConfig& a) { a.throttle_per_mps2 = 0.0; }},
+      {"autopilot.wing_rock.bank_rad", [](AutopilotConfig& a) { a.wing_rock = rock(a.max_bank_rad); }},
+      {"autopilot.wing_rock.bank_rad", [&](AutopilotConfig& a) { a.wing_rock = rock(nan); }},
+      {"autopilot.wing_rock.period_s", [](AutopilotConfig& a) { a.wing_rock = rock(0.3); a.wing_rock.period_s = 0.0; }},
+      {"autopilot.wing_rock.period_s", [&](AutopilotConfig& a) { a.wing_rock = rock(-0.3); a.wing_rock.period_s = nan; }},
+      {"autopilot.wing_rock.start_s", [](AutopilotConfig& a) { a.wing_rock = rock(0.3); a.wing_rock.start_s = -1.0; }},
+      {"autopilot.wing_rock.end_s", [](AutopilotConfig& a) { a.wing_rock = rock(0.3); a.wing_rock.end_s = 45.0; }},
+      {"autopilot.wing_rock.end_s", [](AutopilotConfig& a) { a.wing_rock = rock(0.3); a.wing_rock.end_s = 10.0; }},
+      // 40 deg at a 4 s period needs ~116 deg/s of bank rate (the roll-rate command stops at 30)
+      {"autopilot.wing_rock.period_s",
+       [](AutopilotConfig& a) { a.wing_rock = rock(40.0 * units::kDeg_rad); a.wing_rock.period_s = 4.0; a.wing_rock.end_s = 18.0; }},
   };
   for (const Case& k : cases) {
     AutopilotConfig a = ok;
@@ -390,3 +571,4 @@ TEST(AutopilotHotPath, StepDoesNotAllocateEvenWhenItRecordsAPass) {
 
 }  // namespace
 }  // namespace navmc::aircraft
+

@@ -2,9 +2,9 @@
 /// Tests of models/aircraft/kinematic_trajectory.hpp: the sampled truth is self-consistent
 /// (velocity, acceleration and body rate are the derivatives of position, velocity and
 /// attitude), smooth across leg boundaries, coordinated (no lateral specific force), the
-/// legs do what they say (turn headings, weave, targets, 2 g), the presets have the shape
-/// the paper and the closure test need, and every infeasible spec is rejected with the
-/// field that causes it.
+/// legs do what they say (turn headings, weave, wing rock, targets, 2 g), the presets have the
+/// shape the paper, the closure test and the transfer-alignment studies need, and every
+/// infeasible spec is rejected with the field that causes it.
 ///
 /// Reference quantities are formed here from the earth model and Eigen only (specific
 /// force, bank, load factor, rotation vectors), not from the generator's internals.
@@ -33,6 +33,9 @@ using navmc::kTicksPerSecond;
 using navmc::Quat;
 using navmc::Ticks;
 using navmc::Vec3;
+using navmc::aircraft::alignment_s_turns;
+using navmc::aircraft::alignment_straight;
+using navmc::aircraft::alignment_wing_rock;
 using navmc::aircraft::closure_2g;
 using navmc::aircraft::HeadingManeuver;
 using navmc::units::kDeg_rad;
@@ -136,7 +139,12 @@ struct Preset {
   const char* name;
   KinematicTrajectoryConfig (*make)();
 };
-const Preset kPresets[] = {{"closure_2g", closure_2g}, {"paper_weave_north", paper_weave_north}};
+// The presets that manoeuvre (alignment_straight has no body rate to check: it is tested on
+// its own below).
+const Preset kPresets[] = {{"closure_2g", closure_2g},
+                           {"paper_weave_north", paper_weave_north},
+                           {"alignment_wing_rock", alignment_wing_rock},
+                           {"alignment_s_turns", alignment_s_turns}};
 
 // ---------------------------------------------------------------------------------------
 // Self-consistency: each output is the derivative of another.
@@ -231,39 +239,84 @@ TEST(KinematicTrajectory, BodyRateIsDerivativeOfAttitude) {
 // ---------------------------------------------------------------------------------------
 // Smoothness across leg and ramp boundaries.
 
+// a_eb_n is C^1 when each increment equals the mean of its neighbours up to half a third
+// difference, dt^2/2 |jump of d2a/dt2| (<= 2 x 15 m/s^4 -> 1.5e-5 m/s^2 at 1 ms), where a step
+// of size J would leave J.
+constexpr double kAccelKinkTol_mps2 = 3e-5;
+// omega_nb_b is continuous with a bounded (piecewise continuous) derivative when no increment
+// exceeds twice the larger of its neighbours plus rounding, where a step would stand alone.
+constexpr double kRateJumpFactor = 2.0;
+constexpr double kRateRounding_rps = 1e-12;
+
+/// [m/s^2] the largest |increment - mean of its neighbours| of a_eb_n over the increments
+/// k = k0 .. k1 - 1 (each needs k - 1 and k + 2), clamped to the samples.
+double accel_kink_mps2(const std::vector<TruthSample>& s, std::size_t k0 = 1,
+                       std::size_t k1 = std::numeric_limits<std::size_t>::max()) {
+  double max_resid = 0.0;
+  for (std::size_t k = std::max<std::size_t>(k0, 1); k < k1 && k + 2 < s.size(); ++k) {
+    const Vec3 d0 = s[k].a_eb_n - s[k - 1].a_eb_n;
+    const Vec3 d1 = s[k + 1].a_eb_n - s[k].a_eb_n;
+    const Vec3 d2 = s[k + 2].a_eb_n - s[k + 1].a_eb_n;
+    max_resid = std::max(max_resid, (d1 - 0.5 * (d0 + d2)).norm());
+  }
+  return max_resid;
+}
+
+/// [-] the largest ratio of an omega_nb_b increment to the larger of its neighbours, over the
+/// same increments as accel_kink_mps2.
+double rate_jump_ratio(const std::vector<TruthSample>& s, std::size_t k0 = 1,
+                       std::size_t k1 = std::numeric_limits<std::size_t>::max()) {
+  double worst_ratio = 0.0;
+  for (std::size_t k = std::max<std::size_t>(k0, 1); k < k1 && k + 2 < s.size(); ++k) {
+    const double d0 = (s[k].omega_nb_b - s[k - 1].omega_nb_b).norm();
+    const double d1 = (s[k + 1].omega_nb_b - s[k].omega_nb_b).norm();
+    const double d2 = (s[k + 2].omega_nb_b - s[k + 1].omega_nb_b).norm();
+    worst_ratio = std::max(worst_ratio, d1 / (std::max(d0, d2) + kRateRounding_rps));
+  }
+  return worst_ratio;
+}
+
 TEST(KinematicTrajectory, AccelerationAndBodyRateHaveNoJumps) {
   for (const Preset& preset : kPresets) {
     SCOPED_TRACE(preset.name);
     // GIVEN the preset sampled every 1 ms (leg boundaries fall on samples)
     const Ticks period = kMs;
     const auto s = KinematicTrajectory(preset.make()).sample(period);
-    // THEN a_eb_n is C^1: each increment equals the mean of its neighbours up to half a
-    // third difference, dt^2/2 |jump of d2a/dt2| (<= 2 x 15 m/s^4 -> 1.5e-5 m/s^2), where a
-    // step of size J would leave J.
-    constexpr double kAccelKinkTol_mps2 = 3e-5;
-    double max_resid = 0.0;
-    for (std::size_t k = 1; k + 2 < s.size(); ++k) {
-      const Vec3 d0 = s[k].a_eb_n - s[k - 1].a_eb_n;
-      const Vec3 d1 = s[k + 1].a_eb_n - s[k].a_eb_n;
-      const Vec3 d2 = s[k + 2].a_eb_n - s[k + 1].a_eb_n;
-      max_resid = std::max(max_resid, (d1 - 0.5 * (d0 + d2)).norm());
-    }
+    // THEN a_eb_n is C^1
+    const double max_resid = accel_kink_mps2(s);
     RecordProperty(std::string(preset.name) + "_accel_kink_mps2", fmt_g(max_resid));
     EXPECT_LT(max_resid, kAccelKinkTol_mps2);
-    // AND omega_nb_b is continuous with a bounded (piecewise continuous) derivative: no
-    // increment exceeds twice the larger of its neighbours plus rounding, where a step
-    // would stand alone.
-    constexpr double kRateJumpFactor = 2.0;
-    constexpr double kRateRounding_rps = 1e-12;
-    double worst_ratio = 0.0;
-    for (std::size_t k = 1; k + 2 < s.size(); ++k) {
-      const double d0 = (s[k].omega_nb_b - s[k - 1].omega_nb_b).norm();
-      const double d1 = (s[k + 1].omega_nb_b - s[k].omega_nb_b).norm();
-      const double d2 = (s[k + 2].omega_nb_b - s[k + 1].omega_nb_b).norm();
-      worst_ratio = std::max(worst_ratio, d1 / (std::max(d0, d2) + kRateRounding_rps));
-    }
+    // AND omega_nb_b is continuous with a bounded (piecewise continuous) derivative
+    const double worst_ratio = rate_jump_ratio(s);
     RecordProperty(std::string(preset.name) + "_rate_jump_ratio", fmt_g(worst_ratio));
     EXPECT_LT(worst_ratio, kRateJumpFactor);
+  }
+}
+
+TEST(KinematicTrajectory, WingRockLegIsSmoothAcrossItsBoundaries) {
+  for (double bank_deg : {25.0, -25.0}) {
+    SCOPED_TRACE(bank_deg);
+    // GIVEN a 2-cycle wing rock of +-25 deg, 8 s period, between two holds, sampled every 1 ms
+    const Leg rock{.duration_s = 16.0, .heading = HeadingManeuver::wing_rock,
+                   .wing_rock_bank_rad = bank_deg * kDeg_rad, .wing_rock_period_s = 8.0};
+    const KinematicTrajectory traj(single_leg(rock));
+    const auto s = traj.sample(kMs);
+    for (std::size_t leg : {1u, 2u}) {
+      // WHEN the smoothness metrics are taken over +-50 ms about the leg's start and end
+      const auto k_b = static_cast<std::size_t>(traj.leg_starts()[leg] / kMs);
+      const double kink = accel_kink_mps2(s, k_b - 50, k_b + 50);
+      const double ratio = rate_jump_ratio(s, k_b - 50, k_b + 50);
+      RecordProperty("wing_rock_boundary_accel_kink_mps2", fmt_g(kink));
+      // THEN a_eb_n is C^1 and omega_nb_b continuous there (psi is C^3 at the boundary)
+      EXPECT_LT(kink, kAccelKinkTol_mps2) << "boundary " << leg;
+      EXPECT_LT(ratio, kRateJumpFactor) << "boundary " << leg;
+      // AND the boundary is flown wings level with no roll rate (Earth terms only)
+      EXPECT_LT(s[k_b].omega_nb_b.norm(), 1e-6) << "boundary " << leg;
+      EXPECT_LT(std::abs(bank_of(s[k_b])), 3e-3) << "boundary " << leg;  // the Coriolis share
+    }
+    // AND over the whole flight
+    EXPECT_LT(accel_kink_mps2(s), kAccelKinkTol_mps2);
+    EXPECT_LT(rate_jump_ratio(s), kRateJumpFactor);
   }
 }
 
@@ -464,6 +517,74 @@ TEST(KinematicTrajectory, WeaveReturnsToBaseHeadingEachCycleAndSwingsBothWays) {
   EXPECT_LT(t_max, t_min);
 }
 
+// Realized bank against the leg's wing_rock_bank_rad: the Coriolis and transport share of the
+// specific force (|2 omega_ie x v + omega_en x v| / g <= 3e-3 at 200 m/s), as for turns.
+constexpr double kWingRockBankTol_rad = 3e-3;
+
+/// [rad/s] Omega = g tan(B) / V at the entry of leg 1 of single_leg(leg) (g from the earth model
+/// at the position the first 5 s hold reaches).
+double wing_rock_omega_rps(const Leg& leg, double speed_mps) {
+  KinematicTrajectoryConfig to_entry = single_leg(leg);
+  to_entry.legs.resize(1);
+  const earth::Lla entry = KinematicTrajectory(to_entry).sample(5 * kTicksPerSecond).back().pva.pos;
+  return earth::gravity_n(entry.lat, entry.h).norm() * std::tan(leg.wing_rock_bank_rad) / speed_mps;
+}
+
+TEST(KinematicTrajectory, WingRockRealizesItsPeakBankAndReturnsToBaseHeadingEachCycle) {
+  for (double bank_deg : {20.0, -35.0}) {
+    SCOPED_TRACE(bank_deg);
+    // GIVEN a 3-cycle wing rock of peak bank B, 8 s period (B > 0 right first, < 0 left first)
+    const double B = bank_deg * kDeg_rad, T = 8.0;
+    const Leg rock{.duration_s = 3 * T, .heading = HeadingManeuver::wing_rock,
+                   .wing_rock_bank_rad = B, .wing_rock_period_s = T};
+    const KinematicTrajectory traj(single_leg(rock));
+    const Ticks period = 10 * kMs;
+    const auto s = traj.sample(period);
+    const Ticks t0 = traj.leg_starts()[1];
+    const double base = 10.0 * kDeg_rad;
+    const double omega = wing_rock_omega_rps(rock, 200.0);
+    const double w0 = 2.0 * kPi / T, k = 3.0 * std::sqrt(3.0) / 4.0;
+    for (int cycle = 0; cycle < 3; ++cycle) {
+      const Ticks c0 = t0 + static_cast<Ticks>(cycle * T * 1e9), c1 = c0 + static_cast<Ticks>(T * 1e9);
+      // THEN the cycle ends on the base heading
+      EXPECT_NEAR(wrap_pi(heading_of(at(s, c1, period).pva.v_eb_n) - base), 0.0, kHeadingTol_rad) << cycle;
+      // AND the sampled attitude banks to +B then -B (in the order of B's sign), within the
+      // Coriolis share (the peaks are at x = 2 pi/3 and 4 pi/3, where the bank rate is 0: a 5 ms
+      // sampling offset costs < 1e-5 rad)
+      double max_bank = -1.0, min_bank = 1.0, max_dev = -1.0, min_dev = 1.0, sum_dev = 0.0;
+      Ticks t_max = 0, t_min = 0;
+      int n = 0;
+      for (const TruthSample& x : s) {
+        if (x.t < c0 || x.t > c1) continue;
+        const double mu = bank_of(x);
+        if (mu > max_bank) max_bank = mu, t_max = x.t;
+        if (mu < min_bank) min_bank = mu, t_min = x.t;
+        const double dev = wrap_pi(heading_of(x.pva.v_eb_n) - base);
+        max_dev = std::max(max_dev, dev);
+        min_dev = std::min(min_dev, dev);
+        if (x.t < c1) sum_dev += dev, ++n;  // one full period of samples
+      }
+      RecordProperty("wing_rock_peak_bank_err_rad", fmt_g(std::max(std::abs(max_bank - std::abs(B)),
+                                                                   std::abs(-min_bank - std::abs(B)))));
+      EXPECT_NEAR(max_bank, std::abs(B), kWingRockBankTol_rad) << cycle;
+      EXPECT_NEAR(min_bank, -std::abs(B), kWingRockBankTol_rad) << cycle;
+      EXPECT_EQ(t_max < t_min, B > 0.0) << cycle;
+      // AND the heading stays on the side of the first bank, by at most 2 Omega / (k w0) (at
+      // x = pi), with the documented mean offset Omega T / (2 sqrt 3 pi) (the samples' mean is
+      // the rectangle rule of a periodic function: exact to rounding)
+      const double peak = 2.0 * omega / (k * w0), mean = omega * T / (2.0 * std::sqrt(3.0) * kPi);
+      if (B > 0.0) {
+        EXPECT_NEAR(max_dev, peak, 1e-6) << cycle;
+        EXPECT_NEAR(min_dev, 0.0, kHeadingTol_rad) << cycle;
+      } else {
+        EXPECT_NEAR(min_dev, peak, 1e-6) << cycle;
+        EXPECT_NEAR(max_dev, 0.0, kHeadingTol_rad) << cycle;
+      }
+      EXPECT_NEAR(sum_dev / n, mean, 1e-9) << cycle;
+    }
+  }
+}
+
 TEST(KinematicTrajectory, SpeedAndGammaTargetsAreReachedAndHeld) {
   // GIVEN a hold leg that climbs to 4 deg over 8 s and accelerates to 230 m/s over 6 s
   const Leg leg{.duration_s = 12.0, .gamma_rad = 4.0 * kDeg_rad, .gamma_ramp_s = 8.0,
@@ -552,6 +673,126 @@ TEST(KinematicTrajectory, PaperWeaveNorthClimbsWeavesAndEndsNorth) {
   EXPECT_LT(std::abs(d_n.y()), 0.1 * d_n.x());
 }
 
+/// The extremes of a sampled flight, from the samples (independent of the generator's scan).
+struct SampledEnvelope {
+  double max_bank = -1.0, min_bank = 1.0;       ///< [rad]
+  double max_n = 0.0, min_n = 1e9;              ///< [-]
+  double max_dev = -1.0, min_dev = 1.0;         ///< [rad] heading from north
+  double max_lateral_accel = 0.0;               ///< [m/s^2] horizontal, across the track
+  double max_abs_gamma = 0.0;                   ///< [rad]
+  double max_speed_err = 0.0;                   ///< [m/s] |V - 200|
+  double max_roll_rate = 0.0;                   ///< [rad/s] |omega_nb_b x|
+};
+
+SampledEnvelope sampled_envelope(const std::vector<TruthSample>& s) {
+  SampledEnvelope e;
+  for (const TruthSample& x : s) {
+    const double mu = bank_of(x), n = load_factor_of(x), dev = wrap_pi(heading_of(x.pva.v_eb_n));
+    e.max_bank = std::max(e.max_bank, mu);
+    e.min_bank = std::min(e.min_bank, mu);
+    e.max_n = std::max(e.max_n, n);
+    e.min_n = std::min(e.min_n, n);
+    e.max_dev = std::max(e.max_dev, dev);
+    e.min_dev = std::min(e.min_dev, dev);
+    const Vec3 across = Vec3::UnitZ().cross(x.pva.v_eb_n).normalized();
+    e.max_lateral_accel = std::max(e.max_lateral_accel, std::abs(x.a_eb_n.dot(across)));
+    e.max_abs_gamma = std::max(e.max_abs_gamma, std::abs(gamma_of(x.pva.v_eb_n)));
+    e.max_speed_err = std::max(e.max_speed_err, std::abs(x.pva.v_eb_n.norm() - 200.0));
+    e.max_roll_rate = std::max(e.max_roll_rate, std::abs(x.omega_nb_b.x()));
+  }
+  return e;
+}
+
+void print_envelope(const char* name, const KinematicTrajectory& traj, const SampledEnvelope& e,
+                    const Vec3& end_offset_n) {
+  std::printf("[ figures  ] %s: bank %+.2f..%+.2f deg (scan |bank| <= %.2f deg), load factor %.3f..%.3f, "
+              "heading %+.2f..%+.2f deg, |lateral accel| <= %.2f m/s^2, |roll rate| <= %.1f deg/s, ends %.0f m north "
+              "%+.0f m east\n",
+              name, e.min_bank / kDeg_rad, e.max_bank / kDeg_rad, traj.envelope().max_abs_bank_rad / kDeg_rad,
+              e.min_n, e.max_n, e.min_dev / kDeg_rad, e.max_dev / kDeg_rad, e.max_lateral_accel,
+              e.max_roll_rate / kDeg_rad, end_offset_n.x(), end_offset_n.y());
+}
+
+/// The alignment presets share the paper's start and last 300 s, level at 200 m/s.
+void expect_alignment_start_and_length(const KinematicTrajectory& traj, const std::vector<TruthSample>& s) {
+  EXPECT_EQ(traj.duration(), 300 * kTicksPerSecond);
+  EXPECT_NEAR(s.front().pva.pos.lat, 37.5665 * kDeg_rad, 1e-15);
+  EXPECT_NEAR(s.front().pva.pos.lon, 126.9780 * kDeg_rad, 1e-15);
+  EXPECT_NEAR(s.front().pva.pos.h, 3048.0, 1e-12);
+  EXPECT_NEAR(heading_of(s.front().pva.v_eb_n), 0.0, 1e-15);
+  EXPECT_NEAR(wrap_pi(heading_of(s.back().pva.v_eb_n)), 0.0, kHeadingTol_rad);  // ends north
+  const SampledEnvelope e = sampled_envelope(s);
+  EXPECT_LT(e.max_abs_gamma, 1e-12);   // level
+  EXPECT_LT(e.max_speed_err, 1e-9);    // at 200 m/s
+  EXPECT_NEAR(s.back().pva.pos.h, 3048.0, 1e-6);
+}
+
+TEST(KinematicTrajectory, AlignmentStraightHasNoHorizontalAcceleration) {
+  // GIVEN the straight alignment preset
+  const KinematicTrajectory traj(alignment_straight());
+  const auto s = traj.sample(10 * kMs);
+  expect_alignment_start_and_length(traj, s);
+  const SampledEnvelope e = sampled_envelope(s);
+  print_envelope("alignment_straight", traj, e, earth::ned_offset(s.front().pva.pos, s.back().pva.pos));
+  // THEN it never turns: north throughout, no horizontal acceleration, wings level up to the
+  // bank that balances the Coriolis side force (2 omega_ie V sin L / g ~ 1.8e-3 rad)
+  EXPECT_LT(std::max(e.max_dev, -e.min_dev), kHeadingTol_rad);
+  EXPECT_LT(e.max_lateral_accel, 1e-12);
+  EXPECT_LT(std::max(e.max_bank, -e.min_bank), kWingRockBankTol_rad);
+  EXPECT_NEAR(e.max_n, 1.0, 3e-3);
+  EXPECT_NEAR(e.min_n, 1.0, 3e-3);
+  RecordProperty("alignment_straight_max_abs_bank_deg", fmt_g(traj.envelope().max_abs_bank_rad / kDeg_rad));
+}
+
+TEST(KinematicTrajectory, AlignmentWingRockBanksTwentyDegreesBothWays) {
+  // GIVEN the wing rock alignment preset (+-20 deg, 10 s period, 27 cycles from 10 s to 280 s)
+  const KinematicTrajectory traj(alignment_wing_rock());
+  const auto s = traj.sample(10 * kMs);
+  expect_alignment_start_and_length(traj, s);
+  const SampledEnvelope e = sampled_envelope(s);
+  print_envelope("alignment_wing_rock", traj, e, earth::ned_offset(s.front().pva.pos, s.back().pva.pos));
+  // THEN it banks +-20 deg (right first), within the Coriolis share
+  EXPECT_NEAR(e.max_bank, 20.0 * kDeg_rad, kWingRockBankTol_rad);
+  EXPECT_NEAR(e.min_bank, -20.0 * kDeg_rad, kWingRockBankTol_rad);
+  // AND pulls at most 1 / cos(20 deg) = 1.064 g, with the lateral acceleration g tan(20 deg)
+  EXPECT_NEAR(e.max_n, 1.0 / std::cos(20.0 * kDeg_rad), 3e-3);
+  EXPECT_NEAR(e.max_lateral_accel, 9.79 * std::tan(20.0 * kDeg_rad), 0.02);  // g at 3 km, 37.6 N
+  // AND the heading swings between north and 2.5 deg right, back on north every 10 s
+  EXPECT_NEAR(e.min_dev, 0.0, kHeadingTol_rad);
+  EXPECT_NEAR(e.max_dev, 2.50 * kDeg_rad, 0.01 * kDeg_rad);
+  for (int cycle = 0; cycle <= 27; ++cycle) {
+    const TruthSample& x = at(s, (10 + 10 * cycle) * kTicksPerSecond, 10 * kMs);
+    EXPECT_NEAR(wrap_pi(heading_of(x.pva.v_eb_n)), 0.0, kHeadingTol_rad) << "cycle " << cycle;
+  }
+  RecordProperty("alignment_wing_rock_max_abs_bank_deg", fmt_g(traj.envelope().max_abs_bank_rad / kDeg_rad));
+  RecordProperty("alignment_wing_rock_max_load_factor", fmt_g(traj.envelope().max_load_factor));
+}
+
+TEST(KinematicTrajectory, AlignmentSTurnsSwingFortyFiveDegreesEachWay) {
+  // GIVEN the S-turn alignment preset (30 deg bank turns through +45, -90, +90, -90, +45 deg)
+  const KinematicTrajectory traj(alignment_s_turns());
+  const auto s = traj.sample(10 * kMs);
+  expect_alignment_start_and_length(traj, s);
+  const SampledEnvelope e = sampled_envelope(s);
+  print_envelope("alignment_s_turns", traj, e, earth::ned_offset(s.front().pva.pos, s.back().pva.pos));
+  // THEN the heading swings to 45 deg right and 45 deg left of north (right first)
+  EXPECT_NEAR(e.max_dev, 45.0 * kDeg_rad, kHeadingTol_rad);
+  EXPECT_NEAR(e.min_dev, -45.0 * kDeg_rad, kHeadingTol_rad);
+  // AND the turns bank 30 deg each way at 1 / cos(30 deg) = 1.155 g
+  EXPECT_NEAR(e.max_bank, 30.0 * kDeg_rad, kWingRockBankTol_rad);
+  EXPECT_NEAR(e.min_bank, -30.0 * kDeg_rad, kWingRockBankTol_rad);
+  EXPECT_NEAR(e.max_n, 1.0 / std::cos(30.0 * kDeg_rad), 3e-3);
+  // AND each turn ends before its leg does (the leg lengths hold the new heading a while)
+  const double turn_end_heading_deg[] = {45.0, -45.0, 45.0, -45.0, 0.0};
+  for (std::size_t leg = 1; leg <= 5; ++leg) {
+    const TruthSample& x = at(s, traj.leg_starts()[leg + 1] - kTicksPerSecond, 10 * kMs);
+    EXPECT_NEAR(wrap_pi(heading_of(x.pva.v_eb_n)), turn_end_heading_deg[leg - 1] * kDeg_rad, kHeadingTol_rad)
+        << "leg " << leg;
+  }
+  RecordProperty("alignment_s_turns_max_abs_bank_deg", fmt_g(traj.envelope().max_abs_bank_rad / kDeg_rad));
+  RecordProperty("alignment_s_turns_max_load_factor", fmt_g(traj.envelope().max_load_factor));
+}
+
 // ---------------------------------------------------------------------------------------
 // Infeasible specifications.
 
@@ -574,8 +815,17 @@ KinematicTrajectoryConfig base_spec() {
   return c;
 }
 
+Leg wing_rock_leg(double bank_rad, double period_s, double duration_s) {
+  return Leg{.duration_s = duration_s, .heading = HeadingManeuver::wing_rock,
+             .wing_rock_bank_rad = bank_rad, .wing_rock_period_s = period_s};
+}
+
 TEST(KinematicTrajectory, BaseSpecForRejectionTestsIsFeasible) {
   EXPECT_NO_THROW(KinematicTrajectory{base_spec()});
+  // and with the wing rock leg the rejections append, but for the field they spoil
+  KinematicTrajectoryConfig c = base_spec();
+  c.legs.push_back(wing_rock_leg(0.3, 10.0, 20.0));
+  EXPECT_NO_THROW(KinematicTrajectory{c});
 }
 
 TEST(KinematicTrajectory, InfeasibleSpecsThrowNamingFieldAndValue) {
@@ -613,6 +863,30 @@ TEST(KinematicTrajectory, InfeasibleSpecsThrowNamingFieldAndValue) {
       {"weave not whole periods", [](auto& c) { c.legs[2].duration_s = 50.0; }, "legs[2].duration_s", 50.0},
       {"weave period zero", [](auto& c) { c.legs[2].weave_period_s = 0.0; }, "legs[2].weave_period_s", 0.0},
       {"bank set on a hold leg", [](auto& c) { c.legs[0].bank_rad = 0.2; }, "legs[0].bank_rad", 0.2},
+      {"wing rock bank at the limit", [](auto& c) { c.legs.push_back(wing_rock_leg(80.0 * kDeg_rad, 10.0, 20.0)); },
+       "legs[3].wing_rock_bank_rad", 80.0 * kDeg_rad},
+      {"wing rock bank zero", [](auto& c) { c.legs.push_back(wing_rock_leg(0.0, 10.0, 20.0)); },
+       "legs[3].wing_rock_bank_rad", 0.0},
+      {"non-finite wing rock bank", [nan](auto& c) { c.legs.push_back(wing_rock_leg(nan, 10.0, 20.0)); },
+       "legs[3].wing_rock_bank_rad", nan},
+      {"wing rock beyond the load factor limit",
+       [](auto& c) { c.max_load_factor = 2.5; c.legs.push_back(wing_rock_leg(-70.0 * kDeg_rad, 10.0, 20.0)); },
+       "legs[3].wing_rock_bank_rad", -70.0 * kDeg_rad},  // 1 / cos 70 deg = 2.9 g (the turn of leg 1 pulls 2.3 g)
+      {"wing rock period zero", [](auto& c) { c.legs.push_back(wing_rock_leg(0.3, 0.0, 20.0)); },
+       "legs[3].wing_rock_period_s", 0.0},
+      {"non-finite wing rock period", [nan](auto& c) { c.legs.push_back(wing_rock_leg(0.3, nan, 20.0)); },
+       "legs[3].wing_rock_period_s", nan},
+      {"wing rock not whole periods", [](auto& c) { c.legs.push_back(wing_rock_leg(0.3, 10.0, 25.0)); },
+       "legs[3].duration_s", 25.0},
+      {"wing rock shorter than a period", [](auto& c) { c.legs.push_back(wing_rock_leg(0.3, 10.0, 5.0)); },
+       "legs[3].duration_s", 5.0},
+      {"wing rock bank on a weave leg", [](auto& c) { c.legs[2].wing_rock_bank_rad = 0.3; },
+       "legs[2].wing_rock_bank_rad", 0.3},
+      {"wing rock period on a hold leg", [](auto& c) { c.legs[0].wing_rock_period_s = 10.0; },
+       "legs[0].wing_rock_period_s", 10.0},
+      {"weave amplitude on a wing rock leg",
+       [](auto& c) { Leg l = wing_rock_leg(0.3, 10.0, 20.0); l.weave_amplitude_rad = 0.1; c.legs.push_back(l); },
+       "legs[3].weave_amplitude_rad", 0.1},
       {"start near the pole", [](auto& c) { c.start.pos.lat = 89.5 * kDeg_rad; }, "start.pos.lat", 89.5 * kDeg_rad},
       {"bad bank limit", [](auto& c) { c.max_bank_rad = 2.0; }, "max_bank_rad", 2.0},
   };

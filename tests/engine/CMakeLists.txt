@@ -24,4 +24,6 @@ navmc_add_test(engine_tests SOURCES
   tightly_coupled_test.cpp
   # the filters' bias model (filters.<name>.bias_model, bias_match_s) against the truth's law
   bias_model_test.cpp
+  # alignment metrics (attitude convergence, attitude at fixed times) and the ±σ initial-error draw
+  alignment_test.cpp
   LIBS navmc_engine navmc_analysis)

@@ -134,6 +134,7 @@ std::string readme_type(const Param& p) {
     case ParamKind::time: return "date-time";
     case ParamKind::string: return "string";
     case ParamKind::strings: return "[strings]";
+    case ParamKind::numbers: return "[numbers] [" + p.unit.short_name + "]";
   }
   return {};
 }
@@ -148,6 +149,7 @@ std::string kind_name(ParamKind k) {
     case ParamKind::time: return "time";
     case ParamKind::string: return "string";
     case ParamKind::strings: return "strings";
+    case ParamKind::numbers: return "numbers";
   }
   return {};
 }

@@ -1209,6 +1209,158 @@ TEST(CampaignSixDof, DispersionsOfTheAirAndTheAirframe) {
   failing(v("scenario.wind.speed_mps", 150.0), "slower than half the start airspeed");
 }
 
+// ---- the transfer-alignment manoeuvres (issue 18) ------------------------------------------
+
+/// The legs of two kinematic configurations agree field by field.
+void expect_same_legs(const aircraft::KinematicTrajectoryConfig& got, const aircraft::KinematicTrajectoryConfig& want) {
+  ASSERT_EQ(got.legs.size(), want.legs.size());
+  for (std::size_t i = 0; i < got.legs.size(); ++i) {
+    const aircraft::Leg& a = got.legs[i];
+    const aircraft::Leg& b = want.legs[i];
+    EXPECT_EQ(a.heading, b.heading) << "leg " << i;
+    EXPECT_EQ(a.duration_s, b.duration_s) << "leg " << i;
+    EXPECT_EQ(a.heading_change_rad, b.heading_change_rad) << "leg " << i;
+    EXPECT_EQ(a.bank_rad.value_or(-1.0), b.bank_rad.value_or(-1.0)) << "leg " << i;
+    EXPECT_EQ(a.wing_rock_bank_rad, b.wing_rock_bank_rad) << "leg " << i;
+    EXPECT_EQ(a.wing_rock_period_s, b.wing_rock_period_s) << "leg " << i;
+  }
+}
+
+TEST(CampaignAlignment, EachManoeuvreIsAPresetRouteOfBothTruths) {
+  using Route = ScenarioSpec::Route;
+  struct Case {
+    const char* name;
+    Route route;
+    aircraft::KinematicTrajectoryConfig (*legs)();
+    aircraft::FlightConfig (*waypoints)();
+  };
+  const Case cases[] = {
+      {"alignment_straight", Route::alignment_straight, aircraft::alignment_straight, aircraft::alignment_straight_route},
+      {"alignment_wing_rock", Route::alignment_wing_rock, aircraft::alignment_wing_rock,
+       aircraft::alignment_wing_rock_route},
+      {"alignment_s_turns", Route::alignment_s_turns, aircraft::alignment_s_turns, aircraft::alignment_s_turns_route},
+  };
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.name);
+    // GIVEN the route for the kinematic truth
+    const Campaign kin = parse(kHead + "[scenario]\nroute = \"" + k.name + "\"\n");
+    const ScenarioSpec& sk = kin.nominal.scenario;
+    // THEN it is the generator's preset, 300 s from the paper's start
+    EXPECT_EQ(sk.route, k.route);
+    expect_same_legs(sk.trajectory, k.legs());
+    EXPECT_DOUBLE_EQ(sk.trajectory.start.pos.lat, 37.5665 * units::kDeg_rad);
+    EXPECT_EQ(sk.trajectory.start.pos.h, 3048.0);
+    EXPECT_DOUBLE_EQ(sk.duration_s, 300.0);
+    const std::string dk = describe(kin);
+    EXPECT_NE(dk.find("route = \"" + std::string(k.name) + "\""), std::string::npos) << dk;
+    // AND for the 6-DOF truth it is the autopilot's route of the same name
+    const Campaign six = parse(kSixDof + "route = \"" + k.name + "\"\nduration_s = 300\n");
+    const ScenarioSpec& ss = six.nominal.scenario;
+    EXPECT_EQ(ss.route, k.route);
+    EXPECT_TRUE(ss.six_dof.route_relative);
+    EXPECT_DOUBLE_EQ(ss.duration_s, 300.0);
+    const aircraft::FlightConfig f = flight_config(ss);
+    const aircraft::FlightConfig preset = k.waypoints();
+    ASSERT_EQ(f.route.size(), preset.route.size());
+    for (std::size_t i = 0; i < f.route.size(); ++i) {  // the start did not move: the preset bit for bit
+      EXPECT_EQ(f.route[i].pos.lat, preset.route[i].pos.lat) << i;
+      EXPECT_EQ(f.route[i].pos.lon, preset.route[i].pos.lon) << i;
+      EXPECT_EQ(f.route[i].pos.h, preset.route[i].pos.h) << i;
+    }
+    EXPECT_EQ(f.autopilot.wing_rock.bank_rad, preset.autopilot.wing_rock.bank_rad);
+    EXPECT_EQ(f.autopilot.wing_rock.period_s, preset.autopilot.wing_rock.period_s);
+    EXPECT_EQ(f.autopilot.wing_rock.start_s, preset.autopilot.wing_rock.start_s);
+    EXPECT_EQ(f.autopilot.wing_rock.end_s, preset.autopilot.wing_rock.end_s);
+    const std::string ds = describe(six);
+    EXPECT_NE(ds.find("route = \"" + std::string(k.name) + "\""), std::string::npos) << ds;
+    EXPECT_EQ(ds.find("# bank_rad = ") != std::string::npos, k.route == Route::alignment_wing_rock) << ds;
+  }
+  // AND the 6-DOF preset's wing rock really is on, and the paper route's is off
+  EXPECT_EQ(flight_config(parse(kSixDof + "route = \"alignment_wing_rock\"\n").nominal.scenario)
+                .autopilot.wing_rock.bank_rad,
+            20.0 * units::kDeg_rad);
+  EXPECT_EQ(flight_config(parse(kSixDof).nominal.scenario).autopilot.wing_rock.bank_rad, 0.0);
+  // AND a route of neither truth still lists both truths' routes
+  const std::string bad = kHead + "[scenario]\nroute = \"wing_rock\"\n";
+  expect_at(parse_error(bad), "test.toml", 6, column_of(bad, 6, "\"wing_rock\""), "scenario.route",
+            "alignment_straight, alignment_wing_rock, alignment_s_turns");
+}
+
+TEST(CampaignAlignment, WingRockLegIsReadInSIAndDescribed) {
+  const std::string text = kHead + R"([scenario]
+route = "legs"
+start = { lat_deg = 45.0, lon_deg = 7.0, alt_m = 1000.0, heading_deg = 0.0, speed_mps = 200.0 }
+[[scenario.legs]]
+duration_s = 10
+[[scenario.legs]]
+duration_s = 40
+heading = "wing_rock"
+wing_rock_bank_deg = -25.0
+wing_rock_period_s = 8
+)";
+  const Campaign c = parse(text);
+  const aircraft::KinematicTrajectoryConfig& tr = c.nominal.scenario.trajectory;
+  ASSERT_EQ(tr.legs.size(), 2u);
+  EXPECT_EQ(tr.legs[1].heading, aircraft::HeadingManeuver::wing_rock);
+  EXPECT_DOUBLE_EQ(tr.legs[1].wing_rock_bank_rad, -25.0 * units::kDeg_rad);
+  EXPECT_EQ(tr.legs[1].wing_rock_period_s, 8.0);
+  EXPECT_EQ(tr.legs[0].wing_rock_bank_rad, 0.0);
+  EXPECT_DOUBLE_EQ(c.nominal.scenario.duration_s, 50.0);
+  const std::string d = describe(c);
+  for (const char* key : {"heading = \"wing_rock\"", "wing_rock_bank_rad = -0.4363323129985824", "wing_rock_period_s = 8"}) {
+    EXPECT_NE(d.find(key), std::string::npos) << key << "\n" << d;
+  }
+}
+
+TEST(CampaignAlignment, WingRockKeysOfAnotherLegAndInfeasibleWingRocksAreRefusedAtTheirKey) {
+  const std::string head = kHead + R"([scenario]
+route = "legs"
+start = { lat_deg = 45.0, lon_deg = 7.0, alt_m = 1000.0, heading_deg = 0.0, speed_mps = 200.0 }
+[[scenario.legs]]
+duration_s = 40
+)";  // lines 5-9; the second leg starts at line 10
+  // A wing rock key on a weave leg names the key, at its value
+  const std::string on_weave = head + R"([[scenario.legs]]
+duration_s = 40
+heading = "weave"
+weave_amplitude_deg = 5.0
+weave_period_s = 20
+wing_rock_bank_deg = 20.0
+)";
+  expect_at(parse_error(on_weave), "test.toml", 15, column_of(on_weave, 15, "20.0"), "scenario.legs[1].wing_rock_bank_deg",
+            "is used by heading = \"wing_rock\" legs only");
+  const std::string period_on_hold = head + "[[scenario.legs]]\nduration_s = 10\nwing_rock_period_s = 10\n";
+  expect_at(parse_error(period_on_hold), "test.toml", 12, column_of(period_on_hold, 12, "10"),
+            "scenario.legs[1].wing_rock_period_s", "is used by heading = \"wing_rock\" legs only");
+  // ... and a weave key on a wing rock leg the weave's
+  const std::string on_rock = head + R"([[scenario.legs]]
+duration_s = 40
+heading = "wing_rock"
+wing_rock_bank_deg = 20.0
+wing_rock_period_s = 10
+weave_period_s = 20
+)";
+  expect_at(parse_error(on_rock), "test.toml", 15, column_of(on_rock, 15, "20"), "scenario.legs[1].weave_period_s",
+            "is used by heading = \"weave\" legs only");
+  // The model's rules, mapped to the file's keys: whole periods, and the bank limit
+  const std::string partial = head + R"([[scenario.legs]]
+duration_s = 45
+heading = "wing_rock"
+wing_rock_bank_deg = 20.0
+wing_rock_period_s = 10
+)";
+  expect_at(parse_error(partial), "test.toml", 11, column_of(partial, 11, "45"), "scenario.legs[1].duration_s",
+            "whole number (>= 1) of wing_rock_period_s");
+  const std::string steep = head + R"([[scenario.legs]]
+duration_s = 40
+heading = "wing_rock"
+wing_rock_bank_deg = 85.0
+wing_rock_period_s = 10
+)";
+  expect_at(parse_error(steep), "test.toml", 13, column_of(steep, 13, "85.0"), "scenario.legs[1].wing_rock_bank_deg",
+            "below max_bank_rad");
+}
+
 TEST(CampaignSixDof, KeysOfTheOtherTruthSourceAreErrors) {
   // Kinematic campaigns reject the 6-DOF keys...
   const std::string wind = kHead + "[scenario.wind]\nspeed_mps = 5.0\n";

@@ -11,3 +11,8 @@ navmc_add_test(navigator_test SOURCES navigator_test.cpp LIBS navmc_nav)
 navmc_add_test(tightly_coupled_test SOURCES tightly_coupled_test.cpp LIBS navmc_nav navmc_gnss)
 # The radar station's structural modes and the gust forcing them as filter states.
 navmc_add_test(station_modes_test SOURCES station_modes_test.cpp LIBS navmc_nav)
+# Ground alignment: analytic coarse alignment (levelling, gyrocompassing, its predicted
+# covariance) against exact increments, known biases, a Monte Carlo of every IMU grade and a
+# swaying base (aircraft/ground_sway).
+navmc_add_test(coarse_alignment_test SOURCES coarse_alignment_test.cpp
+               LIBS navmc_nav navmc_imu navmc_aircraft Boost::headers)

@@ -4,6 +4,7 @@
 
 #include "summary_format.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -55,6 +56,36 @@ const char* verdict_meaning(const std::string& v) {
   return "";
 }
 
+/// The alignment table of a filter (AlignmentSummary), in mrad.
+void alignment_text(std::ostringstream& o, const engine::AlignmentSummary& a, const std::string& indent) {
+  if (!a.has) return;
+  const std::uint64_t all = a.aligned + a.not_aligned + a.lost;
+  o << indent << "alignment: " << a.aligned << " of " << all << " runs aligned (on every attitude axis, 3 sigma "
+    << "and the error within the threshold to the end), " << a.not_aligned << " ok runs not aligned, " << a.lost
+    << " diverged or failed\n";
+  o << indent << "axis          time to align [s]: by error (aligned runs)  by covariance (fraction of ok runs)\n";
+  static const char* kAxis[3] = {"north tilt", "east tilt", "heading"};
+  for (std::size_t x = 0; x < 3; ++x) {
+    char line[200];
+    std::snprintf(line, sizeof line, "%s%-12s  %28s  %12s (%s %%)\n", indent.c_str(), kAxis[x],
+                  fmt(a.median_by_error_s[x], "%.1f").c_str(), fmt(a.median_by_covariance_s[x], "%.1f").c_str(),
+                  fmt(100.0 * a.fraction_by_covariance[x], "%.1f").c_str());
+    o << line;
+  }
+  if (a.at.empty()) return;
+  o << indent << "attitude error at fixed times (ok runs) [mrad]: RMS / p95 |e| / median sigma\n";
+  o << indent << "  t [s]        north tilt             east tilt               heading\n";
+  for (const engine::AlignmentSummary::At& t : a.at) {
+    o << indent << fmt(t.t_s, "%7.1f");
+    for (std::size_t x = 0; x < 3; ++x) {
+      o << "  " << fmt(1e3 * t.rms[x], "%6.3g") << " / " << fmt(1e3 * t.p95[x], "%6.3g") << " / "
+        << fmt(1e3 * t.sigma_median[x], "%6.3g");
+    }
+    o << "\n";
+  }
+}
+
+
 void filter_tables(std::ostringstream& o, const engine::FilterSummary& f, const std::vector<Display>& disp,
                    const std::string& indent) {
   o << indent << "block  unit    RMS median      mean       p95  final median  max median\n";
@@ -103,10 +134,13 @@ void filter_tables(std::ostringstream& o, const engine::FilterSummary& f, const 
   } else {
     o << indent << "(no per-epoch consistency statistics here)\n";
   }
-  if (!f.convergence.empty()) {
+  const bool scale_factors = std::any_of(f.convergence.begin(), f.convergence.end(),
+                                         [](const engine::ConvergenceSummary& c) { return c.state != "att"; });
+  if (scale_factors) {
     o << indent << "scale-factor convergence (ok runs): fraction converged, median time [s]\n";
     o << indent << "state axis  by covariance        by error\n";
     for (const auto& c : f.convergence) {
+      if (c.state == "att") continue;  // the alignment's table below
       char line[200];
       std::snprintf(line, sizeof line, "%s%-5s %4d  %5s %% %8s   %5s %% %8s\n", indent.c_str(), c.state.c_str(), c.axis,
                     fmt(100.0 * c.fraction_by_covariance, "%.1f").c_str(), fmt(c.median_by_covariance_s, "%.1f").c_str(),
@@ -114,6 +148,7 @@ void filter_tables(std::ostringstream& o, const engine::FilterSummary& f, const 
       o << line;
     }
   }
+  alignment_text(o, f.alignment, indent);
 }
 
 std::string lost_warning(const engine::GroupSummary& g) {
@@ -248,7 +283,23 @@ std::string filter_json(const engine::FilterSummary& f) {
       << ", \"fraction_by_error\": " << json_number(c.fraction_by_error)
       << ", \"median_by_error_s\": " << json_number(c.median_by_error_s) << "}";
   }
-  o << "]}";
+  o << "]";
+  if (const engine::AlignmentSummary& a = f.alignment; a.has) {
+    const auto triple = [](const std::array<double, 3>& v) {
+      return "[" + json_number(v[0]) + ", " + json_number(v[1]) + ", " + json_number(v[2]) + "]";
+    };
+    o << ", \"alignment\": {\"aligned\": " << a.aligned << ", \"not_aligned\": " << a.not_aligned
+      << ", \"lost\": " << a.lost << ", \"median_by_error_s\": " << triple(a.median_by_error_s)
+      << ", \"median_by_covariance_s\": " << triple(a.median_by_covariance_s)
+      << ", \"fraction_by_covariance\": " << triple(a.fraction_by_covariance) << ", \"at\": [";
+    for (std::size_t k = 0; k < a.at.size(); ++k) {
+      o << (k ? ", " : "") << "{\"t_s\": " << json_number(a.at[k].t_s) << ", \"rms_rad\": " << triple(a.at[k].rms)
+        << ", \"p95_rad\": " << triple(a.at[k].p95) << ", \"sigma_median_rad\": " << triple(a.at[k].sigma_median)
+        << "}";
+    }
+    o << "]}";
+  }
+  o << "}";
   return o.str();
 }
 
