@@ -17,9 +17,12 @@ set(NAVMC_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PAT
 
 # Link-time optimization in optimized builds: the hot paths cross library boundaries
 # (strapdown -> gravity -> attitude). It does not change floating-point semantics.
+# NAVMC_LTO=OFF skips it (the sanitizer preset: a whole-program link of the engine under ASan
+# costs 5-10 minutes per executable on two cores, and buys a sanitizer run nothing).
+option(NAVMC_LTO "Link-time optimization in optimized builds" ON)
 include(CheckIPOSupported)
 check_ipo_supported(RESULT NAVMC_IPO_SUPPORTED OUTPUT _navmc_ipo_msg LANGUAGES CXX)
-if(NAVMC_IPO_SUPPORTED)
+if(NAVMC_IPO_SUPPORTED AND NAVMC_LTO)
   set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE ON)
   set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO ON)
 endif()
