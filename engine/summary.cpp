@@ -185,29 +185,15 @@ FilterSummary filter_summary(const io::File& f, const std::string& name, std::si
     const auto by_err = rows<std::uint8_t>(f, a + "converged_by_error", n);
     const auto by_cov = rows<std::uint8_t>(f, a + "converged_by_covariance", n);
     const auto err_s = rows<double>(f, a + "by_error_s", n);
-    const auto cov_s = rows<double>(f, a + "by_covariance_s", n);
-    std::array<std::vector<double>, 3> te, tc;
-    std::array<std::size_t, 3> covered{};
-    std::size_t ok_runs = 0;
+    std::array<std::vector<double>, 3> te;
     for (std::size_t i = 0; i < select.size() && 3 * i + 2 < by_err.size(); ++i) {
       if (!select[i]) continue;
-      ++ok_runs;
       bool aligned = true;
       for (std::size_t x = 0; x < 3; ++x) aligned = aligned && by_err[3 * i + x] && by_cov[3 * i + x];
       (aligned ? al.aligned : al.not_aligned) += 1;
-      for (std::size_t x = 0; x < 3; ++x) {
-        if (aligned) te[x].push_back(err_s[3 * i + x]);
-        if (std::isfinite(cov_s[3 * i + x])) {
-          tc[x].push_back(cov_s[3 * i + x]);
-          ++covered[x];
-        }
-      }
+      for (std::size_t x = 0; x < 3 && aligned; ++x) te[x].push_back(err_s[3 * i + x]);
     }
-    for (std::size_t x = 0; x < 3; ++x) {
-      al.median_by_error_s[x] = quantile(te[x], 0.5);
-      al.median_by_covariance_s[x] = quantile(tc[x], 0.5);
-      al.fraction_by_covariance[x] = ok_runs ? static_cast<double>(covered[x]) / static_cast<double>(ok_runs) : kNaN;
-    }
+    for (std::size_t x = 0; x < 3; ++x) al.median_by_error_s[x] = quantile(te[x], 0.5);
     if (io::exists(f, lay + "attitude_at_s")) {
       const std::vector<double> times = io::read_dataset<double>(f, lay + "attitude_at_s").data;
       const auto e = rows<double>(f, r + "attitude_at/error", n);

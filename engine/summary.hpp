@@ -76,9 +76,9 @@ struct AlignmentSummary {
   bool has = false;
   std::uint64_t aligned = 0, not_aligned = 0, lost = 0;
   /// Per axis (north tilt, east tilt, heading): the median time it converged by error over the
-  /// aligned runs [s], and by covariance over the ok runs whose 3σ fell below the threshold.
-  std::array<double, 3> median_by_error_s{}, median_by_covariance_s{};
-  std::array<double, 3> fraction_by_covariance{};  ///< of ok runs, 3σ below the threshold at the end
+  /// aligned runs [s] (the by-covariance times and fractions over the ok runs are the "att"
+  /// entries of FilterSummary::convergence).
+  std::array<double, 3> median_by_error_s{};
   struct At {
     double t_s = 0;
     std::array<double, 3> rms{}, p95{}, sigma_median{};  ///< [rad] per axis over ok runs: RMS, 95th pct of |e|, median σ

@@ -174,43 +174,27 @@ void KinematicTrajectoryConfig::validate() const {
       if (L.bank_rad) fail(F("bank_rad"), *L.bank_rad, "is used by turn legs only");
     }
 
-    // Weave fields.
-    if (weave) {
-      require(finite(L.weave_amplitude_rad) && L.weave_amplitude_rad != 0.0 &&
-                  std::abs(L.weave_amplitude_rad) < kPi / 2,
-              F("weave_amplitude_rad"), L.weave_amplitude_rad,
-              "must be finite, non-zero and below pi/2 in magnitude");
-      require(finite(L.weave_period_s) && L.weave_period_s > 0.0, F("weave_period_s"),
-              L.weave_period_s, "must be finite and > 0");
-      const double cycles = L.duration_s / L.weave_period_s;
+    // Weave and wing rock fields: a signed amplitude below its limit, a period, whole periods.
+    const auto periodic = [&](bool used, const char* name, const char* amplitude_field, double amplitude,
+                              double limit, const char* limit_text, const char* period_field, double period) {
+      if (!used) {
+        const std::string rule = std::string("is used by ") + name + " legs only and must stay 0";
+        require(amplitude == 0.0, F(amplitude_field), amplitude, rule.c_str());
+        require(period == 0.0, F(period_field), period, rule.c_str());
+        return;
+      }
+      require(finite(amplitude) && amplitude != 0.0 && std::abs(amplitude) < limit, F(amplitude_field), amplitude,
+              (std::string("must be finite, non-zero and below ") + limit_text + " in magnitude").c_str());
+      require(finite(period) && period > 0.0, F(period_field), period, "must be finite and > 0");
+      const double cycles = L.duration_s / period;
       const double whole = std::round(cycles);
-      require(whole >= 1.0 && std::abs(cycles - whole) <= kWholePeriodsTol * whole, F("duration_s"),
-              L.duration_s, "must be a whole number (>= 1) of weave_period_s");
-    } else {
-      require(L.weave_amplitude_rad == 0.0, F("weave_amplitude_rad"), L.weave_amplitude_rad,
-              "is used by weave legs only and must stay 0");
-      require(L.weave_period_s == 0.0, F("weave_period_s"), L.weave_period_s,
-              "is used by weave legs only and must stay 0");
-    }
-
-    // Wing rock fields.
-    if (wing_rock) {
-      require(finite(L.wing_rock_bank_rad) && L.wing_rock_bank_rad != 0.0 &&
-                  std::abs(L.wing_rock_bank_rad) < max_bank_rad,
-              F("wing_rock_bank_rad"), L.wing_rock_bank_rad,
-              "must be finite, non-zero and below max_bank_rad in magnitude");
-      require(finite(L.wing_rock_period_s) && L.wing_rock_period_s > 0.0, F("wing_rock_period_s"),
-              L.wing_rock_period_s, "must be finite and > 0");
-      const double cycles = L.duration_s / L.wing_rock_period_s;
-      const double whole = std::round(cycles);
-      require(whole >= 1.0 && std::abs(cycles - whole) <= kWholePeriodsTol * whole, F("duration_s"),
-              L.duration_s, "must be a whole number (>= 1) of wing_rock_period_s");
-    } else {
-      require(L.wing_rock_bank_rad == 0.0, F("wing_rock_bank_rad"), L.wing_rock_bank_rad,
-              "is used by wing_rock legs only and must stay 0");
-      require(L.wing_rock_period_s == 0.0, F("wing_rock_period_s"), L.wing_rock_period_s,
-              "is used by wing_rock legs only and must stay 0");
-    }
+      require(whole >= 1.0 && std::abs(cycles - whole) <= kWholePeriodsTol * whole, F("duration_s"), L.duration_s,
+              (std::string("must be a whole number (>= 1) of ") + period_field).c_str());
+    };
+    periodic(weave, "weave", "weave_amplitude_rad", L.weave_amplitude_rad, kPi / 2, "pi/2", "weave_period_s",
+             L.weave_period_s);
+    periodic(wing_rock, "wing_rock", "wing_rock_bank_rad", L.wing_rock_bank_rad, max_bank_rad, "max_bank_rad",
+             "wing_rock_period_s", L.wing_rock_period_s);
 
     // Vertical and speed targets.
     if (L.gamma_rad) {

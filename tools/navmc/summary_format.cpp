@@ -57,7 +57,8 @@ const char* verdict_meaning(const std::string& v) {
 }
 
 /// The alignment table of a filter (AlignmentSummary), in mrad.
-void alignment_text(std::ostringstream& o, const engine::AlignmentSummary& a, const std::string& indent) {
+void alignment_text(std::ostringstream& o, const engine::FilterSummary& f, const std::string& indent) {
+  const engine::AlignmentSummary& a = f.alignment;
   if (!a.has) return;
   const std::uint64_t all = a.aligned + a.not_aligned + a.lost;
   o << indent << "alignment: " << a.aligned << " of " << all << " runs aligned (on every attitude axis, 3 sigma "
@@ -65,11 +66,13 @@ void alignment_text(std::ostringstream& o, const engine::AlignmentSummary& a, co
     << " diverged or failed\n";
   o << indent << "axis          time to align [s]: by error (aligned runs)  by covariance (fraction of ok runs)\n";
   static const char* kAxis[3] = {"north tilt", "east tilt", "heading"};
-  for (std::size_t x = 0; x < 3; ++x) {
+  for (const engine::ConvergenceSummary& c : f.convergence) {
+    if (c.state != "att" || c.axis < 0 || c.axis > 2) continue;
+    const auto x = static_cast<std::size_t>(c.axis);
     char line[200];
     std::snprintf(line, sizeof line, "%s%-12s  %28s  %12s (%s %%)\n", indent.c_str(), kAxis[x],
-                  fmt(a.median_by_error_s[x], "%.1f").c_str(), fmt(a.median_by_covariance_s[x], "%.1f").c_str(),
-                  fmt(100.0 * a.fraction_by_covariance[x], "%.1f").c_str());
+                  fmt(a.median_by_error_s[x], "%.1f").c_str(), fmt(c.median_by_covariance_s, "%.1f").c_str(),
+                  fmt(100.0 * c.fraction_by_covariance, "%.1f").c_str());
     o << line;
   }
   if (a.at.empty()) return;
@@ -148,7 +151,7 @@ void filter_tables(std::ostringstream& o, const engine::FilterSummary& f, const 
       o << line;
     }
   }
-  alignment_text(o, f.alignment, indent);
+  alignment_text(o, f, indent);
 }
 
 std::string lost_warning(const engine::GroupSummary& g) {
@@ -290,8 +293,7 @@ std::string filter_json(const engine::FilterSummary& f) {
     };
     o << ", \"alignment\": {\"aligned\": " << a.aligned << ", \"not_aligned\": " << a.not_aligned
       << ", \"lost\": " << a.lost << ", \"median_by_error_s\": " << triple(a.median_by_error_s)
-      << ", \"median_by_covariance_s\": " << triple(a.median_by_covariance_s)
-      << ", \"fraction_by_covariance\": " << triple(a.fraction_by_covariance) << ", \"at\": [";
+      << ", \"at\": [";
     for (std::size_t k = 0; k < a.at.size(); ++k) {
       o << (k ? ", " : "") << "{\"t_s\": " << json_number(a.at[k].t_s) << ", \"rms_rad\": " << triple(a.at[k].rms)
         << ", \"p95_rad\": " << triple(a.at[k].p95) << ", \"sigma_median_rad\": " << triple(a.at[k].sigma_median)
